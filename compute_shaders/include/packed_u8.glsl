@@ -1,0 +1,25 @@
+// Helpers for 8-bit images stored four pixels per 32-bit word (little-endian bytes),
+// the layout every front-end pass uses: one invocation handles one word, so loads
+// and stores are word-sized, which matters on CPU implementations such as lavapipe.
+#ifndef PACKED_U8_GLSL
+#define PACKED_U8_GLSL
+
+uint byteOf(uint word, uint i) { return (word >> (8u * i)) & 0xFFu; }
+
+uvec4 unpackBytes(uint word) {
+  return uvec4(word & 0xFFu, (word >> 8) & 0xFFu, (word >> 16) & 0xFFu, word >> 24);
+}
+
+uint packBytes(uvec4 b) {
+  b = min(b, uvec4(255u));
+  return b.x | (b.y << 8) | (b.z << 16) | (b.w << 24);
+}
+
+// OpenCV's BORDER_REFLECT_101: ... 2 1 | 0 1 2 ... n-1 | n-2 ...
+int reflect101(int i, int n) {
+  if (n == 1) return 0;
+  while (i < 0 || i >= n) i = i < 0 ? -i : 2 * n - 2 - i;
+  return i;
+}
+
+#endif

@@ -1,0 +1,123 @@
+#version 460
+// Camera frame -> 8-bit gray (and optionally RGBA8), four pixels per invocation.
+// Gray from YUV is the luma plane, as cv::cvtColor(COLOR_YUV2GRAY_*) defines it; RGB
+// uses OpenCV's fixed-point BT.601 video-range coefficients, so results match
+// cv::cvtColor exactly. Formats are a specialization constant so each compiles to
+// straight-line code.
+#extension GL_GOOGLE_include_directive : require
+#include "packed_u8.glsl"
+
+layout(local_size_x = 16, local_size_y = 4) in;
+
+layout(constant_id = 0) const int FORMAT = 0;  // see engine/image/pixel_format.h
+layout(constant_id = 1) const bool WRITE_RGBA = false;
+
+const int GRAY8 = 0, RGB8 = 1, BGR8 = 2, UYVY = 3, YUYV = 4, UYYVYY = 5, I420 = 6, NV12 = 7;
+
+layout(std430, binding = 0) readonly buffer Src { uint src[]; };
+layout(std430, binding = 1) writeonly buffer Gray { uint gray[]; };
+layout(std430, binding = 2) writeonly buffer Rgba { uint rgba[]; };
+
+layout(push_constant) uniform Params {
+  ivec4 rect;   // x0 (multiple of 4), y0, x1, y1: pixels to produce
+  int width;
+  int height;
+  int stride;   // output row stride in bytes (multiple of 4)
+} pc;
+
+// Four bytes starting at any byte offset of the source.
+uint load4(uint offset) {
+  uint shift = (offset & 3u) * 8u;
+  uint lo = src[offset >> 2];
+  if (shift == 0u) return lo;
+  uint hi = src[(offset >> 2) + 1u];
+  return (lo >> shift) | (hi << (32u - shift));
+}
+
+uint load1(uint offset) { return byteOf(src[offset >> 2], offset & 3u); }
+
+const int SHIFT = 20;
+const int CY = 1220542, CUB = 2116026, CUG = -409993, CVG = -852492, CVR = 1673527;
+
+uint yuvToRgba(int y, int u, int v) {
+  int yy = max(0, y - 16) * CY;
+  u -= 128;
+  v -= 128;
+  int round_half = 1 << (SHIFT - 1);
+  int r = (yy + round_half + CVR * v) >> SHIFT;
+  int g = (yy + round_half + CVG * v + CUG * u) >> SHIFT;
+  int b = (yy + round_half + CUB * u) >> SHIFT;
+  return packBytes(uvec4(clamp(ivec3(r, g, b), 0, 255), 255));
+}
+
+uint rgbToGray(uint r, uint g, uint b) {  // cv::COLOR_RGB2GRAY, 14-bit fixed point
+  return (r * 4899u + g * 9617u + b * 1868u + 8192u) >> 14;
+}
+
+void main() {
+  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 4;
+  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  if (x >= pc.rect.z || y >= pc.rect.w) return;
+  uint w = uint(pc.width), h = uint(pc.height);
+  uint px = uint(y) * w + uint(x);  // index of the first pixel in the frame
+  uvec4 luma;
+  ivec4 u = ivec4(128), v = ivec4(128);
+  uvec4 rgb_r = uvec4(0), rgb_g = uvec4(0), rgb_b = uvec4(0);
+  bool is_rgb = FORMAT == RGB8 || FORMAT == BGR8;
+
+  if (FORMAT == GRAY8) {
+    luma = unpackBytes(load4(px));
+  } else if (is_rgb) {
+    uvec4 a = unpackBytes(load4(px * 3u)), b = unpackBytes(load4(px * 3u + 4u)), c = unpackBytes(load4(px * 3u + 8u));
+    uvec4 c0 = uvec4(a.x, a.w, b.z, c.y), c1 = uvec4(a.y, b.x, b.w, c.z), c2 = uvec4(a.z, b.y, c.x, c.w);
+    rgb_r = FORMAT == RGB8 ? c0 : c2;
+    rgb_g = c1;
+    rgb_b = FORMAT == RGB8 ? c2 : c0;
+    luma = uvec4(rgbToGray(rgb_r.x, rgb_g.x, rgb_b.x), rgbToGray(rgb_r.y, rgb_g.y, rgb_b.y),
+                 rgbToGray(rgb_r.z, rgb_g.z, rgb_b.z), rgbToGray(rgb_r.w, rgb_g.w, rgb_b.w));
+  } else if (FORMAT == UYVY || FORMAT == YUYV) {
+    uvec4 a = unpackBytes(load4(px * 2u)), b = unpackBytes(load4(px * 2u + 4u));
+    if (FORMAT == UYVY) {
+      luma = uvec4(a.y, a.w, b.y, b.w);
+      u = ivec4(a.x, a.x, b.x, b.x);
+      v = ivec4(a.z, a.z, b.z, b.z);
+    } else {
+      luma = uvec4(a.x, a.z, b.x, b.z);
+      u = ivec4(a.y, a.y, b.y, b.y);
+      v = ivec4(a.w, a.w, b.w, b.w);
+    }
+  } else if (FORMAT == UYYVYY) {  // IIDC 4:1:1: U Y0 Y1 V Y2 Y3 per four pixels
+    uint off = px / 4u * 6u;
+    uvec4 a = unpackBytes(load4(off));
+    uint b = load4(off + 4u);
+    luma = uvec4(a.y, a.z, byteOf(b, 0u), byteOf(b, 1u));
+    u = ivec4(a.x);
+    v = ivec4(a.w);
+  } else {  // I420 / NV12: full-resolution Y plane, chroma at half resolution
+    luma = unpackBytes(load4(px));
+    uint cy = uint(y) / 2u, cx = uint(x) / 2u;
+    if (FORMAT == I420) {
+      uint cw = w / 2u;
+      uint uoff = w * h + cy * cw + cx, voff = w * h + (w / 2u) * (h / 2u) + cy * cw + cx;
+      uint u01 = load4(uoff), v01 = load4(voff);
+      u = ivec4(byteOf(u01, 0u), byteOf(u01, 0u), byteOf(u01, 1u), byteOf(u01, 1u));
+      v = ivec4(byteOf(v01, 0u), byteOf(v01, 0u), byteOf(v01, 1u), byteOf(v01, 1u));
+    } else {
+      uvec4 uv = unpackBytes(load4(w * h + cy * w + cx * 2u));
+      u = ivec4(uv.x, uv.x, uv.z, uv.z);
+      v = ivec4(uv.y, uv.y, uv.w, uv.w);
+    }
+  }
+
+  uint out_index = (uint(y) * uint(pc.stride) + uint(x)) / 4u;
+  gray[out_index] = packBytes(luma);
+  if (WRITE_RGBA) {
+    uint base = uint(y) * uint(pc.stride) + uint(x);
+    for (int i = 0; i < 4; ++i) {
+      uint value = is_rgb ? packBytes(uvec4(rgb_r[i], rgb_g[i], rgb_b[i], 255u))
+                          : (FORMAT == GRAY8 ? packBytes(uvec4(luma[i], luma[i], luma[i], 255u))
+                                             : yuvToRgba(int(luma[i]), u[i], v[i]));
+      rgba[base + uint(i)] = value;
+    }
+  }
+}

@@ -1,0 +1,29 @@
+# The engine library: gpu (device layer), graph (frame graph), image (front end).
+add_library(sensable_engine STATIC
+  gpu/context.cpp
+  gpu/descriptors.cpp
+  gpu/device_selection.cpp
+  gpu/memory.cpp
+  gpu/pipeline.cpp
+  gpu/pipeline_cache.cpp
+  gpu/resources.cpp
+  gpu/shader_registry.cpp
+  gpu/timestamps.cpp
+  gpu/transfer.cpp
+  gpu/vk_check.cpp
+  graph/frame_graph.cpp
+  graph/frame_graph_compile.cpp
+  graph/frame_graph_dot.cpp
+  graph/frame_graph_execute.cpp
+  graph/resource.cpp
+  image/camera.cpp
+  image/frontend.cpp
+  image/frontend_passes.cpp
+  image/pixel_format.cpp
+  image/undistort_map.cpp
+)
+target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(sensable_engine
+  PUBLIC Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
+  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS})
+target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

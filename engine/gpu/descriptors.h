@@ -1,0 +1,52 @@
+#pragma once
+// Descriptor-set allocation from growable pools that are reset as a whole, once per
+// frame slot, plus a small writer that fills a set with buffers and images.
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace sensable::gpu {
+
+class Context;
+
+class DescriptorAllocator {
+ public:
+  explicit DescriptorAllocator(Context& context, std::uint32_t sets_per_pool = 64);
+  ~DescriptorAllocator();
+  DescriptorAllocator(const DescriptorAllocator&) = delete;
+  DescriptorAllocator& operator=(const DescriptorAllocator&) = delete;
+
+  VkDescriptorSet allocate(VkDescriptorSetLayout layout);
+  // Returns every set to the pools; the caller guarantees the GPU no longer uses them.
+  void reset();
+  std::size_t poolCount() const { return pools_.size(); }
+
+ private:
+  VkDescriptorPool createPool();
+  VkDevice device_;
+  std::uint32_t sets_per_pool_;
+  std::vector<VkDescriptorPool> pools_;
+  std::size_t current_ = 0;
+};
+
+class DescriptorWriter {
+ public:
+  DescriptorWriter& buffer(std::uint32_t binding, VkDescriptorType type, VkBuffer buffer,
+                           VkDeviceSize offset = 0, VkDeviceSize range = VK_WHOLE_SIZE);
+  DescriptorWriter& image(std::uint32_t binding, VkDescriptorType type, VkImageView view, VkImageLayout layout,
+                          VkSampler sampler = VK_NULL_HANDLE);
+  void update(VkDevice device, VkDescriptorSet set);
+
+ private:
+  struct Entry {
+    std::uint32_t binding;
+    VkDescriptorType type;
+    VkDescriptorBufferInfo buffer;
+    VkDescriptorImageInfo image;
+    bool is_image;
+  };
+  std::vector<Entry> entries_;
+};
+
+}  // namespace sensable::gpu

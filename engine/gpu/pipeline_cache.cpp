@@ -1,0 +1,83 @@
+#include "engine/gpu/pipeline_cache.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include <unistd.h>
+
+#include "engine/gpu/context.h"
+#include "engine/gpu/vk_check.h"
+
+namespace sensable::gpu {
+namespace {
+
+std::filesystem::path defaultDir() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "sensable";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "sensable";
+  return {};
+}
+
+// The data is only reused if its header names this exact device and driver build.
+bool headerMatches(const std::vector<char>& data, const VkPhysicalDeviceProperties& props) {
+  if (data.size() < 16 + VK_UUID_SIZE) return false;
+  std::uint32_t vendor = 0, device = 0;
+  std::memcpy(&vendor, data.data() + 8, 4);
+  std::memcpy(&device, data.data() + 12, 4);
+  return vendor == props.vendorID && device == props.deviceID &&
+         std::memcmp(data.data() + 16, props.pipelineCacheUUID, VK_UUID_SIZE) == 0;
+}
+
+}  // namespace
+
+PipelineCache::PipelineCache(const Context& context, const std::string& dir) : device_(context.device()) {
+  VkPhysicalDeviceProperties props{};
+  vkGetPhysicalDeviceProperties(context.physicalDevice(), &props);
+  if (dir != "off") {
+    const std::filesystem::path base = dir.empty() ? defaultDir() : std::filesystem::path(dir);
+    if (!base.empty()) path_ = base / (std::string("pipelines-") + std::to_string(props.vendorID) + "-" +
+                                       std::to_string(props.deviceID) + ".bin");
+  }
+  std::vector<char> data;
+  if (!path_.empty()) {
+    std::ifstream in(path_, std::ios::binary);
+    if (in) data.assign(std::istreambuf_iterator<char>(in), {});
+    if (!data.empty() && !headerMatches(data, props)) {
+      spdlog::debug("pipeline cache {} is for another driver; starting afresh", path_.string());
+      data.clear();
+    }
+  }
+  VkPipelineCacheCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;
+  info.initialDataSize = data.size();
+  info.pInitialData = data.empty() ? nullptr : data.data();
+  SENSABLE_VK_CHECK(vkCreatePipelineCache(device_, &info, nullptr, &cache_));
+}
+
+PipelineCache::~PipelineCache() {
+  if (!path_.empty()) {
+    std::size_t size = 0;
+    if (vkGetPipelineCacheData(device_, cache_, &size, nullptr) == VK_SUCCESS && size > 0) {
+      std::vector<char> data(size);
+      if (vkGetPipelineCacheData(device_, cache_, &size, data.data()) == VK_SUCCESS) {
+        // Write to a temporary file and rename, so a crash never leaves a torn cache.
+        std::error_code ec;
+        std::filesystem::create_directories(path_.parent_path(), ec);
+        const auto tmp = path_.string() + "." + std::to_string(::getpid()) + ".tmp";
+        {
+          std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+          out.write(data.data(), static_cast<std::streamsize>(size));
+        }
+        std::filesystem::rename(tmp, path_, ec);
+        if (ec) spdlog::debug("could not save pipeline cache {}: {}", path_.string(), ec.message());
+      }
+    }
+  }
+  vkDestroyPipelineCache(device_, cache_, nullptr);
+}
+
+}  // namespace sensable::gpu

@@ -1,0 +1,176 @@
+#include "engine/image/frontend.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "engine/core/error.h"
+#include "engine/gpu/context.h"
+#include "engine/gpu/shader_registry.h"
+#include "engine/gpu/transfer.h"
+#include "engine/image/frontend_impl.h"
+
+namespace sensable::image {
+namespace {
+
+constexpr int kMaxRadius = 12;  // MAX_RADIUS of the Gaussian shaders
+
+int radiusFor(double sigma) { return static_cast<int>(std::lround(sigma * 6 + 1)) / 2; }
+
+std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char* shader, std::size_t bindings,
+                                                   std::uint32_t push_bytes,
+                                                   std::vector<gpu::SpecializationConstant> constants = {}) {
+  gpu::PipelineLayoutDesc layout;
+  layout.bindings.assign(bindings, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  layout.push_constant_bytes = push_bytes;
+  return std::make_unique<gpu::ComputePipeline>(ctx, shader, gpu::engineShader(shader), layout, constants);
+}
+
+}  // namespace
+
+std::vector<float> gaussianHalfKernel(double sigma) {
+  const int radius = radiusFor(sigma);
+  std::vector<double> w(static_cast<std::size_t>(radius) + 1);
+  double sum = 0;
+  for (int i = 0; i <= radius; ++i) {
+    w[static_cast<std::size_t>(i)] = std::exp(-(i * i) / (2 * sigma * sigma));
+    sum += (i == 0 ? 1 : 2) * w[static_cast<std::size_t>(i)];
+  }
+  std::vector<float> out;
+  for (double v : w) out.push_back(static_cast<float>(v / sum));
+  return out;
+}
+
+Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx), config(cfg) {
+  const std::size_t frame_bytes = frameBytes(config.format, config.width, config.height);
+  if (config.hysteresis_rounds < 1 || config.hysteresis_rounds > 16)
+    throw InputError("front end", "hysteresis_rounds", "must be in [1, 16]");
+  if (!(config.max_sigma > 0) || radiusFor(config.max_sigma) > kMaxRadius)
+    throw InputError("front end", "max_sigma", "must be in (0, 4]");
+  if (config.frames_in_flight < 1 || config.frames_in_flight > 8)
+    throw InputError("front end", "frames_in_flight", "must be in [1, 8]");
+  if (config.camera) {
+    config.camera->validate();
+    if (config.camera->width != config.width || config.camera->height != config.height)
+      throw InputError("front end", "camera",
+                       "calibration is for " + std::to_string(config.camera->width) + "x" +
+                           std::to_string(config.camera->height) + " but frames are " + std::to_string(config.width) +
+                           "x" + std::to_string(config.height));
+    undistort = config.camera->hasDistortion();
+  }
+  stride = (config.width + 3) / 4 * 4;
+  // Inputs are read a word at a time, up to 8 bytes past the last pixel.
+  for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
+    inputs.emplace_back(context, frame_bytes + 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
+  if (undistort) {
+    map = buildUndistortMap(*config.camera);
+    map_table = gpu::Buffer(context, map.table.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            gpu::MemoryUsage::DeviceLocal);
+    gpu::uploadBuffer(context, map_table,
+                      {reinterpret_cast<const std::uint8_t*>(map.table.data()), map.table.size() * 4});
+  }
+  const std::pair<FrontendOutput, int> outputs[] = {{kOutputGray, 1},     {kOutputUndistorted, 1}, {kOutputSmoothed, 1},
+                                                     {kOutputGradient, 4}, {kOutputEdges, 1},       {kOutputRgba, 4},
+                                                     {kOutputClasses, 1}};
+  for (const auto& [output, bpp] : outputs) {
+    if (!(config.outputs & output)) continue;
+    Readback r{output, {}, bpp};
+    for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
+      r.buffers.emplace_back(context, static_cast<VkDeviceSize>(stride) * config.height * bpp,
+                             VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::HostReadback);
+    readbacks.push_back(std::move(r));
+  }
+
+  constexpr std::uint32_t kImagePush = 28;            // rect + width, height, stride
+  constexpr std::uint32_t kGaussPush = 32 + 4 * 13;  // + radius, weights
+  const bool rgba = (config.outputs & kOutputRgba) != 0;
+  convert = makePipeline(context, "yuv_convert_comp", 3, kImagePush,
+                         {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u}});
+  if (undistort) remap = makePipeline(context, "undistort_comp", 3, kImagePush + 4);
+  rows = makePipeline(context, "gaussian_rows_comp", 2, kGaussPush);
+  columns = makePipeline(context, "gaussian_columns_comp", 2, kGaussPush);
+  sobel = makePipeline(context, "sobel_comp", 3, kImagePush);
+  nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 8);
+  gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
+  for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 2, 24, {{0, d}});
+  edges = makePipeline(context, "canny_edges_comp", 2, kImagePush);
+  half_kernel = gaussianHalfKernel(params.sigma);
+  buildGraph();
+}
+
+Frontend::Frontend(gpu::Context& context, const FrontendConfig& config)
+    : impl_(std::make_unique<Impl>(context, config)) {}
+
+Frontend::~Frontend() = default;
+
+void Frontend::setCanny(const CannyParams& p) {
+  if (!(p.sigma > 0) || p.sigma > impl_->config.max_sigma || !std::isfinite(p.sigma))
+    throw InputError("canny", "sigma", "must be in (0, " + std::to_string(impl_->config.max_sigma) + "], got " +
+                                           std::to_string(p.sigma));
+  if (!std::isfinite(p.low) || !std::isfinite(p.high) || p.low < 0 || p.high < 0)
+    throw InputError("canny", "low/high", "thresholds must be finite and non-negative");
+  impl_->params = p;
+  if (impl_->params.low > impl_->params.high) std::swap(impl_->params.low, impl_->params.high);  // as cv::Canny
+  impl_->half_kernel = gaussianHalfKernel(p.sigma);
+}
+
+const CannyParams& Frontend::canny() const { return impl_->params; }
+
+void Frontend::setRoi(std::optional<Roi> roi) {
+  if (!roi) {
+    impl_->roi.reset();
+    return;
+  }
+  if (roi->width < 0 || roi->height < 0) throw InputError("roi", "width/height", "must not be negative");
+  Rect r{std::max(roi->x, 0), std::max(roi->y, 0), std::min(roi->x + roi->width, impl_->config.width),
+         std::min(roi->y + roi->height, impl_->config.height)};
+  if (r.empty()) r = {0, 0, 0, 0};
+  impl_->roi = r;
+}
+
+void Frontend::submit(std::span<const std::uint8_t> frame) {
+  Impl& m = *impl_;
+  const std::size_t expected = frameBytes(m.config.format, m.config.width, m.config.height);
+  if (frame.size() != expected)
+    throw InputError("frame", "size",
+                     "expected " + std::to_string(expected) + " bytes for a " + std::to_string(m.config.width) + "x" +
+                         std::to_string(m.config.height) + " " + std::string(formatName(m.config.format)) +
+                         " frame, got " + std::to_string(frame.size()));
+  m.rects = m.planRects();
+  const std::uint32_t slot = m.graph->beginFrame();
+  std::memcpy(m.inputs[slot].mapped(), frame.data(), frame.size());
+  m.graph->execute();
+  m.last_slot = slot;
+  m.last_roi = m.rects.classes;
+  m.submitted = true;
+}
+
+FrontendFrame Frontend::wait() {
+  Impl& m = *impl_;
+  if (!m.submitted) throw Error("front end: wait() without a submitted frame");
+  m.graph->wait();
+  FrontendFrame out;
+  const Rect& r = m.last_roi;
+  out.roi = {r.x0, r.y0, std::min(r.x1, m.config.width) - r.x0, r.y1 - r.y0};
+  for (const auto& rb : m.readbacks) {
+    ImageView v{rb.buffers[m.last_slot].mapped(), m.config.width, m.config.height,
+                static_cast<std::size_t>(m.stride) * rb.bytes_per_pixel, rb.bytes_per_pixel};
+    switch (rb.output) {
+      case kOutputGray: out.gray = v; break;
+      case kOutputUndistorted: out.undistorted = v; break;
+      case kOutputSmoothed: out.smoothed = v; break;
+      case kOutputGradient: out.gradient = v; break;
+      case kOutputEdges: out.edges = v; break;
+      case kOutputRgba: out.rgba = v; break;
+      case kOutputClasses: out.classes = v; break;
+    }
+  }
+  return out;
+}
+
+const graph::FrameTimings& Frontend::timings() const { return impl_->graph->timings(); }
+std::string Frontend::graphDot() const { return impl_->graph->dot(); }
+const FrontendConfig& Frontend::config() const { return impl_->config; }
+
+}  // namespace sensable::image

@@ -1,0 +1,59 @@
+#pragma once
+// Internal state of the front end, shared by frontend.cpp and frontend_passes.cpp.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "engine/gpu/pipeline.h"
+#include "engine/gpu/resources.h"
+#include "engine/graph/frame_graph.h"
+#include "engine/image/frontend.h"
+#include "engine/image/undistort_map.h"
+
+namespace sensable::image {
+
+// Half-open pixel rectangle.
+struct Rect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+// The rectangles each pass works on this frame: the ROI grown by the halo the later
+// passes read, so results inside the ROI equal full-frame processing.
+struct PassRects {
+  Rect convert, undistort, rows, columns, sobel, classes;
+};
+
+struct Frontend::Impl {
+  Impl(gpu::Context& context, const FrontendConfig& config);
+  void buildGraph();
+  PassRects planRects() const;
+
+  gpu::Context& context;
+  FrontendConfig config;
+  int stride = 0;  // bytes per row of 8-bit images (width rounded up to a word)
+  bool undistort = false;
+  UndistortMap map;
+  CannyParams params;
+  std::vector<float> half_kernel;
+  std::optional<Rect> roi;
+  PassRects rects;  // of the frame being recorded
+
+  std::vector<gpu::Buffer> inputs;  // per slot, host visible
+  gpu::Buffer map_table;
+  struct Readback {
+    FrontendOutput output;
+    std::vector<gpu::Buffer> buffers;  // per slot
+    int bytes_per_pixel;
+  };
+  std::vector<Readback> readbacks;
+
+  std::unique_ptr<gpu::ComputePipeline> convert, remap, rows, columns, sobel, nms, gate, edges;
+  std::array<std::unique_ptr<gpu::ComputePipeline>, 4> sweeps;
+  std::unique_ptr<graph::FrameGraph> graph;
+  std::uint32_t last_slot = 0;
+  Rect last_roi;
+  bool submitted = false;
+};
+
+}  // namespace sensable::image

@@ -1,0 +1,333 @@
+// The front end's frame graph: one compute pass per stage, transfer passes for the
+// requested readbacks. Execute callbacks read the per-frame parameters and rectangles.
+#include <algorithm>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "engine/core/error.h"
+#include "engine/gpu/context.h"
+#include "engine/gpu/descriptors.h"
+#include "engine/image/frontend_impl.h"
+
+namespace sensable::image {
+namespace {
+
+using graph::Access;
+using graph::BufferHandle;
+using graph::PassKind;
+
+struct ImagePush {
+  std::int32_t rect[4];
+  std::int32_t width, height, stride;
+};
+struct RemapPush {
+  ImagePush image;
+  std::int32_t frac_bits;
+};
+struct GaussPush {
+  ImagePush image;
+  std::int32_t radius;
+  float weights[13];
+};
+struct NmsPush {
+  ImagePush image;
+  std::int32_t low, high;
+};
+struct SweepPush {
+  std::int32_t rect[4];
+  std::int32_t row_words, round_index;
+};
+struct GatePush {
+  std::int32_t round_index, rounds;
+  std::uint32_t column_groups, row_groups;
+};
+static_assert(sizeof(ImagePush) == 28 && sizeof(GaussPush) == 84 && sizeof(NmsPush) == 36);
+
+Rect grow(const Rect& r, int dx, int dy, int width, int height) {
+  return {std::max(r.x0 - dx, 0), std::max(r.y0 - dy, 0), std::min(r.x1 + dx, width), std::min(r.y1 + dy, height)};
+}
+
+// Word-aligned in x: passes produce four pixels per invocation.
+Rect alignWords(Rect r) {
+  if (r.empty()) return {0, 0, 0, 0};
+  r.x0 = r.x0 / 4 * 4;
+  r.x1 = (r.x1 + 3) / 4 * 4;
+  return r;
+}
+
+std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((n + per_group - 1) / per_group); }
+
+// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect` (16x4 words).
+void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
+                   const void* push, std::uint32_t push_bytes, const Rect& rect) {
+  if (rect.empty()) return;
+  VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
+  gpu::DescriptorWriter writer;
+  std::uint32_t binding = 0;
+  for (VkBuffer b : buffers) writer.buffer(binding++, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b);
+  writer.update(ctx.device(), set);
+  pipe.bind(ctx.cmd());
+  pipe.bindSet(ctx.cmd(), set);
+  pipe.pushConstants(ctx.cmd(), push, push_bytes);
+  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 4, 16), groups(rect.y1 - rect.y0, 4), 1);
+}
+
+}  // namespace
+
+PassRects Frontend::Impl::planRects() const {
+  const int w = config.width, h = config.height;
+  const int radius = static_cast<int>(half_kernel.size()) - 1;
+  PassRects p;
+  const Rect full{0, 0, w, h};
+  p.classes = alignWords(roi ? *roi : full);
+  if (p.classes.empty()) {
+    p = PassRects{};
+    return p;
+  }
+  p.sobel = alignWords(grow(p.classes, 1, 1, w, h));
+  p.columns = alignWords(grow(p.classes, 2, 2, w, h));
+  p.rows = alignWords(grow(p.classes, 2, 2 + radius, w, h));
+  p.undistort = alignWords(grow(p.classes, 2 + radius, 2 + radius, w, h));
+  p.convert = undistort ? alignWords(grow(p.undistort, map.max_shift + 1, map.max_shift + 1, w, h)) : p.undistort;
+  return p;
+}
+
+void Frontend::Impl::buildGraph() {
+  graph = std::make_unique<graph::FrameGraph>(context, config.frames_in_flight);
+  graph::FrameGraph& g = *graph;
+  const VkDeviceSize pixels = static_cast<VkDeviceSize>(stride) * config.height;
+  const bool want_rgba = (config.outputs & kOutputRgba) != 0;
+
+  std::vector<gpu::Buffer*> input_ptrs;
+  for (auto& b : inputs) input_ptrs.push_back(&b);
+  BufferHandle input = g.importBuffer("camera_frame", input_ptrs);
+
+  auto image_push = [this](const Rect& r) {
+    return ImagePush{{r.x0, r.y0, r.x1, r.y1}, config.width, config.height, stride};
+  };
+
+  // Copies the ROI rows of `source` to the host when `output` was requested. Declared
+  // right after the producing pass, before anything writes a newer version.
+  auto read_back = [&](FrontendOutput output, BufferHandle source, const char* name) {
+    auto it = std::find_if(readbacks.begin(), readbacks.end(), [&](const Readback& r) { return r.output == output; });
+    if (it == readbacks.end()) return;
+    std::vector<gpu::Buffer*> targets;
+    for (auto& b : it->buffers) targets.push_back(&b);
+    graph::ImportOptions options;
+    options.host_reads_after_frame = true;
+    const BufferHandle target = g.importBuffer(std::string("host_") + name, targets, options);
+    const int bpp = it->bytes_per_pixel;
+    struct Copy {
+      BufferHandle target;
+    };
+    g.addPass<Copy>(
+        std::string("readback_") + name, PassKind::Transfer,
+        [&](graph::PassBuilder& b, Copy& d) {
+          b.read(source, Access::TransferRead);
+          d.target = b.write(target, Access::TransferWrite);
+        },
+        [this, source, bpp](const Copy& d, graph::PassContext& ctx) {
+          const Rect& r = rects.classes;
+          if (r.empty()) return;
+          const VkDeviceSize row = static_cast<VkDeviceSize>(stride) * bpp;
+          const VkBufferCopy region{static_cast<VkDeviceSize>(r.y0) * row, static_cast<VkDeviceSize>(r.y0) * row,
+                                    static_cast<VkDeviceSize>(r.y1 - r.y0) * row};
+          vkCmdCopyBuffer(ctx.cmd(), ctx.buffer(source), ctx.buffer(d.target), 1, &region);
+        });
+  };
+
+  struct Convert {
+    BufferHandle gray, rgba;
+  };
+  const Convert& conv = g.addPass<Convert>(
+      "yuv_convert", PassKind::Compute,
+      [&](graph::PassBuilder& b, Convert& d) {
+        b.read(input, Access::StorageRead);
+        d.gray = b.write(b.createBuffer("gray", {pixels}), Access::StorageWrite);
+        // Without an RGBA output the binding still needs a buffer: the gray one serves.
+        if (want_rgba) d.rgba = b.write(b.createBuffer("rgba", {pixels * 4}), Access::StorageWrite);
+      },
+      [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
+        const ImagePush pc = image_push(rects.convert);
+        dispatchImage(ctx, *convert, {ctx.buffer(input), ctx.buffer(d.gray), ctx.buffer(want_rgba ? d.rgba : d.gray)},
+                      &pc, sizeof(pc), rects.convert);
+      });
+  BufferHandle gray = conv.gray;
+  g.blackboard().put("gray", gray);
+  read_back(kOutputGray, gray, "gray");
+  if (want_rgba) {
+    g.blackboard().put("rgba", conv.rgba);
+    read_back(kOutputRgba, conv.rgba, "rgba");
+  }
+
+  BufferHandle undistorted = gray;
+  if (undistort) {
+    BufferHandle table = g.importBuffer("undistort_map", {&map_table});
+    struct Undistort {
+      BufferHandle out;
+    };
+    undistorted = g.addPass<Undistort>(
+                       "undistort", PassKind::Compute,
+                       [&](graph::PassBuilder& b, Undistort& d) {
+                         b.read(gray, Access::StorageRead);
+                         b.read(table, Access::StorageRead);
+                         d.out = b.write(b.createBuffer("undistorted", {pixels}), Access::StorageWrite);
+                       },
+                       [this, gray, table, image_push](const Undistort& d, graph::PassContext& ctx) {
+                         const RemapPush pc{image_push(rects.undistort), map.frac_bits};
+                         dispatchImage(ctx, *remap, {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out)}, &pc,
+                                       sizeof(pc), rects.undistort);
+                       })
+                      .out;
+  }
+  g.blackboard().put("undistorted", undistorted);
+  read_back(kOutputUndistorted, undistorted, "undistorted");
+
+  auto gauss_push = [this, image_push](const Rect& r) {
+    GaussPush pc{image_push(r), static_cast<std::int32_t>(half_kernel.size() - 1), {}};
+    std::copy(half_kernel.begin(), half_kernel.end(), pc.weights);
+    return pc;
+  };
+  struct Single {
+    BufferHandle out;
+  };
+  BufferHandle blurred_rows = g.addPass<Single>(
+                                   "gaussian_rows", PassKind::Compute,
+                                   [&](graph::PassBuilder& b, Single& d) {
+                                     b.read(undistorted, Access::StorageRead);
+                                     d.out = b.write(b.createBuffer("gaussian_rows", {pixels * 2}), Access::StorageWrite);
+                                   },
+                                   [this, undistorted, gauss_push](const Single& d, graph::PassContext& ctx) {
+                                     const GaussPush pc = gauss_push(rects.rows);
+                                     dispatchImage(ctx, *rows, {ctx.buffer(undistorted), ctx.buffer(d.out)}, &pc,
+                                                   sizeof(pc), rects.rows);
+                                   })
+                                  .out;
+  BufferHandle smoothed = g.addPass<Single>(
+                               "gaussian_columns", PassKind::Compute,
+                               [&](graph::PassBuilder& b, Single& d) {
+                                 b.read(blurred_rows, Access::StorageRead);
+                                 d.out = b.write(b.createBuffer("smoothed", {pixels}), Access::StorageWrite);
+                               },
+                               [this, blurred_rows, gauss_push](const Single& d, graph::PassContext& ctx) {
+                                 const GaussPush pc = gauss_push(rects.columns);
+                                 dispatchImage(ctx, *columns, {ctx.buffer(blurred_rows), ctx.buffer(d.out)}, &pc,
+                                               sizeof(pc), rects.columns);
+                               })
+                              .out;
+  g.blackboard().put("smoothed", smoothed);
+  read_back(kOutputSmoothed, smoothed, "smoothed");
+
+  struct Gradients {
+    BufferHandle gradient, magnitude;
+  };
+  const Gradients& grad = g.addPass<Gradients>(
+      "sobel", PassKind::Compute,
+      [&](graph::PassBuilder& b, Gradients& d) {
+        b.read(smoothed, Access::StorageRead);
+        d.gradient = b.write(b.createBuffer("gradient", {pixels * 4}), Access::StorageWrite);
+        d.magnitude = b.write(b.createBuffer("magnitude", {pixels * 2}), Access::StorageWrite);
+      },
+      [this, smoothed, image_push](const Gradients& d, graph::PassContext& ctx) {
+        const ImagePush pc = image_push(rects.sobel);
+        dispatchImage(ctx, *sobel, {ctx.buffer(smoothed), ctx.buffer(d.gradient), ctx.buffer(d.magnitude)}, &pc,
+                      sizeof(pc), rects.sobel);
+      });
+  const BufferHandle gradient = grad.gradient, magnitude = grad.magnitude;
+  g.blackboard().put("gradient", gradient);
+  read_back(kOutputGradient, gradient, "gradient");
+
+  const BufferHandle nms_classes = g.addPass<Single>(
+                              "canny_nms", PassKind::Compute,
+                              [&](graph::PassBuilder& b, Single& d) {
+                                b.read(magnitude, Access::StorageRead);
+                                b.read(gradient, Access::StorageRead);
+                                d.out = b.write(b.createBuffer("edge_classes", {pixels}), Access::StorageWrite);
+                              },
+                              [this, magnitude, gradient, image_push](const Single& d, graph::PassContext& ctx) {
+                                const NmsPush pc{image_push(rects.classes), static_cast<std::int32_t>(std::floor(params.low)),
+                                                 static_cast<std::int32_t>(std::floor(params.high))};
+                                dispatchImage(ctx, *nms, {ctx.buffer(magnitude), ctx.buffer(gradient), ctx.buffer(d.out)},
+                                              &pc, sizeof(pc), rects.classes);
+                              })
+                             .out;
+
+  read_back(kOutputClasses, nms_classes, "classes");
+  BufferHandle classes = nms_classes;
+  const int rounds = config.hysteresis_rounds;
+  struct Hysteresis {
+    BufferHandle classes, state;
+  };
+  classes = g.addPass<Hysteresis>(
+                 "canny_hysteresis", PassKind::Compute,
+                 [&](graph::PassBuilder& b, Hysteresis& d) {
+                   d.classes = b.write(classes, Access::StorageReadWrite);
+                   BufferHandle state = b.createBuffer("hysteresis_state", {static_cast<VkDeviceSize>(rounds * 7 * 4)});
+                   state = b.write(state, Access::TransferWrite);
+                   state = b.write(state, Access::StorageReadWrite);
+                   d.state = b.read(state, Access::IndirectRead);
+                 },
+                 [this, rounds](const Hysteresis& d, graph::PassContext& ctx) {
+                   const Rect& r = rects.classes;
+                   if (r.empty()) return;
+                   VkCommandBuffer cmd = ctx.cmd();
+                   const VkBuffer state = ctx.buffer(d.state);
+                   vkCmdFillBuffer(cmd, state, 0, VK_WHOLE_SIZE, 0);
+                   ctx.barrierBetweenCommands();
+                   const int row_words = stride / 4;
+                   const std::uint32_t column_groups = groups((r.x1 - r.x0) / 4, 64);
+                   const std::uint32_t row_groups = groups(r.y1 - r.y0, 64);
+                   VkDescriptorSet sweep_set = ctx.descriptors().allocate(sweeps[0]->setLayout());
+                   gpu::DescriptorWriter()
+                       .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.classes))
+                       .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, state)
+                       .update(ctx.device(), sweep_set);
+                   VkDescriptorSet gate_set = ctx.descriptors().allocate(gate->setLayout());
+                   gpu::DescriptorWriter().buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, state).update(ctx.device(), gate_set);
+                   for (int round = 0; round < rounds; ++round) {
+                     if (round > 0) {
+                       const GatePush gp{round, rounds, column_groups, row_groups};
+                       gate->bind(cmd);
+                       gate->bindSet(cmd, gate_set);
+                       gate->pushConstants(cmd, gp);
+                       vkCmdDispatch(cmd, 1, 1, 1);
+                       ctx.barrierBetweenCommands();
+                     }
+                     for (int dir = 0; dir < 4; ++dir) {
+                       const SweepPush sp{{r.x0 / 4, r.y0, r.x1 / 4, r.y1}, row_words, round};
+                       sweeps[dir]->bind(cmd);
+                       sweeps[dir]->bindSet(cmd, sweep_set);
+                       sweeps[dir]->pushConstants(cmd, sp);
+                       const bool vertical = dir < 2;
+                       if (round == 0) {
+                         vkCmdDispatch(cmd, vertical ? column_groups : row_groups, 1, 1);
+                       } else {
+                         const VkDeviceSize offset = 4u * static_cast<VkDeviceSize>(rounds + 6 * round + (vertical ? 0 : 3));
+                         vkCmdDispatchIndirect(cmd, state, offset);
+                       }
+                       ctx.barrierBetweenCommands();
+                     }
+                   }
+                 })
+                .classes;
+
+  BufferHandle edge_image = g.addPass<Single>(
+                                 "canny_edges", PassKind::Compute,
+                                 [&](graph::PassBuilder& b, Single& d) {
+                                   b.read(classes, Access::StorageRead);
+                                   d.out = b.write(b.createBuffer("edges", {pixels}), Access::StorageWrite);
+                                 },
+                                 [this, classes, image_push](const Single& d, graph::PassContext& ctx) {
+                                   const ImagePush pc = image_push(rects.classes);
+                                   dispatchImage(ctx, *edges, {ctx.buffer(classes), ctx.buffer(d.out)}, &pc, sizeof(pc),
+                                                 rects.classes);
+                                 })
+                                .out;
+  g.blackboard().put("edges", edge_image);
+  read_back(kOutputEdges, edge_image, "edges");
+
+  g.compile();
+}
+
+}  // namespace sensable::image

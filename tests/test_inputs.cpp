@@ -1,0 +1,101 @@
+// Bad input is refused with one clear message naming the source and the field.
+#include <filesystem>
+#include <fstream>
+
+#include "engine/core/error.h"
+#include "engine/image/camera.h"
+#include "engine/image/frontend.h"
+#include "engine/image/pixel_format.h"
+#include "tests/support/gpu_test.h"
+
+using namespace sensable;
+using Catch::Contains;
+
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+const char* kCalibration = R"(%YAML:1.0
+---
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 600., 0., 320., 0., 600., 240., 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: %d
+   dt: d
+   data: [ %s ]
+)";
+
+std::string calibration(int count, const std::string& values) {
+  char text[1024];
+  std::snprintf(text, sizeof(text), kCalibration, count, values.c_str());
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("pixel formats parse by name and refuse unknown ones", "[inputs]") {
+  CHECK(image::parsePixelFormat("UYVY") == image::PixelFormat::UYVY);
+  CHECK(image::parsePixelFormat("yuv411") == image::PixelFormat::UYYVYY);
+  CHECK_THROWS_WITH(image::parsePixelFormat("yuv444", "--format"),
+                    Contains("--format") && Contains("unknown pixel format 'yuv444'") && Contains("i420"));
+}
+
+TEST_CASE("frame sizes must suit the pixel format", "[inputs]") {
+  CHECK(image::frameBytes(image::PixelFormat::I420, 640, 480) == 640 * 480 * 3 / 2);
+  CHECK(image::frameBytes(image::PixelFormat::UYYVYY, 1024, 768) == 1024 * 768 * 3 / 2);
+  CHECK_THROWS_WITH(image::frameBytes(image::PixelFormat::UYVY, 641, 480), Contains("even width"));
+  CHECK_THROWS_WITH(image::frameBytes(image::PixelFormat::UYYVYY, 642, 480), Contains("divisible by 4"));
+  CHECK_THROWS_WITH(image::frameBytes(image::PixelFormat::I420, 640, 481), Contains("even width and height"));
+  CHECK_THROWS_AS(image::frameBytes(image::PixelFormat::Gray8, 0, 480), InputError);
+}
+
+TEST_CASE("calibration files are read and malformed ones refused", "[inputs]") {
+  const auto good = writeTemp("sensable_cam_good.yaml", calibration(5, "-0.2, 0.05, 0.001, 0.0, 0.01"));
+  const auto cam = image::loadCamera(good);
+  CHECK(cam.width == 640);
+  CHECK(cam.fx == 600.0);
+  CHECK(cam.distortion.size() == 5);
+
+  const auto bad_length = writeTemp("sensable_cam_len.yaml", calibration(3, "-0.2, 0.05, 0.001"));
+  CHECK_THROWS_WITH(image::loadCamera(bad_length),
+                    Contains(bad_length) && Contains("distortion_coefficients") && Contains("got 3"));
+  CHECK_THROWS_WITH(image::loadCamera("/nonexistent/cam.yaml"), Contains("/nonexistent/cam.yaml") && Contains("does not exist"));
+  const auto garbage = writeTemp("sensable_cam_garbage.yaml", "%YAML:1.0\n---\ncamera_matrix: [1, 2\n");
+  CHECK_THROWS_AS(image::loadCamera(garbage), InputError);
+  const auto no_matrix = writeTemp("sensable_cam_nomatrix.yaml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n");
+  CHECK_THROWS_WITH(image::loadCamera(no_matrix), Contains("camera_matrix") && Contains("missing"));
+
+  image::CameraModel nan_cam = cam;
+  nan_cam.fx = std::nan("");
+  CHECK_THROWS_WITH(nan_cam.validate("cam"), Contains("fx"));
+}
+
+GPU_TEST_CASE("the front end refuses frames of the wrong size and bad parameters", "[inputs][frontend]") {
+  image::FrontendConfig cfg;
+  cfg.width = 64;
+  cfg.height = 48;
+  cfg.format = image::PixelFormat::UYVY;
+  cfg.frames_in_flight = 1;
+  image::Frontend fe(test::context(), cfg);
+  std::vector<std::uint8_t> frame(64 * 48);  // a gray-sized buffer for a 4:2:2 frame
+  CHECK_THROWS_WITH(fe.submit(frame), Contains("expected 6144 bytes") && Contains("got 3072"));
+  CHECK_THROWS_WITH(fe.setCanny({0.0, 10, 20}), Contains("sigma"));
+  CHECK_THROWS_WITH(fe.setCanny({9.0, 10, 20}), Contains("sigma"));
+  CHECK_THROWS_WITH(fe.setCanny({1.0, std::nan(""), 20}), Contains("thresholds"));
+  fe.setCanny({1.0, 80, 20});  // swapped like cv::Canny
+  CHECK(fe.canny().low == 20);
+
+  image::FrontendConfig mismatched = cfg;
+  mismatched.camera = image::CameraModel{640, 480, 500, 500, 320, 240, {}};
+  CHECK_THROWS_WITH(image::Frontend(test::context(), mismatched), Contains("calibration is for 640x480"));
+}
