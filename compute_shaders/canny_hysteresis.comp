@@ -1,54 +1,50 @@
 #version 460
-// Canny hysteresis as directional sweeps over the class map (0 none, 1 weak, 2 strong;
-// four pixels per word), in place. A weak pixel becomes strong when one of its eight
-// neighbours is strong. Each invocation walks one column of words (down or up) or one
-// row (right or left) sequentially, so a chain is followed arbitrarily far in one
-// sweep along its direction; a round of four sweeps handles nearly every chain and
-// further rounds run only while something changed (see canny_hysteresis_gate). Words
-// outside the rectangle read as zero, so connectivity stays inside it.
-#extension GL_GOOGLE_include_directive : require
-#include "packed_u8.glsl"
-
-layout(local_size_x = 64) in;
+// Canny hysteresis as directional sweeps over the strong/weak bit planes (32 pixels
+// per word), in place: a weak pixel becomes strong when one of its eight neighbours
+// is strong. Each invocation walks one column of words (down or up) or one row
+// (right or left) sequentially, so a chain is followed arbitrarily far in one sweep
+// along its direction, and within a word a fill spreads along runs of weak pixels.
+// Rounds of four sweeps repeat only while something changed (canny_hysteresis_gate).
+// Words outside the rectangle read as zero, so connectivity stays inside it.
+layout(local_size_x = 8) in;
 
 layout(constant_id = 0) const int DIRECTION = 0;  // 0 down, 1 up, 2 right, 3 left
 
-layout(std430, binding = 0) coherent buffer Classes { uint classes[]; };
+layout(std430, binding = 0) coherent buffer Planes { uint planes[]; };  // strong, then weak
 layout(std430, binding = 1) buffer State { uint state[]; };  // state[round] = something changed
 
 layout(push_constant) uniform Params {
   ivec4 rect;  // in words: wx0, y0, wx1, y1
-  int row_words;
+  int plane_words;
   int round_index;
+  int height;
 } pc;
 
-const uint LOW_BITS = 0x01010101u;
-
-uint wordAt(int wx, int y) {
+uint strongAt(int wx, int y) {
   if (wx < pc.rect.x || wx >= pc.rect.z || y < pc.rect.y || y >= pc.rect.w) return 0u;
-  return classes[uint(y * pc.row_words + wx)];
+  return planes[uint(y * pc.plane_words + wx)];
 }
-
-uint strongBits(uint w) { return (w >> 1) & LOW_BITS; }
 
 // Strong bits spread to the horizontally adjacent pixels, across word boundaries.
-uint spread(uint left, uint mid, uint right) {
-  uint l = strongBits(left), m = strongBits(mid), r = strongBits(right);
-  return m | (m << 8) | (m >> 8) | (l >> 24) | (r << 24);
-}
+uint spread(uint left, uint mid, uint right) { return mid | (mid << 1) | (mid >> 1) | (left >> 31) | (right << 31); }
 
 void visit(int wx, int y) {
-  uint word = classes[uint(y * pc.row_words + wx)];
-  uint weak = word & LOW_BITS & ~strongBits(word);
+  uint index = uint(y * pc.plane_words + wx);
+  uint weak = planes[uint(pc.plane_words * pc.height) + index];
   if (weak == 0u) return;
-  uint strong = strongBits(word);
-  uint reach = spread(wordAt(wx - 1, y - 1), wordAt(wx, y - 1), wordAt(wx + 1, y - 1)) |
-               spread(wordAt(wx - 1, y), word, wordAt(wx + 1, y)) |
-               spread(wordAt(wx - 1, y + 1), wordAt(wx, y + 1), wordAt(wx + 1, y + 1));
+  uint strong = planes[index];
+  weak &= ~strong;
+  if (weak == 0u) return;
+  uint reach = spread(strongAt(wx - 1, y - 1), strongAt(wx, y - 1), strongAt(wx + 1, y - 1)) |
+               spread(strongAt(wx - 1, y), strong, strongAt(wx + 1, y)) |
+               spread(strongAt(wx - 1, y + 1), strongAt(wx, y + 1), strongAt(wx + 1, y + 1));
   uint grown = strong | (weak & reach);
-  for (int i = 0; i < 3; ++i) grown |= weak & ((grown << 8) | (grown >> 8));
   if (grown == strong) return;
-  classes[uint(y * pc.row_words + wx)] = (grown << 1) | (weak & ~grown);
+  for (uint previous = 0u; previous != grown;) {  // fill along runs of weak pixels
+    previous = grown;
+    grown |= weak & ((grown << 1) | (grown >> 1));
+  }
+  planes[index] = grown;
   state[pc.round_index] = 1u;
 }
 

@@ -5,7 +5,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
 
-layout(local_size_x = 16, local_size_y = 4) in;
+layout(local_size_x = 64, local_size_y = 4) in;
 
 const int MAX_RADIUS = 12;
 

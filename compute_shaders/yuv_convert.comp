@@ -7,7 +7,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
 
-layout(local_size_x = 16, local_size_y = 4) in;
+layout(local_size_x = 64, local_size_y = 4) in;
 
 layout(constant_id = 0) const int FORMAT = 0;  // see engine/image/pixel_format.h
 layout(constant_id = 1) const bool WRITE_RGBA = false;

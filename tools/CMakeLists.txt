@@ -1,1 +1,5 @@
+add_library(sensable_cli_options STATIC cli_options.cpp)
+target_link_libraries(sensable_cli_options PUBLIC sensable_engine CLI11::CLI11 PRIVATE sensable_warnings)
 
+add_executable(sensable sensable.cpp)
+target_link_libraries(sensable PRIVATE sensable_engine sensable_bench sensable_cli_options sensable_warnings)

@@ -60,6 +60,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
     undistort = config.camera->hasDistortion();
   }
   stride = (config.width + 3) / 4 * 4;
+  plane_words = (config.width + 31) / 32;
   // Inputs are read a word at a time, up to 8 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
     inputs.emplace_back(context, frame_bytes + 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
@@ -76,9 +77,10 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   for (const auto& [output, bpp] : outputs) {
     if (!(config.outputs & output)) continue;
     Readback r{output, {}, bpp};
+    const VkDeviceSize bytes = output == kOutputClasses ? VkDeviceSize(plane_words) * config.height * 2 * 4
+                                                        : VkDeviceSize(stride) * config.height * bpp;
     for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
-      r.buffers.emplace_back(context, static_cast<VkDeviceSize>(stride) * config.height * bpp,
-                             VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::HostReadback);
+      r.buffers.emplace_back(context, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::HostReadback);
     readbacks.push_back(std::move(r));
   }
 
@@ -91,12 +93,26 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   rows = makePipeline(context, "gaussian_rows_comp", 2, kGaussPush);
   columns = makePipeline(context, "gaussian_columns_comp", 2, kGaussPush);
   sobel = makePipeline(context, "sobel_comp", 3, kImagePush);
-  nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 8);
+  nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
-  for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 2, 24, {{0, d}});
-  edges = makePipeline(context, "canny_edges_comp", 2, kImagePush);
+  for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 2, 28, {{0, d}});
+  edges = makePipeline(context, "canny_edges_comp", 2, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();
+}
+
+ImageView Frontend::Impl::unpackClasses(const std::uint8_t* planes) {
+  // 0 none, 1 weak, 2 strong per pixel, from the strong and weak bit planes.
+  classes_host.assign(static_cast<std::size_t>(stride) * config.height, 0);
+  const auto* words = reinterpret_cast<const std::uint32_t*>(planes);
+  const std::size_t plane = static_cast<std::size_t>(plane_words) * config.height;
+  for (int y = 0; y < config.height; ++y)
+    for (int x = 0; x < config.width; ++x) {
+      const std::size_t w = static_cast<std::size_t>(y) * plane_words + x / 32;
+      const std::uint32_t bit = 1u << (x % 32);
+      classes_host[static_cast<std::size_t>(y) * stride + x] = (words[w] & bit) ? 2 : (words[plane + w] & bit) ? 1 : 0;
+    }
+  return {classes_host.data(), config.width, config.height, static_cast<std::size_t>(stride), 1};
 }
 
 Frontend::Frontend(gpu::Context& context, const FrontendConfig& config)
@@ -163,7 +179,7 @@ FrontendFrame Frontend::wait() {
       case kOutputGradient: out.gradient = v; break;
       case kOutputEdges: out.edges = v; break;
       case kOutputRgba: out.rgba = v; break;
-      case kOutputClasses: out.classes = v; break;
+      case kOutputClasses: out.classes = m.unpackClasses(v.data); break;
     }
   }
   return out;

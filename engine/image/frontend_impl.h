@@ -28,10 +28,13 @@ struct Frontend::Impl {
   Impl(gpu::Context& context, const FrontendConfig& config);
   void buildGraph();
   PassRects planRects() const;
+  ImageView unpackClasses(const std::uint8_t* planes);
 
   gpu::Context& context;
   FrontendConfig config;
   int stride = 0;  // bytes per row of 8-bit images (width rounded up to a word)
+  int plane_words = 0;  // words per row of the Canny bit planes (32 pixels per word)
+  std::vector<std::uint8_t> classes_host;  // kOutputClasses unpacked from the bit planes
   bool undistort = false;
   UndistortMap map;
   CannyParams params;

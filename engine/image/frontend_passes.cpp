@@ -32,27 +32,32 @@ struct GaussPush {
 };
 struct NmsPush {
   ImagePush image;
-  std::int32_t low, high;
+  std::int32_t plane_words, low, high;
+};
+struct EdgesPush {
+  ImagePush image;
+  std::int32_t plane_words;
 };
 struct SweepPush {
   std::int32_t rect[4];
-  std::int32_t row_words, round_index;
+  std::int32_t plane_words, round_index, height;
 };
 struct GatePush {
   std::int32_t round_index, rounds;
   std::uint32_t column_groups, row_groups;
 };
-static_assert(sizeof(ImagePush) == 28 && sizeof(GaussPush) == 84 && sizeof(NmsPush) == 36);
+static_assert(sizeof(ImagePush) == 28 && sizeof(GaussPush) == 84 && sizeof(NmsPush) == 40);
 
 Rect grow(const Rect& r, int dx, int dy, int width, int height) {
   return {std::max(r.x0 - dx, 0), std::max(r.y0 - dy, 0), std::min(r.x1 + dx, width), std::min(r.y1 + dy, height)};
 }
 
-// Word-aligned in x: passes produce four pixels per invocation.
-Rect alignWords(Rect r) {
+// Aligned in x to `n` pixels: passes produce four (8-bit images) or 32 (bit planes)
+// pixels per invocation.
+Rect alignWords(Rect r, int n = 4) {
   if (r.empty()) return {0, 0, 0, 0};
-  r.x0 = r.x0 / 4 * 4;
-  r.x1 = (r.x1 + 3) / 4 * 4;
+  r.x0 = r.x0 / n * n;
+  r.x1 = (r.x1 + n - 1) / n * n;
   return r;
 }
 
@@ -70,7 +75,7 @@ void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pi
   pipe.bind(ctx.cmd());
   pipe.bindSet(ctx.cmd(), set);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
-  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 4, 16), groups(rect.y1 - rect.y0, 4), 1);
+  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 4, 64), groups(rect.y1 - rect.y0, 4), 1);
 }
 
 }  // namespace
@@ -80,7 +85,7 @@ PassRects Frontend::Impl::planRects() const {
   const int radius = static_cast<int>(half_kernel.size()) - 1;
   PassRects p;
   const Rect full{0, 0, w, h};
-  p.classes = alignWords(roi ? *roi : full);
+  p.classes = alignWords(roi ? *roi : full, 32);
   if (p.classes.empty()) {
     p = PassRects{};
     return p;
@@ -98,6 +103,7 @@ void Frontend::Impl::buildGraph() {
   graph::FrameGraph& g = *graph;
   const VkDeviceSize pixels = static_cast<VkDeviceSize>(stride) * config.height;
   const bool want_rgba = (config.outputs & kOutputRgba) != 0;
+  const VkDeviceSize plane_bytes = static_cast<VkDeviceSize>(plane_words) * config.height * 2 * 4;
 
   std::vector<gpu::Buffer*> input_ptrs;
   for (auto& b : inputs) input_ptrs.push_back(&b);
@@ -117,7 +123,9 @@ void Frontend::Impl::buildGraph() {
     graph::ImportOptions options;
     options.host_reads_after_frame = true;
     const BufferHandle target = g.importBuffer(std::string("host_") + name, targets, options);
-    const int bpp = it->bytes_per_pixel;
+    const VkDeviceSize row_bytes =
+        output == kOutputClasses ? VkDeviceSize(plane_words) * 4 : VkDeviceSize(stride) * it->bytes_per_pixel;
+    const VkDeviceSize plane_offset = output == kOutputClasses ? VkDeviceSize(plane_words) * 4 * config.height : 0;
     struct Copy {
       BufferHandle target;
     };
@@ -127,13 +135,13 @@ void Frontend::Impl::buildGraph() {
           b.read(source, Access::TransferRead);
           d.target = b.write(target, Access::TransferWrite);
         },
-        [this, source, bpp](const Copy& d, graph::PassContext& ctx) {
+        [this, source, row_bytes, plane_offset](const Copy& d, graph::PassContext& ctx) {
           const Rect& r = rects.classes;
           if (r.empty()) return;
-          const VkDeviceSize row = static_cast<VkDeviceSize>(stride) * bpp;
-          const VkBufferCopy region{static_cast<VkDeviceSize>(r.y0) * row, static_cast<VkDeviceSize>(r.y0) * row,
-                                    static_cast<VkDeviceSize>(r.y1 - r.y0) * row};
-          vkCmdCopyBuffer(ctx.cmd(), ctx.buffer(source), ctx.buffer(d.target), 1, &region);
+          // The ROI rows; bit planes come as two planes, strong then weak.
+          const VkDeviceSize first = VkDeviceSize(r.y0) * row_bytes, size = VkDeviceSize(r.y1 - r.y0) * row_bytes;
+          const VkBufferCopy regions[2] = {{first, first, size}, {plane_offset + first, plane_offset + first, size}};
+          vkCmdCopyBuffer(ctx.cmd(), ctx.buffer(source), ctx.buffer(d.target), plane_offset ? 2 : 1, regions);
         });
   };
 
@@ -238,21 +246,31 @@ void Frontend::Impl::buildGraph() {
   g.blackboard().put("gradient", gradient);
   read_back(kOutputGradient, gradient, "gradient");
 
-  const BufferHandle nms_classes = g.addPass<Single>(
-                              "canny_nms", PassKind::Compute,
-                              [&](graph::PassBuilder& b, Single& d) {
-                                b.read(magnitude, Access::StorageRead);
-                                b.read(gradient, Access::StorageRead);
-                                d.out = b.write(b.createBuffer("edge_classes", {pixels}), Access::StorageWrite);
-                              },
-                              [this, magnitude, gradient, image_push](const Single& d, graph::PassContext& ctx) {
-                                const NmsPush pc{image_push(rects.classes), static_cast<std::int32_t>(std::floor(params.low)),
-                                                 static_cast<std::int32_t>(std::floor(params.high))};
-                                dispatchImage(ctx, *nms, {ctx.buffer(magnitude), ctx.buffer(gradient), ctx.buffer(d.out)},
-                                              &pc, sizeof(pc), rects.classes);
-                              })
-                             .out;
-
+  const BufferHandle nms_classes =
+      g.addPass<Single>(
+           "canny_nms", PassKind::Compute,
+           [&](graph::PassBuilder& b, Single& d) {
+             b.read(magnitude, Access::StorageRead);
+             b.read(gradient, Access::StorageRead);
+             d.out = b.write(b.createBuffer("edge_planes", {plane_bytes}), Access::StorageWrite);
+           },
+           [this, magnitude, gradient, image_push](const Single& d, graph::PassContext& ctx) {
+             const Rect& r = rects.classes;
+             if (r.empty()) return;
+             const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
+                              static_cast<std::int32_t>(std::floor(params.high))};
+             VkDescriptorSet set = ctx.descriptors().allocate(nms->setLayout());
+             gpu::DescriptorWriter()
+                 .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(magnitude))
+                 .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(gradient))
+                 .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.out))
+                 .update(ctx.device(), set);
+             nms->bind(ctx.cmd());
+             nms->bindSet(ctx.cmd(), set);
+             nms->pushConstants(ctx.cmd(), pc);
+             vkCmdDispatch(ctx.cmd(), groups((r.x1 - r.x0) / 32, 8), groups(r.y1 - r.y0, 8), 1);
+           })
+          .out;
   read_back(kOutputClasses, nms_classes, "classes");
   BufferHandle classes = nms_classes;
   const int rounds = config.hysteresis_rounds;
@@ -275,9 +293,8 @@ void Frontend::Impl::buildGraph() {
                    const VkBuffer state = ctx.buffer(d.state);
                    vkCmdFillBuffer(cmd, state, 0, VK_WHOLE_SIZE, 0);
                    ctx.barrierBetweenCommands();
-                   const int row_words = stride / 4;
-                   const std::uint32_t column_groups = groups((r.x1 - r.x0) / 4, 64);
-                   const std::uint32_t row_groups = groups(r.y1 - r.y0, 64);
+                   const std::uint32_t column_groups = groups((r.x1 - r.x0) / 32, 8);
+                   const std::uint32_t row_groups = groups(r.y1 - r.y0, 8);
                    VkDescriptorSet sweep_set = ctx.descriptors().allocate(sweeps[0]->setLayout());
                    gpu::DescriptorWriter()
                        .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.classes))
@@ -295,7 +312,7 @@ void Frontend::Impl::buildGraph() {
                        ctx.barrierBetweenCommands();
                      }
                      for (int dir = 0; dir < 4; ++dir) {
-                       const SweepPush sp{{r.x0 / 4, r.y0, r.x1 / 4, r.y1}, row_words, round};
+                       const SweepPush sp{{r.x0 / 32, r.y0, r.x1 / 32, r.y1}, plane_words, round, config.height};
                        sweeps[dir]->bind(cmd);
                        sweeps[dir]->bindSet(cmd, sweep_set);
                        sweeps[dir]->pushConstants(cmd, sp);
@@ -319,7 +336,7 @@ void Frontend::Impl::buildGraph() {
                                    d.out = b.write(b.createBuffer("edges", {pixels}), Access::StorageWrite);
                                  },
                                  [this, classes, image_push](const Single& d, graph::PassContext& ctx) {
-                                   const ImagePush pc = image_push(rects.classes);
+                                   const EdgesPush pc{image_push(rects.classes), plane_words};
                                    dispatchImage(ctx, *edges, {ctx.buffer(classes), ctx.buffer(d.out)}, &pc, sizeof(pc),
                                                  rects.classes);
                                  })

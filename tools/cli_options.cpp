@@ -1,0 +1,52 @@
+#include "tools/cli_options.h"
+
+#include <cstdio>
+#include <exception>
+
+#include "engine/core/error.h"
+
+namespace sensable::tools {
+namespace {
+
+std::pair<int, int> parseSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
+    throw InputError("--sizes", text, "expected WIDTHxHEIGHT, e.g. 1024x768");
+  return {w, h};
+}
+
+}  // namespace
+
+void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
+  app.add_option_function<std::vector<std::string>>(
+         "--sizes",
+         [&o](const std::vector<std::string>& sizes) {
+           o.sizes.clear();
+           for (const auto& s : sizes) o.sizes.push_back(parseSize(s));
+         },
+         "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
+      ->delimiter(',');
+  app.add_option("--frames", o.frames, "timed frames per case (median reported)")->capture_default_str();
+  app.add_option("--format", o.format, "input pixel format: i420, bgr8 or gray8")->capture_default_str();
+  app.add_option("--sigma", o.sigma, "Gaussian sigma")->capture_default_str();
+  app.add_option("--low", o.low, "Canny low threshold")->capture_default_str();
+  app.add_option("--high", o.high, "Canny high threshold")->capture_default_str();
+  app.add_option("--cv-threads", o.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str();
+  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+  app.add_option("--json", o.json_path, "where to write the JSON results")->capture_default_str();
+  app.add_option("--cube-dir", o.cube_dir, "visp-images-data mbt/cube directory")->capture_default_str();
+}
+
+int runGuarded(const char* program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", program, e.what());
+  }
+  return 1;
+}
+
+}  // namespace sensable::tools

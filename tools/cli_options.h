@@ -1,0 +1,14 @@
+#pragma once
+// Command-line options shared by the `sensable` tool and the stand-alone bench programs.
+#include <CLI/CLI.hpp>
+
+#include "bench/frontend_bench.h"
+
+namespace sensable::tools {
+
+void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& options);
+
+// Runs `body`, turning library errors into one line on stderr and exit code 1.
+int runGuarded(const char* program, const std::function<int()>& body);
+
+}  // namespace sensable::tools

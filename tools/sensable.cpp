@@ -1,0 +1,70 @@
+// The `sensable` command: device listing and benchmarks.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "engine/core/error.h"
+#include "engine/gpu/context.h"
+#include "engine/gpu/device_selection.h"
+#include "tools/cli_options.h"
+
+namespace {
+
+std::string version(std::uint32_t v) {
+  return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+         std::to_string(VK_API_VERSION_PATCH(v));
+}
+
+int listDevices(const std::string& request) {
+  using namespace sensable;
+  const auto devices = gpu::Context::listDevices();
+  std::size_t chosen = devices.size();
+  std::string why_none;
+  try {
+    chosen = gpu::chooseDevice(devices, request);
+  } catch (const Error& e) {
+    why_none = e.what();
+  }
+  for (const auto& d : devices) {
+    const auto& l = d.limits;
+    std::printf("%s [%u] %s\n", d.index == chosen ? "*" : " ", d.index, d.name.c_str());
+    std::printf("      type %s, Vulkan %s, driver %s\n", gpu::deviceTypeName(d.type), version(d.api_version).c_str(),
+                d.driver.c_str());
+    std::printf("      max 2D image %u, max storage buffer %u MiB, shared memory %u KiB, workgroup %u invocations\n",
+                l.maxImageDimension2D, l.maxStorageBufferRange >> 20, l.maxComputeSharedMemorySize >> 10,
+                l.maxComputeWorkGroupInvocations);
+    std::printf("      push constants %u B, timestamp period %.3f ns, %s\n", l.maxPushConstantsSize, l.timestampPeriod,
+                d.suitable() ? "suitable" : ("unsuitable: " + d.unsuitable_reason).c_str());
+  }
+  if (devices.empty()) std::printf("no Vulkan devices\n");
+  if (chosen == devices.size()) {
+    std::fprintf(stderr, "sensable: error: %s\n", why_none.c_str());
+    return 1;
+  }
+  std::printf("\n* = the device Sensable would use%s\n", request.empty() ? "" : (" for '" + request + "'").c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_level(spdlog::level::warn);
+  CLI::App app{"Sensable: headless Vulkan perception and planning for humanoid robots"};
+  app.require_subcommand(1);
+  std::string device;
+  CLI::App* devices = app.add_subcommand("devices", "list Vulkan devices, their limits and the one that would be chosen");
+  devices->add_option("--device", device, "device request to resolve: index or name substring (also SENSABLE_DEVICE)");
+  CLI::App* bench = app.add_subcommand("bench", "benchmarks");
+  bench->require_subcommand(1);
+  sensable::bench::FrontendBenchOptions frontend_options;
+  CLI::App* frontend = bench->add_subcommand("frontend", "GPU image front end against OpenCV on the same cores");
+  sensable::tools::addFrontendBenchOptions(*frontend, frontend_options);
+  CLI11_PARSE(app, argc, argv);
+
+  return sensable::tools::runGuarded("sensable", [&]() -> int {
+    if (devices->parsed())
+      return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device);
+    if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
+    return 1;
+  });
+}
