@@ -15,6 +15,7 @@ namespace sensable::image {
 namespace {
 
 constexpr int kMaxRadius = 12;  // MAX_RADIUS of the Gaussian shaders
+constexpr std::uint32_t kGaussPush = 32 + 4 * (kMaxRadius + 1);  // rect, sizes, radius, weights
 
 int radiusFor(double sigma) { return static_cast<int>(std::lround(sigma * 6 + 1)) / 2; }
 
@@ -85,13 +86,10 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   }
 
   constexpr std::uint32_t kImagePush = 28;            // rect + width, height, stride
-  constexpr std::uint32_t kGaussPush = 32 + 4 * 13;  // + radius, weights
   const bool rgba = (config.outputs & kOutputRgba) != 0;
   convert = makePipeline(context, "yuv_convert_comp", 3, kImagePush,
                          {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u}});
   if (undistort) remap = makePipeline(context, "undistort_comp", 3, kImagePush + 4);
-  rows = makePipeline(context, "gaussian_rows_comp", 2, kGaussPush);
-  columns = makePipeline(context, "gaussian_columns_comp", 2, kGaussPush);
   sobel = makePipeline(context, "sobel_comp", 3, kImagePush);
   nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
@@ -99,6 +97,15 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   edges = makePipeline(context, "canny_edges_comp", 2, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();
+}
+
+const gpu::ComputePipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, int radius) {
+  auto& cache = columns_pass ? columns : rows;
+  auto& pipe = cache[radius];
+  if (!pipe)
+    pipe = makePipeline(context, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp", 2, kGaussPush,
+                        {{0, static_cast<std::uint32_t>(radius)}});
+  return *pipe;
 }
 
 ImageView Frontend::Impl::unpackClasses(const std::uint8_t* planes) {

@@ -1,6 +1,7 @@
 #pragma once
 // Internal state of the front end, shared by frontend.cpp and frontend_passes.cpp.
 #include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -51,7 +52,10 @@ struct Frontend::Impl {
   };
   std::vector<Readback> readbacks;
 
-  std::unique_ptr<gpu::ComputePipeline> convert, remap, rows, columns, sobel, nms, gate, edges;
+  std::unique_ptr<gpu::ComputePipeline> convert, remap, sobel, nms, gate, edges;
+  // Gaussian passes specialised per kernel radius, created when a sigma first needs them.
+  std::map<int, std::unique_ptr<gpu::ComputePipeline>> rows, columns;
+  const gpu::ComputePipeline& gaussianPipeline(bool columns_pass, int radius);
   std::array<std::unique_ptr<gpu::ComputePipeline>, 4> sweeps;
   std::unique_ptr<graph::FrameGraph> graph;
   std::uint32_t last_slot = 0;

@@ -63,9 +63,12 @@ Rect alignWords(Rect r, int n = 4) {
 
 std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((n + per_group - 1) / per_group); }
 
-// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect` (16x4 words).
+// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`, four pixels per invocation.
+// Rows per invocation of gaussian_columns (its ROWS constant).
+constexpr int kColumnRows = 8;
+
 void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
-                   const void* push, std::uint32_t push_bytes, const Rect& rect) {
+                   const void* push, std::uint32_t push_bytes, const Rect& rect, int rows_per_invocation = 1) {
   if (rect.empty()) return;
   VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
   gpu::DescriptorWriter writer;
@@ -75,7 +78,9 @@ void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pi
   pipe.bind(ctx.cmd());
   pipe.bindSet(ctx.cmd(), set);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
-  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 4, 64), groups(rect.y1 - rect.y0, 4), 1);
+  // 64 x 4 invocations per group, or 64 x 1 when each invocation covers several rows.
+  const int group_rows = rows_per_invocation == 1 ? 4 : rows_per_invocation;
+  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 4, 64), groups(rect.y1 - rect.y0, group_rows), 1);
 }
 
 }  // namespace
@@ -208,8 +213,8 @@ void Frontend::Impl::buildGraph() {
                                    },
                                    [this, undistorted, gauss_push](const Single& d, graph::PassContext& ctx) {
                                      const GaussPush pc = gauss_push(rects.rows);
-                                     dispatchImage(ctx, *rows, {ctx.buffer(undistorted), ctx.buffer(d.out)}, &pc,
-                                                   sizeof(pc), rects.rows);
+                                     dispatchImage(ctx, gaussianPipeline(false, pc.radius),
+                                                   {ctx.buffer(undistorted), ctx.buffer(d.out)}, &pc, sizeof(pc), rects.rows);
                                    })
                                   .out;
   BufferHandle smoothed = g.addPass<Single>(
@@ -220,8 +225,9 @@ void Frontend::Impl::buildGraph() {
                                },
                                [this, blurred_rows, gauss_push](const Single& d, graph::PassContext& ctx) {
                                  const GaussPush pc = gauss_push(rects.columns);
-                                 dispatchImage(ctx, *columns, {ctx.buffer(blurred_rows), ctx.buffer(d.out)}, &pc,
-                                               sizeof(pc), rects.columns);
+                                 dispatchImage(ctx, gaussianPipeline(true, pc.radius),
+                                               {ctx.buffer(blurred_rows), ctx.buffer(d.out)}, &pc, sizeof(pc),
+                                               rects.columns, kColumnRows);
                                })
                               .out;
   g.blackboard().put("smoothed", smoothed);
