@@ -112,6 +112,7 @@ struct CaseResult {
 int runFrontendBench(const FrontendBenchOptions& o) {
   const image::PixelFormat format = image::parsePixelFormat(o.format, "--format");
   if (o.frames < 1) throw InputError("bench frontend", "--frames", "must be at least 1");
+  for (const auto& [w, h] : o.sizes) image::frameBytes(format, w, h);  // refuse bad sizes before any work
   if (o.cv_threads > 0) cv::setNumThreads(o.cv_threads);
   gpu::ContextOptions copt;
   copt.device = o.device;

@@ -24,3 +24,20 @@ target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Validation on for every test; results of one test never depend on another's cache.
 set(SENSABLE_TEST_ENV "SENSABLE_VALIDATION=1;XDG_RUNTIME_DIR=/tmp")
 catch_discover_tests(sensable_tests PROPERTIES ENVIRONMENT "${SENSABLE_TEST_ENV}")
+
+# The command line: clear errors and non-zero exits on bad input, and a smoke run of
+# the benchmark (tiny frames; timings are never asserted).
+function(sensable_cli_test name exit expect)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:sensable>;${ARGN}" -DEXIT=${exit} "-DEXPECT=${expect}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+  set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${SENSABLE_TEST_ENV}")
+endfunction()
+sensable_cli_test(devices zero "the device Sensable would use" devices)
+sensable_cli_test(unknown_device nonzero "no Vulkan device matches 'no-such-gpu'" devices --device no-such-gpu)
+sensable_cli_test(unknown_format nonzero "unknown pixel format 'yuv444'" bench frontend --format yuv444)
+sensable_cli_test(bad_size nonzero "expected WIDTHxHEIGHT" bench frontend --sizes 640by480)
+sensable_cli_test(odd_i420 nonzero "even width and height" bench frontend --sizes 641x480 --frames 1)
+sensable_cli_test(missing_frames nonzero "cannot be read" bench frontend --cube-dir /nonexistent --frames 1)
+sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
+                  --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
