@@ -1,10 +1,10 @@
 #version 460
 // Final binary edge image from the strong bit plane: 255 for edge pixels, else 0,
-// four 8-bit pixels per word.
+// sixteen 8-bit pixels per invocation.
 layout(local_size_x = 64, local_size_y = 4) in;
 
 layout(std430, binding = 0) readonly buffer Planes { uint planes[]; };
-layout(std430, binding = 1) writeonly buffer Edges { uint edges[]; };
+layout(std430, binding = 1) writeonly buffer Edges { uvec4 edges[]; };
 
 layout(push_constant) uniform Params {
   ivec4 rect;  // pixels
@@ -14,12 +14,15 @@ layout(push_constant) uniform Params {
   int plane_words;
 } pc;
 
+// Spreads bits 0..3 to bytes 0..3, each as 0 or 255.
+uint expand4(uint bits) {
+  return ((bits & 1u) | ((bits & 2u) << 7) | ((bits & 4u) << 14) | ((bits & 8u) << 21)) * 255u;
+}
+
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 4;
+  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
   int y = pc.rect.y + int(gl_GlobalInvocationID.y);
   if (x >= pc.rect.z || y >= pc.rect.w) return;
-  uint bits = (planes[uint(y * pc.plane_words + x / 32)] >> uint(x & 31)) & 0xFu;
-  // Spread bit i to byte i, then scale each byte to 255.
-  uint bytes = (bits & 1u) | ((bits & 2u) << 7) | ((bits & 4u) << 14) | ((bits & 8u) << 21);
-  edges[uint(y * pc.stride + x) >> 2] = bytes * 255u;
+  uint bits = planes[uint(y * pc.plane_words + x / 32)] >> uint(x & 31);
+  edges[uint(y * pc.stride + x) >> 4] = uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12));
 }

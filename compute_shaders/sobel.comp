@@ -1,34 +1,37 @@
 #version 460
 // 3x3 Sobel gradients with BORDER_REPLICATE, as cv::Canny computes them: dx and dy as
 // signed 16-bit pairs (dx low, dy high) per pixel, and the L1 magnitude |dx| + |dy|
-// as 16-bit values, two per word.
+// as 16-bit values. Each invocation makes sixteen pixels in each of ROWS rows,
+// rolling a window of three source rows.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
 
-layout(local_size_x = 64, local_size_y = 4) in;
+layout(local_size_x = 64, local_size_y = 1) in;
+
+const int ROWS = 4;
 
 layout(std430, binding = 0) readonly buffer Src { uint src[]; };
-layout(std430, binding = 1) writeonly buffer Gradient { uint gradient[]; };  // one word per pixel
-layout(std430, binding = 2) writeonly buffer Magnitude { uint magnitude[]; };  // two pixels per word
+layout(std430, binding = 1) writeonly buffer Gradient { uvec4 gradient[]; };   // four pixels per element
+layout(std430, binding = 2) writeonly buffer Magnitude { uvec4 magnitude[]; };  // eight pixels per element
+layout(std430, binding = 3) readonly buffer Src16 { uvec4 src16[]; };
 
 layout(push_constant) uniform Params {
   ivec4 rect;
   int width;
   int height;
-  int stride;  // bytes per row of the 8-bit source
+  int stride;  // bytes per row of the 8-bit source (multiple of 16)
 } pc;
 
-// Pixels x-1 .. x+4 of row y (clamped to the image).
-void loadRow(int y, int x, out int v[6]) {
+// Pixels x-1 .. x+16 of row y (clamped to the image).
+void loadRow(int y, int x, out int v[18]) {
   uint row = uint(clamp(y, 0, pc.height - 1) * pc.stride);
-  if (x >= 4 && x + 4 < pc.width) {
-    uint w = (row + uint(x)) >> 2;
-    uint left = src[w - 1u], mid = src[w], right = src[w + 1u];
-    v[0] = int(left >> 24);
-    for (int k = 0; k < 4; ++k) v[k + 1] = int(byteOf(mid, uint(k)));
-    v[5] = int(right & 0xFFu);
+  if (x >= 16 && x + 16 < pc.width) {
+    uvec4 mid = src16[(row + uint(x)) >> 4];
+    v[0] = int(src[(row + uint(x) - 1u) >> 2] >> 24);
+    for (int k = 0; k < 16; ++k) v[k + 1] = int(byte16(mid, k));
+    v[17] = int(src[(row + uint(x) + 16u) >> 2] & 0xFFu);
   } else {
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < 18; ++k) {
       uint o = row + uint(clamp(x - 1 + k, 0, pc.width - 1));
       v[k] = int(byteOf(src[o >> 2], o & 3u));
     }
@@ -36,21 +39,34 @@ void loadRow(int y, int x, out int v[6]) {
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 4;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
-  if (x >= pc.rect.z || y >= pc.rect.w) return;
-  int a[6], b[6], c[6];
-  loadRow(y - 1, x, a);
-  loadRow(y, x, b);
-  loadRow(y + 1, x, c);
-  uint mags[4];
-  for (int i = 0; i < 4; ++i) {
-    int dx = (a[i + 2] - a[i]) + 2 * (b[i + 2] - b[i]) + (c[i + 2] - c[i]);
-    int dy = (c[i] + 2 * c[i + 1] + c[i + 2]) - (a[i] + 2 * a[i + 1] + a[i + 2]);
-    gradient[uint(y * pc.stride + x + i)] = (uint(dx) & 0xFFFFu) | (uint(dy) << 16);
-    mags[i] = uint(abs(dx) + abs(dy));
+  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
+  int y0 = pc.rect.y + int(gl_GlobalInvocationID.y) * ROWS;
+  if (x >= pc.rect.z || y0 >= pc.rect.w) return;
+  int a[18], b[18], c[18];
+  loadRow(y0 - 1, x, a);
+  loadRow(y0, x, b);
+  for (int r = 0; r < ROWS; ++r) {  // no early exit, so the loop unrolls
+    int y = y0 + r;
+    bool inside = y < pc.rect.w;  // rows past the rectangle are computed but not stored
+    loadRow(y + 1, x, c);
+    uint grad_base = uint(y * pc.stride + x) >> 2, mag_base = uint(y * pc.stride + x) >> 3;
+    uint mags[16];
+    for (int q = 0; q < 4; ++q) {
+      uvec4 g;
+      for (int k = 0; k < 4; ++k) {
+        int i = 4 * q + k;
+        int dx = (a[i + 2] - a[i]) + 2 * (b[i + 2] - b[i]) + (c[i + 2] - c[i]);
+        int dy = (c[i] + 2 * c[i + 1] + c[i + 2]) - (a[i] + 2 * a[i + 1] + a[i + 2]);
+        g[k] = (uint(dx) & 0xFFFFu) | (uint(dy) << 16);
+        mags[i] = uint(abs(dx) + abs(dy));
+      }
+      if (inside) gradient[grad_base + uint(q)] = g;
+    }
+    if (inside) magnitude[mag_base] = uvec4(mags[0] | (mags[1] << 16), mags[2] | (mags[3] << 16), mags[4] | (mags[5] << 16),
+                                mags[6] | (mags[7] << 16));
+    if (inside) magnitude[mag_base + 1u] = uvec4(mags[8] | (mags[9] << 16), mags[10] | (mags[11] << 16),
+                                     mags[12] | (mags[13] << 16), mags[14] | (mags[15] << 16));
+    a = b;
+    b = c;
   }
-  uint m = uint(y * (pc.stride / 2) + x / 2);
-  magnitude[m] = mags[0] | (mags[1] << 16);
-  magnitude[m + 1u] = mags[2] | (mags[3] << 16);
 }

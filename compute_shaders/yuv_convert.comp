@@ -1,8 +1,8 @@
 #version 460
-// Camera frame -> 8-bit gray (and optionally RGBA8), four pixels per invocation.
+// Camera frame -> 8-bit gray (and optionally RGBA8), sixteen pixels per invocation.
 // Gray from YUV is the luma plane, as cv::cvtColor(COLOR_YUV2GRAY_*) defines it; RGB
 // uses OpenCV's fixed-point BT.601 video-range coefficients, so results match
-// cv::cvtColor exactly. Formats are a specialization constant so each compiles to
+// cv::cvtColor. The format is a specialization constant so each compiles to
 // straight-line code.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
@@ -11,18 +11,20 @@ layout(local_size_x = 64, local_size_y = 4) in;
 
 layout(constant_id = 0) const int FORMAT = 0;  // see engine/image/pixel_format.h
 layout(constant_id = 1) const bool WRITE_RGBA = false;
+layout(constant_id = 2) const bool ROWS_ALIGNED = false;  // width % 16 == 0: luma rows are uvec4-aligned
 
 const int GRAY8 = 0, RGB8 = 1, BGR8 = 2, UYVY = 3, YUYV = 4, UYYVYY = 5, I420 = 6, NV12 = 7;
 
 layout(std430, binding = 0) readonly buffer Src { uint src[]; };
-layout(std430, binding = 1) writeonly buffer Gray { uint gray[]; };
-layout(std430, binding = 2) writeonly buffer Rgba { uint rgba[]; };
+layout(std430, binding = 1) writeonly buffer Gray { uvec4 gray[]; };
+layout(std430, binding = 2) writeonly buffer Rgba { uvec4 rgba[]; };  // four RGBA pixels per element
+layout(std430, binding = 3) readonly buffer Src16 { uvec4 src16[]; };  // the same frame, 16 bytes at a time
 
 layout(push_constant) uniform Params {
-  ivec4 rect;   // x0 (multiple of 4), y0, x1, y1: pixels to produce
+  ivec4 rect;   // x0 (multiple of 16), y0, x1, y1: pixels to produce
   int width;
   int height;
-  int stride;   // output row stride in bytes (multiple of 4)
+  int stride;   // output row stride in bytes (multiple of 16)
 } pc;
 
 // Four bytes starting at any byte offset of the source.
@@ -33,8 +35,6 @@ uint load4(uint offset) {
   uint hi = src[(offset >> 2) + 1u];
   return (lo >> shift) | (hi << (32u - shift));
 }
-
-uint load1(uint offset) { return byteOf(src[offset >> 2], offset & 3u); }
 
 const int SHIFT = 20;
 const int CY = 1220542, CUB = 2116026, CUG = -409993, CVG = -852492, CVR = 1673527;
@@ -54,20 +54,17 @@ uint rgbToGray(uint r, uint g, uint b) {  // cv::COLOR_RGB2GRAY, 14-bit fixed po
   return (r * 4899u + g * 9617u + b * 1868u + 8192u) >> 14;
 }
 
-void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 4;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
-  if (x >= pc.rect.z || y >= pc.rect.w) return;
+bool lumaIsPlane() { return FORMAT == GRAY8 || FORMAT == I420 || FORMAT == NV12; }
+
+// Four pixels starting at (x, y): their gray word, and RGBA when requested.
+uint convert4(int x, int y, uint luma_word, out uvec4 colour) {
   uint w = uint(pc.width), h = uint(pc.height);
-  uint px = uint(y) * w + uint(x);  // index of the first pixel in the frame
-  uvec4 luma;
+  uint px = uint(y) * w + uint(x);
+  uvec4 luma = unpackBytes(luma_word);
   ivec4 u = ivec4(128), v = ivec4(128);
   uvec4 rgb_r = uvec4(0), rgb_g = uvec4(0), rgb_b = uvec4(0);
   bool is_rgb = FORMAT == RGB8 || FORMAT == BGR8;
-
-  if (FORMAT == GRAY8) {
-    luma = unpackBytes(load4(px));
-  } else if (is_rgb) {
+  if (is_rgb) {
     uvec4 a = unpackBytes(load4(px * 3u)), b = unpackBytes(load4(px * 3u + 4u)), c = unpackBytes(load4(px * 3u + 8u));
     uvec4 c0 = uvec4(a.x, a.w, b.z, c.y), c1 = uvec4(a.y, b.x, b.w, c.z), c2 = uvec4(a.z, b.y, c.x, c.w);
     rgb_r = FORMAT == RGB8 ? c0 : c2;
@@ -93,13 +90,11 @@ void main() {
     luma = uvec4(a.y, a.z, byteOf(b, 0u), byteOf(b, 1u));
     u = ivec4(a.x);
     v = ivec4(a.w);
-  } else {  // I420 / NV12: full-resolution Y plane, chroma at half resolution
-    luma = unpackBytes(load4(px));
+  } else if (WRITE_RGBA && (FORMAT == I420 || FORMAT == NV12)) {  // chroma at half resolution
     uint cy = uint(y) / 2u, cx = uint(x) / 2u;
     if (FORMAT == I420) {
       uint cw = w / 2u;
-      uint uoff = w * h + cy * cw + cx, voff = w * h + (w / 2u) * (h / 2u) + cy * cw + cx;
-      uint u01 = load4(uoff), v01 = load4(voff);
+      uint u01 = load4(w * h + cy * cw + cx), v01 = load4(w * h + (w / 2u) * (h / 2u) + cy * cw + cx);
       u = ivec4(byteOf(u01, 0u), byteOf(u01, 0u), byteOf(u01, 1u), byteOf(u01, 1u));
       v = ivec4(byteOf(v01, 0u), byteOf(v01, 0u), byteOf(v01, 1u), byteOf(v01, 1u));
     } else {
@@ -108,16 +103,31 @@ void main() {
       v = ivec4(uv.y, uv.y, uv.w, uv.w);
     }
   }
-
-  uint out_index = (uint(y) * uint(pc.stride) + uint(x)) / 4u;
-  gray[out_index] = packBytes(luma);
   if (WRITE_RGBA) {
-    uint base = uint(y) * uint(pc.stride) + uint(x);
-    for (int i = 0; i < 4; ++i) {
-      uint value = is_rgb ? packBytes(uvec4(rgb_r[i], rgb_g[i], rgb_b[i], 255u))
-                          : (FORMAT == GRAY8 ? packBytes(uvec4(luma[i], luma[i], luma[i], 255u))
-                                             : yuvToRgba(int(luma[i]), u[i], v[i]));
-      rgba[base + uint(i)] = value;
-    }
+    for (int i = 0; i < 4; ++i)
+      colour[i] = is_rgb ? packBytes(uvec4(rgb_r[i], rgb_g[i], rgb_b[i], 255u))
+                         : (FORMAT == GRAY8 ? packBytes(uvec4(luma[i], luma[i], luma[i], 255u))
+                                            : yuvToRgba(int(luma[i]), u[i], v[i]));
   }
+  return packBytes(luma);
+}
+
+void main() {
+  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
+  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  if (x >= pc.rect.z || y >= pc.rect.w) return;
+  uint px = uint(y * pc.width + x);
+  uvec4 luma = uvec4(0u);
+  if (lumaIsPlane()) {
+    if (ROWS_ALIGNED) luma = src16[px >> 4];
+    else luma = uvec4(load4(px), load4(px + 4u), load4(px + 8u), load4(px + 12u));
+  }
+  uvec4 out_gray;
+  uint out_index = uint(y * pc.stride + x) >> 2;  // in 4-pixel units
+  for (int q = 0; q < 4; ++q) {
+    uvec4 colour;
+    out_gray[q] = convert4(x + 4 * q, y, luma[q], colour);
+    if (WRITE_RGBA) rgba[out_index + uint(q)] = colour;
+  }
+  gray[out_index >> 2] = out_gray;
 }

@@ -23,3 +23,11 @@ int reflect101(int i, int n) {
 }
 
 #endif
+
+#ifndef PACKED_U8_WIDE
+#define PACKED_U8_WIDE
+// Sixteen 8-bit pixels in a uvec4, the unit the front-end passes load and store.
+uint byte16(uvec4 v, int i) { return (v[i >> 2] >> (8 * (i & 3))) & 0xFFu; }
+// Eight 16-bit values in a uvec4.
+uint half8(uvec4 v, int i) { return (v[i >> 1] >> (16 * (i & 1))) & 0xFFFFu; }
+#endif

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -60,17 +61,21 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
                            "x" + std::to_string(config.height));
     undistort = config.camera->hasDistortion();
   }
-  stride = (config.width + 3) / 4 * 4;
+  stride = (config.width + 15) / 16 * 16;
   plane_words = (config.width + 31) / 32;
-  // Inputs are read a word at a time, up to 8 bytes past the last pixel.
+  // Inputs are read in words and 16-byte vectors, up to 64 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
-    inputs.emplace_back(context, frame_bytes + 8, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
+    inputs.emplace_back(context, frame_bytes + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
   if (undistort) {
     map = buildUndistortMap(*config.camera);
-    map_table = gpu::Buffer(context, map.table.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+    // Rows padded to the stride so the shader loads four entries at a time.
+    std::vector<std::uint32_t> padded(static_cast<std::size_t>(stride) * config.height, UndistortMap::kOutside);
+    for (int y = 0; y < config.height; ++y)
+      std::copy_n(map.table.begin() + static_cast<std::ptrdiff_t>(y) * config.width, config.width,
+                  padded.begin() + static_cast<std::ptrdiff_t>(y) * stride);
+    map_table = gpu::Buffer(context, padded.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                             gpu::MemoryUsage::DeviceLocal);
-    gpu::uploadBuffer(context, map_table,
-                      {reinterpret_cast<const std::uint8_t*>(map.table.data()), map.table.size() * 4});
+    gpu::uploadBuffer(context, map_table, {reinterpret_cast<const std::uint8_t*>(padded.data()), padded.size() * 4});
   }
   const std::pair<FrontendOutput, int> outputs[] = {{kOutputGray, 1},     {kOutputUndistorted, 1}, {kOutputSmoothed, 1},
                                                      {kOutputGradient, 4}, {kOutputEdges, 1},       {kOutputRgba, 4},
@@ -87,10 +92,11 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
 
   constexpr std::uint32_t kImagePush = 28;            // rect + width, height, stride
   const bool rgba = (config.outputs & kOutputRgba) != 0;
-  convert = makePipeline(context, "yuv_convert_comp", 3, kImagePush,
-                         {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u}});
+  convert = makePipeline(context, "yuv_convert_comp", 4, kImagePush,
+                         {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
+                          {2, config.width % 16 == 0 ? 1u : 0u}});
   if (undistort) remap = makePipeline(context, "undistort_comp", 3, kImagePush + 4);
-  sobel = makePipeline(context, "sobel_comp", 3, kImagePush);
+  sobel = makePipeline(context, "sobel_comp", 4, kImagePush);
   nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
   for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 2, 28, {{0, d}});
@@ -103,7 +109,7 @@ const gpu::ComputePipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, 
   auto& cache = columns_pass ? columns : rows;
   auto& pipe = cache[radius];
   if (!pipe)
-    pipe = makePipeline(context, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp", 2, kGaussPush,
+    pipe = makePipeline(context, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp", columns_pass ? 2 : 3, kGaussPush,
                         {{0, static_cast<std::uint32_t>(radius)}});
   return *pipe;
 }

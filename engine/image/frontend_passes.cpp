@@ -52,9 +52,9 @@ Rect grow(const Rect& r, int dx, int dy, int width, int height) {
   return {std::max(r.x0 - dx, 0), std::max(r.y0 - dy, 0), std::min(r.x1 + dx, width), std::min(r.y1 + dy, height)};
 }
 
-// Aligned in x to `n` pixels: passes produce four (8-bit images) or 32 (bit planes)
+// Aligned in x to `n` pixels: passes produce 16 (8-bit images) or 32 (bit planes)
 // pixels per invocation.
-Rect alignWords(Rect r, int n = 4) {
+Rect alignWords(Rect r, int n) {
   if (r.empty()) return {0, 0, 0, 0};
   r.x0 = r.x0 / n * n;
   r.x1 = (r.x1 + n - 1) / n * n;
@@ -63,9 +63,9 @@ Rect alignWords(Rect r, int n = 4) {
 
 std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((n + per_group - 1) / per_group); }
 
-// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`, four pixels per invocation.
-// Rows per invocation of gaussian_columns (its ROWS constant).
-constexpr int kColumnRows = 8;
+// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`.
+// Rows per invocation of sobel (its ROWS constant).
+constexpr int kSobelRows = 4;
 
 void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
                    const void* push, std::uint32_t push_bytes, const Rect& rect, int rows_per_invocation = 1) {
@@ -78,9 +78,11 @@ void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pi
   pipe.bind(ctx.cmd());
   pipe.bindSet(ctx.cmd(), set);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
-  // 64 x 4 invocations per group, or 64 x 1 when each invocation covers several rows.
-  const int group_rows = rows_per_invocation == 1 ? 4 : rows_per_invocation;
-  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 4, 64), groups(rect.y1 - rect.y0, group_rows), 1);
+  // Sixteen pixels per invocation; groups of 64 x 4 invocations, or 64 x 1 when each
+  // invocation covers several rows.
+  const int local_rows = rows_per_invocation == 1 ? 4 : 1;
+  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 16, 64),
+                groups(groups(rect.y1 - rect.y0, rows_per_invocation), local_rows), 1);
 }
 
 }  // namespace
@@ -95,11 +97,11 @@ PassRects Frontend::Impl::planRects() const {
     p = PassRects{};
     return p;
   }
-  p.sobel = alignWords(grow(p.classes, 1, 1, w, h));
-  p.columns = alignWords(grow(p.classes, 2, 2, w, h));
-  p.rows = alignWords(grow(p.classes, 2, 2 + radius, w, h));
-  p.undistort = alignWords(grow(p.classes, 2 + radius, 2 + radius, w, h));
-  p.convert = undistort ? alignWords(grow(p.undistort, map.max_shift + 1, map.max_shift + 1, w, h)) : p.undistort;
+  p.sobel = alignWords(grow(p.classes, 1, 1, w, h), 16);
+  p.columns = alignWords(grow(p.classes, 2, 2, w, h), 16);
+  p.rows = alignWords(grow(p.classes, 2, 2 + radius, w, h), 16);
+  p.undistort = alignWords(grow(p.classes, 2 + radius, 2 + radius, w, h), 16);
+  p.convert = undistort ? alignWords(grow(p.undistort, map.max_shift + 1, map.max_shift + 1, w, h), 16) : p.undistort;
   return p;
 }
 
@@ -163,7 +165,8 @@ void Frontend::Impl::buildGraph() {
       },
       [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
         const ImagePush pc = image_push(rects.convert);
-        dispatchImage(ctx, *convert, {ctx.buffer(input), ctx.buffer(d.gray), ctx.buffer(want_rgba ? d.rgba : d.gray)},
+        dispatchImage(ctx, *convert,
+                      {ctx.buffer(input), ctx.buffer(d.gray), ctx.buffer(want_rgba ? d.rgba : d.gray), ctx.buffer(input)},
                       &pc, sizeof(pc), rects.convert);
       });
   BufferHandle gray = conv.gray;
@@ -214,7 +217,8 @@ void Frontend::Impl::buildGraph() {
                                    [this, undistorted, gauss_push](const Single& d, graph::PassContext& ctx) {
                                      const GaussPush pc = gauss_push(rects.rows);
                                      dispatchImage(ctx, gaussianPipeline(false, pc.radius),
-                                                   {ctx.buffer(undistorted), ctx.buffer(d.out)}, &pc, sizeof(pc), rects.rows);
+                                                   {ctx.buffer(undistorted), ctx.buffer(d.out), ctx.buffer(undistorted)},
+                                                   &pc, sizeof(pc), rects.rows);
                                    })
                                   .out;
   BufferHandle smoothed = g.addPass<Single>(
@@ -227,7 +231,7 @@ void Frontend::Impl::buildGraph() {
                                  const GaussPush pc = gauss_push(rects.columns);
                                  dispatchImage(ctx, gaussianPipeline(true, pc.radius),
                                                {ctx.buffer(blurred_rows), ctx.buffer(d.out)}, &pc, sizeof(pc),
-                                               rects.columns, kColumnRows);
+                                               rects.columns);
                                })
                               .out;
   g.blackboard().put("smoothed", smoothed);
@@ -245,8 +249,9 @@ void Frontend::Impl::buildGraph() {
       },
       [this, smoothed, image_push](const Gradients& d, graph::PassContext& ctx) {
         const ImagePush pc = image_push(rects.sobel);
-        dispatchImage(ctx, *sobel, {ctx.buffer(smoothed), ctx.buffer(d.gradient), ctx.buffer(d.magnitude)}, &pc,
-                      sizeof(pc), rects.sobel);
+        dispatchImage(ctx, *sobel,
+                      {ctx.buffer(smoothed), ctx.buffer(d.gradient), ctx.buffer(d.magnitude), ctx.buffer(smoothed)}, &pc,
+                      sizeof(pc), rects.sobel, kSobelRows);
       });
   const BufferHandle gradient = grad.gradient, magnitude = grad.magnitude;
   g.blackboard().put("gradient", gradient);
