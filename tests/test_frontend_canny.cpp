@@ -5,6 +5,7 @@
 #include <deque>
 
 #include "engine/image/frontend.h"
+#include "engine/image/frontend_impl.h"
 #include "engine/image/undistort_map.h"
 #include "tests/support/gpu_test.h"
 #include "tests/support/images.h"
@@ -69,7 +70,8 @@ GPU_TEST_CASE("undistortion matches cv::remap", "[frontend][undistort]") {
   cv::cvtColor(test::texturedImage(640, 480, 21), gray, cv::COLOR_BGR2GRAY);
   for (const auto& coefficients : {std::vector<double>{-0.28, 0.09, 0.0012, -0.0007},
                                    std::vector<double>{-0.31, 0.12, 0.001, 0.0005, -0.02},
-                                   std::vector<double>{0.2, -0.1, 0.0, 0.001, 0.01, 0.25, -0.05, 0.02}}) {
+                                   std::vector<double>{0.2, -0.1, 0.0, 0.001, 0.01, 0.25, -0.05, 0.02},
+                                   std::vector<double>{0.6, 0.4, 0.02, -0.02, 0.3}}) {
     auto cfg = grayConfig(640, 480, image::kOutputUndistorted);
     cfg.camera = distortedCamera(640, 480, coefficients);
     image::Frontend fe(test::context(), cfg);
@@ -78,9 +80,13 @@ GPU_TEST_CASE("undistortion matches cv::remap", "[frontend][undistort]") {
     cv::Mat map(480, 640, CV_32FC2, const_cast<float*>(xy.data())), ref;
     cv::remap(gray, ref, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     const double mean_abs = cv::norm(got, ref, cv::NORM_L1) / static_cast<double>(got.total());
-    INFO(coefficients.size() << " coefficients: mean |GPU - cv::remap| = " << mean_abs);
+    const auto table = image::buildUndistortMap(*cfg.camera);  // 640 is a multiple of 16: rows need no padding
+    const auto slow = image::unbandedBlocks(table.table, 640, 480, table.frac_bits).size();
+    INFO(coefficients.size() << " coefficients: mean |GPU - cv::remap| = " << mean_abs << ", " << slow
+                             << " blocks on the per-pixel path");
     CHECK(mean_abs <= 1.0);
     CHECK(mean_abs < 0.25);  // what the fixed-point table actually achieves
+    if (coefficients[0] > 0.5) CHECK(slow > 0);  // this strong lens exercises the per-pixel path too
   }
 }
 

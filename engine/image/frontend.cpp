@@ -31,6 +31,27 @@ std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char
 
 }  // namespace
 
+std::vector<std::uint32_t> unbandedBlocks(const std::vector<std::uint32_t>& table, int stride, int height,
+                                          int frac_bits) {
+  // The same test as fitsBand() in compute_shaders/include/undistort_common.glsl.
+  std::vector<std::uint32_t> blocks;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < stride; x += 16) {
+      int min_x = 1 << 30, min_y = 1 << 30, max_x = -(1 << 30), max_y = -(1 << 30);
+      for (int i = 0; i < 16; ++i) {
+        const std::uint32_t e = table[static_cast<std::size_t>(y) * stride + x + i];
+        if (e == UndistortMap::kOutside) continue;
+        const int sx = static_cast<int>((e & 0xFFFFu) >> frac_bits) - 1, sy = static_cast<int>((e >> 16) >> frac_bits) - 1;
+        min_x = std::min(min_x, sx), max_x = std::max(max_x, sx);
+        min_y = std::min(min_y, sy), max_y = std::max(max_y, sy);
+      }
+      const int bx = std::max(min_x, 0) / 16 * 16;
+      const bool fits = static_cast<long>(max_y) - min_y <= 2 && max_x + 1 < bx + 32;
+      if (!fits) blocks.push_back(static_cast<std::uint32_t>(y) << 16 | static_cast<std::uint32_t>(x / 16));
+    }
+  return blocks;
+}
+
 std::vector<float> gaussianHalfKernel(double sigma) {
   const int radius = radiusFor(sigma);
   std::vector<double> w(static_cast<std::size_t>(radius) + 1);
@@ -76,6 +97,12 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
     map_table = gpu::Buffer(context, padded.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                             gpu::MemoryUsage::DeviceLocal);
     gpu::uploadBuffer(context, map_table, {reinterpret_cast<const std::uint8_t*>(padded.data()), padded.size() * 4});
+    const std::vector<std::uint32_t> blocks = unbandedBlocks(padded, stride, config.height, map.frac_bits);
+    slow_block_count = static_cast<int>(blocks.size());
+    slow_blocks = gpu::Buffer(context, std::max<std::size_t>(blocks.size(), 1) * 4,
+                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                              gpu::MemoryUsage::DeviceLocal);
+    gpu::uploadBuffer(context, slow_blocks, {reinterpret_cast<const std::uint8_t*>(blocks.data()), blocks.size() * 4});
   }
   const std::pair<FrontendOutput, int> outputs[] = {{kOutputGray, 1},     {kOutputUndistorted, 1}, {kOutputSmoothed, 1},
                                                      {kOutputGradient, 4}, {kOutputEdges, 1},       {kOutputRgba, 4},
@@ -95,7 +122,10 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   convert = makePipeline(context, "yuv_convert_comp", 4, kImagePush,
                          {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
                           {2, config.width % 16 == 0 ? 1u : 0u}});
-  if (undistort) remap = makePipeline(context, "undistort_comp", 3, kImagePush + 4);
+  if (undistort) {
+    remap = makePipeline(context, "undistort_comp", 4, kImagePush + 4);
+    remap_blocks = makePipeline(context, "undistort_blocks_comp", 4, kImagePush + 8);
+  }
   sobel = makePipeline(context, "sobel_comp", 4, kImagePush);
   nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);

@@ -45,6 +45,8 @@ struct Frontend::Impl {
 
   std::vector<gpu::Buffer> inputs;  // per slot, host visible
   gpu::Buffer map_table;
+  gpu::Buffer slow_blocks;  // 16-pixel blocks whose samples do not fit undistort.comp's band
+  int slow_block_count = 0;
   struct Readback {
     FrontendOutput output;
     std::vector<gpu::Buffer> buffers;  // per slot
@@ -52,7 +54,7 @@ struct Frontend::Impl {
   };
   std::vector<Readback> readbacks;
 
-  std::unique_ptr<gpu::ComputePipeline> convert, remap, sobel, nms, gate, edges;
+  std::unique_ptr<gpu::ComputePipeline> convert, remap, remap_blocks, sobel, nms, gate, edges;
   // Gaussian passes specialised per kernel radius, created when a sigma first needs them.
   std::map<int, std::unique_ptr<gpu::ComputePipeline>> rows, columns;
   const gpu::ComputePipeline& gaussianPipeline(bool columns_pass, int radius);
@@ -62,5 +64,10 @@ struct Frontend::Impl {
   Rect last_roi;
   bool submitted = false;
 };
+
+// Blocks of 16 pixels, as (y << 16) | x / 16, whose remap samples do not fit the band
+// of four rows and 32 columns the fast undistortion shader loads.
+std::vector<std::uint32_t> unbandedBlocks(const std::vector<std::uint32_t>& table, int stride, int height,
+                                          int frac_bits);
 
 }  // namespace sensable::image

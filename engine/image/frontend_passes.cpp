@@ -25,6 +25,10 @@ struct RemapPush {
   ImagePush image;
   std::int32_t frac_bits;
 };
+struct BlocksPush {
+  RemapPush remap;
+  std::int32_t block_count;
+};
 struct GaussPush {
   ImagePush image;
   std::int32_t radius;
@@ -179,7 +183,8 @@ void Frontend::Impl::buildGraph() {
 
   BufferHandle undistorted = gray;
   if (undistort) {
-    BufferHandle table = g.importBuffer("undistort_map", {&map_table});
+    const BufferHandle table = g.importBuffer("undistort_map", {&map_table});
+    const BufferHandle blocks = g.importBuffer("undistort_slow_blocks", {&slow_blocks});
     struct Undistort {
       BufferHandle out;
     };
@@ -188,12 +193,28 @@ void Frontend::Impl::buildGraph() {
                        [&](graph::PassBuilder& b, Undistort& d) {
                          b.read(gray, Access::StorageRead);
                          b.read(table, Access::StorageRead);
+                         b.read(blocks, Access::StorageRead);
                          d.out = b.write(b.createBuffer("undistorted", {pixels}), Access::StorageWrite);
                        },
-                       [this, gray, table, image_push](const Undistort& d, graph::PassContext& ctx) {
+                       [this, gray, table, blocks, image_push](const Undistort& d, graph::PassContext& ctx) {
                          const RemapPush pc{image_push(rects.undistort), map.frac_bits};
-                         dispatchImage(ctx, *remap, {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out)}, &pc,
+                         dispatchImage(ctx, *remap,
+                                       {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out), ctx.buffer(gray)}, &pc,
                                        sizeof(pc), rects.undistort);
+                         if (slow_block_count == 0 || rects.undistort.empty()) return;
+                         ctx.barrierBetweenCommands();  // both dispatches write `out` (disjoint blocks)
+                         const BlocksPush bp{pc, slow_block_count};
+                         VkDescriptorSet set = ctx.descriptors().allocate(remap_blocks->setLayout());
+                         gpu::DescriptorWriter()
+                             .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(gray))
+                             .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
+                             .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.out))
+                             .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(blocks))
+                             .update(ctx.device(), set);
+                         remap_blocks->bind(ctx.cmd());
+                         remap_blocks->bindSet(ctx.cmd(), set);
+                         remap_blocks->pushConstants(ctx.cmd(), bp);
+                         vkCmdDispatch(ctx.cmd(), groups(slow_block_count, 64), 1, 1);
                        })
                       .out;
   }

@@ -1,0 +1,63 @@
+// Shared by undistort.comp (the banded fast path) and undistort_blocks.comp (the
+// per-pixel path for the few 16-pixel blocks whose samples do not fit a band).
+// The remap table holds, per output pixel, the source position + 1 in unsigned fixed
+// point (x in the low 16 bits, y in the high 16), or 0xFFFFFFFF where the source lies
+// outside; its rows are padded to the image stride.
+#ifndef UNDISTORT_COMMON_GLSL
+#define UNDISTORT_COMMON_GLSL
+#include "packed_u8.glsl"
+
+// The including shader declares `pc` first, with rect, width, height, stride and
+// frac_bits.
+
+layout(std430, binding = 0) readonly buffer Src { uint src[]; };
+layout(std430, binding = 1) readonly buffer Map { uvec4 map_table[]; };  // four entries per element
+layout(std430, binding = 2) writeonly buffer Dst { uvec4 dst[]; };
+
+
+// Two horizontally adjacent source pixels (x, x+1) of row y; zero outside the image.
+vec2 pair(int x, int y) {
+  if (y < 0 || y >= pc.height) return vec2(0.0);
+  if (x >= 0 && x + 1 < pc.width) {
+    uint offset = uint(y * pc.stride + x);
+    uint shift = (offset & 3u) * 8u;
+    uint word = src[offset >> 2] >> shift;
+    uint second = shift == 24u ? src[(offset >> 2) + 1u] : (word >> 8);
+    return vec2(float(word & 0xFFu), float(second & 0xFFu));
+  }
+  uint o0 = uint(y * pc.stride + x), o1 = o0 + 1u;
+  float a = (x >= 0 && x < pc.width) ? float(byteOf(src[o0 >> 2], o0 & 3u)) : 0.0;
+  float b = (x + 1 >= 0 && x + 1 < pc.width) ? float(byteOf(src[o1 >> 2], o1 & 3u)) : 0.0;
+  return vec2(a, b);
+}
+
+// Fixed-point source position of a table entry: integer pixel and fraction.
+void decode(uint entry, out int x0, out int y0, out vec2 frac) {
+  uint fx = entry & 0xFFFFu, fy = entry >> 16;
+  x0 = int(fx >> pc.frac_bits) - 1;  // one pixel offset keeps the table unsigned
+  y0 = int(fy >> pc.frac_bits) - 1;
+  uint mask = (1u << pc.frac_bits) - 1u;
+  frac = vec2(float(fx & mask), float(fy & mask)) / float(1 << pc.frac_bits);
+}
+
+uint bilinear(vec2 top, vec2 bottom, vec2 frac) {
+  return uint(mix(mix(top.x, top.y, frac.x), mix(bottom.x, bottom.y, frac.x), frac.y) + 0.5);
+}
+
+uint sampleAt(uint entry) {
+  if (entry == 0xFFFFFFFFu) return 0u;
+  int x0, y0;
+  vec2 frac;
+  decode(entry, x0, y0, frac);
+  return bilinear(pair(x0, y0), pair(x0, y0 + 1), frac);
+}
+
+
+// The band test both shaders (and the host, FrontendImpl) apply to a block: the box
+// (min x, min y, max x, max y) of its samples must span at most three rows and fit
+// 32 columns from a 16-aligned start.
+bool fitsBand(ivec4 box, out int bx) {
+  bx = (max(box.x, 0) >> 4) << 4;
+  return box.w - box.y <= 2 && box.z + 1 < bx + 32;
+}
+#endif
