@@ -9,8 +9,8 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(std430, binding = 0) readonly buffer Magnitude { uint magnitude[]; };  // two 16-bit values per word
-layout(std430, binding = 1) readonly buffer Gradient { uint gradient[]; };
+layout(std430, binding = 0) readonly buffer Magnitude { uvec4 magnitude[]; };  // eight 16-bit values per element
+layout(std430, binding = 1) readonly buffer Gradient { uvec4 gradient[]; };    // four (dx, dy) pairs per element
 layout(std430, binding = 2) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane
 
 layout(push_constant) uniform Params {
@@ -26,27 +26,56 @@ layout(push_constant) uniform Params {
 const int CANNY_SHIFT = 15;
 const int TG22 = 13573;  // round(tan(22.5°) * 2^15), as cv::Canny
 
-// Word j of row y: the magnitudes of pixels x-2+2j and x-1+2j; zero outside the image.
-uint pairAt(int y, int x, int j) {
-  int px = x - 2 + 2 * j;
-  if (y < 0 || y >= pc.height || px < 0 || px >= pc.width) return 0u;
-  uint w = magnitude[uint(y * (pc.stride / 2) + px / 2)];
-  return px + 1 < pc.width ? w : (w & 0xFFFFu);
+// Magnitudes of pixels x .. x+7 of row y (x a multiple of 8); zero outside the image.
+uvec4 mags8(int y, int x) {
+  if (y < 0 || y >= pc.height || x < 0 || x >= pc.width) return uvec4(0u);
+  uvec4 v = magnitude[uint(y * pc.stride + x) >> 3];
+  for (int k = 0; k < 4; ++k) {  // mask pixels past the right edge
+    if (x + 2 * k >= pc.width) v[k] = 0u;
+    else if (x + 2 * k + 1 >= pc.width) v[k] &= 0xFFFFu;
+  }
+  return v;
 }
 
-int lo(uint w) { return int(w & 0xFFFFu); }
-int hi(uint w) { return int(w >> 16); }
+int mag(uvec4 v, int i) { return int(half8(v, i)); }
 
 // One pixel: magnitude m, its row neighbours l/r and the three above and below.
+// Branch-free (no short-circuit operators): CPU implementations execute both sides
+// of divergent branches anyway.
 bool isMaximum(int m, int l, int r, int ul, int u, int ur, int dl, int d, int dr, uint g) {
   int xs = int(g << 16) >> 16, ys = int(g) >> 16;
   int ax = abs(xs), ay = abs(ys) << CANNY_SHIFT;
   int tg22x = ax * TG22;
-  if (ay < tg22x) return m > l && m >= r;
   int tg67x = tg22x + (ax << (CANNY_SHIFT + 1));
-  if (ay > tg67x) return m > u && m >= d;
   bool same_sign = (xs ^ ys) >= 0;  // s = 1 in cv::Canny: up-left against down-right
-  return same_sign ? (m > ul && m > dr) : (m > ur && m > dl);
+  bool along_x = all(bvec2(m > l, m >= r));
+  bool along_y = all(bvec2(m > u, m >= d));
+  bool diagonal = same_sign ? all(bvec2(m > ul, m > dr)) : all(bvec2(m > ur, m > dl));
+  return ay < tg22x ? along_x : (ay > tg67x ? along_y : diagonal);
+}
+
+// Classes of eight pixels from the centre vectors of three rows (p: previous eight
+// pixels, c: these, n: next eight) and their gradients g0 (pixels 0-3), g1 (4-7):
+// strong bits in .x, weak bits in .y.
+uvec2 chunk(uvec4 ap, uvec4 ac, uvec4 an, uvec4 cp, uvec4 cc, uvec4 cn, uvec4 bp, uvec4 bc, uvec4 bn, uvec4 g0,
+            uvec4 g1) {
+  uvec2 bits = uvec2(0u);
+  for (int i = 0; i < 8; ++i) {
+    int m = mag(cc, i);
+    int l = i == 0 ? mag(cp, 7) : mag(cc, i - 1), r = i == 7 ? mag(cn, 0) : mag(cc, i + 1);
+    int ul = i == 0 ? mag(ap, 7) : mag(ac, i - 1), ur = i == 7 ? mag(an, 0) : mag(ac, i + 1);
+    int dl = i == 0 ? mag(bp, 7) : mag(bc, i - 1), dr = i == 7 ? mag(bn, 0) : mag(bc, i + 1);
+    uint g = i < 4 ? g0[i] : g1[i - 4];
+    bool keep = all(bvec2(m > pc.low, isMaximum(m, l, r, ul, mag(ac, i), ur, dl, mag(bc, i), dr, g)));
+    bits |= keep ? (m > pc.high ? uvec2(1u << i, 0u) : uvec2(0u, 1u << i)) : uvec2(0u);
+  }
+  return bits;
+}
+
+bool anyAbove(uvec4 v) {
+  bool any = false;
+  for (int k = 0; k < 4; ++k) any = any || int(v[k] & 0xFFFFu) > pc.low || int(v[k] >> 16) > pc.low;
+  return any;
 }
 
 void main() {
@@ -55,41 +84,24 @@ void main() {
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint out_index = uint(y * pc.plane_words + x / 32);
   uint plane = uint(pc.plane_words * pc.height);
-  bool any_candidate = false;
-  for (int j = 1; j <= 16; ++j) {
-    uint w = pairAt(y, x, j);
-    any_candidate = any_candidate || lo(w) > pc.low || hi(w) > pc.low;
-  }
-  if (!any_candidate) {  // nothing above the low threshold: the common case
+  // Centre row, pixels x-8 .. x+39 in six vectors.
+  uvec4 c0 = mags8(y, x - 8), c1 = mags8(y, x), c2 = mags8(y, x + 8), c3 = mags8(y, x + 16), c4 = mags8(y, x + 24),
+        c5 = mags8(y, x + 32);
+  if (!(anyAbove(c1) || anyAbove(c2) || anyAbove(c3) || anyAbove(c4))) {  // the common case
     planes[out_index] = 0u;
     planes[plane + out_index] = 0u;
     return;
   }
-  // Slide a window of three words per row along the 32 pixels, two pixels a step.
-  uint a0 = pairAt(y - 1, x, 0), a1 = pairAt(y - 1, x, 1);
-  uint c0 = pairAt(y, x, 0), c1 = pairAt(y, x, 1);
-  uint b0 = pairAt(y + 1, x, 0), b1 = pairAt(y + 1, x, 1);
-  uint strong = 0u, weak = 0u;
-  uint grad_row = uint(y * pc.stride + x);
-  for (int j = 1; j <= 16; ++j) {
-    uint a2 = pairAt(y - 1, x, j + 1), c2 = pairAt(y, x, j + 1), b2 = pairAt(y + 1, x, j + 1);
-    int i = 2 * j - 2;  // bit of the low pixel of word j
-    int m = lo(c1);
-    if (m > pc.low && isMaximum(m, hi(c0), hi(c1), hi(a0), lo(a1), hi(a1), hi(b0), lo(b1), hi(b1),
-                                gradient[grad_row + uint(i)])) {
-      if (m > pc.high) strong |= 1u << i;
-      else weak |= 1u << i;
-    }
-    m = hi(c1);
-    if (m > pc.low && isMaximum(m, lo(c1), lo(c2), lo(a1), hi(a1), lo(a2), lo(b1), hi(b1), lo(b2),
-                                gradient[grad_row + uint(i + 1)])) {
-      if (m > pc.high) strong |= 2u << i;
-      else weak |= 2u << i;
-    }
-    a0 = a1; a1 = a2;
-    c0 = c1; c1 = c2;
-    b0 = b1; b1 = b2;
-  }
-  planes[out_index] = strong;
-  planes[plane + out_index] = weak;
+  uvec4 a0 = mags8(y - 1, x - 8), a1 = mags8(y - 1, x), a2 = mags8(y - 1, x + 8), a3 = mags8(y - 1, x + 16),
+        a4 = mags8(y - 1, x + 24), a5 = mags8(y - 1, x + 32);
+  uvec4 b0 = mags8(y + 1, x - 8), b1 = mags8(y + 1, x), b2 = mags8(y + 1, x + 8), b3 = mags8(y + 1, x + 16),
+        b4 = mags8(y + 1, x + 24), b5 = mags8(y + 1, x + 32);
+  uint g = uint(y * pc.stride + x) >> 2;
+  uvec2 bits0 = chunk(a0, a1, a2, c0, c1, c2, b0, b1, b2, gradient[g], gradient[g + 1u]);
+  uvec2 bits1 = chunk(a1, a2, a3, c1, c2, c3, b1, b2, b3, gradient[g + 2u], gradient[g + 3u]);
+  uvec2 bits2 = chunk(a2, a3, a4, c2, c3, c4, b2, b3, b4, gradient[g + 4u], gradient[g + 5u]);
+  uvec2 bits3 = chunk(a3, a4, a5, c3, c4, c5, b3, b4, b5, gradient[g + 6u], gradient[g + 7u]);
+  uvec2 bits = bits0 | (bits1 << 8) | (bits2 << 16) | (bits3 << 24);
+  planes[out_index] = bits.x;
+  planes[plane + out_index] = bits.y;
 }
