@@ -162,6 +162,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
       cfg.camera = cam;
       cfg.outputs = image::kOutputEdges;
       cfg.frames_in_flight = 1;
+      cfg.hysteresis_rounds = o.hysteresis_rounds;
       image::Frontend fe(ctx, cfg);
       fe.setCanny({o.sigma, o.low, o.high});
       std::map<std::string, std::vector<double>> pass_times;

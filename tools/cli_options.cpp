@@ -32,6 +32,8 @@ void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
   app.add_option("--sigma", o.sigma, "Gaussian sigma")->capture_default_str();
   app.add_option("--low", o.low, "Canny low threshold")->capture_default_str();
   app.add_option("--high", o.high, "Canny high threshold")->capture_default_str();
+  app.add_option("--hysteresis-rounds", o.hysteresis_rounds, "upper bound on hysteresis sweep rounds")
+      ->capture_default_str();
   app.add_option("--cv-threads", o.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str();
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
   app.add_option("--json", o.json_path, "where to write the JSON results")->capture_default_str();
