@@ -268,13 +268,8 @@ struct Pipelines {
 
 void run(const PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
          std::uint32_t count, std::uint32_t value) {
-  VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
-  gpu::DescriptorWriter w;
-  std::uint32_t i = 0;
-  for (VkBuffer b : buffers) w.buffer(i++, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b);
-  w.update(ctx.device(), set);
   pipe.bind(ctx.cmd());
-  pipe.bindSet(ctx.cmd(), set);
+  pipe.bindSet(ctx.cmd(), gpu::storageBufferSet(ctx.device(), ctx.descriptors(), pipe.setLayout(), buffers));
   const std::uint32_t push[2] = {count, value};
   pipe.pushConstants(ctx.cmd(), push, sizeof(push));
   vkCmdDispatch(ctx.cmd(), (count + 63) / 64, 1, 1);
@@ -360,4 +355,47 @@ GPU_TEST_CASE("frame graph executes with aliased memory, host passes and frames 
   CHECK(t.passes[0].name == "fill_a");
   CHECK(t.wall_ms > 0);
   CHECK(g.dot().find("aliases") != std::string::npos);
+}
+
+GPU_TEST_CASE("frame graph keeps several frames in flight without mixing their resources", "[graph]") {
+  constexpr std::uint32_t kCount = 1 << 16;
+  constexpr VkDeviceSize kBytes = kCount * 4;
+  Pipelines pipes;
+  std::vector<gpu::Buffer> results;
+  for (int i = 0; i < 3; ++i)
+    results.emplace_back(test::context(), kBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::HostReadback);
+  FrameGraph g(test::context(), 3);
+  const BufferHandle result =
+      g.importBuffer("result", {&results[0], &results[1], &results[2]}, {true, VK_IMAGE_LAYOUT_GENERAL});
+  std::uint32_t frame_value = 0;
+  BufferHandle a = g.addPass<Out>(
+                        "fill", PassKind::Compute,
+                        [&](PassBuilder& b, Out& d) { d.out = b.write(b.createBuffer("a", {kBytes}), Access::StorageWrite); },
+                        [&](const Out& d, PassContext& ctx) { run(ctx, pipes.fill, {ctx.buffer(d.out)}, kCount, frame_value); })
+                       .out;
+  g.addPass<Out>(
+      "copy_out", PassKind::Transfer,
+      [&](PassBuilder& b, Out& d) {
+        b.read(a, Access::TransferRead);
+        d.out = b.write(result, Access::TransferWrite);
+      },
+      [&, a](const Out& d, PassContext& ctx) {
+        const VkBufferCopy region{0, 0, kBytes};
+        vkCmdCopyBuffer(ctx.cmd(), ctx.buffer(a), ctx.buffer(d.out), 1, &region);
+      });
+  g.compile();
+  // Three frames submitted back to back, each with its own transient memory.
+  for (std::uint32_t frame = 0; frame < 3; ++frame) {
+    frame_value = 100000 * (frame + 1);
+    CHECK(g.beginFrame() == frame);
+    g.execute();
+  }
+  g.waitAll();
+  for (std::uint32_t slot = 0; slot < 3; ++slot) {
+    std::vector<std::uint32_t> out(kCount);
+    std::memcpy(out.data(), results[slot].mapped(), kBytes);
+    bool all = true;
+    for (std::uint32_t i = 0; i < kCount; ++i) all &= out[i] == 100000 * (slot + 1) + i;
+    CHECK(all);
+  }
 }

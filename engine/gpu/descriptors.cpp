@@ -80,4 +80,14 @@ void DescriptorWriter::update(VkDevice device, VkDescriptorSet set) {
   vkUpdateDescriptorSets(device, static_cast<std::uint32_t>(writes.size()), writes.data(), 0, nullptr);
 }
 
+VkDescriptorSet storageBufferSet(VkDevice device, DescriptorAllocator& allocator, VkDescriptorSetLayout layout,
+                                 std::initializer_list<VkBuffer> buffers) {
+  VkDescriptorSet set = allocator.allocate(layout);
+  DescriptorWriter writer;
+  std::uint32_t binding = 0;
+  for (VkBuffer b : buffers) writer.buffer(binding++, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b);
+  writer.update(device, set);
+  return set;
+}
+
 }  // namespace sensable::gpu

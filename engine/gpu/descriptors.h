@@ -4,6 +4,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 namespace sensable::gpu {
@@ -48,5 +49,10 @@ class DescriptorWriter {
   };
   std::vector<Entry> entries_;
 };
+
+// A set for `layout` whose bindings 0..n-1 are the whole of `buffers`, as storage
+// buffers: the shape of every front-end pass.
+VkDescriptorSet storageBufferSet(VkDevice device, DescriptorAllocator& allocator, VkDescriptorSetLayout layout,
+                                 std::initializer_list<VkBuffer> buffers);
 
 }  // namespace sensable::gpu

@@ -129,6 +129,8 @@ class FrameGraph {
   void execute();
   // Waits for the most recently submitted frame and collects its timings.
   void wait();
+  // Waits for every frame in flight.
+  void waitAll();
   // Timings of the most recently completed frame.
   const FrameTimings& timings() const { return last_timings_; }
 

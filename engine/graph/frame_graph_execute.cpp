@@ -206,6 +206,11 @@ void FrameGraph::wait() {
   if (impl_->last_submitted >= 0) collect(static_cast<std::uint32_t>(impl_->last_submitted));
 }
 
+void FrameGraph::waitAll() {
+  // Oldest first, so timings() ends with the most recent frame.
+  for (std::uint32_t i = 0; i < frames_in_flight_; ++i) collect((impl_->next_slot + i) % frames_in_flight_);
+}
+
 VkDevice PassContext::device() const { return graph_.context_.device(); }
 
 VkBuffer PassContext::buffer(BufferHandle h) const { return graph_.impl_->slots[slot_].buffers.at(h.index); }

@@ -71,16 +71,16 @@ std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((
 // Rows per invocation of sobel (its ROWS constant).
 constexpr int kSobelRows = 4;
 
+// Binds `pipe` with `buffers` as its storage buffers 0..n-1.
+void bindBuffers(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers) {
+  pipe.bind(ctx.cmd());
+  pipe.bindSet(ctx.cmd(), gpu::storageBufferSet(ctx.device(), ctx.descriptors(), pipe.setLayout(), buffers));
+}
+
 void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
                    const void* push, std::uint32_t push_bytes, const Rect& rect, int rows_per_invocation = 1) {
   if (rect.empty()) return;
-  VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
-  gpu::DescriptorWriter writer;
-  std::uint32_t binding = 0;
-  for (VkBuffer b : buffers) writer.buffer(binding++, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, b);
-  writer.update(ctx.device(), set);
-  pipe.bind(ctx.cmd());
-  pipe.bindSet(ctx.cmd(), set);
+  bindBuffers(ctx, pipe, buffers);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
   // Sixteen pixels per invocation; groups of 64 x 4 invocations, or 64 x 1 when each
   // invocation covers several rows.
@@ -204,15 +204,8 @@ void Frontend::Impl::buildGraph() {
                          if (slow_block_count == 0 || rects.undistort.empty()) return;
                          ctx.barrierBetweenCommands();  // both dispatches write `out` (disjoint blocks)
                          const BlocksPush bp{pc, slow_block_count};
-                         VkDescriptorSet set = ctx.descriptors().allocate(remap_blocks->setLayout());
-                         gpu::DescriptorWriter()
-                             .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(gray))
-                             .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
-                             .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.out))
-                             .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(blocks))
-                             .update(ctx.device(), set);
-                         remap_blocks->bind(ctx.cmd());
-                         remap_blocks->bindSet(ctx.cmd(), set);
+                         bindBuffers(ctx, *remap_blocks,
+                                     {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out), ctx.buffer(blocks)});
                          remap_blocks->pushConstants(ctx.cmd(), bp);
                          vkCmdDispatch(ctx.cmd(), groups(slow_block_count, 64), 1, 1);
                        })
@@ -291,14 +284,7 @@ void Frontend::Impl::buildGraph() {
              if (r.empty()) return;
              const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
                               static_cast<std::int32_t>(std::floor(params.high))};
-             VkDescriptorSet set = ctx.descriptors().allocate(nms->setLayout());
-             gpu::DescriptorWriter()
-                 .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(magnitude))
-                 .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(gradient))
-                 .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.out))
-                 .update(ctx.device(), set);
-             nms->bind(ctx.cmd());
-             nms->bindSet(ctx.cmd(), set);
+             bindBuffers(ctx, *nms, {ctx.buffer(magnitude), ctx.buffer(gradient), ctx.buffer(d.out)});
              nms->pushConstants(ctx.cmd(), pc);
              vkCmdDispatch(ctx.cmd(), groups((r.x1 - r.x0) / 32, 8), groups(r.y1 - r.y0, 8), 1);
            })
@@ -327,13 +313,10 @@ void Frontend::Impl::buildGraph() {
                    ctx.barrierBetweenCommands();
                    const std::uint32_t column_groups = groups((r.x1 - r.x0) / 32, 8);
                    const std::uint32_t row_groups = groups(r.y1 - r.y0, 8);
-                   VkDescriptorSet sweep_set = ctx.descriptors().allocate(sweeps[0]->setLayout());
-                   gpu::DescriptorWriter()
-                       .buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.classes))
-                       .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, state)
-                       .update(ctx.device(), sweep_set);
-                   VkDescriptorSet gate_set = ctx.descriptors().allocate(gate->setLayout());
-                   gpu::DescriptorWriter().buffer(0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, state).update(ctx.device(), gate_set);
+                   const VkDescriptorSet sweep_set = gpu::storageBufferSet(
+                       ctx.device(), ctx.descriptors(), sweeps[0]->setLayout(), {ctx.buffer(d.classes), state});
+                   const VkDescriptorSet gate_set =
+                       gpu::storageBufferSet(ctx.device(), ctx.descriptors(), gate->setLayout(), {state});
                    for (int round = 0; round < rounds; ++round) {
                      if (round > 0) {
                        const GatePush gp{round, rounds, column_groups, row_groups};
