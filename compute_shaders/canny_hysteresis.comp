@@ -3,7 +3,8 @@
 // per word), in place: a weak pixel becomes strong when one of its eight neighbours
 // is strong. Each invocation walks one column of words (down or up) or one row
 // (right or left) sequentially, so a chain is followed arbitrarily far in one sweep
-// along its direction, and within a word a fill spreads along runs of weak pixels.
+// along its direction, and within a word a carry trick fills whole runs of weak
+// pixels at once.
 // Rounds of four sweeps repeat only while something changed (canny_hysteresis_gate).
 // Words outside the rectangle read as zero, so connectivity stays inside it.
 layout(local_size_x = 8) in;
@@ -12,6 +13,7 @@ layout(constant_id = 0) const int DIRECTION = 0;  // 0 down, 1 up, 2 right, 3 le
 
 layout(std430, binding = 0) coherent buffer Planes { uint planes[]; };  // strong, then weak
 layout(std430, binding = 1) buffer State { uint state[]; };  // state[round] = something changed
+layout(std430, binding = 2) coherent buffer Planes16 { uvec4 planes16[]; };  // the planes, four words at a time
 
 layout(push_constant) uniform Params {
   ivec4 rect;  // in words: wx0, y0, wx1, y1
@@ -28,6 +30,16 @@ uint strongAt(int wx, int y) {
 // Strong bits spread to the horizontally adjacent pixels, across word boundaries.
 uint spread(uint left, uint mid, uint right) { return mid | (mid << 1) | (mid >> 1) | (left >> 31) | (right << 31); }
 
+// Every bit of `allowed` in a run of set bits that holds a bit of `seeds` (seeds are
+// a subset of allowed): adding the seeds makes a carry ripple up through each seeded
+// run, which the xor exposes; bit reversal does the same downwards. No loop, so no
+// divergent iteration counts.
+uint fillUp(uint allowed, uint seeds) { return allowed & (((allowed + seeds) ^ allowed) | seeds); }
+uint fillRuns(uint allowed, uint seeds) {
+  uint down = bitfieldReverse(fillUp(bitfieldReverse(allowed), bitfieldReverse(seeds)));
+  return fillUp(allowed, seeds) | down;
+}
+
 void visit(int wx, int y) {
   uint index = uint(y * pc.plane_words + wx);
   uint weak = planes[uint(pc.plane_words * pc.height) + index];
@@ -38,14 +50,61 @@ void visit(int wx, int y) {
   uint reach = spread(strongAt(wx - 1, y - 1), strongAt(wx, y - 1), strongAt(wx + 1, y - 1)) |
                spread(strongAt(wx - 1, y), strong, strongAt(wx + 1, y)) |
                spread(strongAt(wx - 1, y + 1), strongAt(wx, y + 1), strongAt(wx + 1, y + 1));
-  uint grown = strong | (weak & reach);
+  uint grown = fillRuns(weak | strong, strong | (weak & reach));
   if (grown == strong) return;
-  for (uint previous = 0u; previous != grown;) {  // fill along runs of weak pixels
-    previous = grown;
-    grown |= weak & ((grown << 1) | (grown >> 1));
-  }
   planes[index] = grown;
   state[pc.round_index] = 1u;
+}
+
+// One word of the sweep: its strong and weak bits, and the strong words around it
+// (left, centre, right of the rows above and below; left and right in its own row).
+uint grow(uint s, uint w, uint al, uint a, uint ar, uint sl, uint sr, uint bl, uint b, uint br) {
+  uint reach = spread(al, a, ar) | spread(sl, s, sr) | spread(bl, b, br);
+  return fillRuns(w | s, s | (w & ~s & reach));
+}
+
+// Four words (chunk c) of row y from plane `offset`, zero outside the rectangle.
+uvec4 chunkAt(int c, int y, uint offset) {
+  if (y < pc.rect.y || y >= pc.rect.w || 4 * c + 3 < pc.rect.x || 4 * c >= pc.rect.z) return uvec4(0u);
+  uvec4 v = planes16[(offset + uint(y * pc.plane_words + 4 * c)) >> 2];
+  for (int k = 0; k < 4; ++k)
+    if (4 * c + k < pc.rect.x || 4 * c + k >= pc.rect.z) v[k] = 0u;
+  return v;
+}
+
+// Horizontal sweep of row y, four words per step with the neighbours in registers.
+void sweepRow(int y, bool rightwards) {
+  uint weak_plane = uint(pc.plane_words * pc.height);
+  int first = pc.rect.x >> 2, last = (pc.rect.z - 1) >> 2;
+  int step = rightwards ? 1 : -1;
+  int c = rightwards ? first : last;
+  uvec4 s = chunkAt(c, y, 0u), w = chunkAt(c, y, weak_plane), a = chunkAt(c, y - 1, 0u), b = chunkAt(c, y + 1, 0u);
+  uint behind_s = 0u, behind_a = 0u, behind_b = 0u;  // the word just before the chunk, in sweep order
+  bool changed = false;
+  for (int n = 0; n <= last - first; ++n, c += step) {
+    uvec4 s2 = chunkAt(c + step, y, 0u), w2 = chunkAt(c + step, y, weak_plane);
+    uvec4 a2 = chunkAt(c + step, y - 1, 0u), b2 = chunkAt(c + step, y + 1, 0u);
+    uvec4 g;
+    if (rightwards) {
+      g.x = grow(s.x, w.x, behind_a, a.x, a.y, behind_s, s.y, behind_b, b.x, b.y);
+      g.y = grow(s.y, w.y, a.x, a.y, a.z, g.x, s.z, b.x, b.y, b.z);
+      g.z = grow(s.z, w.z, a.y, a.z, a.w, g.y, s.w, b.y, b.z, b.w);
+      g.w = grow(s.w, w.w, a.z, a.w, a2.x, g.z, s2.x, b.z, b.w, b2.x);
+      behind_s = g.w, behind_a = a.w, behind_b = b.w;
+    } else {
+      g.w = grow(s.w, w.w, a.z, a.w, behind_a, s.z, behind_s, b.z, b.w, behind_b);
+      g.z = grow(s.z, w.z, a.y, a.z, a.w, s.y, g.w, b.y, b.z, b.w);
+      g.y = grow(s.y, w.y, a.x, a.y, a.z, s.x, g.z, b.x, b.y, b.z);
+      g.x = grow(s.x, w.x, a2.w, a.x, a.y, s2.w, g.y, b2.w, b.x, b.y);
+      behind_s = g.x, behind_a = a.x, behind_b = b.x;
+    }
+    if (g != s) {
+      planes16[uint(y * pc.plane_words + 4 * c) >> 2] = g;
+      changed = true;
+    }
+    s = s2, w = w2, a = a2, b = b2;
+  }
+  if (changed) state[pc.round_index] = 1u;
 }
 
 void main() {
@@ -57,6 +116,6 @@ void main() {
   } else {
     int y = pc.rect.y + lane;
     if (y >= pc.rect.w) return;
-    for (int i = pc.rect.x; i < pc.rect.z; ++i) visit(DIRECTION == 2 ? i : pc.rect.z - 1 - (i - pc.rect.x), y);
+    sweepRow(y, DIRECTION == 2);
   }
 }

@@ -83,7 +83,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
     undistort = config.camera->hasDistortion();
   }
   stride = (config.width + 15) / 16 * 16;
-  plane_words = (config.width + 31) / 32;
+  plane_words = ((config.width + 31) / 32 + 3) / 4 * 4;  // padded so sweeps can load four words at once
   // Inputs are read in words and 16-byte vectors, up to 64 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
     inputs.emplace_back(context, frame_bytes + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
@@ -129,7 +129,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   sobel = makePipeline(context, "sobel_comp", 4, kImagePush);
   nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
-  for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 2, 28, {{0, d}});
+  for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 3, 28, {{0, d}});
   edges = makePipeline(context, "canny_edges_comp", 2, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();

@@ -34,7 +34,7 @@ struct Frontend::Impl {
   gpu::Context& context;
   FrontendConfig config;
   int stride = 0;  // bytes per row of 8-bit images (width rounded up to a word)
-  int plane_words = 0;  // words per row of the Canny bit planes (32 pixels per word)
+  int plane_words = 0;  // words per row of the Canny bit planes (32 pixels per word, padded to 4 words)
   std::vector<std::uint8_t> classes_host;  // kOutputClasses unpacked from the bit planes
   bool undistort = false;
   UndistortMap map;

@@ -314,7 +314,7 @@ void Frontend::Impl::buildGraph() {
                    const std::uint32_t column_groups = groups((r.x1 - r.x0) / 32, 8);
                    const std::uint32_t row_groups = groups(r.y1 - r.y0, 8);
                    const VkDescriptorSet sweep_set = gpu::storageBufferSet(
-                       ctx.device(), ctx.descriptors(), sweeps[0]->setLayout(), {ctx.buffer(d.classes), state});
+                       ctx.device(), ctx.descriptors(), sweeps[0]->setLayout(), {ctx.buffer(d.classes), state, ctx.buffer(d.classes)});
                    const VkDescriptorSet gate_set =
                        gpu::storageBufferSet(ctx.device(), ctx.descriptors(), gate->setLayout(), {state});
                    for (int round = 0; round < rounds; ++round) {
