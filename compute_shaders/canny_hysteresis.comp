@@ -1,8 +1,8 @@
 #version 460
 // Canny hysteresis as directional sweeps over the strong/weak bit planes (32 pixels
 // per word), in place: a weak pixel becomes strong when one of its eight neighbours
-// is strong. Each invocation walks one column of words (down or up) or one row
-// (right or left) sequentially, so a chain is followed arbitrarily far in one sweep
+// is strong. Each invocation walks a column of four-word chunks (down or up) or one
+// row (right or left) sequentially, so a chain is followed arbitrarily far in one sweep
 // along its direction, and within a word a carry trick fills whole runs of weak
 // pixels at once.
 // Rounds of four sweeps repeat only while something changed (canny_hysteresis_gate).
@@ -38,22 +38,6 @@ uint fillUp(uint allowed, uint seeds) { return allowed & (((allowed + seeds) ^ a
 uint fillRuns(uint allowed, uint seeds) {
   uint down = bitfieldReverse(fillUp(bitfieldReverse(allowed), bitfieldReverse(seeds)));
   return fillUp(allowed, seeds) | down;
-}
-
-void visit(int wx, int y) {
-  uint index = uint(y * pc.plane_words + wx);
-  uint weak = planes[uint(pc.plane_words * pc.height) + index];
-  if (weak == 0u) return;
-  uint strong = planes[index];
-  weak &= ~strong;
-  if (weak == 0u) return;
-  uint reach = spread(strongAt(wx - 1, y - 1), strongAt(wx, y - 1), strongAt(wx + 1, y - 1)) |
-               spread(strongAt(wx - 1, y), strong, strongAt(wx + 1, y)) |
-               spread(strongAt(wx - 1, y + 1), strongAt(wx, y + 1), strongAt(wx + 1, y + 1));
-  uint grown = fillRuns(weak | strong, strong | (weak & reach));
-  if (grown == strong) return;
-  planes[index] = grown;
-  state[pc.round_index] = 1u;
 }
 
 // One word of the sweep: its strong and weak bits, and the strong words around it
@@ -107,12 +91,43 @@ void sweepRow(int y, bool rightwards) {
   if (changed) state[pc.round_index] = 1u;
 }
 
+// Vertical sweep of the four-word column chunk c: the row just grown stays in
+// registers as the next row's "above" (or "below" going up).
+void sweepColumn(int c, bool downwards) {
+  uint weak_plane = uint(pc.plane_words * pc.height);
+  int step = downwards ? 1 : -1;
+  int y = downwards ? pc.rect.y : pc.rect.w - 1;
+  int left = 4 * c - 1, right = 4 * c + 4;
+  uvec4 behind = chunkAt(c, y - step, 0u);  // the row the sweep came from
+  bool changed = false;
+  for (int n = 0; n < pc.rect.w - pc.rect.y; ++n, y += step) {
+    uvec4 s = chunkAt(c, y, 0u), w = chunkAt(c, y, weak_plane), ahead = chunkAt(c, y + step, 0u);
+    uint bl = strongAt(left, y - step), br = strongAt(right, y - step);
+    uint sl = strongAt(left, y), sr = strongAt(right, y);
+    uint al = strongAt(left, y + step), ar = strongAt(right, y + step);
+    uvec4 g;  // left to right, then right to left within the chunk
+    g.x = grow(s.x, w.x, bl, behind.x, behind.y, sl, s.y, al, ahead.x, ahead.y);
+    g.y = grow(s.y, w.y, behind.x, behind.y, behind.z, g.x, s.z, ahead.x, ahead.y, ahead.z);
+    g.z = grow(s.z, w.z, behind.y, behind.z, behind.w, g.y, s.w, ahead.y, ahead.z, ahead.w);
+    g.w = grow(s.w, w.w, behind.z, behind.w, br, g.z, sr, ahead.z, ahead.w, ar);
+    g.z = grow(g.z, w.z, behind.y, behind.z, behind.w, g.y, g.w, ahead.y, ahead.z, ahead.w);
+    g.y = grow(g.y, w.y, behind.x, behind.y, behind.z, g.x, g.z, ahead.x, ahead.y, ahead.z);
+    g.x = grow(g.x, w.x, bl, behind.x, behind.y, sl, g.y, al, ahead.x, ahead.y);
+    if (g != s) {
+      planes16[uint(y * pc.plane_words + 4 * c) >> 2] = g;
+      changed = true;
+    }
+    behind = g;
+  }
+  if (changed) state[pc.round_index] = 1u;
+}
+
 void main() {
   int lane = int(gl_GlobalInvocationID.x);
   if (DIRECTION <= 1) {
-    int wx = pc.rect.x + lane;
-    if (wx >= pc.rect.z) return;
-    for (int i = pc.rect.y; i < pc.rect.w; ++i) visit(wx, DIRECTION == 0 ? i : pc.rect.w - 1 - (i - pc.rect.y));
+    int c = (pc.rect.x >> 2) + lane;
+    if (4 * c >= pc.rect.z) return;
+    sweepColumn(c, DIRECTION == 0);
   } else {
     int y = pc.rect.y + lane;
     if (y >= pc.rect.w) return;

@@ -311,7 +311,8 @@ void Frontend::Impl::buildGraph() {
                    const VkBuffer state = ctx.buffer(d.state);
                    vkCmdFillBuffer(cmd, state, 0, VK_WHOLE_SIZE, 0);
                    ctx.barrierBetweenCommands();
-                   const std::uint32_t column_groups = groups((r.x1 - r.x0) / 32, 8);
+                   // Vertical sweeps: one invocation per column of four plane words.
+                   const std::uint32_t column_groups = groups(((r.x1 / 32 + 3) / 4) - (r.x0 / 32) / 4, 8);
                    const std::uint32_t row_groups = groups(r.y1 - r.y0, 8);
                    const VkDescriptorSet sweep_set = gpu::storageBufferSet(
                        ctx.device(), ctx.descriptors(), sweeps[0]->setLayout(), {ctx.buffer(d.classes), state, ctx.buffer(d.classes)});
