@@ -182,6 +182,12 @@ int runFrontendBench(const FrontendBenchOptions& o) {
           gpu_edges = cv::Mat(h, w, CV_8U, const_cast<std::uint8_t*>(out.edges.data), out.edges.stride).clone();
       }
 
+      if (!o.dot_path.empty()) {
+        std::ofstream dot(o.dot_path);
+        if (!dot) throw InputError(o.dot_path, "--dot", "cannot be written");
+        dot << fe.graphDot();
+      }
+
       CaseResult r;
       r.scene = scene;
       r.width = w;

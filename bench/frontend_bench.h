@@ -15,6 +15,7 @@ struct FrontendBenchOptions {
   int cv_threads = 0;              // 0: all cores (cv::setNumThreads default)
   std::string device;              // Vulkan device override
   std::string json_path = "frontend_bench.json";
+  std::string dot_path;            // when set, the compiled frame graph (last case) as Graphviz
   std::string cube_dir = "/usr/share/visp-images-data/ViSP-images/mbt/cube";
 };
 

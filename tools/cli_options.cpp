@@ -37,6 +37,7 @@ void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
   app.add_option("--cv-threads", o.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str();
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
   app.add_option("--json", o.json_path, "where to write the JSON results")->capture_default_str();
+  app.add_option("--dot", o.dot_path, "write the front end's compiled frame graph as Graphviz DOT");
   app.add_option("--cube-dir", o.cube_dir, "visp-images-data mbt/cube directory")->capture_default_str();
 }
 
