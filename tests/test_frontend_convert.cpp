@@ -134,3 +134,20 @@ GPU_TEST_CASE("widths that are not a multiple of four convert correctly", "[fron
   const auto got = convert(PixelFormat::BGR8, bytesOf(bgr), 322, 50);
   CHECK(maxDiff(got.gray, gray) <= 1);
 }
+
+GPU_TEST_CASE("a luma plane with padded-row layout is used in place as the gray image", "[frontend][yuv]") {
+  const cv::Mat bgr = test::texturedImage(kW, kH, 17);
+  cv::Mat i420, gray;
+  cv::cvtColor(bgr, i420, cv::COLOR_BGR2YUV_I420);
+  cv::cvtColor(i420, gray, cv::COLOR_YUV2GRAY_I420);
+  image::FrontendConfig cfg;
+  cfg.width = kW;
+  cfg.height = kH;
+  cfg.format = PixelFormat::I420;
+  cfg.outputs = image::kOutputGray | image::kOutputEdges;  // no RGBA: no conversion pass
+  cfg.frames_in_flight = 1;
+  image::Frontend fe(test::context(), cfg);
+  const auto out = fe.process(bytesOf(i420));
+  CHECK(fe.graphDot().find("yuv_convert") == std::string::npos);
+  CHECK(maxDiff(test::toMat(out.gray, CV_8UC1), gray) == 0);
+}

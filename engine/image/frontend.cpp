@@ -86,7 +86,8 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   plane_words = ((config.width + 31) / 32 + 3) / 4 * 4;  // padded so sweeps can load four words at once
   // Inputs are read in words and 16-byte vectors, up to 64 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
-    inputs.emplace_back(context, frame_bytes + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
+    inputs.emplace_back(context, frame_bytes + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                        gpu::MemoryUsage::HostUpload);
   if (undistort) {
     map = buildUndistortMap(*config.camera);
     // Rows padded to the stride so the shader loads four entries at a time.

@@ -159,20 +159,26 @@ void Frontend::Impl::buildGraph() {
   struct Convert {
     BufferHandle gray, rgba;
   };
-  const Convert& conv = g.addPass<Convert>(
-      "yuv_convert", PassKind::Compute,
-      [&](graph::PassBuilder& b, Convert& d) {
-        b.read(input, Access::StorageRead);
-        d.gray = b.write(b.createBuffer("gray", {pixels}), Access::StorageWrite);
-        // Without an RGBA output the binding still needs a buffer: the gray one serves.
-        if (want_rgba) d.rgba = b.write(b.createBuffer("rgba", {pixels * 4}), Access::StorageWrite);
-      },
-      [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
-        const ImagePush pc = image_push(rects.convert);
-        dispatchImage(ctx, *convert,
-                      {ctx.buffer(input), ctx.buffer(d.gray), ctx.buffer(want_rgba ? d.rgba : d.gray), ctx.buffer(input)},
-                      &pc, sizeof(pc), rects.convert);
-      });
+  // Gray from a luma plane that already has the padded row layout is the frame itself.
+  const bool luma_is_gray = !want_rgba && config.width == stride &&
+                            (config.format == PixelFormat::Gray8 || config.format == PixelFormat::I420 ||
+                             config.format == PixelFormat::NV12);
+  Convert conv{input, {}};
+  if (!luma_is_gray)
+    conv = g.addPass<Convert>(
+        "yuv_convert", PassKind::Compute,
+        [&](graph::PassBuilder& b, Convert& d) {
+          b.read(input, Access::StorageRead);
+          d.gray = b.write(b.createBuffer("gray", {pixels}), Access::StorageWrite);
+          // Without an RGBA output the binding still needs a buffer: the gray one serves.
+          if (want_rgba) d.rgba = b.write(b.createBuffer("rgba", {pixels * 4}), Access::StorageWrite);
+        },
+        [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
+          const ImagePush pc = image_push(rects.convert);
+          dispatchImage(ctx, *convert,
+                        {ctx.buffer(input), ctx.buffer(d.gray), ctx.buffer(want_rgba ? d.rgba : d.gray), ctx.buffer(input)},
+                        &pc, sizeof(pc), rects.convert);
+        });
   BufferHandle gray = conv.gray;
   g.blackboard().put("gray", gray);
   read_back(kOutputGray, gray, "gray");
