@@ -1,6 +1,6 @@
-// Helpers for 8-bit images stored four pixels per 32-bit word (little-endian bytes),
-// the layout every front-end pass uses: one invocation handles one word, so loads
-// and stores are word-sized, which matters on CPU implementations such as lavapipe.
+// Helpers for 8-bit images stored four pixels per 32-bit word (little-endian bytes)
+// and sixteen per uvec4, the layout of every front-end pass: wide loads and stores
+// matter on CPU implementations such as lavapipe.
 #ifndef PACKED_U8_GLSL
 #define PACKED_U8_GLSL
 
@@ -22,10 +22,6 @@ int reflect101(int i, int n) {
   return i;
 }
 
-#endif
-
-#ifndef PACKED_U8_WIDE
-#define PACKED_U8_WIDE
 // Sixteen 8-bit pixels in a uvec4, the unit the front-end passes load and store.
 uint byte16(uvec4 v, int i) { return (v[i >> 2] >> (8 * (i & 3))) & 0xFFu; }
 // Eight 16-bit values in a uvec4.

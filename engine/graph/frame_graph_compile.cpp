@@ -82,7 +82,6 @@ void FrameGraph::compile() {
     plan_.culled[p] = false;
     for (auto d : g.passes[p].depends_on) stack.push_back(d);
   }
-  // A kept pass that writes after a culled pass's reads still needs no ordering with it.
 
   // 2. Topological order of the kept passes (Kahn), declaration order breaking ties.
   std::vector<std::uint32_t> indegree(pass_count, 0);
@@ -90,7 +89,7 @@ void FrameGraph::compile() {
   for (std::uint32_t p = 0; p < pass_count; ++p) {
     if (plan_.culled[p]) continue;
     for (auto d : g.passes[p].depends_on) {
-      if (plan_.culled[d]) continue;
+      if (plan_.culled[d]) continue;  // e.g. a culled reader of an older version: no ordering needed
       ++indegree[p];
       dependents[d].push_back(p);
     }
