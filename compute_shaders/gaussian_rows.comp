@@ -1,9 +1,11 @@
 #version 460
 // Horizontal half of the separable Gaussian: 8-bit input, 8.8 fixed-point output
-// (16-bit pixels), BORDER_REFLECT_101 as in cv::GaussianBlur. Sixteen pixels per
-// invocation from a register window of three 16-pixel vectors. The radius is a
-// specialization constant; the weights arrive in push constants, so sigma can change
-// every frame.
+// (16-bit pixels), BORDER_REFLECT_101 as in cv::GaussianBlur, with the same integer
+// kernel arithmetic as OpenCV's bit-exact 8-bit path (weights summing to 256, no
+// rounding in this half). Two pixels share each 32-bit lane (SIMD within a
+// register): a weighted sum of 8-bit values with weights summing to 256 never
+// exceeds 16 bits. Sixteen pixels per invocation; the radius is a specialization
+// constant, the weights push constants (sigma may change every frame).
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
 
@@ -22,43 +24,74 @@ layout(push_constant) uniform Params {
   int height;
   int stride;  // bytes per row of the 8-bit source (multiple of 16)
   int radius;  // equals RADIUS
-  float weights[MAX_RADIUS + 1];  // centre first
+  uint weights[MAX_RADIUS + 1];  // centre first; weights[0] + 2 * sum(others) == 256
 } pc;
 
-// Pixel x + p (-16 <= p < 32) from the window.
-#define PX(p) float(byte16(window[((p) + 16) >> 4], ((p) + 16) & 15))
+uvec4 w0, w1, w2;  // pixels x-16 .. x+31; plain variables, not an array, so they stay in registers
+
+uint wordAt(int j) {  // word j (0..11) of the window
+  uvec4 v = j < 4 ? w0 : j < 8 ? w1 : w2;
+  return v[j & 3];
+}
+
+// Four pixels starting at x + p (-16 <= p <= 28) as one little-endian word.
+uint bytesAt(int p) {
+  int b = p + 16, j = b >> 2, s = b & 3;
+  uint lo = wordAt(j);
+  return s == 0 ? lo : (lo >> (8 * s)) | (wordAt(j + 1) << (32 - 8 * s));
+}
+
+const uint EVEN = 0x00FF00FFu;
+
+// Sixteen pixels from column vx of the row starting at byte `row`, mirrored at the borders.
+uvec4 reflected(uint row, int vx) {
+  uvec4 v;
+  for (int q = 0; q < 4; ++q) {
+    uvec4 b;
+    for (int k = 0; k < 4; ++k) {
+      uint o = row + uint(reflect101(vx + 4 * q + k, pc.width));
+      b[k] = byteOf(src[o >> 2], o & 3u);
+    }
+    v[q] = packBytes(b);
+  }
+  return v;
+}
 
 void main() {
   int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
   int y = pc.rect.y + int(gl_GlobalInvocationID.y);
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint row = uint(y * pc.stride);
-  uvec4 window[3];
   if (x - 16 >= 0 && x + 31 < pc.width) {
     uint v = (row + uint(x)) >> 4;
-    window[0] = src16[v - 1u];
-    window[1] = src16[v];
-    window[2] = src16[v + 1u];
+    w0 = src16[v - 1u];
+    w1 = src16[v];
+    w2 = src16[v + 1u];
   } else {  // near the left or right border: reflect pixel by pixel
-    for (int w = 0; w < 3; ++w)
-      for (int q = 0; q < 4; ++q) {
-        uvec4 b;
-        for (int k = 0; k < 4; ++k) {
-          uint o = row + uint(reflect101(x - 16 + 16 * w + 4 * q + k, pc.width));
-          b[k] = byteOf(src[o >> 2], o & 3u);
-        }
-        window[w][q] = packBytes(b);
-      }
+    w0 = reflected(row, x - 16);
+    w1 = reflected(row, x);
+    w2 = reflected(row, x + 16);
   }
-  uint out16[16];
-  for (int i = 0; i < 16; ++i) {
-    float sum = pc.weights[0] * PX(i);
-    for (int k = 1; k <= RADIUS; ++k) sum += pc.weights[k] * (PX(i - k) + PX(i + k));
-    out16[i] = uint(sum * 256.0 + 0.5);
+  uvec4 out_lo, out_hi;  // pixels 0-7 and 8-15 as 16-bit pairs
+  for (int q = 0; q < 4; ++q) {
+    uint c = bytesAt(4 * q);
+    uint even = pc.weights[0] * (c & EVEN);         // pixels 4q and 4q+2
+    uint odd = pc.weights[0] * ((c >> 8) & EVEN);   // pixels 4q+1 and 4q+3
+    for (int t = 1; t <= RADIUS; ++t) {
+      uint l = bytesAt(4 * q - t), r = bytesAt(4 * q + t);
+      even += pc.weights[t] * ((l & EVEN) + (r & EVEN));
+      odd += pc.weights[t] * (((l >> 8) & EVEN) + ((r >> 8) & EVEN));
+    }
+    uint first = (even & 0xFFFFu) | (odd << 16), second = (even >> 16) | (odd & 0xFFFF0000u);
+    if (q < 2) {
+      out_lo[2 * q] = first;
+      out_lo[2 * q + 1] = second;
+    } else {
+      out_hi[2 * q - 4] = first;
+      out_hi[2 * q - 3] = second;
+    }
   }
   uint out_index = uint(y * pc.stride + x) >> 3;  // in 8-pixel units
-  dst[out_index] = uvec4(out16[0] | (out16[1] << 16), out16[2] | (out16[3] << 16), out16[4] | (out16[5] << 16),
-                         out16[6] | (out16[7] << 16));
-  dst[out_index + 1u] = uvec4(out16[8] | (out16[9] << 16), out16[10] | (out16[11] << 16),
-                              out16[12] | (out16[13] << 16), out16[14] | (out16[15] << 16));
+  dst[out_index] = out_lo;
+  dst[out_index + 1u] = out_hi;
 }

@@ -91,8 +91,11 @@ GPU_TEST_CASE("undistortion matches cv::remap", "[frontend][undistort]") {
 }
 
 GPU_TEST_CASE("smoothing and gradients match cv::GaussianBlur and cv::Sobel", "[frontend][canny]") {
-  const cv::Mat gray = test::cubeFrame(0);
-  for (double sigma : {0.8, 1.0, 1.5, 2.5}) {
+  cv::Mat textured;
+  cv::cvtColor(test::texturedImage(400, 300, 3), textured, cv::COLOR_BGR2GRAY);
+  for (const auto& [gray, sigma] : {std::pair{test::cubeFrame(0), 0.8}, std::pair{test::cubeFrame(0), 1.0},
+                                    std::pair{test::cubeFrame(0), 1.5}, std::pair{test::cubeFrame(0), 2.5},
+                                    std::pair{textured, 1.0}, std::pair{textured, 3.7}}) {
     image::Frontend fe(test::context(), grayConfig(gray.cols, gray.rows, image::kOutputSmoothed | image::kOutputGradient));
     fe.setCanny({sigma, 20, 60});
     const auto out = fe.process(bytes(gray));
@@ -101,6 +104,8 @@ GPU_TEST_CASE("smoothing and gradients match cv::GaussianBlur and cv::Sobel", "[
     cv::GaussianBlur(gray, ref, cv::Size(0, 0), sigma);
     INFO("sigma " << sigma);
     CHECK(cv::norm(smoothed, ref, cv::NORM_INF) <= 1);
+    // The integer kernel arithmetic is OpenCV's 8-bit one: bit for bit on these inputs.
+    CHECK(cv::countNonZero(smoothed != ref) == 0);
     // Gradients on the GPU's own smoothed image must equal OpenCV's Sobel exactly.
     cv::Mat dx, dy;
     cv::Sobel(smoothed, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);

@@ -52,7 +52,7 @@ std::vector<std::uint32_t> unbandedBlocks(const std::vector<std::uint32_t>& tabl
   return blocks;
 }
 
-std::vector<float> gaussianHalfKernel(double sigma) {
+std::vector<std::uint32_t> gaussianHalfKernel(double sigma) {
   const int radius = radiusFor(sigma);
   std::vector<double> w(static_cast<std::size_t>(radius) + 1);
   double sum = 0;
@@ -60,8 +60,19 @@ std::vector<float> gaussianHalfKernel(double sigma) {
     w[static_cast<std::size_t>(i)] = std::exp(-(i * i) / (2 * sigma * sigma));
     sum += (i == 0 ? 1 : 2) * w[static_cast<std::size_t>(i)];
   }
-  std::vector<float> out;
-  for (double v : w) out.push_back(static_cast<float>(v / sum));
+  // Quantise from the outermost tap inwards, carrying each rounding error to the next
+  // tap (error diffusion, as OpenCV's 8-bit fixed-point kernel does); the centre takes
+  // what keeps the total at exactly 256.
+  std::vector<std::uint32_t> out(w.size());
+  std::uint32_t sides = 0;
+  double carried = 0;
+  for (std::size_t i = w.size() - 1; i >= 1; --i) {
+    const double wanted = 256.0 * w[i] / sum + carried;
+    out[i] = static_cast<std::uint32_t>(std::lround(wanted));
+    carried = wanted - out[i];
+    sides += 2 * out[i];
+  }
+  out[0] = 256 - sides;
   return out;
 }
 

@@ -103,8 +103,9 @@ class Frontend {
   std::unique_ptr<Impl> impl_;
 };
 
-// The Gaussian kernel cv::GaussianBlur uses for 8-bit images: ksize =
-// round(6 sigma + 1) | 1; returns the centre weight first, then one side.
-std::vector<float> gaussianHalfKernel(double sigma);
+// The Gaussian kernel cv::GaussianBlur uses for 8-bit images (ksize =
+// round(6 sigma + 1) | 1) in 8-bit fixed point: the centre weight first, then one
+// side; the centre plus twice the sides is exactly 256.
+std::vector<std::uint32_t> gaussianHalfKernel(double sigma);
 
 }  // namespace sensable::image

@@ -39,7 +39,7 @@ struct Frontend::Impl {
   bool undistort = false;
   UndistortMap map;
   CannyParams params;
-  std::vector<float> half_kernel;
+  std::vector<std::uint32_t> half_kernel;
   std::optional<Rect> roi;
   PassRects rects;  // of the frame being recorded
 

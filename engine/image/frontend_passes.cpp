@@ -32,7 +32,7 @@ struct BlocksPush {
 struct GaussPush {
   ImagePush image;
   std::int32_t radius;
-  float weights[13];
+  std::uint32_t weights[13];
 };
 struct NmsPush {
   ImagePush image;
