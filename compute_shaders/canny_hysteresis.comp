@@ -9,7 +9,12 @@
 // Words outside the rectangle read as zero, so connectivity stays inside it.
 layout(local_size_x = 8) in;
 
-layout(constant_id = 0) const int DIRECTION = 0;  // 0 down, 1 up, 2 right, 3 left
+// Vertical (down and up) or horizontal (right and left) sweeps: the first half of
+// the invocations sweeps forwards, the second half backwards, at the same time. Their
+// races are benign: bits only ever grow towards the hysteresis result, a word one of
+// them overwrites is grown again later, and rounds continue until one changes nothing,
+// which only the exact result allows.
+layout(constant_id = 0) const int AXIS = 0;  // 0 vertical, 1 horizontal
 
 layout(std430, binding = 0) coherent buffer Planes { uint planes[]; };  // strong, then weak
 layout(std430, binding = 1) buffer State { uint state[]; };  // state[round] = something changed
@@ -124,13 +129,13 @@ void sweepColumn(int c, bool downwards) {
 
 void main() {
   int lane = int(gl_GlobalInvocationID.x);
-  if (DIRECTION <= 1) {
-    int c = (pc.rect.x >> 2) + lane;
-    if (4 * c >= pc.rect.z) return;
-    sweepColumn(c, DIRECTION == 0);
+  if (AXIS == 0) {
+    int columns = ((pc.rect.z + 3) >> 2) - (pc.rect.x >> 2);
+    if (lane >= 2 * columns) return;
+    sweepColumn((pc.rect.x >> 2) + lane % columns, lane < columns);
   } else {
-    int y = pc.rect.y + lane;
-    if (y >= pc.rect.w) return;
-    sweepRow(y, DIRECTION == 2);
+    int rows = pc.rect.w - pc.rect.y;
+    if (lane >= 2 * rows) return;
+    sweepRow(pc.rect.y + lane % rows, lane < rows);
   }
 }

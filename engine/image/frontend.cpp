@@ -141,7 +141,8 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   sobel = makePipeline(context, "sobel_comp", 4, kImagePush);
   nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
-  for (std::uint32_t d = 0; d < 4; ++d) sweeps[d] = makePipeline(context, "canny_hysteresis_comp", 3, 28, {{0, d}});
+  for (std::uint32_t axis = 0; axis < 2; ++axis)
+    sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", 3, 28, {{0, axis}});
   edges = makePipeline(context, "canny_edges_comp", 2, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();

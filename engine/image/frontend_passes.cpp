@@ -317,9 +317,9 @@ void Frontend::Impl::buildGraph() {
                    const VkBuffer state = ctx.buffer(d.state);
                    vkCmdFillBuffer(cmd, state, 0, VK_WHOLE_SIZE, 0);
                    ctx.barrierBetweenCommands();
-                   // Vertical sweeps: one invocation per column of four plane words.
-                   const std::uint32_t column_groups = groups(((r.x1 / 32 + 3) / 4) - (r.x0 / 32) / 4, 8);
-                   const std::uint32_t row_groups = groups(r.y1 - r.y0, 8);
+                   // Two invocations (forwards, backwards) per column of four plane words or per row.
+                   const std::uint32_t column_groups = groups(2 * (((r.x1 / 32 + 3) / 4) - (r.x0 / 32) / 4), 8);
+                   const std::uint32_t row_groups = groups(2 * (r.y1 - r.y0), 8);
                    const VkDescriptorSet sweep_set = gpu::storageBufferSet(
                        ctx.device(), ctx.descriptors(), sweeps[0]->setLayout(), {ctx.buffer(d.classes), state, ctx.buffer(d.classes)});
                    const VkDescriptorSet gate_set =
@@ -333,12 +333,12 @@ void Frontend::Impl::buildGraph() {
                        vkCmdDispatch(cmd, 1, 1, 1);
                        ctx.barrierBetweenCommands();
                      }
-                     for (int dir = 0; dir < 4; ++dir) {
+                     for (int axis = 0; axis < 2; ++axis) {
                        const SweepPush sp{{r.x0 / 32, r.y0, r.x1 / 32, r.y1}, plane_words, round, config.height};
-                       sweeps[dir]->bind(cmd);
-                       sweeps[dir]->bindSet(cmd, sweep_set);
-                       sweeps[dir]->pushConstants(cmd, sp);
-                       const bool vertical = dir < 2;
+                       sweeps[axis]->bind(cmd);
+                       sweeps[axis]->bindSet(cmd, sweep_set);
+                       sweeps[axis]->pushConstants(cmd, sp);
+                       const bool vertical = axis == 0;
                        if (round == 0) {
                          vkCmdDispatch(cmd, vertical ? column_groups : row_groups, 1, 1);
                        } else {
