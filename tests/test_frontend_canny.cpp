@@ -140,6 +140,8 @@ GPU_TEST_CASE("edges match cv::Canny on the same smoothed input", "[frontend][ca
                 << cv::countNonZero(ref) << " reference edge pixels");
       CHECK(cv::countNonZero(ref) > 1000);
       CHECK(f1 >= 0.95);
+      // Sobel, the sector rules and hysteresis follow cv::Canny exactly: the maps are identical.
+      CHECK(cv::countNonZero(edges != ref) == 0);
       // Hysteresis converged: identical to a flood fill over the GPU's own class map.
       const cv::Mat classes = test::toMat(out.classes, CV_8U);
       CHECK(cv::countNonZero(edges != referenceHysteresis(classes, {0, 0, gray.cols, gray.rows})) == 0);
