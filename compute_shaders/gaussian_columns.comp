@@ -1,11 +1,12 @@
 #version 460
 // Vertical half of the separable Gaussian: 8.8 fixed-point input from
 // gaussian_rows, integer weights summing to 256, the 16.16 sum rounded to 8 bits as
-// OpenCV's bit-exact path does; BORDER_REFLECT_101, sixteen pixels per invocation.
+// OpenCV's bit-exact path does; BORDER_REFLECT_101, sixteen pixels in two rows per
+// invocation.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
 
-layout(local_size_x = 64, local_size_y = 4) in;
+layout(local_size_x = 64, local_size_y = 1) in;
 
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
@@ -34,22 +35,34 @@ void loadRow(int y, int x, out uvec4 a, out uvec4 b, out uvec4 c, out uvec4 d) {
 
 uint round8(uvec4 sum) { return packBytes((sum + 32768u) >> 16); }
 
+// Output rows y .. y+3 from input rows y-RADIUS .. y+3+RADIUS, each loaded once and
+// added to whichever sums it reaches (plain accumulators, no arrays).
+void accumulate(int k, uvec4 a, uvec4 b, uvec4 c, uvec4 d, inout uvec4 s0, inout uvec4 s1, inout uvec4 s2,
+                inout uvec4 s3) {
+  if (k < -RADIUS || k > RADIUS) return;
+  uint w = pc.weights[abs(k)];
+  s0 += w * a, s1 += w * b, s2 += w * c, s3 += w * d;
+}
+
 void main() {
   int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  int y = pc.rect.y + int(gl_GlobalInvocationID.y) * 4;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
-  uvec4 a, b, c, d, a2, b2, c2, d2;
-  loadRow(y, x, a, b, c, d);
-  uint w0 = pc.weights[0];
-  uvec4 s0 = w0 * a, s1 = w0 * b, s2 = w0 * c, s3 = w0 * d;
-  for (int k = 1; k <= RADIUS; ++k) {
-    loadRow(y - k, x, a, b, c, d);
-    loadRow(y + k, x, a2, b2, c2, d2);
-    uint w = pc.weights[k];
-    s0 += w * (a + a2);
-    s1 += w * (b + b2);
-    s2 += w * (c + c2);
-    s3 += w * (d + d2);
+  uvec4 p0 = uvec4(0u), p1 = uvec4(0u), p2 = uvec4(0u), p3 = uvec4(0u);
+  uvec4 q0 = uvec4(0u), q1 = uvec4(0u), q2 = uvec4(0u), q3 = uvec4(0u);
+  uvec4 r0 = uvec4(0u), r1 = uvec4(0u), r2 = uvec4(0u), r3 = uvec4(0u);
+  uvec4 t0 = uvec4(0u), t1 = uvec4(0u), t2 = uvec4(0u), t3 = uvec4(0u);
+  for (int k = -RADIUS; k <= RADIUS + 3; ++k) {
+    uvec4 a, b, c, d;
+    loadRow(y + k, x, a, b, c, d);
+    accumulate(k, a, b, c, d, p0, p1, p2, p3);
+    accumulate(k - 1, a, b, c, d, q0, q1, q2, q3);
+    accumulate(k - 2, a, b, c, d, r0, r1, r2, r3);
+    accumulate(k - 3, a, b, c, d, t0, t1, t2, t3);
   }
-  dst[uint(y * pc.stride + x) >> 4] = uvec4(round8(s0), round8(s1), round8(s2), round8(s3));
+  uint row = uint(pc.stride) >> 4, base = uint(y * pc.stride + x) >> 4;
+  dst[base] = uvec4(round8(p0), round8(p1), round8(p2), round8(p3));
+  if (y + 1 < pc.rect.w) dst[base + row] = uvec4(round8(q0), round8(q1), round8(q2), round8(q3));
+  if (y + 2 < pc.rect.w) dst[base + 2u * row] = uvec4(round8(r0), round8(r1), round8(r2), round8(r3));
+  if (y + 3 < pc.rect.w) dst[base + 3u * row] = uvec4(round8(t0), round8(t1), round8(t2), round8(t3));
 }

@@ -68,8 +68,9 @@ Rect alignWords(Rect r, int n) {
 std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((n + per_group - 1) / per_group); }
 
 // Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`.
-// Rows per invocation of sobel (its ROWS constant).
+// Rows per invocation of sobel (its ROWS constant) and gaussian_columns.
 constexpr int kSobelRows = 4;
+constexpr int kColumnRows = 4;
 
 // Binds `pipe` with `buffers` as its storage buffers 0..n-1.
 void bindBuffers(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers) {
@@ -251,7 +252,7 @@ void Frontend::Impl::buildGraph() {
                                  const GaussPush pc = gauss_push(rects.columns);
                                  dispatchImage(ctx, gaussianPipeline(true, pc.radius),
                                                {ctx.buffer(blurred_rows), ctx.buffer(d.out)}, &pc, sizeof(pc),
-                                               rects.columns);
+                                               rects.columns, kColumnRows);
                                })
                               .out;
   g.blackboard().put("smoothed", smoothed);
