@@ -1,7 +1,7 @@
 #version 460
 // Canny non-maximum suppression and double threshold, following cv::Canny's rules:
-// the gradient direction picks the neighbour pair (with OpenCV's tan(22.5°) sectors
-// and its asymmetric > / >= tests), magnitudes outside the image count as zero.
+// the sector sobel.comp stored with each magnitude picks the neighbour pair (with
+// OpenCV's asymmetric > / >= tests), magnitudes outside the image count as zero.
 // Results go to two bit planes, 32 pixels per word: `strong` (above high) and `weak`
 // (above low only), which the hysteresis sweeps work on 32 pixels at a time.
 #extension GL_GOOGLE_include_directive : require
@@ -9,9 +9,8 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(std430, binding = 0) readonly buffer Magnitude { uvec4 magnitude[]; };  // eight 16-bit values per element
-layout(std430, binding = 1) readonly buffer Gradient { uvec4 gradient[]; };    // four (dx, dy) pairs per element
-layout(std430, binding = 2) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane
+layout(std430, binding = 0) readonly buffer Magnitude { uvec4 magnitude[]; };  // eight (magnitude, sector) per element
+layout(std430, binding = 1) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane
 
 layout(push_constant) uniform Params {
   ivec4 rect;  // pixels; x0 and x1 multiples of 32
@@ -22,9 +21,6 @@ layout(push_constant) uniform Params {
   int low;
   int high;
 } pc;
-
-const int CANNY_SHIFT = 15;
-const int TG22 = 13573;  // round(tan(22.5°) * 2^15), as cv::Canny
 
 // Magnitudes of pixels x .. x+7 of row y (x a multiple of 8); zero outside the image.
 uvec4 mags8(int y, int x) {
@@ -37,36 +33,29 @@ uvec4 mags8(int y, int x) {
   return v;
 }
 
-int mag(uvec4 v, int i) { return int(half8(v, i)); }
+int mag(uvec4 v, int i) { return int(half8(v, i) & 0x3FFFu); }
+uint sector(uvec4 v, int i) { return half8(v, i) >> 14; }
 
-// One pixel: magnitude m, its row neighbours l/r and the three above and below.
-// Branch-free (no short-circuit operators): CPU implementations execute both sides
-// of divergent branches anyway.
-bool isMaximum(int m, int l, int r, int ul, int u, int ur, int dl, int d, int dr, uint g) {
-  int xs = int(g << 16) >> 16, ys = int(g) >> 16;
-  int ax = abs(xs), ay = abs(ys) << CANNY_SHIFT;
-  int tg22x = ax * TG22;
-  int tg67x = tg22x + (ax << (CANNY_SHIFT + 1));
-  bool same_sign = (xs ^ ys) >= 0;  // s = 1 in cv::Canny: up-left against down-right
+// One pixel: magnitude m, its row neighbours l/r and the three above and below,
+// compared along its sector. Branch-free (no short-circuit operators): CPU
+// implementations execute both sides of divergent branches.
+bool isMaximum(int m, int l, int r, int ul, int u, int ur, int dl, int d, int dr, uint s) {
   bool along_x = all(bvec2(m > l, m >= r));
   bool along_y = all(bvec2(m > u, m >= d));
-  bool diagonal = same_sign ? all(bvec2(m > ul, m > dr)) : all(bvec2(m > ur, m > dl));
-  return ay < tg22x ? along_x : (ay > tg67x ? along_y : diagonal);
+  bool diagonal = s == 2u ? all(bvec2(m > ul, m > dr)) : all(bvec2(m > ur, m > dl));
+  return s == 0u ? along_x : (s == 1u ? along_y : diagonal);
 }
 
 // Classes of eight pixels from the centre vectors of three rows (p: previous eight
-// pixels, c: these, n: next eight) and their gradients g0 (pixels 0-3), g1 (4-7):
-// strong bits in .x, weak bits in .y.
-uvec2 chunk(uvec4 ap, uvec4 ac, uvec4 an, uvec4 cp, uvec4 cc, uvec4 cn, uvec4 bp, uvec4 bc, uvec4 bn, uvec4 g0,
-            uvec4 g1) {
+// pixels, c: these, n: next eight): strong bits in .x, weak bits in .y.
+uvec2 chunk(uvec4 ap, uvec4 ac, uvec4 an, uvec4 cp, uvec4 cc, uvec4 cn, uvec4 bp, uvec4 bc, uvec4 bn) {
   uvec2 bits = uvec2(0u);
   for (int i = 0; i < 8; ++i) {
     int m = mag(cc, i);
     int l = i == 0 ? mag(cp, 7) : mag(cc, i - 1), r = i == 7 ? mag(cn, 0) : mag(cc, i + 1);
     int ul = i == 0 ? mag(ap, 7) : mag(ac, i - 1), ur = i == 7 ? mag(an, 0) : mag(ac, i + 1);
     int dl = i == 0 ? mag(bp, 7) : mag(bc, i - 1), dr = i == 7 ? mag(bn, 0) : mag(bc, i + 1);
-    uint g = i < 4 ? g0[i] : g1[i - 4];
-    bool keep = all(bvec2(m > pc.low, isMaximum(m, l, r, ul, mag(ac, i), ur, dl, mag(bc, i), dr, g)));
+    bool keep = all(bvec2(m > pc.low, isMaximum(m, l, r, ul, mag(ac, i), ur, dl, mag(bc, i), dr, sector(cc, i))));
     bits |= keep ? (m > pc.high ? uvec2(1u << i, 0u) : uvec2(0u, 1u << i)) : uvec2(0u);
   }
   return bits;
@@ -74,7 +63,7 @@ uvec2 chunk(uvec4 ap, uvec4 ac, uvec4 an, uvec4 cp, uvec4 cc, uvec4 cn, uvec4 bp
 
 bool anyAbove(uvec4 v) {
   bool any = false;
-  for (int k = 0; k < 4; ++k) any = any || int(v[k] & 0xFFFFu) > pc.low || int(v[k] >> 16) > pc.low;
+  for (int k = 0; k < 4; ++k) any = any || int(v[k] & 0x3FFFu) > pc.low || int((v[k] >> 16) & 0x3FFFu) > pc.low;
   return any;
 }
 
@@ -96,11 +85,10 @@ void main() {
         a4 = mags8(y - 1, x + 24), a5 = mags8(y - 1, x + 32);
   uvec4 b0 = mags8(y + 1, x - 8), b1 = mags8(y + 1, x), b2 = mags8(y + 1, x + 8), b3 = mags8(y + 1, x + 16),
         b4 = mags8(y + 1, x + 24), b5 = mags8(y + 1, x + 32);
-  uint g = uint(y * pc.stride + x) >> 2;
-  uvec2 bits0 = chunk(a0, a1, a2, c0, c1, c2, b0, b1, b2, gradient[g], gradient[g + 1u]);
-  uvec2 bits1 = chunk(a1, a2, a3, c1, c2, c3, b1, b2, b3, gradient[g + 2u], gradient[g + 3u]);
-  uvec2 bits2 = chunk(a2, a3, a4, c2, c3, c4, b2, b3, b4, gradient[g + 4u], gradient[g + 5u]);
-  uvec2 bits3 = chunk(a3, a4, a5, c3, c4, c5, b3, b4, b5, gradient[g + 6u], gradient[g + 7u]);
+  uvec2 bits0 = chunk(a0, a1, a2, c0, c1, c2, b0, b1, b2);
+  uvec2 bits1 = chunk(a1, a2, a3, c1, c2, c3, b1, b2, b3);
+  uvec2 bits2 = chunk(a2, a3, a4, c2, c3, c4, b2, b3, b4);
+  uvec2 bits3 = chunk(a3, a4, a5, c3, c4, c5, b3, b4, b5);
   uvec2 bits = bits0 | (bits1 << 8) | (bits2 << 16) | (bits3 << 24);
   planes[out_index] = bits.x;
   planes[plane + out_index] = bits.y;

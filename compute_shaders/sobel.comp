@@ -1,7 +1,10 @@
 #version 460
-// 3x3 Sobel gradients with BORDER_REPLICATE, as cv::Canny computes them: dx and dy as
-// signed 16-bit pairs (dx low, dy high) per pixel, and the L1 magnitude |dx| + |dy|
-// as 16-bit values. Each invocation makes sixteen pixels in each of ROWS rows,
+// 3x3 Sobel gradients with BORDER_REPLICATE, as cv::Canny computes them. Per pixel a
+// 16-bit word with the L1 magnitude |dx| + |dy| (at most 2040, bits 0-13) and the
+// non-maximum-suppression sector in bits 14-15, decided with cv::Canny's integer
+// tan(22.5°) test: 0 compare along x, 1 along y, 2 the up-left/down-right diagonal,
+// 3 the other one. Optionally (WRITE_GRADIENT) also dx and dy as signed 16-bit pairs
+// for later consumers. Each invocation makes sixteen pixels in each of ROWS rows,
 // rolling a window of three source rows.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
@@ -9,6 +12,17 @@
 layout(local_size_x = 64, local_size_y = 1) in;
 
 const int ROWS = 4;
+layout(constant_id = 0) const bool WRITE_GRADIENT = true;
+
+const int CANNY_SHIFT = 15;
+const int TG22 = 13573;  // round(tan(22.5°) * 2^15), as cv::Canny
+
+uint sectorOf(int dx, int dy) {
+  int ax = abs(dx), ay = abs(dy) << CANNY_SHIFT;
+  int tg22x = ax * TG22;
+  int tg67x = tg22x + (ax << (CANNY_SHIFT + 1));
+  return ay < tg22x ? 0u : (ay > tg67x ? 1u : ((dx ^ dy) < 0 ? 3u : 2u));
+}
 
 layout(std430, binding = 0) readonly buffer Src { uint src[]; };
 layout(std430, binding = 1) writeonly buffer Gradient { uvec4 gradient[]; };   // four pixels per element
@@ -58,9 +72,9 @@ void main() {
         int dx = (a[i + 2] - a[i]) + 2 * (b[i + 2] - b[i]) + (c[i + 2] - c[i]);
         int dy = (c[i] + 2 * c[i + 1] + c[i + 2]) - (a[i] + 2 * a[i + 1] + a[i + 2]);
         g[k] = (uint(dx) & 0xFFFFu) | (uint(dy) << 16);
-        mags[i] = uint(abs(dx) + abs(dy));
+        mags[i] = uint(abs(dx) + abs(dy)) | (sectorOf(dx, dy) << 14);
       }
-      if (inside) gradient[grad_base + uint(q)] = g;
+      if (WRITE_GRADIENT && inside) gradient[grad_base + uint(q)] = g;
     }
     if (inside) magnitude[mag_base] = uvec4(mags[0] | (mags[1] << 16), mags[2] | (mags[3] << 16), mags[4] | (mags[5] << 16),
                                 mags[6] | (mags[7] << 16));

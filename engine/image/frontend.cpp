@@ -138,8 +138,8 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
     remap = makePipeline(context, "undistort_comp", 4, kImagePush + 4);
     remap_blocks = makePipeline(context, "undistort_blocks_comp", 4, kImagePush + 8);
   }
-  sobel = makePipeline(context, "sobel_comp", 4, kImagePush);
-  nms = makePipeline(context, "canny_nms_comp", 3, kImagePush + 12);
+  sobel = makePipeline(context, "sobel_comp", 4, kImagePush, {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
+  nms = makePipeline(context, "canny_nms_comp", 2, kImagePush + 12);
   gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
   for (std::uint32_t axis = 0; axis < 2; ++axis)
     sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", 3, 28, {{0, axis}});

@@ -37,7 +37,7 @@ enum FrontendOutput : unsigned {
   kOutputGray = 1u << 0,         // converted frame, before undistortion
   kOutputUndistorted = 1u << 1,  // after undistortion (same as gray without distortion)
   kOutputSmoothed = 1u << 2,
-  kOutputGradient = 1u << 3,     // int16 (dx, dy) per pixel
+  kOutputGradient = 1u << 3,     // int16 (dx, dy) per pixel; computed only when requested
   kOutputEdges = 1u << 4,        // 0 / 255
   kOutputRgba = 1u << 5,         // converted frame as RGBA8 (not undistorted)
   kOutputClasses = 1u << 6,      // hysteresis input: 0 none, 1 weak, 2 strong (for diagnosis)

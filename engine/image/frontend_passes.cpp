@@ -115,6 +115,7 @@ void Frontend::Impl::buildGraph() {
   graph::FrameGraph& g = *graph;
   const VkDeviceSize pixels = static_cast<VkDeviceSize>(stride) * config.height;
   const bool want_rgba = (config.outputs & kOutputRgba) != 0;
+  const bool want_gradient = (config.outputs & kOutputGradient) != 0;
   const VkDeviceSize plane_bytes = static_cast<VkDeviceSize>(plane_words) * config.height * 2 * 4;
 
   std::vector<gpu::Buffer*> input_ptrs;
@@ -265,33 +266,35 @@ void Frontend::Impl::buildGraph() {
       "sobel", PassKind::Compute,
       [&](graph::PassBuilder& b, Gradients& d) {
         b.read(smoothed, Access::StorageRead);
-        d.gradient = b.write(b.createBuffer("gradient", {pixels * 4}), Access::StorageWrite);
-        d.magnitude = b.write(b.createBuffer("magnitude", {pixels * 2}), Access::StorageWrite);
+        // The (dx, dy) image only when it is read back; NMS needs just magnitude and sector.
+        if (want_gradient) d.gradient = b.write(b.createBuffer("gradient", {pixels * 4}), Access::StorageWrite);
+        d.magnitude = b.write(b.createBuffer("magnitude_sector", {pixels * 2}), Access::StorageWrite);
       },
-      [this, smoothed, image_push](const Gradients& d, graph::PassContext& ctx) {
+      [this, smoothed, image_push, want_gradient](const Gradients& d, graph::PassContext& ctx) {
         const ImagePush pc = image_push(rects.sobel);
-        dispatchImage(ctx, *sobel,
-                      {ctx.buffer(smoothed), ctx.buffer(d.gradient), ctx.buffer(d.magnitude), ctx.buffer(smoothed)}, &pc,
-                      sizeof(pc), rects.sobel, kSobelRows);
+        const VkBuffer gradient_buffer = want_gradient ? ctx.buffer(d.gradient) : ctx.buffer(d.magnitude);
+        dispatchImage(ctx, *sobel, {ctx.buffer(smoothed), gradient_buffer, ctx.buffer(d.magnitude), ctx.buffer(smoothed)},
+                      &pc, sizeof(pc), rects.sobel, kSobelRows);
       });
-  const BufferHandle gradient = grad.gradient, magnitude = grad.magnitude;
-  g.blackboard().put("gradient", gradient);
-  read_back(kOutputGradient, gradient, "gradient");
+  const BufferHandle magnitude = grad.magnitude;
+  if (want_gradient) {
+    g.blackboard().put("gradient", grad.gradient);
+    read_back(kOutputGradient, grad.gradient, "gradient");
+  }
 
   const BufferHandle nms_classes =
       g.addPass<Single>(
            "canny_nms", PassKind::Compute,
            [&](graph::PassBuilder& b, Single& d) {
              b.read(magnitude, Access::StorageRead);
-             b.read(gradient, Access::StorageRead);
              d.out = b.write(b.createBuffer("edge_planes", {plane_bytes}), Access::StorageWrite);
            },
-           [this, magnitude, gradient, image_push](const Single& d, graph::PassContext& ctx) {
+           [this, magnitude, image_push](const Single& d, graph::PassContext& ctx) {
              const Rect& r = rects.classes;
              if (r.empty()) return;
              const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
                               static_cast<std::int32_t>(std::floor(params.high))};
-             bindBuffers(ctx, *nms, {ctx.buffer(magnitude), ctx.buffer(gradient), ctx.buffer(d.out)});
+             bindBuffers(ctx, *nms, {ctx.buffer(magnitude), ctx.buffer(d.out)});
              nms->pushConstants(ctx.cmd(), pc);
              vkCmdDispatch(ctx.cmd(), groups((r.x1 - r.x0) / 32, 8), groups(r.y1 - r.y0, 8), 1);
            })
