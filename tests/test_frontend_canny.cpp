@@ -81,7 +81,7 @@ GPU_TEST_CASE("undistortion matches cv::remap", "[frontend][undistort]") {
     cv::remap(gray, ref, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     const double mean_abs = cv::norm(got, ref, cv::NORM_L1) / static_cast<double>(got.total());
     const auto table = image::buildUndistortMap(*cfg.camera);  // 640 is a multiple of 16: rows need no padding
-    const auto slow = image::unbandedBlocks(table.table, 640, 480, table.frac_bits).size();
+    const auto slow = image::bandMap(table.table, 640, 480, table.frac_bits).slow_blocks.size();
     INFO(coefficients.size() << " coefficients: mean |GPU - cv::remap| = " << mean_abs << ", " << slow
                              << " blocks on the per-pixel path");
     CHECK(mean_abs <= 1.0);

@@ -53,11 +53,4 @@ uint sampleAt(uint entry) {
 }
 
 
-// The band test both shaders (and the host, FrontendImpl) apply to a block: the box
-// (min x, min y, max x, max y) of its samples must span at most three rows and fit
-// 32 columns from a 16-aligned start.
-bool fitsBand(ivec4 box, out int bx) {
-  bx = (max(box.x, 0) >> 4) << 4;
-  return box.w - box.y <= 2 && box.z + 1 < bx + 32;
-}
 #endif

@@ -31,25 +31,43 @@ std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char
 
 }  // namespace
 
-std::vector<std::uint32_t> unbandedBlocks(const std::vector<std::uint32_t>& table, int stride, int height,
-                                          int frac_bits) {
-  // The same test as fitsBand() in compute_shaders/include/undistort_common.glsl.
-  std::vector<std::uint32_t> blocks;
+BandedMap bandMap(const std::vector<std::uint32_t>& table, int stride, int height, int frac_bits) {
+  BandedMap out;
+  out.table = table;
+  const int blocks_per_row = stride / 16;
+  out.origins.assign(static_cast<std::size_t>(blocks_per_row) * height, BandedMap::kUnbanded);
+  const std::uint32_t frac_mask = (1u << frac_bits) - 1u;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < stride; x += 16) {
+      const std::size_t first = static_cast<std::size_t>(y) * stride + x;
       int min_x = 1 << 30, min_y = 1 << 30, max_x = -(1 << 30), max_y = -(1 << 30);
       for (int i = 0; i < 16; ++i) {
-        const std::uint32_t e = table[static_cast<std::size_t>(y) * stride + x + i];
+        const std::uint32_t e = table[first + i];
         if (e == UndistortMap::kOutside) continue;
         const int sx = static_cast<int>((e & 0xFFFFu) >> frac_bits) - 1, sy = static_cast<int>((e >> 16) >> frac_bits) - 1;
         min_x = std::min(min_x, sx), max_x = std::max(max_x, sx);
         min_y = std::min(min_y, sy), max_y = std::max(max_y, sy);
       }
+      if (max_x < min_x) min_x = max_x = min_y = max_y = 0;  // every sample outside: any band will do
+      // A band of four rows from min_y and 32 columns from a 16-aligned start; samples
+      // reaching left of the image (x0 = -1) take the per-pixel path.
       const int bx = std::max(min_x, 0) / 16 * 16;
-      const bool fits = static_cast<long>(max_y) - min_y <= 2 && max_x + 1 < bx + 32;
-      if (!fits) blocks.push_back(static_cast<std::uint32_t>(y) << 16 | static_cast<std::uint32_t>(x / 16));
+      if (max_y - min_y > 2 || max_x + 1 >= bx + 32 || min_x < 0) {
+        out.slow_blocks.push_back(static_cast<std::uint32_t>(y) << 16 | static_cast<std::uint32_t>(x / 16));
+        continue;  // keeps the absolute entries for undistort_blocks.comp
+      }
+      out.origins[static_cast<std::size_t>(y) * blocks_per_row + x / 16] =
+          static_cast<std::uint32_t>(min_y + 1) | static_cast<std::uint32_t>(bx / 16) << 16;
+      for (int i = 0; i < 16; ++i) {
+        const std::uint32_t e = table[first + i];
+        if (e == UndistortMap::kOutside) continue;
+        const std::uint32_t fx = e & 0xFFFFu, fy = e >> 16;
+        const int r = static_cast<int>(fy >> frac_bits) - 1 - min_y, c = static_cast<int>(fx >> frac_bits) - 1 - bx;
+        out.table[first + i] = (fy & frac_mask) | (fx & frac_mask) << 5 | static_cast<std::uint32_t>(c) << 10 |
+                               static_cast<std::uint32_t>(r) << 15;
+      }
     }
-  return blocks;
+  return out;
 }
 
 std::vector<std::uint32_t> gaussianHalfKernel(double sigma) {
@@ -106,15 +124,17 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
     for (int y = 0; y < config.height; ++y)
       std::copy_n(map.table.begin() + static_cast<std::ptrdiff_t>(y) * config.width, config.width,
                   padded.begin() + static_cast<std::ptrdiff_t>(y) * stride);
-    map_table = gpu::Buffer(context, padded.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                            gpu::MemoryUsage::DeviceLocal);
-    gpu::uploadBuffer(context, map_table, {reinterpret_cast<const std::uint8_t*>(padded.data()), padded.size() * 4});
-    const std::vector<std::uint32_t> blocks = unbandedBlocks(padded, stride, config.height, map.frac_bits);
-    slow_block_count = static_cast<int>(blocks.size());
-    slow_blocks = gpu::Buffer(context, std::max<std::size_t>(blocks.size(), 1) * 4,
-                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                              gpu::MemoryUsage::DeviceLocal);
-    gpu::uploadBuffer(context, slow_blocks, {reinterpret_cast<const std::uint8_t*>(blocks.data()), blocks.size() * 4});
+    const BandedMap banded = bandMap(padded, stride, config.height, map.frac_bits);
+    auto device_buffer = [this](const std::vector<std::uint32_t>& words) {
+      gpu::Buffer b(context, std::max<std::size_t>(words.size(), 1) * 4,
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::DeviceLocal);
+      gpu::uploadBuffer(context, b, {reinterpret_cast<const std::uint8_t*>(words.data()), words.size() * 4});
+      return b;
+    };
+    map_table = device_buffer(banded.table);
+    block_origins = device_buffer(banded.origins);
+    slow_blocks = device_buffer(banded.slow_blocks);
+    slow_block_count = static_cast<int>(banded.slow_blocks.size());
   }
   const std::pair<FrontendOutput, int> outputs[] = {{kOutputGray, 1},     {kOutputUndistorted, 1}, {kOutputSmoothed, 1},
                                                      {kOutputGradient, 4}, {kOutputEdges, 1},       {kOutputRgba, 4},
@@ -135,7 +155,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
                          {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
                           {2, config.width % 16 == 0 ? 1u : 0u}});
   if (undistort) {
-    remap = makePipeline(context, "undistort_comp", 4, kImagePush + 4);
+    remap = makePipeline(context, "undistort_comp", 5, kImagePush + 4);
     remap_blocks = makePipeline(context, "undistort_blocks_comp", 4, kImagePush + 8);
   }
   sobel = makePipeline(context, "sobel_comp", 4, kImagePush, {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});

@@ -45,6 +45,7 @@ struct Frontend::Impl {
 
   std::vector<gpu::Buffer> inputs;  // per slot, host visible
   gpu::Buffer map_table;
+  gpu::Buffer block_origins;  // per 16-pixel block: its band's origin, or BandedMap::kUnbanded
   gpu::Buffer slow_blocks;  // 16-pixel blocks whose samples do not fit undistort.comp's band
   int slow_block_count = 0;
   struct Readback {
@@ -65,9 +66,17 @@ struct Frontend::Impl {
   bool submitted = false;
 };
 
-// Blocks of 16 pixels, as (y << 16) | x / 16, whose remap samples do not fit the band
-// of four rows and 32 columns the fast undistortion shader loads.
-std::vector<std::uint32_t> unbandedBlocks(const std::vector<std::uint32_t>& table, int stride, int height,
-                                          int frac_bits);
+// The remap table prepared for undistort.comp: for each 16-pixel block whose samples
+// fit a band of four source rows and 32 columns, the band's origin and entries
+// relative to it (fraction y in bits 0-4, fraction x in 5-9, column in 10-14,
+// row in 15-16); the other blocks keep absolute entries and are listed, as
+// (y << 16) | x / 16, for undistort_blocks.comp.
+struct BandedMap {
+  static constexpr std::uint32_t kUnbanded = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> table;
+  std::vector<std::uint32_t> origins;  // (top row + 1) | (first column / 16) << 16
+  std::vector<std::uint32_t> slow_blocks;
+};
+BandedMap bandMap(const std::vector<std::uint32_t>& table, int stride, int height, int frac_bits);
 
 }  // namespace sensable::image

@@ -193,6 +193,7 @@ void Frontend::Impl::buildGraph() {
   if (undistort) {
     const BufferHandle table = g.importBuffer("undistort_map", {&map_table});
     const BufferHandle blocks = g.importBuffer("undistort_slow_blocks", {&slow_blocks});
+    const BufferHandle origins = g.importBuffer("undistort_band_origins", {&block_origins});
     struct Undistort {
       BufferHandle out;
     };
@@ -202,13 +203,15 @@ void Frontend::Impl::buildGraph() {
                          b.read(gray, Access::StorageRead);
                          b.read(table, Access::StorageRead);
                          b.read(blocks, Access::StorageRead);
+                         b.read(origins, Access::StorageRead);
                          d.out = b.write(b.createBuffer("undistorted", {pixels}), Access::StorageWrite);
                        },
-                       [this, gray, table, blocks, image_push](const Undistort& d, graph::PassContext& ctx) {
+                       [this, gray, table, blocks, origins, image_push](const Undistort& d, graph::PassContext& ctx) {
                          const RemapPush pc{image_push(rects.undistort), map.frac_bits};
                          dispatchImage(ctx, *remap,
-                                       {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out), ctx.buffer(gray)}, &pc,
-                                       sizeof(pc), rects.undistort);
+                                       {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out), ctx.buffer(gray),
+                                        ctx.buffer(origins)},
+                                       &pc, sizeof(pc), rects.undistort);
                          if (slow_block_count == 0 || rects.undistort.empty()) return;
                          ctx.barrierBetweenCommands();  // both dispatches write `out` (disjoint blocks)
                          const BlocksPush bp{pc, slow_block_count};
