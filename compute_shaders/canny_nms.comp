@@ -5,6 +5,7 @@
 // Results go to two bit planes, 32 pixels per word: `strong` (above high) and `weak`
 // (above low only), which the hysteresis sweeps work on 32 pixels at a time.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "packed_u8.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -26,7 +27,7 @@ layout(push_constant) uniform Params {
 uvec4 mags8(int y, int x) {
   if (y < 0 || y >= pc.height || x < 0 || x >= pc.width) return uvec4(0u);
   uvec4 v = magnitude[uint(y * pc.stride + x) >> 3];
-  for (int k = 0; k < 4; ++k) {  // mask pixels past the right edge
+  [[unroll]] for (int k = 0; k < 4; ++k) {  // mask pixels past the right edge
     if (x + 2 * k >= pc.width) v[k] = 0u;
     else if (x + 2 * k + 1 >= pc.width) v[k] &= 0xFFFFu;
   }
@@ -50,7 +51,7 @@ bool isMaximum(int m, int l, int r, int ul, int u, int ur, int dl, int d, int dr
 // pixels, c: these, n: next eight): strong bits in .x, weak bits in .y.
 uvec2 chunk(uvec4 ap, uvec4 ac, uvec4 an, uvec4 cp, uvec4 cc, uvec4 cn, uvec4 bp, uvec4 bc, uvec4 bn) {
   uvec2 bits = uvec2(0u);
-  for (int i = 0; i < 8; ++i) {
+  [[unroll]] for (int i = 0; i < 8; ++i) {
     int m = mag(cc, i);
     int l = i == 0 ? mag(cp, 7) : mag(cc, i - 1), r = i == 7 ? mag(cn, 0) : mag(cc, i + 1);
     int ul = i == 0 ? mag(ap, 7) : mag(ac, i - 1), ur = i == 7 ? mag(an, 0) : mag(ac, i + 1);
@@ -63,7 +64,7 @@ uvec2 chunk(uvec4 ap, uvec4 ac, uvec4 an, uvec4 cp, uvec4 cc, uvec4 cn, uvec4 bp
 
 bool anyAbove(uvec4 v) {
   bool any = false;
-  for (int k = 0; k < 4; ++k) any = any || int(v[k] & 0x3FFFu) > pc.low || int((v[k] >> 16) & 0x3FFFu) > pc.low;
+  [[unroll]] for (int k = 0; k < 4; ++k) any = any || int(v[k] & 0x3FFFu) > pc.low || int((v[k] >> 16) & 0x3FFFu) > pc.low;
   return any;
 }
 

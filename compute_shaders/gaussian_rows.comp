@@ -7,6 +7,7 @@
 // exceeds 16 bits. Sixteen pixels per invocation; the radius is a specialization
 // constant, the weights push constants (sigma may change every frame).
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "packed_u8.glsl"
 
 layout(local_size_x = 64, local_size_y = 4) in;
@@ -46,9 +47,9 @@ const uint EVEN = 0x00FF00FFu;
 // Sixteen pixels from column vx of the row starting at byte `row`, mirrored at the borders.
 uvec4 reflected(uint row, int vx) {
   uvec4 v;
-  for (int q = 0; q < 4; ++q) {
+  [[unroll]] for (int q = 0; q < 4; ++q) {
     uvec4 b;
-    for (int k = 0; k < 4; ++k) {
+    [[unroll]] for (int k = 0; k < 4; ++k) {
       uint o = row + uint(reflect101(vx + 4 * q + k, pc.width));
       b[k] = byteOf(src[o >> 2], o & 3u);
     }
@@ -73,11 +74,11 @@ void main() {
     w2 = reflected(row, x + 16);
   }
   uvec4 out_lo, out_hi;  // pixels 0-7 and 8-15 as 16-bit pairs
-  for (int q = 0; q < 4; ++q) {
+  [[unroll]] for (int q = 0; q < 4; ++q) {
     uint c = bytesAt(4 * q);
     uint even = pc.weights[0] * (c & EVEN);         // pixels 4q and 4q+2
     uint odd = pc.weights[0] * ((c >> 8) & EVEN);   // pixels 4q+1 and 4q+3
-    for (int t = 1; t <= RADIUS; ++t) {
+    [[unroll]] for (int t = 1; t <= RADIUS; ++t) {
       uint l = bytesAt(4 * q - t), r = bytesAt(4 * q + t);
       even += pc.weights[t] * ((l & EVEN) + (r & EVEN));
       odd += pc.weights[t] * (((l >> 8) & EVEN) + ((r >> 8) & EVEN));
