@@ -11,7 +11,7 @@ struct FrontendBenchOptions {
   int frames = 50;                 // timed frames per case (after 3 warm-up frames)
   std::string format = "i420";     // camera format fed to both pipelines
   double sigma = 1.0, low = 30, high = 90;
-  int hysteresis_rounds = 8;       // FrontendConfig::hysteresis_rounds
+  int hysteresis_rounds = 10;      // FrontendConfig::hysteresis_rounds
   int cv_threads = 0;              // 0: all cores (cv::setNumThreads default)
   std::string device;              // Vulkan device override
   std::string json_path = "frontend_bench.json";

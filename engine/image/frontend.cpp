@@ -96,8 +96,8 @@ std::vector<std::uint32_t> gaussianHalfKernel(double sigma) {
 
 Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx), config(cfg) {
   const std::size_t frame_bytes = frameBytes(config.format, config.width, config.height);
-  if (config.hysteresis_rounds < 1 || config.hysteresis_rounds > 16)
-    throw InputError("front end", "hysteresis_rounds", "must be in [1, 16]");
+  if (config.hysteresis_rounds < 1 || config.hysteresis_rounds > 32)
+    throw InputError("front end", "hysteresis_rounds", "must be in [1, 32]");
   if (!(config.max_sigma > 0) || radiusFor(config.max_sigma) > kMaxRadius)
     throw InputError("front end", "max_sigma", "must be in (0, 4]");
   if (config.frames_in_flight < 1 || config.frames_in_flight > 8)

@@ -49,7 +49,9 @@ struct FrontendConfig {
   PixelFormat format = PixelFormat::Gray8;
   std::optional<CameraModel> camera;  // undistorts when it has distortion coefficients
   unsigned outputs = kOutputEdges | kOutputGradient;  // which results are read back
-  int hysteresis_rounds = 8;   // upper bound on sweep rounds; rounds stop once nothing changes
+  // Upper bound on sweep rounds. Rounds stop once one changes nothing (typically after
+  // four or five); each round skipped after that still costs ~50 us on lavapipe.
+  int hysteresis_rounds = 10;
   double max_sigma = 4.0;      // fixes the largest kernel (radius 3 sigma)
   std::uint32_t frames_in_flight = 2;
 };
