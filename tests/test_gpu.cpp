@@ -2,6 +2,7 @@
 #include <cstring>
 
 #include "engine/core/error.h"
+#include "engine/gpu/descriptors.h"
 #include "engine/gpu/device_selection.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
@@ -154,4 +155,63 @@ GPU_TEST_CASE("graphics pass renders with depth test through the frame graph", "
   CHECK(pixel(2, 2) == 0xFF000000u);    // cleared background
   // Only the draw pass uses the depth attachment, so its lifetime is that single step.
   CHECK(g.plan().resources[target.depth.index].first == g.plan().resources[target.depth.index].last);
+}
+
+GPU_TEST_CASE("images upload, read back, and are sampled through the frame graph", "[gpu][graph]") {
+  constexpr std::uint32_t kW = 37, kH = 21;  // odd sizes on purpose
+  std::vector<std::uint8_t> texels(kW * kH);
+  for (std::size_t i = 0; i < texels.size(); ++i) texels[i] = static_cast<std::uint8_t>((i * 37 + 11) % 251);
+  gpu::Image image(test::context(), {kW, kH, VK_FORMAT_R8_UNORM,
+                                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                                         VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
+  gpu::uploadImage(test::context(), image, texels, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  CHECK(gpu::readbackImage(test::context(), image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 1) == texels);
+
+  gpu::Sampler sampler(test::context(), VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+  gpu::PipelineLayoutDesc layout{{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}, 8};
+  gpu::ComputePipeline pipeline(test::context(), "sample_image", test::testShader("sample_image_comp"), layout);
+  gpu::Buffer host(test::context(), kW * kH * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostReadback);
+
+  graph::FrameGraph g(test::context(), 1);
+  graph::ImportOptions image_options;
+  image_options.steady_layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  const graph::ImageHandle input = g.importImage("texels", {&image}, image_options);
+  graph::ImportOptions host_options;
+  host_options.host_reads_after_frame = true;
+  const graph::BufferHandle output = g.importBuffer("values", {&host}, host_options);
+  struct Out {
+    graph::BufferHandle values;
+  };
+  g.addPass<Out>(
+      "sample", graph::PassKind::Compute,
+      [&](graph::PassBuilder& b, Out& d) {
+        b.read(input, graph::Access::SampledRead);
+        d.values = b.write(output, graph::Access::StorageWrite);
+      },
+      [&, input](const Out& d, graph::PassContext& ctx) {
+        VkDescriptorSet set = ctx.descriptors().allocate(pipeline.setLayout());
+        gpu::DescriptorWriter()
+            .image(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, ctx.view(input), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                   sampler.handle())
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.values))
+            .update(ctx.device(), set);
+        pipeline.bind(ctx.cmd());
+        pipeline.bindSet(ctx.cmd(), set);
+        const std::int32_t push[2] = {static_cast<std::int32_t>(kW), static_cast<std::int32_t>(kH)};
+        pipeline.pushConstants(ctx.cmd(), push, sizeof(push));
+        vkCmdDispatch(ctx.cmd(), (kW + 7) / 8, (kH + 7) / 8, 1);
+      });
+  g.compile();
+  // The imported image is already in its steady layout and nothing writes it: no
+  // barrier for it (the written import still waits for the previous frame's use).
+  for (const auto& b : g.plan().steps[0].barriers) CHECK(b.resource != input.index);
+  CHECK(g.plan().final_barriers.size() == 1);  // the host read of `values`
+  g.beginFrame();
+  g.execute();
+  g.wait();
+  std::vector<std::uint32_t> values(kW * kH);
+  std::memcpy(values.data(), host.mapped(), values.size() * 4);
+  bool all = true;
+  for (std::size_t i = 0; i < texels.size(); ++i) all &= values[i] == texels[i];
+  CHECK(all);
 }
