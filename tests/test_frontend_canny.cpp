@@ -123,7 +123,8 @@ GPU_TEST_CASE("edges match cv::Canny on the same smoothed input", "[frontend][ca
   cv::cvtColor(test::texturedImage(640, 480, 5), textured, cv::COLOR_BGR2GRAY);
   const std::vector<std::pair<std::string, cv::Mat>> images = {
       {"cube frame 0", test::cubeFrame(0)}, {"cube frame 150", test::cubeFrame(150)},
-      {"textured", textured}, {"shapes", test::shapesImage(512, 384)}};
+      {"textured", textured}, {"shapes", test::shapesImage(512, 384)},
+      {"narrow shapes (width not a multiple of 32)", test::shapesImage(322, 150)}};
   for (const auto& [name, gray] : images) {
     for (const image::CannyParams params : {image::CannyParams{1.0, 20, 60}, image::CannyParams{1.4, 40, 100}}) {
       auto cfg = grayConfig(gray.cols, gray.rows, image::kOutputSmoothed | image::kOutputEdges | image::kOutputClasses);

@@ -1,7 +1,6 @@
 // The front end's frame graph: one compute pass per stage, transfer passes for the
 // requested readbacks. Execute callbacks read the per-frame parameters and rectangles.
 #include <algorithm>
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -67,7 +66,6 @@ Rect alignWords(Rect r, int n) {
 
 std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((n + per_group - 1) / per_group); }
 
-// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`.
 // Rows per invocation of sobel (its ROWS constant) and gaussian_columns.
 constexpr int kSobelRows = 4;
 constexpr int kColumnRows = 4;
@@ -78,6 +76,7 @@ void bindBuffers(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe
   pipe.bindSet(ctx.cmd(), gpu::storageBufferSet(ctx.device(), ctx.descriptors(), pipe.setLayout(), buffers));
 }
 
+// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`.
 void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
                    const void* push, std::uint32_t push_bytes, const Rect& rect, int rows_per_invocation = 1) {
   if (rect.empty()) return;
@@ -98,10 +97,7 @@ PassRects Frontend::Impl::planRects() const {
   PassRects p;
   const Rect full{0, 0, w, h};
   p.classes = alignWords(roi ? *roi : full, 32);
-  if (p.classes.empty()) {
-    p = PassRects{};
-    return p;
-  }
+  if (p.classes.empty()) return PassRects{};
   p.sobel = alignWords(grow(p.classes, 1, 1, w, h), 16);
   p.columns = alignWords(grow(p.classes, 2, 2, w, h), 16);
   p.rows = alignWords(grow(p.classes, 2, 2 + radius, w, h), 16);
@@ -365,9 +361,11 @@ void Frontend::Impl::buildGraph() {
                                    d.out = b.write(b.createBuffer("edges", {pixels}), Access::StorageWrite);
                                  },
                                  [this, classes, image_push](const Single& d, graph::PassContext& ctx) {
-                                   const EdgesPush pc{image_push(rects.classes), plane_words};
-                                   dispatchImage(ctx, *edges, {ctx.buffer(classes), ctx.buffer(d.out)}, &pc, sizeof(pc),
-                                                 rects.classes);
+                                   // The class rectangle is 32-aligned and may pass the 16-aligned stride.
+                                   Rect r = rects.classes;
+                                   r.x1 = std::min(r.x1, stride);
+                                   const EdgesPush pc{image_push(r), plane_words};
+                                   dispatchImage(ctx, *edges, {ctx.buffer(classes), ctx.buffer(d.out)}, &pc, sizeof(pc), r);
                                  })
                                 .out;
   g.blackboard().put("edges", edge_image);
