@@ -53,24 +53,23 @@ uint bandBytes(uvec4 lo, uvec4 hi, int c) {
 }
 
 // Bilinear sample with the top-left tap at band row r (0..2), column c (0..30).
-uint sampleBand(int r, int c, vec2 frac) {
+uint sampleBand(int r, int c, uvec2 frac) {
   uvec4 top_lo = r == 0 ? band_a0 : (r == 1 ? band_b0 : band_c0);
   uvec4 top_hi = r == 0 ? band_a1 : (r == 1 ? band_b1 : band_c1);
   uvec4 bottom_lo = r == 0 ? band_b0 : (r == 1 ? band_c0 : band_d0);
   uvec4 bottom_hi = r == 0 ? band_b1 : (r == 1 ? band_c1 : band_d1);
   uint t = bandBytes(top_lo, top_hi, c), u = bandBytes(bottom_lo, bottom_hi, c);
-  return bilinear(vec2(float(t & 0xFFu), float((t >> 8) & 0xFFu)), vec2(float(u & 0xFFu), float((u >> 8) & 0xFFu)),
-                  frac);
+  return bilinear(uvec2(t & 0xFFu, (t >> 8) & 0xFFu), uvec2(u & 0xFFu, (u >> 8) & 0xFFu), frac);
 }
 
 // Four samples of the block from band-relative entries (see BandedMap).
 uint fromBand(uvec4 e) {
-  float scale = 1.0 / float(1 << pc.frac_bits);
+  uint to_32nds = uint(5 - pc.frac_bits);
   uvec4 b;
   for (int k = 0; k < 4; ++k) {
     uint v = e[k];
     int r = int(v >> 15) & 3, c = int((v >> 10) & 31u);
-    vec2 frac = vec2(float((v >> 5) & 31u), float(v & 31u)) * scale;
+    uvec2 frac = uvec2((v >> 5) & 31u, v & 31u) << to_32nds;
     b[k] = v == 0xFFFFFFFFu ? 0u : sampleBand(r, c, frac);
   }
   return packBytes(b);

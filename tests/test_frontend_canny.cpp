@@ -85,7 +85,8 @@ GPU_TEST_CASE("undistortion matches cv::remap", "[frontend][undistort]") {
     INFO(coefficients.size() << " coefficients: mean |GPU - cv::remap| = " << mean_abs << ", " << slow
                              << " blocks on the per-pixel path");
     CHECK(mean_abs <= 1.0);
-    CHECK(mean_abs < 0.25);  // what the fixed-point table actually achieves
+    // The table rounds like cv::remap and interpolates in its fixed point: bit for bit.
+    CHECK(cv::countNonZero(got != ref) == 0);
     if (coefficients[0] > 0.5) CHECK(slow > 0);  // this strong lens exercises the per-pixel path too
   }
 }

@@ -16,41 +16,43 @@ layout(std430, binding = 2) writeonly buffer Dst { uvec4 dst[]; };
 
 
 // Two horizontally adjacent source pixels (x, x+1) of row y; zero outside the image.
-vec2 pair(int x, int y) {
-  if (y < 0 || y >= pc.height) return vec2(0.0);
+uvec2 pair(int x, int y) {
+  if (y < 0 || y >= pc.height) return uvec2(0u);
   if (x >= 0 && x + 1 < pc.width) {
     uint offset = uint(y * pc.stride + x);
     uint shift = (offset & 3u) * 8u;
     uint word = src[offset >> 2] >> shift;
     uint second = shift == 24u ? src[(offset >> 2) + 1u] : (word >> 8);
-    return vec2(float(word & 0xFFu), float(second & 0xFFu));
+    return uvec2(word & 0xFFu, second & 0xFFu);
   }
   uint o0 = uint(y * pc.stride + x), o1 = o0 + 1u;
-  float a = (x >= 0 && x < pc.width) ? float(byteOf(src[o0 >> 2], o0 & 3u)) : 0.0;
-  float b = (x + 1 >= 0 && x + 1 < pc.width) ? float(byteOf(src[o1 >> 2], o1 & 3u)) : 0.0;
-  return vec2(a, b);
+  uint a = (x >= 0 && x < pc.width) ? byteOf(src[o0 >> 2], o0 & 3u) : 0u;
+  uint b = (x + 1 >= 0 && x + 1 < pc.width) ? byteOf(src[o1 >> 2], o1 & 3u) : 0u;
+  return uvec2(a, b);
 }
 
-// Fixed-point source position of a table entry: integer pixel and fraction.
-void decode(uint entry, out int x0, out int y0, out vec2 frac) {
+// Fixed-point source position of a table entry: integer pixel and fraction (in 1/32).
+void decode(uint entry, out int x0, out int y0, out uvec2 frac) {
   uint fx = entry & 0xFFFFu, fy = entry >> 16;
   x0 = int(fx >> pc.frac_bits) - 1;  // one pixel offset keeps the table unsigned
   y0 = int(fy >> pc.frac_bits) - 1;
   uint mask = (1u << pc.frac_bits) - 1u;
-  frac = vec2(float(fx & mask), float(fy & mask)) / float(1 << pc.frac_bits);
+  frac = uvec2(fx & mask, fy & mask) << uint(5 - pc.frac_bits);
 }
 
-uint bilinear(vec2 top, vec2 bottom, vec2 frac) {
-  return uint(mix(mix(top.x, top.y, frac.x), mix(bottom.x, bottom.y, frac.x), frac.y) + 0.5);
+// cv::remap's 8-bit bilinear interpolation: weights (32 - f) and f in 1/32 steps,
+// products exact, one rounding at the end, so results match OpenCV bit for bit.
+uint bilinear(uvec2 top, uvec2 bottom, uvec2 frac) {
+  uint t = top.x * (32u - frac.x) + top.y * frac.x, b = bottom.x * (32u - frac.x) + bottom.y * frac.x;
+  return (t * (32u - frac.y) + b * frac.y + 512u) >> 10;
 }
 
 uint sampleAt(uint entry) {
   if (entry == 0xFFFFFFFFu) return 0u;
   int x0, y0;
-  vec2 frac;
+  uvec2 frac;
   decode(entry, x0, y0, frac);
   return bilinear(pair(x0, y0), pair(x0, y0 + 1), frac);
 }
-
 
 #endif

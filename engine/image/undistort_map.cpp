@@ -44,8 +44,8 @@ UndistortMap buildUndistortMap(const CameraModel& camera) {
         m.table[i] = UndistortMap::kOutside;
         continue;
       }
-      const auto fx = static_cast<std::uint32_t>(std::lround((sx + 1.0f) * scale));
-      const auto fy = static_cast<std::uint32_t>(std::lround((sy + 1.0f) * scale));
+      const auto fx = static_cast<std::uint32_t>(std::lrint((double(sx) + 1.0) * scale));
+      const auto fy = static_cast<std::uint32_t>(std::lrint((double(sy) + 1.0) * scale));
       m.table[i] = (fx & 0xFFFFu) | (fy << 16);
       max_shift = std::max({max_shift, std::abs(double(sx) - x), std::abs(double(sy) - y)});
     }
