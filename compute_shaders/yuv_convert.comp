@@ -50,8 +50,8 @@ uint yuvToRgba(int y, int u, int v) {
   return packBytes(uvec4(clamp(ivec3(r, g, b), 0, 255), 255));
 }
 
-uint rgbToGray(uint r, uint g, uint b) {  // cv::COLOR_RGB2GRAY, 14-bit fixed point
-  return (r * 4899u + g * 9617u + b * 1868u + 8192u) >> 14;
+uint rgbToGray(uint r, uint g, uint b) {  // cv::COLOR_RGB2GRAY's 15-bit fixed point (OpenCV 4)
+  return (r * 9798u + g * 19235u + b * 3735u + 16384u) >> 15;
 }
 
 bool lumaIsPlane() { return FORMAT == GRAY8 || FORMAT == I420 || FORMAT == NV12; }

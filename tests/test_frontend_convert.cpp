@@ -1,5 +1,6 @@
-// YUV / RGB conversion against cv::cvtColor, or a textbook BT.601 reference where
-// OpenCV has no conversion (IIDC 4:1:1).
+// YUV / RGB conversion against cv::cvtColor (the same fixed-point arithmetic, so the
+// results must be identical; the acceptance asks for +-1), or a textbook BT.601
+// reference where OpenCV has no conversion (IIDC 4:1:1).
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -59,8 +60,8 @@ GPU_TEST_CASE("I420 and NV12 convert like cv::cvtColor", "[frontend][yuv]") {
   cv::cvtColor(i420, ref_rgb, cv::COLOR_YUV2RGBA_I420);
   cv::cvtColor(i420, ref_gray, cv::COLOR_YUV2GRAY_I420);
   const auto got = convert(PixelFormat::I420, bytesOf(i420));
-  CHECK(maxDiff(got.gray, ref_gray) <= 1);
-  CHECK(maxDiff(got.rgba, ref_rgb) <= 1);
+  CHECK(maxDiff(got.gray, ref_gray) == 0);
+  CHECK(maxDiff(got.rgba, ref_rgb) == 0);
 
   // NV12: the same planes with U and V interleaved.
   std::vector<std::uint8_t> nv12 = bytesOf(i420);
@@ -72,8 +73,8 @@ GPU_TEST_CASE("I420 and NV12 convert like cv::cvtColor", "[frontend][yuv]") {
   cv::Mat nv12_mat(kH * 3 / 2, kW, CV_8U, nv12.data());
   cv::cvtColor(nv12_mat, ref_rgb, cv::COLOR_YUV2RGBA_NV12);
   const auto got_nv12 = convert(PixelFormat::NV12, nv12);
-  CHECK(maxDiff(got_nv12.gray, ref_gray) <= 1);
-  CHECK(maxDiff(got_nv12.rgba, ref_rgb) <= 1);
+  CHECK(maxDiff(got_nv12.gray, ref_gray) == 0);
+  CHECK(maxDiff(got_nv12.rgba, ref_rgb) == 0);
 }
 
 GPU_TEST_CASE("packed 4:2:2 (UYVY, YUYV) converts like cv::cvtColor", "[frontend][yuv]") {
@@ -86,8 +87,8 @@ GPU_TEST_CASE("packed 4:2:2 (UYVY, YUYV) converts like cv::cvtColor", "[frontend
     cv::cvtColor(packed, ref_gray, to_gray);
     const auto got = convert(format, frame);
     INFO(image::formatName(format));
-    CHECK(maxDiff(got.gray, ref_gray) <= 1);
-    CHECK(maxDiff(got.rgba, ref_rgb) <= 1);
+    CHECK(maxDiff(got.gray, ref_gray) == 0);
+    CHECK(maxDiff(got.rgba, ref_rgb) == 0);
   }
 }
 
@@ -119,8 +120,8 @@ GPU_TEST_CASE("RGB, BGR and gray input convert like cv::cvtColor", "[frontend][y
   cv::cvtColor(bgr, ref_rgba, cv::COLOR_BGR2RGBA);
   const auto from_rgb = convert(PixelFormat::RGB8, bytesOf(rgb));
   const auto from_bgr = convert(PixelFormat::BGR8, bytesOf(bgr));
-  CHECK(maxDiff(from_rgb.gray, ref_gray) <= 1);
-  CHECK(maxDiff(from_bgr.gray, ref_gray) <= 1);
+  CHECK(maxDiff(from_rgb.gray, ref_gray) == 0);
+  CHECK(maxDiff(from_bgr.gray, ref_gray) == 0);
   CHECK(maxDiff(from_rgb.rgba, ref_rgba) == 0);
   CHECK(maxDiff(from_bgr.rgba, ref_rgba) == 0);
   const auto from_gray = convert(PixelFormat::Gray8, bytesOf(ref_gray));
@@ -132,7 +133,7 @@ GPU_TEST_CASE("widths that are not a multiple of four convert correctly", "[fron
   cv::Mat gray;
   cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
   const auto got = convert(PixelFormat::BGR8, bytesOf(bgr), 322, 50);
-  CHECK(maxDiff(got.gray, gray) <= 1);
+  CHECK(maxDiff(got.gray, gray) == 0);
 }
 
 GPU_TEST_CASE("a luma plane with padded-row layout is used in place as the gray image", "[frontend][yuv]") {
