@@ -244,6 +244,11 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     c["edge_f1_vs_opencv"] = r.edge_f1;
     json["cases"].push_back(c);
   }
+  // The thesis's GPU front end (Table 6.1, 1024x768 YUV 4:2:2 from a FireWire camera on
+  // 2008 hardware), for orientation only: different hardware, and "retrieve" there
+  // includes the camera transfer.
+  std::printf("thesis Table 6.1 (1024x768, 2008 GPU): retrieve & undistort 5.8 ms, Canny 0.7 ms\n");
+  json["thesis_table_6_1_ms"] = {{"retrieve_and_undistort", 5.8}, {"canny", 0.7}};
   // Write to a temporary file and rename: no partial JSON on failure.
   const std::string tmp = o.json_path + ".tmp";
   {
