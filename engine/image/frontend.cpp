@@ -125,6 +125,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
       std::copy_n(map.table.begin() + static_cast<std::ptrdiff_t>(y) * config.width, config.width,
                   padded.begin() + static_cast<std::ptrdiff_t>(y) * stride);
     const BandedMap banded = bandMap(padded, stride, config.height, map.frac_bits);
+    map.table = {};  // on the device now; frac_bits and max_shift are all the passes need
     auto device_buffer = [this](const std::vector<std::uint32_t>& words) {
       gpu::Buffer b(context, std::max<std::size_t>(words.size(), 1) * 4,
                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::DeviceLocal);
