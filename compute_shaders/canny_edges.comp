@@ -3,7 +3,7 @@
 // sixteen 8-bit pixels per invocation.
 layout(local_size_x = 64, local_size_y = 4) in;
 
-layout(std430, binding = 0) readonly buffer Planes { uint planes[]; };
+layout(binding = 0) uniform usamplerBuffer planes;  // R32: the strong bit plane first
 layout(std430, binding = 1) writeonly buffer Edges { uvec4 edges[]; };
 
 layout(push_constant) uniform Params {
@@ -23,6 +23,6 @@ void main() {
   int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
   int y = pc.rect.y + int(gl_GlobalInvocationID.y);
   if (x >= pc.rect.z || y >= pc.rect.w) return;
-  uint bits = planes[uint(y * pc.plane_words + x / 32)] >> uint(x & 31);
+  uint bits = texelFetch(planes, y * pc.plane_words + x / 32).x >> uint(x & 31);
   edges[uint(y * pc.stride + x) >> 4] = uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12));
 }

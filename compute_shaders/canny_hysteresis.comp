@@ -16,9 +16,9 @@ layout(local_size_x = 8) in;
 // which only the exact result allows.
 layout(constant_id = 0) const int AXIS = 0;  // 0 vertical, 1 horizontal
 
-layout(std430, binding = 0) coherent buffer Planes { uint planes[]; };  // strong, then weak
+layout(binding = 0, r32ui) coherent uniform uimageBuffer planes;  // strong, then weak
 layout(std430, binding = 1) buffer State { uint state[]; };  // state[round] = something changed
-layout(std430, binding = 2) coherent buffer Planes16 { uvec4 planes16[]; };  // the planes, four words at a time
+layout(binding = 2, rgba32ui) coherent uniform uimageBuffer planes16;  // the planes, four words per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;  // in words: wx0, y0, wx1, y1
@@ -29,7 +29,7 @@ layout(push_constant) uniform Params {
 
 uint strongAt(int wx, int y) {
   if (wx < pc.rect.x || wx >= pc.rect.z || y < pc.rect.y || y >= pc.rect.w) return 0u;
-  return planes[uint(y * pc.plane_words + wx)];
+  return imageLoad(planes, y * pc.plane_words + wx).x;
 }
 
 // Strong bits spread to the horizontally adjacent pixels, across word boundaries.
@@ -55,7 +55,7 @@ uint grow(uint s, uint w, uint al, uint a, uint ar, uint sl, uint sr, uint bl, u
 // Four words (chunk c) of row y from plane `offset`, zero outside the rectangle.
 uvec4 chunkAt(int c, int y, uint offset) {
   if (y < pc.rect.y || y >= pc.rect.w || 4 * c + 3 < pc.rect.x || 4 * c >= pc.rect.z) return uvec4(0u);
-  uvec4 v = planes16[(offset + uint(y * pc.plane_words + 4 * c)) >> 2];
+  uvec4 v = imageLoad(planes16, int(offset + uint(y * pc.plane_words + 4 * c)) >> 2);
   for (int k = 0; k < 4; ++k)
     if (4 * c + k < pc.rect.x || 4 * c + k >= pc.rect.z) v[k] = 0u;
   return v;
@@ -88,7 +88,7 @@ void sweepRow(int y, bool rightwards) {
       behind_s = g.x, behind_a = a.x, behind_b = b.x;
     }
     if (g != s) {
-      planes16[uint(y * pc.plane_words + 4 * c) >> 2] = g;
+      imageStore(planes16, (y * pc.plane_words + 4 * c) >> 2, g);
       changed = true;
     }
     s = s2, w = w2, a = a2, b = b2;
@@ -119,7 +119,7 @@ void sweepColumn(int c, bool downwards) {
     g.y = grow(g.y, w.y, behind.x, behind.y, behind.z, g.x, g.z, ahead.x, ahead.y, ahead.z);
     g.x = grow(g.x, w.x, bl, behind.x, behind.y, sl, g.y, al, ahead.x, ahead.y);
     if (g != s) {
-      planes16[uint(y * pc.plane_words + 4 * c) >> 2] = g;
+      imageStore(planes16, (y * pc.plane_words + 4 * c) >> 2, g);
       changed = true;
     }
     behind = g;

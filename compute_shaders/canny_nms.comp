@@ -10,7 +10,7 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-layout(std430, binding = 0) readonly buffer Magnitude { uvec4 magnitude[]; };  // eight (magnitude, sector) per element
+layout(binding = 0) uniform usamplerBuffer magnitude;  // R32G32B32A32: eight (magnitude, sector) per texel
 layout(std430, binding = 1) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane
 
 layout(push_constant) uniform Params {
@@ -26,7 +26,7 @@ layout(push_constant) uniform Params {
 // Magnitudes of pixels x .. x+7 of row y (x a multiple of 8); zero outside the image.
 uvec4 mags8(int y, int x) {
   if (y < 0 || y >= pc.height || x < 0 || x >= pc.width) return uvec4(0u);
-  uvec4 v = magnitude[uint(y * pc.stride + x) >> 3];
+  uvec4 v = texelFetch(magnitude, (y * pc.stride + x) >> 3);
   [[unroll]] for (int k = 0; k < 4; ++k) {  // mask pixels past the right edge
     if (x + 2 * k >= pc.width) v[k] = 0u;
     else if (x + 2 * k + 1 >= pc.width) v[k] &= 0xFFFFu;

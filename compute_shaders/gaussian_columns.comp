@@ -11,7 +11,7 @@ layout(local_size_x = 64, local_size_y = 1) in;
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
 
-layout(std430, binding = 0) readonly buffer Src { uvec4 src[]; };  // eight 16-bit pixels per element
+layout(binding = 0) uniform usamplerBuffer src;  // R32G32B32A32: eight 16-bit pixels per texel
 layout(std430, binding = 1) writeonly buffer Dst { uvec4 dst[]; };  // sixteen 8-bit pixels per element
 
 layout(push_constant) uniform Params {
@@ -25,8 +25,8 @@ layout(push_constant) uniform Params {
 
 // Sixteen 8.8 values of row y (reflected) as four uvec4.
 void loadRow(int y, int x, out uvec4 a, out uvec4 b, out uvec4 c, out uvec4 d) {
-  uint i = uint(reflect101(y, pc.height) * pc.stride + x) >> 3;
-  uvec4 lo = src[i], hi = src[i + 1u];
+  int i = (reflect101(y, pc.height) * pc.stride + x) >> 3;
+  uvec4 lo = texelFetch(src, i), hi = texelFetch(src, i + 1);
   a = uvec4(lo.x & 0xFFFFu, lo.x >> 16, lo.y & 0xFFFFu, lo.y >> 16);
   b = uvec4(lo.z & 0xFFFFu, lo.z >> 16, lo.w & 0xFFFFu, lo.w >> 16);
   c = uvec4(hi.x & 0xFFFFu, hi.x >> 16, hi.y & 0xFFFFu, hi.y >> 16);

@@ -15,9 +15,9 @@ layout(local_size_x = 64, local_size_y = 4) in;
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
 
-layout(std430, binding = 0) readonly buffer Src { uint src[]; };
+layout(binding = 0) uniform usamplerBuffer src;  // R8: the source
 layout(std430, binding = 1) writeonly buffer Dst { uvec4 dst[]; };  // eight 16-bit pixels per element
-layout(std430, binding = 2) readonly buffer Src16 { uvec4 src16[]; };  // the source, 16 pixels at a time
+layout(binding = 2) uniform usamplerBuffer src16;  // R32G32B32A32: the source, 16 pixels per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;
@@ -51,7 +51,7 @@ uvec4 reflected(uint row, int vx) {
     uvec4 b;
     [[unroll]] for (int k = 0; k < 4; ++k) {
       uint o = row + uint(reflect101(vx + 4 * q + k, pc.width));
-      b[k] = byteOf(src[o >> 2], o & 3u);
+      b[k] = texelFetch(src, int(o)).x;
     }
     v[q] = packBytes(b);
   }
@@ -64,10 +64,10 @@ void main() {
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint row = uint(y * pc.stride);
   if (x - 16 >= 0 && x + 31 < pc.width) {
-    uint v = (row + uint(x)) >> 4;
-    w0 = src16[v - 1u];
-    w1 = src16[v];
-    w2 = src16[v + 1u];
+    int v = int(row + uint(x)) >> 4;
+    w0 = texelFetch(src16, v - 1);
+    w1 = texelFetch(src16, v);
+    w2 = texelFetch(src16, v + 1);
   } else {  // near the left or right border: reflect pixel by pixel
     w0 = reflected(row, x - 16);
     w1 = reflected(row, x);

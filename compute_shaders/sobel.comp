@@ -24,10 +24,10 @@ uint sectorOf(int dx, int dy) {
   return ay < tg22x ? 0u : (ay > tg67x ? 1u : ((dx ^ dy) < 0 ? 3u : 2u));
 }
 
-layout(std430, binding = 0) readonly buffer Src { uint src[]; };
+layout(binding = 0) uniform usamplerBuffer src;  // R8: the smoothed image
 layout(std430, binding = 1) writeonly buffer Gradient { uvec4 gradient[]; };   // four pixels per element
 layout(std430, binding = 2) writeonly buffer Magnitude { uvec4 magnitude[]; };  // eight pixels per element
-layout(std430, binding = 3) readonly buffer Src16 { uvec4 src16[]; };
+layout(binding = 3) uniform usamplerBuffer src16;  // R32G32B32A32: the same, 16 pixels per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;
@@ -38,17 +38,14 @@ layout(push_constant) uniform Params {
 
 // Pixels x-1 .. x+16 of row y (clamped to the image).
 void loadRow(int y, int x, out int v[18]) {
-  uint row = uint(clamp(y, 0, pc.height - 1) * pc.stride);
+  int row = clamp(y, 0, pc.height - 1) * pc.stride;
   if (x >= 16 && x + 16 < pc.width) {
-    uvec4 mid = src16[(row + uint(x)) >> 4];
-    v[0] = int(src[(row + uint(x) - 1u) >> 2] >> 24);
+    uvec4 mid = texelFetch(src16, (row + x) >> 4);
+    v[0] = int(texelFetch(src, row + x - 1).x);
     for (int k = 0; k < 16; ++k) v[k + 1] = int(byte16(mid, k));
-    v[17] = int(src[(row + uint(x) + 16u) >> 2] & 0xFFu);
+    v[17] = int(texelFetch(src, row + x + 16).x);
   } else {
-    for (int k = 0; k < 18; ++k) {
-      uint o = row + uint(clamp(x - 1 + k, 0, pc.width - 1));
-      v[k] = int(byteOf(src[o >> 2], o & 3u));
-    }
+    for (int k = 0; k < 18; ++k) v[k] = int(texelFetch(src, row + clamp(x - 1 + k, 0, pc.width - 1)).x);
   }
 }
 

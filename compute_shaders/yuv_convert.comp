@@ -15,10 +15,10 @@ layout(constant_id = 2) const bool ROWS_ALIGNED = false;  // width % 16 == 0: lu
 
 const int GRAY8 = 0, RGB8 = 1, BGR8 = 2, UYVY = 3, YUYV = 4, UYYVYY = 5, I420 = 6, NV12 = 7;
 
-layout(std430, binding = 0) readonly buffer Src { uint src[]; };
+layout(binding = 0) uniform usamplerBuffer src;  // R32: the frame, four bytes per texel
 layout(std430, binding = 1) writeonly buffer Gray { uvec4 gray[]; };
 layout(std430, binding = 2) writeonly buffer Rgba { uvec4 rgba[]; };  // four RGBA pixels per element
-layout(std430, binding = 3) readonly buffer Src16 { uvec4 src16[]; };  // the same frame, 16 bytes at a time
+layout(binding = 3) uniform usamplerBuffer src16;  // R32G32B32A32: the same frame, 16 bytes per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;   // x0 (multiple of 16), y0, x1, y1: pixels to produce
@@ -30,9 +30,9 @@ layout(push_constant) uniform Params {
 // Four bytes starting at any byte offset of the source.
 uint load4(uint offset) {
   uint shift = (offset & 3u) * 8u;
-  uint lo = src[offset >> 2];
+  uint lo = texelFetch(src, int(offset >> 2)).x;
   if (shift == 0u) return lo;
-  uint hi = src[(offset >> 2) + 1u];
+  uint hi = texelFetch(src, int(offset >> 2) + 1).x;
   return (lo >> shift) | (hi << (32u - shift));
 }
 
@@ -119,7 +119,7 @@ void main() {
   uint px = uint(y * pc.width + x);
   uvec4 luma = uvec4(0u);
   if (lumaIsPlane()) {
-    if (ROWS_ALIGNED) luma = src16[px >> 4];
+    if (ROWS_ALIGNED) luma = texelFetch(src16, int(px >> 4));
     else luma = uvec4(load4(px), load4(px + 4u), load4(px + 8u), load4(px + 12u));
   }
   uvec4 out_gray;

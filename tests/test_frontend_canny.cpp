@@ -80,14 +80,10 @@ GPU_TEST_CASE("undistortion matches cv::remap", "[frontend][undistort]") {
     cv::Mat map(480, 640, CV_32FC2, const_cast<float*>(xy.data())), ref;
     cv::remap(gray, ref, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     const double mean_abs = cv::norm(got, ref, cv::NORM_L1) / static_cast<double>(got.total());
-    const auto table = image::buildUndistortMap(*cfg.camera);  // 640 is a multiple of 16: rows need no padding
-    const auto slow = image::bandMap(table.table, 640, 480, table.frac_bits).slow_blocks.size();
-    INFO(coefficients.size() << " coefficients: mean |GPU - cv::remap| = " << mean_abs << ", " << slow
-                             << " blocks on the per-pixel path");
+    INFO(coefficients.size() << " coefficients: mean |GPU - cv::remap| = " << mean_abs);
     CHECK(mean_abs <= 1.0);
     // The table rounds like cv::remap and interpolates in its fixed point: bit for bit.
     CHECK(cv::countNonZero(got != ref) == 0);
-    if (coefficients[0] > 0.5) CHECK(slow > 0);  // this strong lens exercises the per-pixel path too
   }
 }
 

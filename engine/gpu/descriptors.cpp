@@ -18,6 +18,8 @@ VkDescriptorPool DescriptorAllocator::createPool() {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sets_per_pool_ * 2},
       {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, sets_per_pool_ * 4},
       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets_per_pool_ * 4},
+      {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, sets_per_pool_ * 8},
+      {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, sets_per_pool_ * 4},
   };
   VkDescriptorPoolCreateInfo info{};
   info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
@@ -53,13 +55,18 @@ void DescriptorAllocator::reset() {
 
 DescriptorWriter& DescriptorWriter::buffer(std::uint32_t binding, VkDescriptorType type, VkBuffer buffer,
                                            VkDeviceSize offset, VkDeviceSize range) {
-  entries_.push_back({binding, type, {buffer, offset, range}, {}, false});
+  entries_.push_back({binding, type, {buffer, offset, range}, {}, VK_NULL_HANDLE});
   return *this;
 }
 
 DescriptorWriter& DescriptorWriter::image(std::uint32_t binding, VkDescriptorType type, VkImageView view,
                                           VkImageLayout layout, VkSampler sampler) {
-  entries_.push_back({binding, type, {}, {sampler, view, layout}, true});
+  entries_.push_back({binding, type, {}, {sampler, view, layout}, VK_NULL_HANDLE});
+  return *this;
+}
+
+DescriptorWriter& DescriptorWriter::texelBuffer(std::uint32_t binding, VkDescriptorType type, VkBufferView view) {
+  entries_.push_back({binding, type, {}, {}, view});
   return *this;
 }
 
@@ -73,7 +80,8 @@ void DescriptorWriter::update(VkDevice device, VkDescriptorSet set) {
     w.dstBinding = e.binding;
     w.descriptorCount = 1;
     w.descriptorType = e.type;
-    if (e.is_image) w.pImageInfo = &e.image;
+    if (e.texel) w.pTexelBufferView = &e.texel;
+    else if (e.image.imageView) w.pImageInfo = &e.image;
     else w.pBufferInfo = &e.buffer;
     writes.push_back(w);
   }

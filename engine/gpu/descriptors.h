@@ -37,6 +37,8 @@ class DescriptorWriter {
                            VkDeviceSize offset = 0, VkDeviceSize range = VK_WHOLE_SIZE);
   DescriptorWriter& image(std::uint32_t binding, VkDescriptorType type, VkImageView view, VkImageLayout layout,
                           VkSampler sampler = VK_NULL_HANDLE);
+  // Uniform or storage texel buffers.
+  DescriptorWriter& texelBuffer(std::uint32_t binding, VkDescriptorType type, VkBufferView view);
   void update(VkDevice device, VkDescriptorSet set);
 
  private:
@@ -45,7 +47,7 @@ class DescriptorWriter {
     VkDescriptorType type;
     VkDescriptorBufferInfo buffer;
     VkDescriptorImageInfo image;
-    bool is_image;
+    VkBufferView texel;
   };
   std::vector<Entry> entries_;
 };

@@ -1,5 +1,6 @@
 #include "engine/gpu/resources.h"
 
+#include <string>
 #include <utility>
 
 #include "engine/gpu/context.h"
@@ -75,6 +76,36 @@ VkImageView createImageView(VkDevice device, VkImage image, VkFormat format, std
   info.subresourceRange = {aspectOf(format), 0, mip_levels, 0, 1};
   VkImageView view = VK_NULL_HANDLE;
   SENSABLE_VK_CHECK(vkCreateImageView(device, &info, nullptr, &view));
+  return view;
+}
+
+namespace {
+VkDeviceSize texelBytes(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R8_UINT: return 1;
+    case VK_FORMAT_R16_UINT: return 2;
+    case VK_FORMAT_R32_UINT: return 4;
+    case VK_FORMAT_R32G32_UINT: return 8;
+    case VK_FORMAT_R32G32B32A32_UINT: return 16;
+    default: throw Error("texel buffer view: unsupported format " + std::to_string(static_cast<int>(format)));
+  }
+}
+}  // namespace
+
+VkBufferView createBufferView(const Context& context, VkBuffer buffer, VkDeviceSize size, VkFormat format) {
+  const VkDeviceSize texels = size / texelBytes(format);
+  const VkDeviceSize limit = context.limits().maxTexelBufferElements;
+  if (texels > limit)
+    throw Error("texel buffer view of " + std::to_string(texels) + " texels exceeds the device's maxTexelBufferElements (" +
+                std::to_string(limit) + ")");
+  VkBufferViewCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+  info.buffer = buffer;
+  info.format = format;
+  info.offset = 0;
+  info.range = texels * texelBytes(format);
+  VkBufferView view = VK_NULL_HANDLE;
+  SENSABLE_VK_CHECK(vkCreateBufferView(context.device(), &info, nullptr, &view));
   return view;
 }
 

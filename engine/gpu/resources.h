@@ -72,6 +72,12 @@ class Image {
 // Creates a 2D view of the whole image (used for images whose memory the graph binds).
 VkImageView createImageView(VkDevice device, VkImage image, VkFormat format, std::uint32_t mip_levels);
 
+// A texel-buffer view of the whole of `buffer` (`size` bytes) as unsigned-integer
+// texels of `format` (R8, R16, R32, R32G32 or R32G32B32A32 _UINT). On CPU
+// implementations texel fetches vectorise where storage-buffer loads run lane by
+// lane. Refuses views longer than maxTexelBufferElements.
+VkBufferView createBufferView(const Context& context, VkBuffer buffer, VkDeviceSize size, VkFormat format);
+
 class Sampler {
  public:
   Sampler(Context& context, VkFilter filter, VkSamplerAddressMode address);

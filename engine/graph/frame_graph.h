@@ -60,6 +60,10 @@ class PassContext {
   std::uint8_t* mapped(BufferHandle handle) const;  // host passes: host-visible imports only
   VkImage image(ImageHandle handle) const;
   VkImageView view(ImageHandle handle) const;
+  // A texel-buffer view of the whole buffer as `format` (see gpu::createBufferView),
+  // made on first use and kept with the frame slot. Declare the access as SampledRead
+  // (uniform texel buffer) or a Storage access (storage texel buffer).
+  VkBufferView texelView(BufferHandle handle, VkFormat format) const;
   gpu::DescriptorAllocator& descriptors() const;
   // Orders successive dispatches or draws inside this pass that touch the resources it
   // writes (in-place iterations): a barrier over this pass's own write scope.

@@ -110,6 +110,7 @@ FrameGraph::~FrameGraph() {
   for (auto& slot : impl_->slots)
     if (slot.pending) vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX);
   for (auto& slot : impl_->slots) {
+    for (const auto& [key, view] : slot.texel_views) vkDestroyBufferView(device, view, nullptr);
     for (std::size_t r = 0; r < impl_->resources.size(); ++r) {
       if (impl_->resources[r].imported) continue;
       if (slot.views[r]) vkDestroyImageView(device, slot.views[r], nullptr);
@@ -228,6 +229,16 @@ std::uint8_t* PassContext::mapped(BufferHandle h) const {
 VkImage PassContext::image(ImageHandle h) const { return graph_.impl_->slots[slot_].images.at(h.index); }
 
 VkImageView PassContext::view(ImageHandle h) const { return graph_.impl_->slots[slot_].views.at(h.index); }
+
+VkBufferView PassContext::texelView(BufferHandle h, VkFormat format) const {
+  FrameSlot& slot = graph_.impl_->slots[slot_];
+  VkBufferView& view = slot.texel_views[{h.index, format}];
+  if (!view) {
+    const ResourceNode& node = graph_.impl_->resources.at(h.index);
+    view = gpu::createBufferView(graph_.context_, slot.buffers.at(h.index), node.buffer.size, format);
+  }
+  return view;
+}
 
 gpu::DescriptorAllocator& PassContext::descriptors() const { return *graph_.impl_->slots[slot_].descriptors; }
 

@@ -2,6 +2,7 @@
 // Internal state of FrameGraph, shared by its compile, execute and dot sources.
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,7 @@ struct FrameSlot {
   std::vector<VkBuffer> buffers;     // per resource (null for images / unused)
   std::vector<VkImage> images;       // per resource
   std::vector<VkImageView> views;    // per resource
+  std::map<std::pair<std::uint32_t, VkFormat>, VkBufferView> texel_views;  // (resource, format)
   std::vector<gpu::Allocation> memory;  // per transient memory group
   std::unique_ptr<gpu::DescriptorAllocator> descriptors;
   std::unique_ptr<gpu::TimestampPool> timestamps;

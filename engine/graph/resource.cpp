@@ -43,6 +43,11 @@ const char* accessName(Access a) {
   return "?";
 }
 
+// Storage access to a buffer may go through a storage-buffer or a storage-texel-buffer
+// descriptor; transient buffers allow both.
+constexpr VkBufferUsageFlags kStorageBufferUsage =
+    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+
 AccessScope scopeOf(PassKind kind, Access a) {
   const VkPipelineStageFlags2 shader = kind == PassKind::Graphics
                                            ? (VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT)
@@ -50,23 +55,23 @@ AccessScope scopeOf(PassKind kind, Access a) {
   AccessScope s;
   switch (a) {
     case Access::StorageRead:
-      s = {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+      s = {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL, kStorageBufferUsage,
            VK_IMAGE_USAGE_STORAGE_BIT};
       break;
     case Access::StorageWrite:
-      s = {shader, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+      s = {shader, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL, kStorageBufferUsage,
            VK_IMAGE_USAGE_STORAGE_BIT};
       break;
     case Access::StorageReadWrite:
       s = {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL,
-           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_IMAGE_USAGE_STORAGE_BIT};
+           kStorageBufferUsage, VK_IMAGE_USAGE_STORAGE_BIT};
       break;
     case Access::UniformRead:
       s = {shader, VK_ACCESS_2_UNIFORM_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, 0};
       break;
     case Access::SampledRead:
-      s = {shader, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 0,
-           VK_IMAGE_USAGE_SAMPLED_BIT};
+      s = {shader, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+           VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_IMAGE_USAGE_SAMPLED_BIT};
       break;
     case Access::IndirectRead:
       s = {VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED,

@@ -20,55 +20,22 @@ constexpr std::uint32_t kGaussPush = 32 + 4 * (kMaxRadius + 1);  // rect, sizes,
 
 int radiusFor(double sigma) { return static_cast<int>(std::lround(sigma * 6 + 1)) / 2; }
 
-std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char* shader, std::size_t bindings,
-                                                   std::uint32_t push_bytes,
+// Binding types: images are read through uniform texel buffers (texel fetches
+// vectorise on CPU implementations), written through storage buffers.
+constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+constexpr VkDescriptorType kStorageTexel = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
+
+std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char* shader,
+                                                   std::vector<VkDescriptorType> bindings, std::uint32_t push_bytes,
                                                    std::vector<gpu::SpecializationConstant> constants = {}) {
   gpu::PipelineLayoutDesc layout;
-  layout.bindings.assign(bindings, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  layout.bindings = std::move(bindings);
   layout.push_constant_bytes = push_bytes;
   return std::make_unique<gpu::ComputePipeline>(ctx, shader, gpu::engineShader(shader), layout, constants);
 }
 
 }  // namespace
-
-BandedMap bandMap(const std::vector<std::uint32_t>& table, int stride, int height, int frac_bits) {
-  BandedMap out;
-  out.table = table;
-  const int blocks_per_row = stride / 16;
-  out.origins.assign(static_cast<std::size_t>(blocks_per_row) * height, BandedMap::kUnbanded);
-  const std::uint32_t frac_mask = (1u << frac_bits) - 1u;
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < stride; x += 16) {
-      const std::size_t first = static_cast<std::size_t>(y) * stride + x;
-      int min_x = 1 << 30, min_y = 1 << 30, max_x = -(1 << 30), max_y = -(1 << 30);
-      for (int i = 0; i < 16; ++i) {
-        const std::uint32_t e = table[first + i];
-        if (e == UndistortMap::kOutside) continue;
-        const int sx = static_cast<int>((e & 0xFFFFu) >> frac_bits) - 1, sy = static_cast<int>((e >> 16) >> frac_bits) - 1;
-        min_x = std::min(min_x, sx), max_x = std::max(max_x, sx);
-        min_y = std::min(min_y, sy), max_y = std::max(max_y, sy);
-      }
-      if (max_x < min_x) min_x = max_x = min_y = max_y = 0;  // every sample outside: any band will do
-      // A band of four rows from min_y and 32 columns from a 16-aligned start; samples
-      // reaching left of the image (x0 = -1) take the per-pixel path.
-      const int bx = std::max(min_x, 0) / 16 * 16;
-      if (max_y - min_y > 2 || max_x + 1 >= bx + 32 || min_x < 0) {
-        out.slow_blocks.push_back(static_cast<std::uint32_t>(y) << 16 | static_cast<std::uint32_t>(x / 16));
-        continue;  // keeps the absolute entries for undistort_blocks.comp
-      }
-      out.origins[static_cast<std::size_t>(y) * blocks_per_row + x / 16] =
-          static_cast<std::uint32_t>(min_y + 1) | static_cast<std::uint32_t>(bx / 16) << 16;
-      for (int i = 0; i < 16; ++i) {
-        const std::uint32_t e = table[first + i];
-        if (e == UndistortMap::kOutside) continue;
-        const std::uint32_t fx = e & 0xFFFFu, fy = e >> 16;
-        const int r = static_cast<int>(fy >> frac_bits) - 1 - min_y, c = static_cast<int>(fx >> frac_bits) - 1 - bx;
-        out.table[first + i] = (fy & frac_mask) | (fx & frac_mask) << 5 | static_cast<std::uint32_t>(c) << 10 |
-                               static_cast<std::uint32_t>(r) << 15;
-      }
-    }
-  return out;
-}
 
 std::vector<std::uint32_t> gaussianHalfKernel(double sigma) {
   const int radius = radiusFor(sigma);
@@ -113,29 +80,24 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   }
   stride = (config.width + 15) / 16 * 16;
   plane_words = ((config.width + 31) / 32 + 3) / 4 * 4;  // padded so sweeps can load four words at once
-  // Inputs are read in words and 16-byte vectors, up to 64 bytes past the last pixel.
+  // Inputs are read in words and 16-byte texels, up to 64 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
-    inputs.emplace_back(context, frame_bytes + 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+    inputs.emplace_back(context, frame_bytes + 64,
+                        VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                            VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                         gpu::MemoryUsage::HostUpload);
   if (undistort) {
     map = buildUndistortMap(*config.camera);
-    // Rows padded to the stride so the shader loads four entries at a time.
+    // Rows padded to the stride so the shader fetches four entries at a time.
     std::vector<std::uint32_t> padded(static_cast<std::size_t>(stride) * config.height, UndistortMap::kOutside);
     for (int y = 0; y < config.height; ++y)
       std::copy_n(map.table.begin() + static_cast<std::ptrdiff_t>(y) * config.width, config.width,
                   padded.begin() + static_cast<std::ptrdiff_t>(y) * stride);
-    const BandedMap banded = bandMap(padded, stride, config.height, map.frac_bits);
     map.table = {};  // on the device now; frac_bits and max_shift are all the passes need
-    auto device_buffer = [this](const std::vector<std::uint32_t>& words) {
-      gpu::Buffer b(context, std::max<std::size_t>(words.size(), 1) * 4,
-                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::DeviceLocal);
-      gpu::uploadBuffer(context, b, {reinterpret_cast<const std::uint8_t*>(words.data()), words.size() * 4});
-      return b;
-    };
-    map_table = device_buffer(banded.table);
-    block_origins = device_buffer(banded.origins);
-    slow_blocks = device_buffer(banded.slow_blocks);
-    slow_block_count = static_cast<int>(banded.slow_blocks.size());
+    map_table = gpu::Buffer(context, padded.size() * 4,
+                            VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            gpu::MemoryUsage::DeviceLocal);
+    gpu::uploadBuffer(context, map_table, {reinterpret_cast<const std::uint8_t*>(padded.data()), padded.size() * 4});
   }
   const std::pair<FrontendOutput, int> outputs[] = {{kOutputGray, 1},     {kOutputUndistorted, 1}, {kOutputSmoothed, 1},
                                                      {kOutputGradient, 4}, {kOutputEdges, 1},       {kOutputRgba, 4},
@@ -152,19 +114,17 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
 
   constexpr std::uint32_t kImagePush = 28;            // rect + width, height, stride
   const bool rgba = (config.outputs & kOutputRgba) != 0;
-  convert = makePipeline(context, "yuv_convert_comp", 4, kImagePush,
+  convert = makePipeline(context, "yuv_convert_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
                          {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
                           {2, config.width % 16 == 0 ? 1u : 0u}});
-  if (undistort) {
-    remap = makePipeline(context, "undistort_comp", 5, kImagePush + 4);
-    remap_blocks = makePipeline(context, "undistort_blocks_comp", 4, kImagePush + 8);
-  }
-  sobel = makePipeline(context, "sobel_comp", 4, kImagePush, {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
-  nms = makePipeline(context, "canny_nms_comp", 2, kImagePush + 12);
-  gate = makePipeline(context, "canny_hysteresis_gate_comp", 1, 16);
+  if (undistort) remap = makePipeline(context, "undistort_comp", {kTexel, kTexel, kStorage}, kImagePush + 4);
+  sobel = makePipeline(context, "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
+                       {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
+  nms = makePipeline(context, "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
+  gate = makePipeline(context, "canny_hysteresis_gate_comp", {kStorage}, 16);
   for (std::uint32_t axis = 0; axis < 2; ++axis)
-    sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", 3, 28, {{0, axis}});
-  edges = makePipeline(context, "canny_edges_comp", 2, kImagePush + 4);
+    sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 28, {{0, axis}});
+  edges = makePipeline(context, "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();
 }
@@ -173,7 +133,8 @@ const gpu::ComputePipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, 
   auto& cache = columns_pass ? columns : rows;
   auto& pipe = cache[radius];
   if (!pipe)
-    pipe = makePipeline(context, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp", columns_pass ? 2 : 3, kGaussPush,
+    pipe = makePipeline(context, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp",
+                        columns_pass ? std::vector{kTexel, kStorage} : std::vector{kTexel, kStorage, kTexel}, kGaussPush,
                         {{0, static_cast<std::uint32_t>(radius)}});
   return *pipe;
 }

@@ -44,10 +44,7 @@ struct Frontend::Impl {
   PassRects rects;  // of the frame being recorded
 
   std::vector<gpu::Buffer> inputs;  // per slot, host visible
-  gpu::Buffer map_table;
-  gpu::Buffer block_origins;  // per 16-pixel block: its band's origin, or BandedMap::kUnbanded
-  gpu::Buffer slow_blocks;  // 16-pixel blocks whose samples do not fit undistort.comp's band
-  int slow_block_count = 0;
+  gpu::Buffer map_table;  // rows padded to the stride
   struct Readback {
     FrontendOutput output;
     std::vector<gpu::Buffer> buffers;  // per slot
@@ -55,7 +52,7 @@ struct Frontend::Impl {
   };
   std::vector<Readback> readbacks;
 
-  std::unique_ptr<gpu::ComputePipeline> convert, remap, remap_blocks, sobel, nms, gate, edges;
+  std::unique_ptr<gpu::ComputePipeline> convert, remap, sobel, nms, gate, edges;
   // Gaussian passes specialised per kernel radius, created when a sigma first needs them.
   std::map<int, std::unique_ptr<gpu::ComputePipeline>> rows, columns;
   const gpu::ComputePipeline& gaussianPipeline(bool columns_pass, int radius);
@@ -65,18 +62,5 @@ struct Frontend::Impl {
   Rect last_roi;
   bool submitted = false;
 };
-
-// The remap table prepared for undistort.comp: for each 16-pixel block whose samples
-// fit a band of four source rows and 32 columns, the band's origin and entries
-// relative to it (fraction y in bits 0-4, fraction x in 5-9, column in 10-14,
-// row in 15-16); the other blocks keep absolute entries and are listed, as
-// (y << 16) | x / 16, for undistort_blocks.comp.
-struct BandedMap {
-  static constexpr std::uint32_t kUnbanded = 0xFFFFFFFFu;
-  std::vector<std::uint32_t> table;
-  std::vector<std::uint32_t> origins;  // (top row + 1) | (first column / 16) << 16
-  std::vector<std::uint32_t> slow_blocks;
-};
-BandedMap bandMap(const std::vector<std::uint32_t>& table, int stride, int height, int frac_bits);
 
 }  // namespace sensable::image

@@ -24,10 +24,6 @@ struct RemapPush {
   ImagePush image;
   std::int32_t frac_bits;
 };
-struct BlocksPush {
-  RemapPush remap;
-  std::int32_t block_count;
-};
 struct GaussPush {
   ImagePush image;
   std::int32_t radius;
@@ -70,17 +66,51 @@ std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((
 constexpr int kSobelRows = 4;
 constexpr int kColumnRows = 4;
 
-// Binds `pipe` with `buffers` as its storage buffers 0..n-1.
-void bindBuffers(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers) {
-  pipe.bind(ctx.cmd());
-  pipe.bindSet(ctx.cmd(), gpu::storageBufferSet(ctx.device(), ctx.descriptors(), pipe.setLayout(), buffers));
+// Texel formats the passes read images as: bytes, words, 16-byte vectors.
+constexpr VkFormat kBytes = VK_FORMAT_R8_UINT;
+constexpr VkFormat kWords = VK_FORMAT_R32_UINT;
+constexpr VkFormat kVectors = VK_FORMAT_R32G32B32A32_UINT;
+
+// One binding of a pass's descriptor set, in binding order: a texel view (declared
+// SampledRead, or a Storage access for storage texel buffers) or a storage buffer.
+struct Binding {
+  VkDescriptorType type;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkBufferView view = VK_NULL_HANDLE;
+};
+Binding texel(const graph::PassContext& ctx, BufferHandle h, VkFormat format) {
+  return {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_NULL_HANDLE, ctx.texelView(h, format)};
+}
+Binding storageTexel(const graph::PassContext& ctx, BufferHandle h, VkFormat format) {
+  return {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, VK_NULL_HANDLE, ctx.texelView(h, format)};
+}
+Binding storage(const graph::PassContext& ctx, BufferHandle h) {
+  return {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(h), VK_NULL_HANDLE};
 }
 
-// Binds `buffers` as storage buffers 0..n-1 and dispatches over `rect`.
-void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<VkBuffer> buffers,
+VkDescriptorSet makeSet(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe,
+                        std::initializer_list<Binding> bindings) {
+  const VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
+  gpu::DescriptorWriter writer;
+  std::uint32_t index = 0;
+  for (const Binding& b : bindings) {
+    if (b.view) writer.texelBuffer(index++, b.type, b.view);
+    else writer.buffer(index++, b.type, b.buffer);
+  }
+  writer.update(ctx.device(), set);
+  return set;
+}
+
+void bindSet(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<Binding> bindings) {
+  pipe.bind(ctx.cmd());
+  pipe.bindSet(ctx.cmd(), makeSet(ctx, pipe, bindings));
+}
+
+// Binds `bindings` and dispatches over `rect`.
+void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<Binding> bindings,
                    const void* push, std::uint32_t push_bytes, const Rect& rect, int rows_per_invocation = 1) {
   if (rect.empty()) return;
-  bindBuffers(ctx, pipe, buffers);
+  bindSet(ctx, pipe, bindings);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
   // Sixteen pixels per invocation; groups of 64 x 4 invocations, or 64 x 1 when each
   // invocation covers several rows.
@@ -166,7 +196,7 @@ void Frontend::Impl::buildGraph() {
     conv = g.addPass<Convert>(
         "yuv_convert", PassKind::Compute,
         [&](graph::PassBuilder& b, Convert& d) {
-          b.read(input, Access::StorageRead);
+          b.read(input, Access::SampledRead);
           d.gray = b.write(b.createBuffer("gray", {pixels}), Access::StorageWrite);
           // Without an RGBA output the binding still needs a buffer: the gray one serves.
           if (want_rgba) d.rgba = b.write(b.createBuffer("rgba", {pixels * 4}), Access::StorageWrite);
@@ -174,7 +204,8 @@ void Frontend::Impl::buildGraph() {
         [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
           const ImagePush pc = image_push(rects.convert);
           dispatchImage(ctx, *convert,
-                        {ctx.buffer(input), ctx.buffer(d.gray), ctx.buffer(want_rgba ? d.rgba : d.gray), ctx.buffer(input)},
+                        {texel(ctx, input, kWords), storage(ctx, d.gray), storage(ctx, want_rgba ? d.rgba : d.gray),
+                         texel(ctx, input, kVectors)},
                         &pc, sizeof(pc), rects.convert);
         });
   BufferHandle gray = conv.gray;
@@ -188,33 +219,20 @@ void Frontend::Impl::buildGraph() {
   BufferHandle undistorted = gray;
   if (undistort) {
     const BufferHandle table = g.importBuffer("undistort_map", {&map_table});
-    const BufferHandle blocks = g.importBuffer("undistort_slow_blocks", {&slow_blocks});
-    const BufferHandle origins = g.importBuffer("undistort_band_origins", {&block_origins});
     struct Undistort {
       BufferHandle out;
     };
     undistorted = g.addPass<Undistort>(
                        "undistort", PassKind::Compute,
                        [&](graph::PassBuilder& b, Undistort& d) {
-                         b.read(gray, Access::StorageRead);
-                         b.read(table, Access::StorageRead);
-                         b.read(blocks, Access::StorageRead);
-                         b.read(origins, Access::StorageRead);
+                         b.read(gray, Access::SampledRead);
+                         b.read(table, Access::SampledRead);
                          d.out = b.write(b.createBuffer("undistorted", {pixels}), Access::StorageWrite);
                        },
-                       [this, gray, table, blocks, origins, image_push](const Undistort& d, graph::PassContext& ctx) {
+                       [this, gray, table, image_push](const Undistort& d, graph::PassContext& ctx) {
                          const RemapPush pc{image_push(rects.undistort), map.frac_bits};
-                         dispatchImage(ctx, *remap,
-                                       {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out), ctx.buffer(gray),
-                                        ctx.buffer(origins)},
+                         dispatchImage(ctx, *remap, {texel(ctx, gray, kBytes), texel(ctx, table, kVectors), storage(ctx, d.out)},
                                        &pc, sizeof(pc), rects.undistort);
-                         if (slow_block_count == 0 || rects.undistort.empty()) return;
-                         ctx.barrierBetweenCommands();  // both dispatches write `out` (disjoint blocks)
-                         const BlocksPush bp{pc, slow_block_count};
-                         bindBuffers(ctx, *remap_blocks,
-                                     {ctx.buffer(gray), ctx.buffer(table), ctx.buffer(d.out), ctx.buffer(blocks)});
-                         remap_blocks->pushConstants(ctx.cmd(), bp);
-                         vkCmdDispatch(ctx.cmd(), groups(slow_block_count, 64), 1, 1);
                        })
                       .out;
   }
@@ -232,26 +250,27 @@ void Frontend::Impl::buildGraph() {
   BufferHandle blurred_rows = g.addPass<Single>(
                                    "gaussian_rows", PassKind::Compute,
                                    [&](graph::PassBuilder& b, Single& d) {
-                                     b.read(undistorted, Access::StorageRead);
+                                     b.read(undistorted, Access::SampledRead);
                                      d.out = b.write(b.createBuffer("gaussian_rows", {pixels * 2}), Access::StorageWrite);
                                    },
                                    [this, undistorted, gauss_push](const Single& d, graph::PassContext& ctx) {
                                      const GaussPush pc = gauss_push(rects.rows);
                                      dispatchImage(ctx, gaussianPipeline(false, pc.radius),
-                                                   {ctx.buffer(undistorted), ctx.buffer(d.out), ctx.buffer(undistorted)},
+                                                   {texel(ctx, undistorted, kBytes), storage(ctx, d.out),
+                                                    texel(ctx, undistorted, kVectors)},
                                                    &pc, sizeof(pc), rects.rows);
                                    })
                                   .out;
   BufferHandle smoothed = g.addPass<Single>(
                                "gaussian_columns", PassKind::Compute,
                                [&](graph::PassBuilder& b, Single& d) {
-                                 b.read(blurred_rows, Access::StorageRead);
+                                 b.read(blurred_rows, Access::SampledRead);
                                  d.out = b.write(b.createBuffer("smoothed", {pixels}), Access::StorageWrite);
                                },
                                [this, blurred_rows, gauss_push](const Single& d, graph::PassContext& ctx) {
                                  const GaussPush pc = gauss_push(rects.columns);
                                  dispatchImage(ctx, gaussianPipeline(true, pc.radius),
-                                               {ctx.buffer(blurred_rows), ctx.buffer(d.out)}, &pc, sizeof(pc),
+                                               {texel(ctx, blurred_rows, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc),
                                                rects.columns, kColumnRows);
                                })
                               .out;
@@ -264,15 +283,17 @@ void Frontend::Impl::buildGraph() {
   const Gradients& grad = g.addPass<Gradients>(
       "sobel", PassKind::Compute,
       [&](graph::PassBuilder& b, Gradients& d) {
-        b.read(smoothed, Access::StorageRead);
+        b.read(smoothed, Access::SampledRead);
         // The (dx, dy) image only when it is read back; NMS needs just magnitude and sector.
         if (want_gradient) d.gradient = b.write(b.createBuffer("gradient", {pixels * 4}), Access::StorageWrite);
         d.magnitude = b.write(b.createBuffer("magnitude_sector", {pixels * 2}), Access::StorageWrite);
       },
       [this, smoothed, image_push, want_gradient](const Gradients& d, graph::PassContext& ctx) {
         const ImagePush pc = image_push(rects.sobel);
-        const VkBuffer gradient_buffer = want_gradient ? ctx.buffer(d.gradient) : ctx.buffer(d.magnitude);
-        dispatchImage(ctx, *sobel, {ctx.buffer(smoothed), gradient_buffer, ctx.buffer(d.magnitude), ctx.buffer(smoothed)},
+        const BufferHandle gradient = want_gradient ? d.gradient : d.magnitude;
+        dispatchImage(ctx, *sobel,
+                      {texel(ctx, smoothed, kBytes), storage(ctx, gradient), storage(ctx, d.magnitude),
+                       texel(ctx, smoothed, kVectors)},
                       &pc, sizeof(pc), rects.sobel, kSobelRows);
       });
   const BufferHandle magnitude = grad.magnitude;
@@ -285,7 +306,7 @@ void Frontend::Impl::buildGraph() {
       g.addPass<Single>(
            "canny_nms", PassKind::Compute,
            [&](graph::PassBuilder& b, Single& d) {
-             b.read(magnitude, Access::StorageRead);
+             b.read(magnitude, Access::SampledRead);
              d.out = b.write(b.createBuffer("edge_planes", {plane_bytes}), Access::StorageWrite);
            },
            [this, magnitude, image_push](const Single& d, graph::PassContext& ctx) {
@@ -293,7 +314,7 @@ void Frontend::Impl::buildGraph() {
              if (r.empty()) return;
              const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
                               static_cast<std::int32_t>(std::floor(params.high))};
-             bindBuffers(ctx, *nms, {ctx.buffer(magnitude), ctx.buffer(d.out)});
+             bindSet(ctx, *nms, {texel(ctx, magnitude, kVectors), storage(ctx, d.out)});
              nms->pushConstants(ctx.cmd(), pc);
              vkCmdDispatch(ctx.cmd(), groups((r.x1 - r.x0) / 32, 8), groups(r.y1 - r.y0, 8), 1);
            })
@@ -323,10 +344,10 @@ void Frontend::Impl::buildGraph() {
                    // Two invocations (forwards, backwards) per column of four plane words or per row.
                    const std::uint32_t column_groups = groups(2 * (((r.x1 / 32 + 3) / 4) - (r.x0 / 32) / 4), 8);
                    const std::uint32_t row_groups = groups(2 * (r.y1 - r.y0), 8);
-                   const VkDescriptorSet sweep_set = gpu::storageBufferSet(
-                       ctx.device(), ctx.descriptors(), sweeps[0]->setLayout(), {ctx.buffer(d.classes), state, ctx.buffer(d.classes)});
-                   const VkDescriptorSet gate_set =
-                       gpu::storageBufferSet(ctx.device(), ctx.descriptors(), gate->setLayout(), {state});
+                   const VkDescriptorSet sweep_set =
+                       makeSet(ctx, *sweeps[0], {storageTexel(ctx, d.classes, kWords), storage(ctx, d.state),
+                                                 storageTexel(ctx, d.classes, kVectors)});
+                   const VkDescriptorSet gate_set = makeSet(ctx, *gate, {storage(ctx, d.state)});
                    for (int round = 0; round < rounds; ++round) {
                      if (round > 0) {
                        const GatePush gp{round, rounds, column_groups, row_groups};
@@ -357,7 +378,7 @@ void Frontend::Impl::buildGraph() {
   BufferHandle edge_image = g.addPass<Single>(
                                  "canny_edges", PassKind::Compute,
                                  [&](graph::PassBuilder& b, Single& d) {
-                                   b.read(classes, Access::StorageRead);
+                                   b.read(classes, Access::SampledRead);
                                    d.out = b.write(b.createBuffer("edges", {pixels}), Access::StorageWrite);
                                  },
                                  [this, classes, image_push](const Single& d, graph::PassContext& ctx) {
@@ -365,7 +386,8 @@ void Frontend::Impl::buildGraph() {
                                    Rect r = rects.classes;
                                    r.x1 = std::min(r.x1, stride);
                                    const EdgesPush pc{image_push(r), plane_words};
-                                   dispatchImage(ctx, *edges, {ctx.buffer(classes), ctx.buffer(d.out)}, &pc, sizeof(pc), r);
+                                   dispatchImage(ctx, *edges, {texel(ctx, classes, kWords), storage(ctx, d.out)}, &pc,
+                                                 sizeof(pc), r);
                                  })
                                 .out;
   g.blackboard().put("edges", edge_image);
