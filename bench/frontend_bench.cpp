@@ -104,6 +104,7 @@ struct CaseResult {
   std::map<std::string, double> cv_ms;   // stage -> median
   std::vector<std::pair<std::string, double>> gpu_pass_ms;  // pass -> median GPU time
   double cv_total = 0, gpu_wall = 0, gpu_sum = 0;
+  double frame_ratio = 0;  // median over frames of GPU wall / OpenCV total
   double edge_f1 = 0;
 };
 
@@ -132,9 +133,24 @@ int runFrontendBench(const FrontendBenchOptions& o) {
       const std::vector<float> xy = image::undistortCoordinates(cam);
       cv::Mat map_f(h, w, CV_32FC2, const_cast<float*>(xy.data())), map1, map2;
       cv::convertMaps(map_f, cv::noArray(), map1, map2, CV_16SC2);
-      std::map<std::string, std::vector<double>> cv_times;
-      std::vector<double> cv_total;
-      cv::Mat gray, und, smooth, cv_edges;
+      image::FrontendConfig cfg;
+      cfg.width = w;
+      cfg.height = h;
+      cfg.format = format;
+      cfg.camera = cam;
+      cfg.outputs = image::kOutputEdges;
+      cfg.frames_in_flight = 1;
+      cfg.hysteresis_rounds = o.hysteresis_rounds;
+      image::Frontend fe(ctx, cfg);
+      fe.setCanny({o.sigma, o.low, o.high});
+
+      // OpenCV and the GPU alternate frame by frame, so load from other processes on
+      // the shared machine falls on both alike; the ratio is also taken per frame.
+      std::map<std::string, std::vector<double>> cv_times, pass_times;
+      std::vector<double> cv_total, wall, ratio;
+      std::vector<std::string> pass_order;
+      cv::Mat gray, und, smooth, cv_edges, gpu_edges;
+      auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
       for (int i = 0; i < o.frames + 3; ++i) {
         const auto t0 = Clock::now();
         if (frame.cv_to_gray >= 0) cv::cvtColor(frame.as_mat, gray, frame.cv_to_gray);
@@ -146,35 +162,16 @@ int runFrontendBench(const FrontendBenchOptions& o) {
         const auto t3 = Clock::now();
         cv::Canny(smooth, cv_edges, o.low, o.high, 3, false);
         const auto t4 = Clock::now();
+        const auto out = fe.process(frame.bytes);
+        const double gpu_ms = msSince(t4);
         if (i < 3) continue;
-        auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
         cv_times["to_gray"].push_back(ms(t0, t1));
         cv_times["remap"].push_back(ms(t1, t2));
         cv_times["gaussian"].push_back(ms(t2, t3));
         cv_times["canny"].push_back(ms(t3, t4));
         cv_total.push_back(ms(t0, t4));
-      }
-
-      image::FrontendConfig cfg;
-      cfg.width = w;
-      cfg.height = h;
-      cfg.format = format;
-      cfg.camera = cam;
-      cfg.outputs = image::kOutputEdges;
-      cfg.frames_in_flight = 1;
-      cfg.hysteresis_rounds = o.hysteresis_rounds;
-      image::Frontend fe(ctx, cfg);
-      fe.setCanny({o.sigma, o.low, o.high});
-      std::map<std::string, std::vector<double>> pass_times;
-      std::vector<std::string> pass_order;
-      std::vector<double> wall;
-      cv::Mat gpu_edges;
-      for (int i = 0; i < o.frames + 3; ++i) {
-        const auto t0 = Clock::now();
-        const auto out = fe.process(frame.bytes);
-        const double elapsed = msSince(t0);
-        if (i < 3) continue;
-        wall.push_back(elapsed);
+        wall.push_back(gpu_ms);
+        ratio.push_back(gpu_ms / ms(t0, t4));
         if (pass_order.empty())
           for (const auto& p : fe.timings().passes) pass_order.push_back(p.name);
         for (const auto& p : fe.timings().passes) pass_times[p.name].push_back(p.gpu_ms);
@@ -199,6 +196,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
         r.gpu_sum += r.gpu_pass_ms.back().second;
       }
       r.gpu_wall = median(wall);
+      r.frame_ratio = median(ratio);
       // Agreement of the two edge maps (1-pixel tolerance), as a sanity check.
       cv::Mat gd, cd;
       const cv::Mat k = cv::Mat::ones(3, 3, CV_8U);
@@ -228,8 +226,8 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     std::printf("  %-22s %12s\n", "OpenCV stage", "median ms");
     for (const auto& [name, ms] : r.cv_ms) std::printf("  %-22s %12.3f\n", name.c_str(), ms);
     std::printf("  %-22s %12.3f\n", "OpenCV total", r.cv_total);
-    std::printf("  ratio GPU wall / OpenCV = %.2f   (GPU pass sum / OpenCV = %.2f)   edge F1 vs OpenCV %.3f\n\n",
-                r.gpu_wall / r.cv_total, r.gpu_sum / r.cv_total, r.edge_f1);
+    std::printf("  ratio GPU wall / OpenCV = %.2f   (per-frame median %.2f; GPU pass sum / OpenCV = %.2f)   edge F1 vs OpenCV %.3f\n\n",
+                r.gpu_wall / r.cv_total, r.frame_ratio, r.gpu_sum / r.cv_total, r.edge_f1);
     nlohmann::json c;
     c["width"] = r.width;
     c["height"] = r.height;
@@ -240,6 +238,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     c["opencv_stage_ms"] = r.cv_ms;
     c["opencv_total_ms"] = r.cv_total;
     c["ratio_wall_to_opencv"] = r.gpu_wall / r.cv_total;
+    c["ratio_wall_to_opencv_per_frame_median"] = r.frame_ratio;
     c["ratio_pass_sum_to_opencv"] = r.gpu_sum / r.cv_total;
     c["edge_f1_vs_opencv"] = r.edge_f1;
     json["cases"].push_back(c);

@@ -1,7 +1,9 @@
 #version 460
 // Final binary edge image from the strong bit plane: 255 for edge pixels, else 0,
 // sixteen 8-bit pixels per invocation.
-layout(local_size_x = 64, local_size_y = 4) in;
+
+#extension GL_GOOGLE_include_directive : require
+#include "block_grid.glsl"
 
 layout(binding = 0) uniform usamplerBuffer planes;  // R32: the strong bit plane first
 layout(std430, binding = 1) writeonly buffer Edges { uvec4 edges[]; };
@@ -20,8 +22,8 @@ uint expand4(uint bits) {
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  int x = pc.rect.x + blockIndex().x * 16;
+  int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint bits = texelFetch(planes, y * pc.plane_words + x / 32).x >> uint(x & 31);
   edges[uint(y * pc.stride + x) >> 4] = uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12));

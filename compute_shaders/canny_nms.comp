@@ -7,8 +7,8 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #include "packed_u8.glsl"
+#include "block_grid.glsl"
 
-layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(binding = 0) uniform usamplerBuffer magnitude;  // R32G32B32A32: eight (magnitude, sector) per texel
 layout(std430, binding = 1) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane
@@ -69,8 +69,8 @@ bool anyAbove(uvec4 v) {
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 32;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  int x = pc.rect.x + blockIndex().x * 32;
+  int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint out_index = uint(y * pc.plane_words + x / 32);
   uint plane = uint(pc.plane_words * pc.height);

@@ -5,8 +5,8 @@
 // invocation.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
+#include "block_grid.glsl"
 
-layout(local_size_x = 64, local_size_y = 1) in;
 
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
@@ -45,8 +45,8 @@ void accumulate(int k, uvec4 a, uvec4 b, uvec4 c, uvec4 d, inout uvec4 s0, inout
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y) * 4;
+  int x = pc.rect.x + blockIndex().x * 16;
+  int y = pc.rect.y + blockIndex().y * 4;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uvec4 p0 = uvec4(0u), p1 = uvec4(0u), p2 = uvec4(0u), p3 = uvec4(0u);
   uvec4 q0 = uvec4(0u), q1 = uvec4(0u), q2 = uvec4(0u), q3 = uvec4(0u);

@@ -9,8 +9,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #include "packed_u8.glsl"
-
-layout(local_size_x = 64, local_size_y = 4) in;
+#include "block_grid.glsl"
 
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
@@ -59,8 +58,8 @@ uvec4 reflected(uint row, int vx) {
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  int x = pc.rect.x + blockIndex().x * 16;
+  int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint row = uint(y * pc.stride);
   if (x - 16 >= 0 && x + 31 < pc.width) {

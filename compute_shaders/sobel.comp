@@ -8,8 +8,8 @@
 // rolling a window of three source rows.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
+#include "block_grid.glsl"
 
-layout(local_size_x = 64, local_size_y = 1) in;
 
 const int ROWS = 4;
 layout(constant_id = 0) const bool WRITE_GRADIENT = true;
@@ -50,8 +50,8 @@ void loadRow(int y, int x, out int v[18]) {
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y0 = pc.rect.y + int(gl_GlobalInvocationID.y) * ROWS;
+  int x = pc.rect.x + blockIndex().x * 16;
+  int y0 = pc.rect.y + blockIndex().y * ROWS;
   if (x >= pc.rect.z || y0 >= pc.rect.w) return;
   int a[18], b[18], c[18];
   loadRow(y0 - 1, x, a);

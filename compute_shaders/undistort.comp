@@ -6,8 +6,8 @@
 // storage-buffer loads would run lane by lane.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
+#include "block_grid.glsl"
 
-layout(local_size_x = 64, local_size_y = 4) in;
 
 layout(push_constant) uniform Params {
   ivec4 rect;
@@ -47,8 +47,8 @@ uint sampleAt(uint entry) {
 uint four(uvec4 e) { return packBytes(uvec4(sampleAt(e.x), sampleAt(e.y), sampleAt(e.z), sampleAt(e.w))); }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  int x = pc.rect.x + blockIndex().x * 16;
+  int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   int base = (y * pc.stride + x) >> 2;  // in texels of four entries
   dst[base >> 2] = uvec4(four(texelFetch(map_table, base)), four(texelFetch(map_table, base + 1)),

@@ -6,8 +6,8 @@
 // straight-line code.
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
+#include "block_grid.glsl"
 
-layout(local_size_x = 64, local_size_y = 4) in;
 
 layout(constant_id = 0) const int FORMAT = 0;  // see engine/image/pixel_format.h
 layout(constant_id = 1) const bool WRITE_RGBA = false;
@@ -113,8 +113,8 @@ uint convert4(int x, int y, uint luma_word, out uvec4 colour) {
 }
 
 void main() {
-  int x = pc.rect.x + int(gl_GlobalInvocationID.x) * 16;
-  int y = pc.rect.y + int(gl_GlobalInvocationID.y);
+  int x = pc.rect.x + blockIndex().x * 16;
+  int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint px = uint(y * pc.width + x);
   uvec4 luma = uvec4(0u);

@@ -26,9 +26,12 @@ constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
 constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 constexpr VkDescriptorType kStorageTexel = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
 
+// Constant 9 is block_grid.glsl's LANES_DOWN, set on CPU devices (SIMD lanes are
+// consecutive invocations there).
 std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char* shader,
                                                    std::vector<VkDescriptorType> bindings, std::uint32_t push_bytes,
                                                    std::vector<gpu::SpecializationConstant> constants = {}) {
+  constants.push_back({9, ctx.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
   gpu::PipelineLayoutDesc layout;
   layout.bindings = std::move(bindings);
   layout.push_constant_bytes = push_bytes;
@@ -78,6 +81,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
                            "x" + std::to_string(config.height));
     undistort = config.camera->hasDistortion();
   }
+  lanes_down = context.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   stride = (config.width + 15) / 16 * 16;
   plane_words = ((config.width + 31) / 32 + 3) / 4 * 4;  // padded so sweeps can load four words at once
   // Inputs are read in words and 16-byte texels, up to 64 bytes past the last pixel.

@@ -37,6 +37,7 @@ struct Frontend::Impl {
   int plane_words = 0;  // words per row of the Canny bit planes (32 pixels per word, padded to 4 words)
   std::vector<std::uint8_t> classes_host;  // kOutputClasses unpacked from the bit planes
   bool undistort = false;
+  bool lanes_down = false;  // block_grid.glsl's LANES_DOWN: on CPU devices
   UndistortMap map;
   CannyParams params;
   std::vector<std::uint32_t> half_kernel;

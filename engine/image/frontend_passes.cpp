@@ -106,17 +106,16 @@ void bindSet(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, st
   pipe.bindSet(ctx.cmd(), makeSet(ctx, pipe, bindings));
 }
 
-// Binds `bindings` and dispatches over `rect`.
-void dispatchImage(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, std::initializer_list<Binding> bindings,
-                   const void* push, std::uint32_t push_bytes, const Rect& rect, int rows_per_invocation = 1) {
+// Binds `bindings` and dispatches block_grid.glsl's 8 x 32 workgroups over `rect`:
+// one invocation per block of `block_width` pixels by `block_rows` rows.
+void dispatchBlocks(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, bool lanes_down,
+                    std::initializer_list<Binding> bindings, const void* push, std::uint32_t push_bytes, const Rect& rect,
+                    int block_rows = 1, int block_width = 16) {
   if (rect.empty()) return;
   bindSet(ctx, pipe, bindings);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
-  // Sixteen pixels per invocation; groups of 64 x 4 invocations, or 64 x 1 when each
-  // invocation covers several rows.
-  const int local_rows = rows_per_invocation == 1 ? 4 : 1;
-  vkCmdDispatch(ctx.cmd(), groups((rect.x1 - rect.x0) / 16, 64),
-                groups(groups(rect.y1 - rect.y0, rows_per_invocation), local_rows), 1);
+  const int columns = (rect.x1 - rect.x0) / block_width, rows = static_cast<int>(groups(rect.y1 - rect.y0, block_rows));
+  vkCmdDispatch(ctx.cmd(), groups(columns, lanes_down ? 32 : 8), groups(rows, lanes_down ? 8 : 32), 1);
 }
 
 }  // namespace
@@ -203,7 +202,7 @@ void Frontend::Impl::buildGraph() {
         },
         [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
           const ImagePush pc = image_push(rects.convert);
-          dispatchImage(ctx, *convert,
+          dispatchBlocks(ctx, *convert, lanes_down,
                         {texel(ctx, input, kWords), storage(ctx, d.gray), storage(ctx, want_rgba ? d.rgba : d.gray),
                          texel(ctx, input, kVectors)},
                         &pc, sizeof(pc), rects.convert);
@@ -231,7 +230,7 @@ void Frontend::Impl::buildGraph() {
                        },
                        [this, gray, table, image_push](const Undistort& d, graph::PassContext& ctx) {
                          const RemapPush pc{image_push(rects.undistort), map.frac_bits};
-                         dispatchImage(ctx, *remap, {texel(ctx, gray, kBytes), texel(ctx, table, kVectors), storage(ctx, d.out)},
+                         dispatchBlocks(ctx, *remap, lanes_down, {texel(ctx, gray, kBytes), texel(ctx, table, kVectors), storage(ctx, d.out)},
                                        &pc, sizeof(pc), rects.undistort);
                        })
                       .out;
@@ -255,7 +254,7 @@ void Frontend::Impl::buildGraph() {
                                    },
                                    [this, undistorted, gauss_push](const Single& d, graph::PassContext& ctx) {
                                      const GaussPush pc = gauss_push(rects.rows);
-                                     dispatchImage(ctx, gaussianPipeline(false, pc.radius),
+                                     dispatchBlocks(ctx, gaussianPipeline(false, pc.radius), lanes_down,
                                                    {texel(ctx, undistorted, kBytes), storage(ctx, d.out),
                                                     texel(ctx, undistorted, kVectors)},
                                                    &pc, sizeof(pc), rects.rows);
@@ -269,7 +268,7 @@ void Frontend::Impl::buildGraph() {
                                },
                                [this, blurred_rows, gauss_push](const Single& d, graph::PassContext& ctx) {
                                  const GaussPush pc = gauss_push(rects.columns);
-                                 dispatchImage(ctx, gaussianPipeline(true, pc.radius),
+                                 dispatchBlocks(ctx, gaussianPipeline(true, pc.radius), lanes_down,
                                                {texel(ctx, blurred_rows, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc),
                                                rects.columns, kColumnRows);
                                })
@@ -291,7 +290,7 @@ void Frontend::Impl::buildGraph() {
       [this, smoothed, image_push, want_gradient](const Gradients& d, graph::PassContext& ctx) {
         const ImagePush pc = image_push(rects.sobel);
         const BufferHandle gradient = want_gradient ? d.gradient : d.magnitude;
-        dispatchImage(ctx, *sobel,
+        dispatchBlocks(ctx, *sobel, lanes_down,
                       {texel(ctx, smoothed, kBytes), storage(ctx, gradient), storage(ctx, d.magnitude),
                        texel(ctx, smoothed, kVectors)},
                       &pc, sizeof(pc), rects.sobel, kSobelRows);
@@ -314,9 +313,8 @@ void Frontend::Impl::buildGraph() {
              if (r.empty()) return;
              const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
                               static_cast<std::int32_t>(std::floor(params.high))};
-             bindSet(ctx, *nms, {texel(ctx, magnitude, kVectors), storage(ctx, d.out)});
-             nms->pushConstants(ctx.cmd(), pc);
-             vkCmdDispatch(ctx.cmd(), groups((r.x1 - r.x0) / 32, 8), groups(r.y1 - r.y0, 8), 1);
+             dispatchBlocks(ctx, *nms, lanes_down, {texel(ctx, magnitude, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc), r,
+                            1, 32);
            })
           .out;
   read_back(kOutputClasses, nms_classes, "classes");
@@ -386,7 +384,7 @@ void Frontend::Impl::buildGraph() {
                                    Rect r = rects.classes;
                                    r.x1 = std::min(r.x1, stride);
                                    const EdgesPush pc{image_push(r), plane_words};
-                                   dispatchImage(ctx, *edges, {texel(ctx, classes, kWords), storage(ctx, d.out)}, &pc,
+                                   dispatchBlocks(ctx, *edges, lanes_down, {texel(ctx, classes, kWords), storage(ctx, d.out)}, &pc,
                                                  sizeof(pc), r);
                                  })
                                 .out;
