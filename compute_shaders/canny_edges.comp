@@ -3,6 +3,7 @@
 // sixteen 8-bit pixels per invocation.
 
 #extension GL_GOOGLE_include_directive : require
+#include "packed_u8.glsl"
 #include "block_grid.glsl"
 
 layout(binding = 0) uniform usamplerBuffer planes;  // R32: the strong bit plane first
@@ -26,5 +27,6 @@ void main() {
   int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   uint bits = texelFetch(planes, y * pc.plane_words + x / 32).x >> uint(x & 31);
-  edges[uint(y * pc.stride + x) >> 4] = uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12));
+  edges[uint(y * pc.stride + x) >> 4] =
+      vectorised(uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12)));
 }

@@ -5,7 +5,9 @@
 // row (right or left) sequentially, so a chain is followed arbitrarily far in one sweep
 // along its direction, and within a word a carry trick fills whole runs of weak
 // pixels at once.
-// Rounds of four sweeps repeat only while something changed (canny_hysteresis_gate).
+// Rounds of four sweeps repeat only while something changed: a sweep that changes a
+// word writes the indirect dispatch sizes of the next round, which are zero otherwise,
+// so a converged frame skips the remaining rounds without a readback.
 // Words outside the rectangle read as zero, so connectivity stays inside it.
 layout(local_size_x = 8) in;
 
@@ -17,7 +19,7 @@ layout(local_size_x = 8) in;
 layout(constant_id = 0) const int AXIS = 0;  // 0 vertical, 1 horizontal
 
 layout(binding = 0, r32ui) coherent uniform uimageBuffer planes;  // strong, then weak
-layout(std430, binding = 1) buffer State { uint state[]; };  // state[round] = something changed
+layout(std430, binding = 1) writeonly buffer Rounds { uint rounds[]; };  // per round: vertical then horizontal dispatch sizes
 layout(binding = 2, rgba32ui) coherent uniform uimageBuffer planes16;  // the planes, four words per texel
 
 layout(push_constant) uniform Params {
@@ -25,7 +27,21 @@ layout(push_constant) uniform Params {
   int plane_words;
   int round_index;
   int height;
+  int round_count;
+  uint column_groups;  // dispatch sizes of a full round
+  uint row_groups;
 } pc;
+
+void requestNextRound() {
+  if (pc.round_index + 1 >= pc.round_count) return;
+  uint base = uint(6 * (pc.round_index + 1));
+  rounds[base] = pc.column_groups;
+  rounds[base + 1u] = 1u;
+  rounds[base + 2u] = 1u;
+  rounds[base + 3u] = pc.row_groups;
+  rounds[base + 4u] = 1u;
+  rounds[base + 5u] = 1u;
+}
 
 uint strongAt(int wx, int y) {
   if (wx < pc.rect.x || wx >= pc.rect.z || y < pc.rect.y || y >= pc.rect.w) return 0u;
@@ -93,7 +109,7 @@ void sweepRow(int y, bool rightwards) {
     }
     s = s2, w = w2, a = a2, b = b2;
   }
-  if (changed) state[pc.round_index] = 1u;
+  if (changed) requestNextRound();
 }
 
 // Vertical sweep of the four-word column chunk c: the row just grown stays in
@@ -124,7 +140,7 @@ void sweepColumn(int c, bool downwards) {
     }
     behind = g;
   }
-  if (changed) state[pc.round_index] = 1u;
+  if (changed) requestNextRound();
 }
 
 void main() {

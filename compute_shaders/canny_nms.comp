@@ -91,6 +91,6 @@ void main() {
   uvec2 bits2 = chunk(a2, a3, a4, c2, c3, c4, b2, b3, b4);
   uvec2 bits3 = chunk(a3, a4, a5, c3, c4, c5, b3, b4, b5);
   uvec2 bits = bits0 | (bits1 << 8) | (bits2 << 16) | (bits3 << 24);
-  planes[out_index] = bits.x;
-  planes[plane + out_index] = bits.y;
+  planes[out_index] = vectorised(bits.x);
+  planes[plane + out_index] = vectorised(bits.y);
 }

@@ -61,8 +61,8 @@ void main() {
     accumulate(k - 3, a, b, c, d, t0, t1, t2, t3);
   }
   uint row = uint(pc.stride) >> 4, base = uint(y * pc.stride + x) >> 4;
-  dst[base] = uvec4(round8(p0), round8(p1), round8(p2), round8(p3));
-  if (y + 1 < pc.rect.w) dst[base + row] = uvec4(round8(q0), round8(q1), round8(q2), round8(q3));
-  if (y + 2 < pc.rect.w) dst[base + 2u * row] = uvec4(round8(r0), round8(r1), round8(r2), round8(r3));
-  if (y + 3 < pc.rect.w) dst[base + 3u * row] = uvec4(round8(t0), round8(t1), round8(t2), round8(t3));
+  dst[base] = vectorised(uvec4(round8(p0), round8(p1), round8(p2), round8(p3)));
+  if (y + 1 < pc.rect.w) dst[base + row] = vectorised(uvec4(round8(q0), round8(q1), round8(q2), round8(q3)));
+  if (y + 2 < pc.rect.w) dst[base + 2u * row] = vectorised(uvec4(round8(r0), round8(r1), round8(r2), round8(r3)));
+  if (y + 3 < pc.rect.w) dst[base + 3u * row] = vectorised(uvec4(round8(t0), round8(t1), round8(t2), round8(t3)));
 }

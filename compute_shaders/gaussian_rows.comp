@@ -92,6 +92,6 @@ void main() {
     }
   }
   uint out_index = uint(y * pc.stride + x) >> 3;  // in 8-pixel units
-  dst[out_index] = out_lo;
-  dst[out_index + 1u] = out_hi;
+  dst[out_index] = vectorised(out_lo);
+  dst[out_index + 1u] = vectorised(out_hi);
 }

@@ -71,12 +71,12 @@ void main() {
         g[k] = (uint(dx) & 0xFFFFu) | (uint(dy) << 16);
         mags[i] = uint(abs(dx) + abs(dy)) | (sectorOf(dx, dy) << 14);
       }
-      if (WRITE_GRADIENT && inside) gradient[grad_base + uint(q)] = g;
+      if (WRITE_GRADIENT && inside) gradient[grad_base + uint(q)] = vectorised(g);
     }
-    if (inside) magnitude[mag_base] = uvec4(mags[0] | (mags[1] << 16), mags[2] | (mags[3] << 16), mags[4] | (mags[5] << 16),
-                                mags[6] | (mags[7] << 16));
-    if (inside) magnitude[mag_base + 1u] = uvec4(mags[8] | (mags[9] << 16), mags[10] | (mags[11] << 16),
-                                     mags[12] | (mags[13] << 16), mags[14] | (mags[15] << 16));
+    if (inside) magnitude[mag_base] = vectorised(uvec4(mags[0] | (mags[1] << 16), mags[2] | (mags[3] << 16), mags[4] | (mags[5] << 16),
+                                mags[6] | (mags[7] << 16)));
+    if (inside) magnitude[mag_base + 1u] = vectorised(uvec4(mags[8] | (mags[9] << 16), mags[10] | (mags[11] << 16),
+                                     mags[12] | (mags[13] << 16), mags[14] | (mags[15] << 16)));
     a = b;
     b = c;
   }

@@ -51,6 +51,6 @@ void main() {
   int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
   int base = (y * pc.stride + x) >> 2;  // in texels of four entries
-  dst[base >> 2] = uvec4(four(texelFetch(map_table, base)), four(texelFetch(map_table, base + 1)),
-                         four(texelFetch(map_table, base + 2)), four(texelFetch(map_table, base + 3)));
+  dst[base >> 2] = vectorised(uvec4(four(texelFetch(map_table, base)), four(texelFetch(map_table, base + 1)),
+                                    four(texelFetch(map_table, base + 2)), four(texelFetch(map_table, base + 3))));
 }

@@ -127,7 +127,7 @@ void main() {
   for (int q = 0; q < 4; ++q) {
     uvec4 colour;
     out_gray[q] = convert4(x + 4 * q, y, luma[q], colour);
-    if (WRITE_RGBA) rgba[out_index + uint(q)] = colour;
+    if (WRITE_RGBA) rgba[out_index + uint(q)] = vectorised(colour);
   }
-  gray[out_index >> 2] = out_gray;
+  gray[out_index >> 2] = vectorised(out_gray);
 }

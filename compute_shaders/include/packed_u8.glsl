@@ -26,4 +26,12 @@ int reflect101(int i, int n) {
 uint byte16(uvec4 v, int i) { return (v[i >> 2] >> (8 * (i & 3))) & 0xFFu; }
 // Eight 16-bit values in a uvec4.
 uint half8(uvec4 v, int i) { return (v[i >> 1] >> (16 * (i & 1))) & 0xFFFFu; }
+
+// The identity, in a form the JIT of CPU implementations cannot see through. Lavapipe
+// stores a vector lane by lane, and LLVM then moves the arithmetic that produced the
+// stored value into that scalar loop (it scalarises extracts of cheap vector
+// operations). A min() against a value known only at run time (every front-end
+// dispatch has one workgroup in z) stops that, so the arithmetic stays vectorised.
+uvec4 vectorised(uvec4 v) { return min(v, uvec4(0xFFFFFFFFu >> (gl_NumWorkGroups.z - 1u))); }
+uint vectorised(uint v) { return min(v, 0xFFFFFFFFu >> (gl_NumWorkGroups.z - 1u)); }
 #endif

@@ -125,9 +125,8 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   sobel = makePipeline(context, "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
                        {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
   nms = makePipeline(context, "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
-  gate = makePipeline(context, "canny_hysteresis_gate_comp", {kStorage}, 16);
   for (std::uint32_t axis = 0; axis < 2; ++axis)
-    sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 28, {{0, axis}});
+    sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 40, {{0, axis}});
   edges = makePipeline(context, "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();

@@ -33,7 +33,7 @@ struct Frontend::Impl {
 
   gpu::Context& context;
   FrontendConfig config;
-  int stride = 0;  // bytes per row of 8-bit images (width rounded up to a word)
+  int stride = 0;  // bytes per row of 8-bit images (width rounded up to 16)
   int plane_words = 0;  // words per row of the Canny bit planes (32 pixels per word, padded to 4 words)
   std::vector<std::uint8_t> classes_host;  // kOutputClasses unpacked from the bit planes
   bool undistort = false;
@@ -53,7 +53,7 @@ struct Frontend::Impl {
   };
   std::vector<Readback> readbacks;
 
-  std::unique_ptr<gpu::ComputePipeline> convert, remap, sobel, nms, gate, edges;
+  std::unique_ptr<gpu::ComputePipeline> convert, remap, sobel, nms, edges;
   // Gaussian passes specialised per kernel radius, created when a sigma first needs them.
   std::map<int, std::unique_ptr<gpu::ComputePipeline>> rows, columns;
   const gpu::ComputePipeline& gaussianPipeline(bool columns_pass, int radius);

@@ -39,12 +39,14 @@ struct EdgesPush {
 };
 struct SweepPush {
   std::int32_t rect[4];
-  std::int32_t plane_words, round_index, height;
-};
-struct GatePush {
-  std::int32_t round_index, rounds;
+  std::int32_t plane_words, round_index, height, round_count;
   std::uint32_t column_groups, row_groups;
 };
+// Data of a pass with one output buffer.
+struct Single {
+  BufferHandle out;
+};
+
 static_assert(sizeof(ImagePush) == 28 && sizeof(GaussPush) == 84 && sizeof(NmsPush) == 40);
 
 Rect grow(const Rect& r, int dx, int dy, int width, int height) {
@@ -230,7 +232,8 @@ void Frontend::Impl::buildGraph() {
                        },
                        [this, gray, table, image_push](const Undistort& d, graph::PassContext& ctx) {
                          const RemapPush pc{image_push(rects.undistort), map.frac_bits};
-                         dispatchBlocks(ctx, *remap, lanes_down, {texel(ctx, gray, kBytes), texel(ctx, table, kVectors), storage(ctx, d.out)},
+                         dispatchBlocks(ctx, *remap, lanes_down,
+                                        {texel(ctx, gray, kBytes), texel(ctx, table, kVectors), storage(ctx, d.out)},
                                        &pc, sizeof(pc), rects.undistort);
                        })
                       .out;
@@ -242,9 +245,6 @@ void Frontend::Impl::buildGraph() {
     GaussPush pc{image_push(r), static_cast<std::int32_t>(half_kernel.size() - 1), {}};
     std::copy(half_kernel.begin(), half_kernel.end(), pc.weights);
     return pc;
-  };
-  struct Single {
-    BufferHandle out;
   };
   BufferHandle blurred_rows = g.addPass<Single>(
                                    "gaussian_rows", PassKind::Compute,
@@ -327,7 +327,8 @@ void Frontend::Impl::buildGraph() {
                  "canny_hysteresis", PassKind::Compute,
                  [&](graph::PassBuilder& b, Hysteresis& d) {
                    d.classes = b.write(classes, Access::StorageReadWrite);
-                   BufferHandle state = b.createBuffer("hysteresis_state", {static_cast<VkDeviceSize>(rounds * 7 * 4)});
+                   // Per round the indirect sizes of its two sweeps; round 0 is dispatched directly.
+                   BufferHandle state = b.createBuffer("hysteresis_rounds", {static_cast<VkDeviceSize>(rounds * 6 * 4)});
                    state = b.write(state, Access::TransferWrite);
                    state = b.write(state, Access::StorageReadWrite);
                    d.state = b.read(state, Access::IndirectRead);
@@ -345,18 +346,10 @@ void Frontend::Impl::buildGraph() {
                    const VkDescriptorSet sweep_set =
                        makeSet(ctx, *sweeps[0], {storageTexel(ctx, d.classes, kWords), storage(ctx, d.state),
                                                  storageTexel(ctx, d.classes, kVectors)});
-                   const VkDescriptorSet gate_set = makeSet(ctx, *gate, {storage(ctx, d.state)});
                    for (int round = 0; round < rounds; ++round) {
-                     if (round > 0) {
-                       const GatePush gp{round, rounds, column_groups, row_groups};
-                       gate->bind(cmd);
-                       gate->bindSet(cmd, gate_set);
-                       gate->pushConstants(cmd, gp);
-                       vkCmdDispatch(cmd, 1, 1, 1);
-                       ctx.barrierBetweenCommands();
-                     }
                      for (int axis = 0; axis < 2; ++axis) {
-                       const SweepPush sp{{r.x0 / 32, r.y0, r.x1 / 32, r.y1}, plane_words, round, config.height};
+                       const SweepPush sp{{r.x0 / 32, r.y0, r.x1 / 32, r.y1}, plane_words, round, config.height, rounds,
+                                          column_groups, row_groups};
                        sweeps[axis]->bind(cmd);
                        sweeps[axis]->bindSet(cmd, sweep_set);
                        sweeps[axis]->pushConstants(cmd, sp);
@@ -364,10 +357,10 @@ void Frontend::Impl::buildGraph() {
                        if (round == 0) {
                          vkCmdDispatch(cmd, vertical ? column_groups : row_groups, 1, 1);
                        } else {
-                         const VkDeviceSize offset = 4u * static_cast<VkDeviceSize>(rounds + 6 * round + (vertical ? 0 : 3));
+                         const VkDeviceSize offset = 4u * static_cast<VkDeviceSize>(6 * round + (vertical ? 0 : 3));
                          vkCmdDispatchIndirect(cmd, state, offset);
                        }
-                       ctx.barrierBetweenCommands();
+                       if (round + 1 < rounds || axis == 0) ctx.barrierBetweenCommands();
                      }
                    }
                  })
