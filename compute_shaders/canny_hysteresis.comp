@@ -6,20 +6,19 @@
 // along its direction, and within a word a carry trick fills whole runs of weak
 // pixels at once.
 // Rounds of four sweeps repeat only while something changed: a sweep that changes a
-// word writes the indirect dispatch sizes of the next round, which are zero otherwise,
+// word writes the indirect dispatch size of the next round, which is zero otherwise,
 // so a converged frame skips the remaining rounds without a readback.
 // Words outside the rectangle read as zero, so connectivity stays inside it.
 layout(local_size_x = 8) in;
 
-// Vertical (down and up) or horizontal (right and left) sweeps: the first half of
-// the invocations sweeps forwards, the second half backwards, at the same time. Their
-// races are benign: bits only ever grow towards the hysteresis result, a word one of
-// them overwrites is grown again later, and rounds continue until one changes nothing,
-// which only the exact result allows.
-layout(constant_id = 0) const int AXIS = 0;  // 0 vertical, 1 horizontal
+// One dispatch runs all four sweeps of a round at the same time: columns down and up,
+// then rows right and left, each an invocation. Their races are benign: bits only
+// ever grow towards the hysteresis result, a word one of them overwrites is grown
+// again later, and rounds continue until one changes nothing, which only the exact
+// result allows (every invocation then read a state its sweep leaves unchanged).
 
 layout(binding = 0, r32ui) coherent uniform uimageBuffer planes;  // strong, then weak
-layout(std430, binding = 1) writeonly buffer Rounds { uint rounds[]; };  // per round: vertical then horizontal dispatch sizes
+layout(std430, binding = 1) writeonly buffer Rounds { uint rounds[]; };  // per round: its dispatch size
 layout(binding = 2, rgba32ui) coherent uniform uimageBuffer planes16;  // the planes, four words per texel
 
 layout(push_constant) uniform Params {
@@ -28,19 +27,15 @@ layout(push_constant) uniform Params {
   int round_index;
   int height;
   int round_count;
-  uint column_groups;  // dispatch sizes of a full round
-  uint row_groups;
+  uint round_groups;  // dispatch size of a full round
 } pc;
 
 void requestNextRound() {
   if (pc.round_index + 1 >= pc.round_count) return;
-  uint base = uint(6 * (pc.round_index + 1));
-  rounds[base] = pc.column_groups;
+  uint base = uint(3 * (pc.round_index + 1));
+  rounds[base] = pc.round_groups;
   rounds[base + 1u] = 1u;
   rounds[base + 2u] = 1u;
-  rounds[base + 3u] = pc.row_groups;
-  rounds[base + 4u] = 1u;
-  rounds[base + 5u] = 1u;
 }
 
 uint strongAt(int wx, int y) {
@@ -145,13 +140,11 @@ void sweepColumn(int c, bool downwards) {
 
 void main() {
   int lane = int(gl_GlobalInvocationID.x);
-  if (AXIS == 0) {
-    int columns = ((pc.rect.z + 3) >> 2) - (pc.rect.x >> 2);
-    if (lane >= 2 * columns) return;
+  int columns = ((pc.rect.z + 3) >> 2) - (pc.rect.x >> 2), rows = pc.rect.w - pc.rect.y;
+  if (lane < 2 * columns) {
     sweepColumn((pc.rect.x >> 2) + lane % columns, lane < columns);
-  } else {
-    int rows = pc.rect.w - pc.rect.y;
-    if (lane >= 2 * rows) return;
+  } else if (lane < 2 * columns + 2 * rows) {
+    lane -= 2 * columns;
     sweepRow(pc.rect.y + lane % rows, lane < rows);
   }
 }

@@ -125,8 +125,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   sobel = makePipeline(context, "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
                        {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
   nms = makePipeline(context, "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
-  for (std::uint32_t axis = 0; axis < 2; ++axis)
-    sweeps[axis] = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 40, {{0, axis}});
+  sweep = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 36);
   edges = makePipeline(context, "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();

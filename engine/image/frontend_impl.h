@@ -57,7 +57,7 @@ struct Frontend::Impl {
   // Gaussian passes specialised per kernel radius, created when a sigma first needs them.
   std::map<int, std::unique_ptr<gpu::ComputePipeline>> rows, columns;
   const gpu::ComputePipeline& gaussianPipeline(bool columns_pass, int radius);
-  std::array<std::unique_ptr<gpu::ComputePipeline>, 2> sweeps;  // vertical, horizontal
+  std::unique_ptr<gpu::ComputePipeline> sweep;  // hysteresis
   std::unique_ptr<graph::FrameGraph> graph;
   std::uint32_t last_slot = 0;
   Rect last_roi;

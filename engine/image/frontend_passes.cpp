@@ -40,7 +40,7 @@ struct EdgesPush {
 struct SweepPush {
   std::int32_t rect[4];
   std::int32_t plane_words, round_index, height, round_count;
-  std::uint32_t column_groups, row_groups;
+  std::uint32_t round_groups;
 };
 // Data of a pass with one output buffer.
 struct Single {
@@ -327,8 +327,8 @@ void Frontend::Impl::buildGraph() {
                  "canny_hysteresis", PassKind::Compute,
                  [&](graph::PassBuilder& b, Hysteresis& d) {
                    d.classes = b.write(classes, Access::StorageReadWrite);
-                   // Per round the indirect sizes of its two sweeps; round 0 is dispatched directly.
-                   BufferHandle state = b.createBuffer("hysteresis_rounds", {static_cast<VkDeviceSize>(rounds * 6 * 4)});
+                   // Per round its indirect dispatch size; round 0 is dispatched directly.
+                   BufferHandle state = b.createBuffer("hysteresis_rounds", {static_cast<VkDeviceSize>(rounds * 3 * 4)});
                    state = b.write(state, Access::TransferWrite);
                    state = b.write(state, Access::StorageReadWrite);
                    d.state = b.read(state, Access::IndirectRead);
@@ -340,28 +340,19 @@ void Frontend::Impl::buildGraph() {
                    const VkBuffer state = ctx.buffer(d.state);
                    vkCmdFillBuffer(cmd, state, 0, VK_WHOLE_SIZE, 0);
                    ctx.barrierBetweenCommands();
-                   // Two invocations (forwards, backwards) per column of four plane words or per row.
-                   const std::uint32_t column_groups = groups(2 * (((r.x1 / 32 + 3) / 4) - (r.x0 / 32) / 4), 8);
-                   const std::uint32_t row_groups = groups(2 * (r.y1 - r.y0), 8);
-                   const VkDescriptorSet sweep_set =
-                       makeSet(ctx, *sweeps[0], {storageTexel(ctx, d.classes, kWords), storage(ctx, d.state),
-                                                 storageTexel(ctx, d.classes, kVectors)});
+                   // Two invocations (forwards, backwards) per column of four plane words and per row.
+                   const std::uint32_t round_groups =
+                       groups(2 * (((r.x1 / 32 + 3) / 4) - (r.x0 / 32) / 4) + 2 * (r.y1 - r.y0), 8);
+                   sweep->bind(cmd);
+                   sweep->bindSet(cmd, makeSet(ctx, *sweep, {storageTexel(ctx, d.classes, kWords), storage(ctx, d.state),
+                                                             storageTexel(ctx, d.classes, kVectors)}));
                    for (int round = 0; round < rounds; ++round) {
-                     for (int axis = 0; axis < 2; ++axis) {
-                       const SweepPush sp{{r.x0 / 32, r.y0, r.x1 / 32, r.y1}, plane_words, round, config.height, rounds,
-                                          column_groups, row_groups};
-                       sweeps[axis]->bind(cmd);
-                       sweeps[axis]->bindSet(cmd, sweep_set);
-                       sweeps[axis]->pushConstants(cmd, sp);
-                       const bool vertical = axis == 0;
-                       if (round == 0) {
-                         vkCmdDispatch(cmd, vertical ? column_groups : row_groups, 1, 1);
-                       } else {
-                         const VkDeviceSize offset = 4u * static_cast<VkDeviceSize>(6 * round + (vertical ? 0 : 3));
-                         vkCmdDispatchIndirect(cmd, state, offset);
-                       }
-                       if (round + 1 < rounds || axis == 0) ctx.barrierBetweenCommands();
-                     }
+                     const SweepPush sp{{r.x0 / 32, r.y0, r.x1 / 32, r.y1}, plane_words, round, config.height, rounds,
+                                        round_groups};
+                     sweep->pushConstants(cmd, sp);
+                     if (round == 0) vkCmdDispatch(cmd, round_groups, 1, 1);
+                     else vkCmdDispatchIndirect(cmd, state, 4u * static_cast<VkDeviceSize>(3 * round));
+                     if (round + 1 < rounds) ctx.barrierBetweenCommands();
                    }
                  })
                 .classes;
