@@ -105,6 +105,7 @@ struct CaseResult {
   std::vector<std::pair<std::string, double>> gpu_pass_ms;  // pass -> median GPU time
   double cv_total = 0, gpu_wall = 0, gpu_sum = 0;
   double frame_ratio = 0;  // median over frames of GPU wall / OpenCV total
+  double gpu_wall_profiled = 0;  // wall time of frames with per-pass timestamps
   double edge_f1 = 0;
 };
 
@@ -146,12 +147,16 @@ int runFrontendBench(const FrontendBenchOptions& o) {
 
       // OpenCV and the GPU alternate frame by frame, so load from other processes on
       // the shared machine falls on both alike; the ratio is also taken per frame.
+      // GPU frames alternate too: with per-pass timestamps (the pass table) and
+      // without (the wall time a robot sees; timestamps flush on lavapipe).
       std::map<std::string, std::vector<double>> cv_times, pass_times;
-      std::vector<double> cv_total, wall, ratio;
+      std::vector<double> cv_total, wall, wall_profiled, ratio;
       std::vector<std::string> pass_order;
       cv::Mat gray, und, smooth, cv_edges, gpu_edges;
       auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-      for (int i = 0; i < o.frames + 3; ++i) {
+      for (int i = 0; i < 2 * o.frames + 4; ++i) {
+        const bool profiled = i % 2 == 0;
+        fe.setGpuTimestamps(profiled);
         const auto t0 = Clock::now();
         if (frame.cv_to_gray >= 0) cv::cvtColor(frame.as_mat, gray, frame.cv_to_gray);
         else gray = frame.as_mat;
@@ -164,7 +169,14 @@ int runFrontendBench(const FrontendBenchOptions& o) {
         const auto t4 = Clock::now();
         const auto out = fe.process(frame.bytes);
         const double gpu_ms = msSince(t4);
-        if (i < 3) continue;
+        if (i < 4) continue;
+        if (profiled) {
+          wall_profiled.push_back(gpu_ms);
+          if (pass_order.empty())
+            for (const auto& p : fe.timings().passes) pass_order.push_back(p.name);
+          for (const auto& p : fe.timings().passes) pass_times[p.name].push_back(p.gpu_ms);
+          continue;
+        }
         cv_times["to_gray"].push_back(ms(t0, t1));
         cv_times["remap"].push_back(ms(t1, t2));
         cv_times["gaussian"].push_back(ms(t2, t3));
@@ -172,10 +184,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
         cv_total.push_back(ms(t0, t4));
         wall.push_back(gpu_ms);
         ratio.push_back(gpu_ms / ms(t0, t4));
-        if (pass_order.empty())
-          for (const auto& p : fe.timings().passes) pass_order.push_back(p.name);
-        for (const auto& p : fe.timings().passes) pass_times[p.name].push_back(p.gpu_ms);
-        if (i == o.frames + 2)
+        if (i == 2 * o.frames + 3)
           gpu_edges = cv::Mat(h, w, CV_8U, const_cast<std::uint8_t*>(out.edges.data), out.edges.stride).clone();
       }
 
@@ -196,6 +205,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
         r.gpu_sum += r.gpu_pass_ms.back().second;
       }
       r.gpu_wall = median(wall);
+      r.gpu_wall_profiled = median(wall_profiled);
       r.frame_ratio = median(ratio);
       // Agreement of the two edge maps (1-pixel tolerance), as a sanity check.
       cv::Mat gd, cd;
@@ -219,15 +229,17 @@ int runFrontendBench(const FrontendBenchOptions& o) {
   json["params"] = {{"sigma", o.sigma}, {"low", o.low}, {"high", o.high}};
   for (const auto& r : results) {
     std::printf("== %dx%d %s ==\n", r.width, r.height, r.scene.c_str());
-    std::printf("  %-22s %12s\n", "GPU pass", "median ms");
+    std::printf("  %-22s %12s   (frames with per-pass timestamps)\n", "GPU pass", "median ms");
     for (const auto& [name, ms] : r.gpu_pass_ms) std::printf("  %-22s %12.3f\n", name.c_str(), ms);
     std::printf("  %-22s %12.3f\n", "sum of passes", r.gpu_sum);
-    std::printf("  %-22s %12.3f  (upload, submit, run, readback, wait)\n", "wall per frame", r.gpu_wall);
+    std::printf("  %-22s %12.3f  (with timestamps)\n", "wall per frame", r.gpu_wall_profiled);
+    std::printf("  %-22s %12.3f  (no timestamps: upload, submit, run, readback, wait)\n", "wall per frame", r.gpu_wall);
     std::printf("  %-22s %12s\n", "OpenCV stage", "median ms");
     for (const auto& [name, ms] : r.cv_ms) std::printf("  %-22s %12.3f\n", name.c_str(), ms);
     std::printf("  %-22s %12.3f\n", "OpenCV total", r.cv_total);
-    std::printf("  ratio GPU wall / OpenCV = %.2f   (per-frame median %.2f; GPU pass sum / OpenCV = %.2f)   edge F1 vs OpenCV %.3f\n\n",
-                r.gpu_wall / r.cv_total, r.frame_ratio, r.gpu_sum / r.cv_total, r.edge_f1);
+    std::printf("  ratio GPU wall / OpenCV = %.2f   (per-frame median %.2f; with timestamps %.2f; GPU pass sum / OpenCV = %.2f)\n",
+                r.gpu_wall / r.cv_total, r.frame_ratio, r.gpu_wall_profiled / r.cv_total, r.gpu_sum / r.cv_total);
+    std::printf("  edge F1 vs OpenCV %.3f\n\n", r.edge_f1);
     nlohmann::json c;
     c["width"] = r.width;
     c["height"] = r.height;
@@ -235,11 +247,13 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     for (const auto& [name, ms] : r.gpu_pass_ms) c["gpu_pass_ms"][name] = ms;
     c["gpu_pass_sum_ms"] = r.gpu_sum;
     c["gpu_wall_ms"] = r.gpu_wall;
+    c["gpu_wall_with_timestamps_ms"] = r.gpu_wall_profiled;
     c["opencv_stage_ms"] = r.cv_ms;
     c["opencv_total_ms"] = r.cv_total;
     c["ratio_wall_to_opencv"] = r.gpu_wall / r.cv_total;
     c["ratio_wall_to_opencv_per_frame_median"] = r.frame_ratio;
     c["ratio_pass_sum_to_opencv"] = r.gpu_sum / r.cv_total;
+    c["ratio_wall_with_timestamps_to_opencv"] = r.gpu_wall_profiled / r.cv_total;
     c["edge_f1_vs_opencv"] = r.edge_f1;
     json["cases"].push_back(c);
   }

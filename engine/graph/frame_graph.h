@@ -137,6 +137,12 @@ class FrameGraph {
   void waitAll();
   // Timings of the most recently completed frame.
   const FrameTimings& timings() const { return last_timings_; }
+  // Per-pass GPU timestamps (on by default) for frames executed from now on. They are
+  // the profiler, but cost time on some implementations (on lavapipe every
+  // end-of-pass timestamp flushes), so latency-critical loops may turn them off; CPU
+  // times and the frame's wall time are measured either way, gpu_ms is then 0.
+  void setGpuTimestamps(bool enabled) { gpu_timestamps_ = enabled; }
+  bool gpuTimestamps() const { return gpu_timestamps_; }
 
   struct Impl;  // internal; public so the implementation's helpers can name it
 
@@ -161,6 +167,7 @@ class FrameGraph {
   Blackboard blackboard_;
   FrameTimings last_timings_;
   bool compiled_ = false;
+  bool gpu_timestamps_ = true;
 };
 
 }  // namespace sensable::graph

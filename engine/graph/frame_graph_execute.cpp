@@ -137,7 +137,7 @@ void FrameGraph::collect(std::uint32_t index) {
     const PassNode& pass = impl_->passes[plan_.steps[s].pass];
     PassTiming pt{pass.name, 0.0, slot.cpu_ms[s]};
     // Host passes write no timestamps; their queries stay unavailable.
-    const auto ns = pass.kind == PassKind::Host ? std::vector<double>{}
+    const auto ns = pass.kind == PassKind::Host || !slot.timed ? std::vector<double>{}
                                                 : slot.timestamps->readNanoseconds(static_cast<std::uint32_t>(2 * s), 2);
     if (!ns.empty()) {
       pt.gpu_ms = (ns[1] - ns[0]) * 1e-6;
@@ -170,7 +170,8 @@ void FrameGraph::execute() {
   VkDevice device = context_.device();
   std::size_t segment = 0;
   VkCommandBuffer cmd = beginCommands(device, slot, segment);
-  slot.timestamps->reset(cmd, static_cast<std::uint32_t>(2 * plan_.steps.size()));
+  slot.timed = gpu_timestamps_;
+  if (slot.timed) slot.timestamps->reset(cmd, static_cast<std::uint32_t>(2 * plan_.steps.size()));
   slot.submitted = Clock::now();
   for (std::uint32_t s = 0; s < plan_.steps.size(); ++s) {
     const PlannedPass& step = plan_.steps[s];
@@ -188,12 +189,12 @@ void FrameGraph::execute() {
       cmd = beginCommands(device, slot, ++segment);
       continue;
     }
-    slot.timestamps->write(cmd, 2 * s, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+    if (slot.timed) slot.timestamps->write(cmd, 2 * s, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
     const auto t0 = Clock::now();
     PassContext ctx(*this, step.pass, index, cmd);
     pass.execute(ctx);
     slot.cpu_ms[s] = msSince(t0);
-    slot.timestamps->write(cmd, 2 * s + 1, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT);
+    if (slot.timed) slot.timestamps->write(cmd, 2 * s + 1, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT);
   }
   recordBarriers(cmd, plan_.final_barriers, slot, impl_->resources);
   submit(context_.queue(), cmd, slot.fence);

@@ -53,6 +53,7 @@ struct FrameSlot {
   std::vector<gpu::Allocation> memory;  // per transient memory group
   std::unique_ptr<gpu::DescriptorAllocator> descriptors;
   std::unique_ptr<gpu::TimestampPool> timestamps;
+  bool timed = false;  // the frame in this slot wrote GPU timestamps
   VkCommandPool pool = VK_NULL_HANDLE;
   std::vector<VkCommandBuffer> cmds;  // one per segment (host passes split segments)
   VkFence fence = VK_NULL_HANDLE;

@@ -226,6 +226,7 @@ FrontendFrame Frontend::wait() {
 }
 
 const graph::FrameTimings& Frontend::timings() const { return impl_->graph->timings(); }
+void Frontend::setGpuTimestamps(bool enabled) { impl_->graph->setGpuTimestamps(enabled); }
 std::string Frontend::graphDot() const { return impl_->graph->dot(); }
 const FrontendConfig& Frontend::config() const { return impl_->config; }
 

@@ -96,6 +96,8 @@ class Frontend {
   }
 
   const graph::FrameTimings& timings() const;  // of the last completed frame
+  // Per-pass GPU timestamps (the profiler; on by default). See FrameGraph::setGpuTimestamps.
+  void setGpuTimestamps(bool enabled);
   std::string graphDot() const;
   const FrontendConfig& config() const;
 
