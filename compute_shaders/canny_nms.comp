@@ -11,6 +11,8 @@
 
 
 layout(binding = 0) uniform usamplerBuffer magnitude;  // R32G32B32A32: eight (magnitude, sector) per texel
+const int ROWS = 4;  // rows per invocation
+
 layout(std430, binding = 1) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane
 
 layout(push_constant) uniform Params {
@@ -68,29 +70,39 @@ bool anyAbove(uvec4 v) {
   return any;
 }
 
+// Pixels x-8 .. x+39 of row y in six vectors.
+void loadRow(int y, int x, out uvec4 v0, out uvec4 v1, out uvec4 v2, out uvec4 v3, out uvec4 v4, out uvec4 v5) {
+  v0 = mags8(y, x - 8), v1 = mags8(y, x), v2 = mags8(y, x + 8), v3 = mags8(y, x + 16), v4 = mags8(y, x + 24);
+  v5 = mags8(y, x + 32);
+}
+
 void main() {
   int x = pc.rect.x + blockIndex().x * 32;
-  int y = pc.rect.y + blockIndex().y;
-  if (x >= pc.rect.z || y >= pc.rect.w) return;
-  uint out_index = uint(y * pc.plane_words + x / 32);
+  int y0 = pc.rect.y + blockIndex().y * ROWS;
+  if (x >= pc.rect.z || y0 >= pc.rect.w) return;
   uint plane = uint(pc.plane_words * pc.height);
-  // Centre row, pixels x-8 .. x+39 in six vectors.
-  uvec4 c0 = mags8(y, x - 8), c1 = mags8(y, x), c2 = mags8(y, x + 8), c3 = mags8(y, x + 16), c4 = mags8(y, x + 24),
-        c5 = mags8(y, x + 32);
-  if (!(anyAbove(c1) || anyAbove(c2) || anyAbove(c3) || anyAbove(c4))) {  // the common case
-    planes[out_index] = 0u;
-    planes[plane + out_index] = 0u;
-    return;
+  // A window of three rows (above a, centre c, below b) rolls down the ROWS rows, so
+  // each row is fetched once.
+  uvec4 a0, a1, a2, a3, a4, a5, c0, c1, c2, c3, c4, c5, b0, b1, b2, b3, b4, b5;
+  loadRow(y0 - 1, x, a0, a1, a2, a3, a4, a5);
+  loadRow(y0, x, c0, c1, c2, c3, c4, c5);
+  [[unroll]] for (int r = 0; r < ROWS; ++r) {
+    int y = y0 + r;
+    loadRow(y + 1, x, b0, b1, b2, b3, b4, b5);
+    uvec2 bits = uvec2(0u);
+    if (anyAbove(c1) || anyAbove(c2) || anyAbove(c3) || anyAbove(c4)) {  // else no candidate: the common case
+      uvec2 bits0 = chunk(a0, a1, a2, c0, c1, c2, b0, b1, b2);
+      uvec2 bits1 = chunk(a1, a2, a3, c1, c2, c3, b1, b2, b3);
+      uvec2 bits2 = chunk(a2, a3, a4, c2, c3, c4, b2, b3, b4);
+      uvec2 bits3 = chunk(a3, a4, a5, c3, c4, c5, b3, b4, b5);
+      bits = bits0 | (bits1 << 8) | (bits2 << 16) | (bits3 << 24);
+    }
+    if (y < pc.rect.w) {
+      uint out_index = uint(y * pc.plane_words + x / 32);
+      planes[out_index] = vectorised(bits.x);
+      planes[plane + out_index] = vectorised(bits.y);
+    }
+    a0 = c0, a1 = c1, a2 = c2, a3 = c3, a4 = c4, a5 = c5;
+    c0 = b0, c1 = b1, c2 = b2, c3 = b3, c4 = b4, c5 = b5;
   }
-  uvec4 a0 = mags8(y - 1, x - 8), a1 = mags8(y - 1, x), a2 = mags8(y - 1, x + 8), a3 = mags8(y - 1, x + 16),
-        a4 = mags8(y - 1, x + 24), a5 = mags8(y - 1, x + 32);
-  uvec4 b0 = mags8(y + 1, x - 8), b1 = mags8(y + 1, x), b2 = mags8(y + 1, x + 8), b3 = mags8(y + 1, x + 16),
-        b4 = mags8(y + 1, x + 24), b5 = mags8(y + 1, x + 32);
-  uvec2 bits0 = chunk(a0, a1, a2, c0, c1, c2, b0, b1, b2);
-  uvec2 bits1 = chunk(a1, a2, a3, c1, c2, c3, b1, b2, b3);
-  uvec2 bits2 = chunk(a2, a3, a4, c2, c3, c4, b2, b3, b4);
-  uvec2 bits3 = chunk(a3, a4, a5, c3, c4, c5, b3, b4, b5);
-  uvec2 bits = bits0 | (bits1 << 8) | (bits2 << 16) | (bits3 << 24);
-  planes[out_index] = vectorised(bits.x);
-  planes[plane + out_index] = vectorised(bits.y);
 }

@@ -64,8 +64,9 @@ Rect alignWords(Rect r, int n) {
 
 std::uint32_t groups(int n, int per_group) { return static_cast<std::uint32_t>((n + per_group - 1) / per_group); }
 
-// Rows per invocation of sobel (its ROWS constant) and gaussian_columns.
+// Rows per invocation of sobel, canny_nms (their ROWS constants) and gaussian_columns.
 constexpr int kSobelRows = 4;
+constexpr int kNmsRows = 4;
 constexpr int kColumnRows = 4;
 
 // Texel formats the passes read images as: bytes, words, 16-byte vectors.
@@ -314,7 +315,7 @@ void Frontend::Impl::buildGraph() {
              const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
                               static_cast<std::int32_t>(std::floor(params.high))};
              dispatchBlocks(ctx, *nms, lanes_down, {texel(ctx, magnitude, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc), r,
-                            1, 32);
+                            kNmsRows, 32);
            })
           .out;
   read_back(kOutputClasses, nms_classes, "classes");
