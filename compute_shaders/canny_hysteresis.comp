@@ -114,12 +114,15 @@ void sweepColumn(int c, bool downwards) {
   int step = downwards ? 1 : -1;
   int y = downwards ? pc.rect.y : pc.rect.w - 1;
   int left = 4 * c - 1, right = 4 * c + 4;
-  uvec4 behind = chunkAt(c, y - step, 0u);  // the row the sweep came from
+  // Rows enter as "ahead", then become the current row, then "behind": each strong
+  // word is fetched once per sweep (a value another sweep grew meanwhile is picked
+  // up in a later round, as with any benign race here).
+  uvec4 behind = chunkAt(c, y - step, 0u), s = chunkAt(c, y, 0u);
+  uint bl = strongAt(left, y - step), br = strongAt(right, y - step);
+  uint sl = strongAt(left, y), sr = strongAt(right, y);
   bool changed = false;
   for (int n = 0; n < pc.rect.w - pc.rect.y; ++n, y += step) {
-    uvec4 s = chunkAt(c, y, 0u), w = chunkAt(c, y, weak_plane), ahead = chunkAt(c, y + step, 0u);
-    uint bl = strongAt(left, y - step), br = strongAt(right, y - step);
-    uint sl = strongAt(left, y), sr = strongAt(right, y);
+    uvec4 w = chunkAt(c, y, weak_plane), ahead = chunkAt(c, y + step, 0u);
     uint al = strongAt(left, y + step), ar = strongAt(right, y + step);
     uvec4 g;  // left to right, then right to left within the chunk
     g.x = grow(s.x, w.x, bl, behind.x, behind.y, sl, s.y, al, ahead.x, ahead.y);
@@ -133,7 +136,8 @@ void sweepColumn(int c, bool downwards) {
       imageStore(planes16, (y * pc.plane_words + 4 * c) >> 2, g);
       changed = true;
     }
-    behind = g;
+    behind = g, s = ahead;
+    bl = sl, br = sr, sl = al, sr = ar;
   }
   if (changed) requestNextRound();
 }
