@@ -354,7 +354,25 @@ GPU_TEST_CASE("frame graph executes with aliased memory, host passes and frames 
   REQUIRE(t.passes.size() == 5);
   CHECK(t.passes[0].name == "fill_a");
   CHECK(t.wall_ms > 0);
+  CHECK(t.passes[0].gpu_ms > 0);
   CHECK(g.dot().find("aliases") != std::string::npos);
+
+  // Without timestamps the frames still run and are timed on the CPU side only; the
+  // slot of each frame remembers whether it wrote timestamps.
+  for (const bool timestamps : {false, false, true}) {
+    g.setGpuTimestamps(timestamps);
+    frame_value = 77;
+    g.beginFrame();
+    g.execute();
+    g.wait();
+    CHECK(host_seen == 77 + 11);
+    INFO("timestamps " << timestamps);
+    CHECK(g.timings().wall_ms > 0);
+    for (const auto& p : g.timings().passes) {
+      if (!timestamps) CHECK(p.gpu_ms == 0);
+      else if (p.name == "fill_a") CHECK(p.gpu_ms > 0);
+    }
+  }
 }
 
 GPU_TEST_CASE("frame graph keeps several frames in flight without mixing their resources", "[graph]") {
