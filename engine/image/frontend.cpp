@@ -195,7 +195,7 @@ void Frontend::submit(std::span<const std::uint8_t> frame) {
                          " frame, got " + std::to_string(frame.size()));
   m.rects = m.planRects();
   const std::uint32_t slot = m.graph->beginFrame();
-  std::memcpy(m.inputs[slot].mapped(), frame.data(), frame.size());
+  std::memcpy(m.inputs[slot].mapped(), frame.data(), m.upload_bytes);
   m.graph->execute();
   m.last_slot = slot;
   m.last_roi = m.rects.classes;

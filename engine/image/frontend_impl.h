@@ -45,6 +45,7 @@ struct Frontend::Impl {
   PassRects rects;  // of the frame being recorded
 
   std::vector<gpu::Buffer> inputs;  // per slot, host visible
+  std::size_t upload_bytes = 0;  // leading bytes of each frame the graph reads
   gpu::Buffer map_table;  // rows padded to the stride
   struct Readback {
     FrontendOutput output;
