@@ -1,6 +1,6 @@
 #version 460
 // Final binary edge image from the strong bit plane: 255 for edge pixels, else 0,
-// sixteen 8-bit pixels per invocation.
+// one bit-plane word (32 pixels) per invocation.
 
 #extension GL_GOOGLE_include_directive : require
 #include "packed_u8.glsl"
@@ -23,10 +23,13 @@ uint expand4(uint bits) {
 }
 
 void main() {
-  int x = pc.rect.x + blockIndex().x * 16;
+  int x = pc.rect.x + blockIndex().x * 32;  // rect.x is a multiple of 32
   int y = pc.rect.y + blockIndex().y;
   if (x >= pc.rect.z || y >= pc.rect.w) return;
-  uint bits = texelFetch(planes, y * pc.plane_words + x / 32).x >> uint(x & 31);
-  edges[uint(y * pc.stride + x) >> 4] =
-      vectorised(uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12)));
+  uint bits = texelFetch(planes, y * pc.plane_words + x / 32).x;
+  uint out_index = uint(y * pc.stride + x) >> 4;
+  edges[out_index] = vectorised(uvec4(expand4(bits), expand4(bits >> 4), expand4(bits >> 8), expand4(bits >> 12)));
+  if (x + 16 < pc.rect.z)  // rect.z may end half way through a word (at the row stride)
+    edges[out_index + 1u] =
+        vectorised(uvec4(expand4(bits >> 16), expand4(bits >> 20), expand4(bits >> 24), expand4(bits >> 28)));
 }

@@ -117,7 +117,8 @@ void dispatchBlocks(const graph::PassContext& ctx, const gpu::ComputePipeline& p
   if (rect.empty()) return;
   bindSet(ctx, pipe, bindings);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
-  const int columns = (rect.x1 - rect.x0) / block_width, rows = static_cast<int>(groups(rect.y1 - rect.y0, block_rows));
+  const auto columns = static_cast<int>(groups(rect.x1 - rect.x0, block_width));
+  const auto rows = static_cast<int>(groups(rect.y1 - rect.y0, block_rows));
   vkCmdDispatch(ctx.cmd(), groups(columns, lanes_down ? 32 : 8), groups(rows, lanes_down ? 8 : 32), 1);
 }
 
@@ -194,6 +195,9 @@ void Frontend::Impl::buildGraph() {
                             (config.format == PixelFormat::Gray8 || config.format == PixelFormat::I420 ||
                              config.format == PixelFormat::NV12);
   Convert conv{input, {}};
+  // Then only the luma plane is read: submit() uploads nothing else.
+  upload_bytes = luma_is_gray ? static_cast<std::size_t>(config.width) * config.height
+                              : frameBytes(config.format, config.width, config.height);
   if (!luma_is_gray)
     conv = g.addPass<Convert>(
         "yuv_convert", PassKind::Compute,
@@ -370,7 +374,7 @@ void Frontend::Impl::buildGraph() {
                                    r.x1 = std::min(r.x1, stride);
                                    const EdgesPush pc{image_push(r), plane_words};
                                    dispatchBlocks(ctx, *edges, lanes_down, {texel(ctx, classes, kWords), storage(ctx, d.out)}, &pc,
-                                                 sizeof(pc), r);
+                                                 sizeof(pc), r, 1, 32);
                                  })
                                 .out;
   g.blackboard().put("edges", edge_image);
