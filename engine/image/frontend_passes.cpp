@@ -262,7 +262,7 @@ void Frontend::Impl::buildGraph() {
                                      dispatchBlocks(ctx, gaussianPipeline(false, pc.radius), lanes_down,
                                                    {texel(ctx, undistorted, kBytes), storage(ctx, d.out),
                                                     texel(ctx, undistorted, kVectors)},
-                                                   &pc, sizeof(pc), rects.rows);
+                                                   &pc, sizeof(pc), rects.rows, 1, 32);
                                    })
                                   .out;
   BufferHandle smoothed = g.addPass<Single>(
