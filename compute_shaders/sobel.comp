@@ -5,8 +5,9 @@
 // tan(22.5°) test: 0 compare along x, 1 along y, 2 the up-left/down-right diagonal,
 // 3 the other one. Optionally (WRITE_GRADIENT) also dx and dy as signed 16-bit pairs
 // for later consumers. Each invocation makes sixteen pixels in each of ROWS rows,
-// rolling a window of three source rows.
+// rolling a window of three packed source rows.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "packed_u8.glsl"
 #include "block_grid.glsl"
 
@@ -36,48 +37,67 @@ layout(push_constant) uniform Params {
   int stride;  // bytes per row of the 8-bit source (multiple of 16)
 } pc;
 
-// Pixels x-1 .. x+16 of row y (clamped to the image).
-void loadRow(int y, int x, out int v[18]) {
+// Pixels x-1 .. x+16 of row y (clamped to the image) as bytes: `left` is pixel x-1,
+// `mid` the sixteen from x, `right` pixel x+16. Kept packed: unpacked arrays for
+// three rows would not fit in registers.
+void loadRow(int y, int x, out uint left, out uvec4 mid, out uint right) {
   int row = clamp(y, 0, pc.height - 1) * pc.stride;
   if (x >= 16 && x + 16 < pc.width) {
-    uvec4 mid = texelFetch(src16, (row + x) >> 4);
-    v[0] = int(texelFetch(src, row + x - 1).x);
-    for (int k = 0; k < 16; ++k) v[k + 1] = int(byte16(mid, k));
-    v[17] = int(texelFetch(src, row + x + 16).x);
+    mid = texelFetch(src16, (row + x) >> 4);
+    left = texelFetch(src, row + x - 1).x;
+    right = texelFetch(src, row + x + 16).x;
   } else {
-    for (int k = 0; k < 18; ++k) v[k] = int(texelFetch(src, row + clamp(x - 1 + k, 0, pc.width - 1)).x);
+    [[unroll]] for (int q = 0; q < 4; ++q) {
+      uvec4 b;
+      [[unroll]] for (int k = 0; k < 4; ++k) b[k] = texelFetch(src, row + clamp(x + 4 * q + k, 0, pc.width - 1)).x;
+      mid[q] = packBytes(b);
+    }
+    left = texelFetch(src, row + clamp(x - 1, 0, pc.width - 1)).x;
+    right = texelFetch(src, row + clamp(x + 16, 0, pc.width - 1)).x;
   }
+}
+
+// Pixel j (0..17, from x-1) of a packed row.
+int pixelAt(uint left, uvec4 mid, uint right, int j) {
+  return int(j == 0 ? left : (j == 17 ? right : byte16(mid, j - 1)));
 }
 
 void main() {
   int x = pc.rect.x + blockIndex().x * 16;
   int y0 = pc.rect.y + blockIndex().y * ROWS;
   if (x >= pc.rect.z || y0 >= pc.rect.w) return;
-  int a[18], b[18], c[18];
-  loadRow(y0 - 1, x, a);
-  loadRow(y0, x, b);
-  for (int r = 0; r < ROWS; ++r) {  // no early exit, so the loop unrolls
+  uint al, ar, bl, br, cl, cr;
+  uvec4 am, bm, cm;
+  loadRow(y0 - 1, x, al, am, ar);
+  loadRow(y0, x, bl, bm, br);
+  [[unroll]] for (int r = 0; r < ROWS; ++r) {
     int y = y0 + r;
     bool inside = y < pc.rect.w;  // rows past the rectangle are computed but not stored
-    loadRow(y + 1, x, c);
+    loadRow(y + 1, x, cl, cm, cr);
     uint grad_base = uint(y * pc.stride + x) >> 2, mag_base = uint(y * pc.stride + x) >> 3;
-    uint mags[16];
-    for (int q = 0; q < 4; ++q) {
-      uvec4 g;
-      for (int k = 0; k < 4; ++k) {
-        int i = 4 * q + k;
-        int dx = (a[i + 2] - a[i]) + 2 * (b[i + 2] - b[i]) + (c[i + 2] - c[i]);
-        int dy = (c[i] + 2 * c[i + 1] + c[i + 2]) - (a[i] + 2 * a[i + 1] + a[i + 2]);
-        g[k] = (uint(dx) & 0xFFFFu) | (uint(dy) << 16);
-        mags[i] = uint(abs(dx) + abs(dy)) | (sectorOf(dx, dy) << 14);
+    // Column sums slide along the row: smooth (a + 2b + c) for dx, difference (c - a) for dy.
+    int s0 = 0, s1 = 0, d0 = 0, d1 = 0;
+    uvec4 mag_lo, mag_hi, grad;  // grad: (dx, dy) of the last four pixels
+    [[unroll]] for (int j = 0; j < 18; ++j) {
+      int above = pixelAt(al, am, ar, j), centre = pixelAt(bl, bm, br, j), below = pixelAt(cl, cm, cr, j);
+      int s2 = above + 2 * centre + below, d2 = below - above;
+      if (j >= 2) {
+        int i = j - 2;
+        int dx = s2 - s0, dy = d0 + 2 * d1 + d2;
+        uint m = uint(abs(dx) + abs(dy)) | (sectorOf(dx, dy) << 14);
+        uint word = (i & 1) == 0 ? m : (m << 16);
+        if (i < 8) mag_lo[i >> 1] = (i & 1) == 0 ? word : mag_lo[i >> 1] | word;
+        else mag_hi[(i - 8) >> 1] = (i & 1) == 0 ? word : mag_hi[(i - 8) >> 1] | word;
+        grad[i & 3] = (uint(dx) & 0xFFFFu) | (uint(dy) << 16);
+        if (WRITE_GRADIENT && inside && (i & 3) == 3) gradient[grad_base + uint(i >> 2)] = vectorised(grad);
       }
-      if (WRITE_GRADIENT && inside) gradient[grad_base + uint(q)] = vectorised(g);
+      s0 = s1, s1 = s2, d0 = d1, d1 = d2;
     }
-    if (inside) magnitude[mag_base] = vectorised(uvec4(mags[0] | (mags[1] << 16), mags[2] | (mags[3] << 16), mags[4] | (mags[5] << 16),
-                                mags[6] | (mags[7] << 16)));
-    if (inside) magnitude[mag_base + 1u] = vectorised(uvec4(mags[8] | (mags[9] << 16), mags[10] | (mags[11] << 16),
-                                     mags[12] | (mags[13] << 16), mags[14] | (mags[15] << 16)));
-    a = b;
-    b = c;
+    if (inside) {
+      magnitude[mag_base] = vectorised(mag_lo);
+      magnitude[mag_base + 1u] = vectorised(mag_hi);
+    }
+    al = bl, am = bm, ar = br;
+    bl = cl, bm = cm, br = cr;
   }
 }
