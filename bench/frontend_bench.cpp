@@ -64,8 +64,8 @@ cv::Mat realScene(const std::string& cube_dir, int w, int h) {
 }
 
 // A typical wide-angle lens; the same model goes to both pipelines.
-image::CameraModel benchCamera(int w, int h) {
-  return image::CameraModel{w, h, 0.9 * w, 0.9 * w, w / 2.0 - 0.5, h / 2.0 - 0.5, {-0.28, 0.09, 0.001, -0.0005, 0.0}};
+geometry::CameraModel benchCamera(int w, int h) {
+  return geometry::CameraModel{w, h, 0.9 * w, 0.9 * w, w / 2.0 - 0.5, h / 2.0 - 0.5, {-0.28, 0.09, 0.001, -0.0005, 0.0}};
 }
 
 struct Frame {
@@ -128,7 +128,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     for (const std::string scene : {"cube (real, upscaled)", "textured"}) {
       const cv::Mat bgr = scene == "textured" ? texturedScene(w, h) : realScene(o.cube_dir, w, h);
       const Frame frame = encode(bgr, format);
-      const image::CameraModel cam = benchCamera(w, h);
+      const geometry::CameraModel cam = benchCamera(w, h);
 
       // OpenCV pipeline with precomputed fixed-point maps (its fastest remap path).
       const std::vector<float> xy = image::undistortCoordinates(cam);

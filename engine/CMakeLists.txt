@@ -16,7 +16,7 @@ add_library(sensable_engine STATIC
   graph/frame_graph_dot.cpp
   graph/frame_graph_execute.cpp
   graph/resource.cpp
-  image/camera.cpp
+  geometry/camera.cpp
   image/frontend.cpp
   image/frontend_passes.cpp
   image/pixel_format.cpp

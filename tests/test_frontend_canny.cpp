@@ -14,8 +14,8 @@ using namespace sensable;
 
 namespace {
 
-image::CameraModel distortedCamera(int w, int h, std::vector<double> distortion) {
-  image::CameraModel cam;
+geometry::CameraModel distortedCamera(int w, int h, std::vector<double> distortion) {
+  geometry::CameraModel cam;
   cam.width = w;
   cam.height = h;
   cam.fx = 0.9 * w;

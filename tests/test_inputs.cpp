@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "engine/core/error.h"
-#include "engine/image/camera.h"
+#include "engine/geometry/camera.h"
 #include "engine/image/frontend.h"
 #include "engine/image/pixel_format.h"
 #include "tests/support/gpu_test.h"
@@ -61,21 +61,21 @@ TEST_CASE("frame sizes must suit the pixel format", "[inputs]") {
 
 TEST_CASE("calibration files are read and malformed ones refused", "[inputs]") {
   const auto good = writeTemp("sensable_cam_good.yaml", calibration(5, "-0.2, 0.05, 0.001, 0.0, 0.01"));
-  const auto cam = image::loadCamera(good);
+  const auto cam = geometry::loadCamera(good);
   CHECK(cam.width == 640);
   CHECK(cam.fx == 600.0);
   CHECK(cam.distortion.size() == 5);
 
   const auto bad_length = writeTemp("sensable_cam_len.yaml", calibration(3, "-0.2, 0.05, 0.001"));
-  CHECK_THROWS_WITH(image::loadCamera(bad_length),
+  CHECK_THROWS_WITH(geometry::loadCamera(bad_length),
                     Contains(bad_length) && Contains("distortion_coefficients") && Contains("got 3"));
-  CHECK_THROWS_WITH(image::loadCamera("/nonexistent/cam.yaml"), Contains("/nonexistent/cam.yaml") && Contains("does not exist"));
+  CHECK_THROWS_WITH(geometry::loadCamera("/nonexistent/cam.yaml"), Contains("/nonexistent/cam.yaml") && Contains("does not exist"));
   const auto garbage = writeTemp("sensable_cam_garbage.yaml", "%YAML:1.0\n---\ncamera_matrix: [1, 2\n");
-  CHECK_THROWS_AS(image::loadCamera(garbage), InputError);
+  CHECK_THROWS_AS(geometry::loadCamera(garbage), InputError);
   const auto no_matrix = writeTemp("sensable_cam_nomatrix.yaml", "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n");
-  CHECK_THROWS_WITH(image::loadCamera(no_matrix), Contains("camera_matrix") && Contains("missing"));
+  CHECK_THROWS_WITH(geometry::loadCamera(no_matrix), Contains("camera_matrix") && Contains("missing"));
 
-  image::CameraModel nan_cam = cam;
+  geometry::CameraModel nan_cam = cam;
   nan_cam.fx = std::nan("");
   CHECK_THROWS_WITH(nan_cam.validate("cam"), Contains("fx"));
 }
@@ -96,6 +96,6 @@ GPU_TEST_CASE("the front end refuses frames of the wrong size and bad parameters
   CHECK(fe.canny().low == 20);
 
   image::FrontendConfig mismatched = cfg;
-  mismatched.camera = image::CameraModel{640, 480, 500, 500, 320, 240, {}};
+  mismatched.camera = geometry::CameraModel{640, 480, 500, 500, 320, 240, {}};
   CHECK_THROWS_WITH(image::Frontend(test::context(), mismatched), Contains("calibration is for 640x480"));
 }

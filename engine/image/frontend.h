@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/image/camera.h"
+#include "engine/geometry/camera.h"
 #include "engine/image/pixel_format.h"
 
 namespace sensable::gpu {
@@ -47,7 +47,7 @@ struct FrontendConfig {
   int width = 0;
   int height = 0;
   PixelFormat format = PixelFormat::Gray8;
-  std::optional<CameraModel> camera;  // undistorts when it has distortion coefficients
+  std::optional<geometry::CameraModel> camera;  // undistorts when it has distortion coefficients
   unsigned outputs = kOutputEdges | kOutputGradient;  // which results are read back
   // Upper bound on sweep rounds. Rounds stop once one changes nothing (typically after
   // four or five); each round skipped after that still costs ~50 us on lavapipe.

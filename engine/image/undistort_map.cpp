@@ -7,7 +7,7 @@
 
 namespace sensable::image {
 
-std::vector<float> undistortCoordinates(const CameraModel& camera) {
+std::vector<float> undistortCoordinates(const geometry::CameraModel& camera) {
   camera.validate();
   const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat map_x, map_y;
@@ -23,7 +23,7 @@ std::vector<float> undistortCoordinates(const CameraModel& camera) {
   return xy;
 }
 
-UndistortMap buildUndistortMap(const CameraModel& camera) {
+UndistortMap buildUndistortMap(const geometry::CameraModel& camera) {
   const std::vector<float> xy = undistortCoordinates(camera);
   UndistortMap m;
   m.width = camera.width;

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/image/camera.h"
+#include "engine/geometry/camera.h"
 
 namespace sensable::image {
 
@@ -17,10 +17,10 @@ struct UndistortMap {
   static constexpr std::uint32_t kOutside = 0xFFFFFFFFu;
 };
 
-UndistortMap buildUndistortMap(const CameraModel& camera);
+UndistortMap buildUndistortMap(const geometry::CameraModel& camera);
 
 // Float source coordinates per pixel (x, y interleaved) as cv::initUndistortRectifyMap
 // computes them; the reference the table is encoded from.
-std::vector<float> undistortCoordinates(const CameraModel& camera);
+std::vector<float> undistortCoordinates(const geometry::CameraModel& camera);
 
 }  // namespace sensable::image

@@ -1,4 +1,4 @@
-#include "engine/image/camera.h"
+#include "engine/geometry/camera.h"
 
 #include <opencv2/core.hpp>
 
@@ -7,7 +7,7 @@
 
 #include "engine/core/error.h"
 
-namespace sensable::image {
+namespace sensable::geometry {
 
 bool CameraModel::hasDistortion() const {
   for (double d : distortion)
@@ -67,4 +67,4 @@ CameraModel loadCamera(const std::string& path) {
   return cam;
 }
 
-}  // namespace sensable::image
+}  // namespace sensable::geometry

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace sensable::image {
+namespace sensable::geometry {
 
 struct CameraModel {
   int width = 0;
@@ -23,4 +23,4 @@ struct CameraModel {
 // image_height.
 CameraModel loadCamera(const std::string& path);
 
-}  // namespace sensable::image
+}  // namespace sensable::geometry
