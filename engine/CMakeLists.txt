@@ -17,6 +17,7 @@ add_library(sensable_engine STATIC
   graph/frame_graph_execute.cpp
   graph/resource.cpp
   geometry/camera.cpp
+  geometry/projection.cpp
   image/frontend.cpp
   image/frontend_passes.cpp
   image/pixel_format.cpp

@@ -17,6 +17,7 @@ add_executable(sensable_tests
   test_frontend_convert.cpp
   test_gpu.cpp
   test_inputs.cpp
+  test_projection.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
