@@ -1,5 +1,7 @@
-# The engine library: gpu (device layer), graph (frame graph), image (front end).
+# The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
+# image (front end), render (models, edge models, raster passes).
 add_library(sensable_engine STATIC
+  core/error.cpp
   gpu/context.cpp
   gpu/descriptors.cpp
   gpu/device_selection.cpp
@@ -22,9 +24,15 @@ add_library(sensable_engine STATIC
   image/frontend_passes.cpp
   image/pixel_format.cpp
   image/undistort_map.cpp
+  render/load_cao.cpp
+  render/load_gltf.cpp
+  render/load_model.cpp
+  render/load_wrl.cpp
+  render/model.cpp
+  render/shapes.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine
   PUBLIC Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
-  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS})
+  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF)
 target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

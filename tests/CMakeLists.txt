@@ -10,6 +10,7 @@ sensable_embed_shaders(sensable_test_shaders
   SOURCES ${SENSABLE_TEST_SHADERS})
 
 add_executable(sensable_tests
+  support/files.cpp
   support/gpu_test.cpp
   support/images.cpp
   test_frame_graph.cpp
@@ -17,6 +18,7 @@ add_executable(sensable_tests
   test_frontend_convert.cpp
   test_gpu.cpp
   test_inputs.cpp
+  test_models.cpp
   test_projection.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2

@@ -18,6 +18,22 @@ class InputError : public Error {
  public:
   InputError(std::string_view source, std::string_view field, std::string_view problem)
       : Error(std::string(source) + ": " + std::string(field) + ": " + std::string(problem)) {}
+
+ protected:
+  explicit InputError(const std::string& message) : Error(message) {}
+};
+
+// A malformed file, as "file:line: problem" (line 0, left out, where the format has
+// no lines or the problem has no place).
+class ParseError : public InputError {
+ public:
+  ParseError(const std::string& file, int line, std::string_view problem);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+
+ private:
+  std::string file_;
+  int line_;
 };
 
 }  // namespace sensable

@@ -1,0 +1,81 @@
+#include "engine/render/shapes.h"
+
+#include <cmath>
+
+#include "engine/core/error.h"
+
+namespace sensable::render {
+namespace {
+
+// Two unit vectors completing `axis` (unit) to a right-handed frame.
+void perpendiculars(const Eigen::Vector3f& axis, Eigen::Vector3f& u, Eigen::Vector3f& v) {
+  const Eigen::Vector3f helper = std::abs(axis.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
+  u = axis.cross(helper).normalized();
+  v = axis.cross(u);
+}
+
+constexpr float kTwoPi = 6.28318530717958647692f;
+
+}  // namespace
+
+void appendPolygon(Mesh& mesh, const std::vector<Eigen::Vector3f>& polygon) {
+  if (polygon.size() < 3) throw Error("a polygon needs at least three vertices");
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // Newell's method: robust for any planar polygon
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector3f& p = polygon[i];
+    const Eigen::Vector3f& q = polygon[(i + 1) % polygon.size()];
+    normal += Eigen::Vector3f((p.y() - q.y()) * (p.z() + q.z()), (p.z() - q.z()) * (p.x() + q.x()),
+                              (p.x() - q.x()) * (p.y() + q.y()));
+  }
+  if (normal.norm() == 0) throw Error("a polygon has no area");
+  normal.normalize();
+  const auto first = static_cast<std::uint32_t>(mesh.positions.size());
+  for (const Eigen::Vector3f& p : polygon) {
+    mesh.positions.push_back(p);
+    mesh.normals.push_back(normal);
+  }
+  for (std::uint32_t i = 1; i + 1 < polygon.size(); ++i) mesh.indices.insert(mesh.indices.end(), {first, first + i, first + i + 1});
+}
+
+Mesh cylinderSide(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius, int segments) {
+  if (segments < 3) throw Error("a cylinder needs at least three segments");
+  if (!(radius > 0)) throw Error("a cylinder needs a positive radius");
+  const Eigen::Vector3f axis = b - a;
+  if (axis.norm() == 0) throw Error("a cylinder needs two distinct axis points");
+  Eigen::Vector3f u, v;
+  perpendiculars(axis.normalized(), u, v);
+  Mesh mesh;
+  mesh.smooth = true;
+  for (int i = 0; i < segments; ++i) {
+    const float t = kTwoPi * static_cast<float>(i) / static_cast<float>(segments);
+    const Eigen::Vector3f radial = std::cos(t) * u + std::sin(t) * v;
+    mesh.positions.push_back(a + radius * radial);
+    mesh.positions.push_back(b + radius * radial);
+    mesh.normals.push_back(radial);
+    mesh.normals.push_back(radial);
+  }
+  for (int i = 0; i < segments; ++i) {
+    const auto a0 = static_cast<std::uint32_t>(2 * i), b0 = a0 + 1;
+    const auto a1 = static_cast<std::uint32_t>(2 * ((i + 1) % segments)), b1 = a1 + 1;
+    mesh.indices.insert(mesh.indices.end(), {a0, a1, b1, a0, b1, b0});  // outward, counter-clockwise
+  }
+  return mesh;
+}
+
+Mesh disc(const Eigen::Vector3f& centre, const Eigen::Vector3f& p1, const Eigen::Vector3f& p2, float radius, int segments) {
+  if (segments < 3) throw Error("a circle needs at least three segments");
+  if (!(radius > 0)) throw Error("a circle needs a positive radius");
+  const Eigen::Vector3f normal = (p1 - centre).cross(p2 - centre);
+  if (normal.norm() == 0) throw Error("a circle's three points must not be collinear");
+  const Eigen::Vector3f u = (p1 - centre).normalized(), v = normal.normalized().cross(u);
+  std::vector<Eigen::Vector3f> rim;
+  for (int i = 0; i < segments; ++i) {
+    const float t = kTwoPi * static_cast<float>(i) / static_cast<float>(segments);
+    rim.push_back(centre + radius * (std::cos(t) * u + std::sin(t) * v));
+  }
+  Mesh mesh;
+  appendPolygon(mesh, rim);
+  return mesh;
+}
+
+}  // namespace sensable::render
