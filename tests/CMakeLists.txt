@@ -13,6 +13,7 @@ add_executable(sensable_tests
   support/files.cpp
   support/gpu_test.cpp
   support/images.cpp
+  test_edge_model.cpp
   test_frame_graph.cpp
   test_frontend_canny.cpp
   test_frontend_convert.cpp
