@@ -30,6 +30,7 @@ add_library(sensable_engine STATIC
   render/load_model.cpp
   render/load_wrl.cpp
   render/model.cpp
+  render/renderer.cpp
   render/shapes.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -21,6 +21,7 @@ add_executable(sensable_tests
   test_inputs.cpp
   test_models.cpp
   test_projection.cpp
+  test_renderer.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})

@@ -1,0 +1,380 @@
+#include "engine/render/renderer.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "engine/core/error.h"
+#include "engine/geometry/projection.h"
+#include "engine/gpu/context.h"
+#include "engine/gpu/descriptors.h"
+#include "engine/gpu/pipeline.h"
+#include "engine/gpu/resources.h"
+#include "engine/gpu/shader_registry.h"
+#include "engine/gpu/transfer.h"
+#include "engine/graph/frame_graph.h"
+
+namespace sensable::render {
+namespace {
+
+using graph::Access;
+using graph::BufferHandle;
+using graph::ImageHandle;
+using graph::PassKind;
+
+constexpr VkFormat kColourFormat = VK_FORMAT_R8G8B8A8_UNORM;
+constexpr VkFormat kIdFormat = VK_FORMAT_R32_UINT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+constexpr float kAmbient = 0.35f;
+
+struct DrawPush {
+  float clip_from_model[16];  // column-major
+  float light[4];
+  float base_color[4];
+  std::uint32_t info[4];
+};
+static_assert(sizeof(DrawPush) == 112);
+
+// Interleaved position, normal, uv: what mesh.vert reads.
+struct Vertex {
+  float position[3], normal[3], uv[2];
+};
+
+struct GpuMesh {
+  gpu::Buffer vertices, indices;
+  std::uint32_t index_count = 0;
+  Eigen::Affine3f model_from_node;
+  Eigen::Vector4f base_color{1, 1, 1, 1};
+  int texture = -1;  // index into Impl::textures
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  Impl(gpu::Context& ctx, const RendererConfig& cfg);
+  void buildGraph();
+  RenderResult run(const Eigen::Matrix4d& clip_from_world, const Eigen::Vector3d& light_world,
+                   const std::vector<Instance>& instances);
+  void record(graph::PassContext& ctx, ImageHandle colour, ImageHandle ids, ImageHandle depth);
+
+  gpu::Context& context;
+  RendererConfig config;
+  bool depth_only;
+  std::vector<std::vector<GpuMesh>> models;
+  std::vector<gpu::Image> textures;
+  gpu::Image white;  // bound when a mesh has no texture
+  gpu::Sampler sampler;
+  std::unique_ptr<gpu::GraphicsPipeline> pipeline;
+  gpu::Buffer host_colour, host_ids, host_depth;
+  std::unique_ptr<graph::FrameGraph> graph;
+  // The frame being recorded.
+  Eigen::Matrix4d clip_from_world = Eigen::Matrix4d::Identity();
+  Eigen::Vector3d light_world = Eigen::Vector3d::UnitZ();
+  const std::vector<Instance>* instances = nullptr;
+};
+
+Renderer::Impl::Impl(gpu::Context& ctx, const RendererConfig& cfg)
+    : context(ctx),
+      config(cfg),
+      depth_only((cfg.outputs & (kRenderColour | kRenderObjectId)) == 0),
+      white(ctx, {1, 1, kColourFormat, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT}),
+      sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT) {
+  if (cfg.width <= 0 || cfg.height <= 0 || cfg.width > 16384 || cfg.height > 16384)
+    throw InputError("renderer", "width/height", "must be in [1, 16384], got " + std::to_string(cfg.width) + "x" +
+                                                     std::to_string(cfg.height));
+  if ((cfg.outputs & (kRenderColour | kRenderObjectId | kRenderDepth)) == 0)
+    throw InputError("renderer", "outputs", "asks for no image");
+  const std::uint8_t one[4] = {255, 255, 255, 255};
+  gpu::uploadImage(ctx, white, one, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+
+  gpu::GraphicsPipelineDesc desc;
+  desc.vertex_spirv = gpu::engineShader("mesh_vert");
+  if (!depth_only) {
+    desc.fragment_spirv = gpu::engineShader("mesh_frag");
+    desc.color_formats = {kColourFormat, kIdFormat};
+  }
+  desc.layout.bindings = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+  desc.layout.push_constant_bytes = sizeof(DrawPush);
+  desc.depth_format = kDepthFormat;
+  desc.vertex_stride = sizeof(Vertex);
+  desc.attributes = {{0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                     {1, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+                     {2, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+  pipeline = std::make_unique<gpu::GraphicsPipeline>(ctx, depth_only ? "mesh_depth" : "mesh", desc);
+
+  const VkDeviceSize pixels = VkDeviceSize(cfg.width) * VkDeviceSize(cfg.height);
+  auto host = [&](VkDeviceSize bytes) {
+    return gpu::Buffer(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::HostReadback);
+  };
+  if (cfg.outputs & kRenderColour) host_colour = host(pixels * 4);
+  if (cfg.outputs & kRenderObjectId) host_ids = host(pixels * 4);
+  if (cfg.outputs & kRenderDepth) host_depth = host(pixels * 4);
+  buildGraph();
+}
+
+void Renderer::Impl::buildGraph() {
+  graph = std::make_unique<graph::FrameGraph>(context, 1);
+  graph::FrameGraph& g = *graph;
+  const auto w = std::uint32_t(config.width), h = std::uint32_t(config.height);
+  struct Targets {
+    ImageHandle colour, ids, depth;
+  };
+  const Targets& t = g.addPass<Targets>(
+      "raster", PassKind::Graphics,
+      [&](graph::PassBuilder& b, Targets& d) {
+        if (!depth_only) {
+          d.colour = b.write(b.createImage("colour", {w, h, kColourFormat}), Access::ColorAttachment);
+          d.ids = b.write(b.createImage("object_ids", {w, h, kIdFormat}), Access::ColorAttachment);
+        }
+        d.depth = b.write(b.createImage("depth", {w, h, kDepthFormat}), Access::DepthAttachment);
+      },
+      [this](const Targets& d, graph::PassContext& ctx) { record(ctx, d.colour, d.ids, d.depth); });
+  graph::ImportOptions host_read;
+  host_read.host_reads_after_frame = true;
+  auto read_back = [&](const char* name, ImageHandle image, gpu::Buffer& target, VkImageAspectFlags aspect) {
+    struct Copy {
+      BufferHandle out;
+    };
+    const BufferHandle host = g.importBuffer(std::string("host_") + name, {&target}, host_read);
+    g.addPass<Copy>(
+        std::string("readback_") + name, PassKind::Transfer,
+        [&](graph::PassBuilder& b, Copy& d) {
+          b.read(image, Access::TransferRead);
+          d.out = b.write(host, Access::TransferWrite);
+        },
+        [image, aspect, w, h](const Copy& d, graph::PassContext& ctx) {
+          VkBufferImageCopy region{};
+          region.imageSubresource = {aspect, 0, 0, 1};
+          region.imageExtent = {w, h, 1};
+          vkCmdCopyImageToBuffer(ctx.cmd(), ctx.image(image), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, ctx.buffer(d.out), 1,
+                                 &region);
+        });
+  };
+  if (config.outputs & kRenderColour) read_back("colour", t.colour, host_colour, VK_IMAGE_ASPECT_COLOR_BIT);
+  if (config.outputs & kRenderObjectId) read_back("object_ids", t.ids, host_ids, VK_IMAGE_ASPECT_COLOR_BIT);
+  if (config.outputs & kRenderDepth) read_back("depth", t.depth, host_depth, VK_IMAGE_ASPECT_DEPTH_BIT);
+  g.compile();
+}
+
+void Renderer::Impl::record(graph::PassContext& ctx, ImageHandle colour, ImageHandle ids, ImageHandle depth) {
+  VkCommandBuffer cmd = ctx.cmd();
+  VkRenderingAttachmentInfo colour_targets[2]{};
+  for (int i = 0; i < 2; ++i) {
+    colour_targets[i].sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+    colour_targets[i].imageView = depth_only ? VK_NULL_HANDLE : ctx.view(i == 0 ? colour : ids);
+    colour_targets[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    colour_targets[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    colour_targets[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  }
+  colour_targets[0].clearValue.color = {{0, 0, 0, 1}};
+  colour_targets[1].clearValue.color.uint32[0] = 0;
+  VkRenderingAttachmentInfo depth_target{};
+  depth_target.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO;
+  depth_target.imageView = ctx.view(depth);
+  depth_target.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+  depth_target.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  depth_target.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  depth_target.clearValue.depthStencil = {1.0f, 0};
+  const auto w = std::uint32_t(config.width), h = std::uint32_t(config.height);
+  VkRenderingInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
+  info.renderArea = {{0, 0}, {w, h}};
+  info.layerCount = 1;
+  info.colorAttachmentCount = depth_only ? 0 : 2;
+  info.pColorAttachments = colour_targets;
+  info.pDepthAttachment = &depth_target;
+  vkCmdBeginRendering(cmd, &info);
+  const VkViewport viewport{0, 0, float(w), float(h), 0, 1};
+  const VkRect2D scissor{{0, 0}, {w, h}};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  pipeline->bind(cmd);
+  for (const Instance& instance : *instances) {
+    for (const GpuMesh& mesh : models[std::size_t(instance.model)]) {
+      const Eigen::Affine3d world_from_node = instance.world_T_model * mesh.model_from_node.cast<double>();
+      const Eigen::Matrix4f clip = (clip_from_world * world_from_node.matrix()).cast<float>();
+      const Eigen::Vector3f light = (world_from_node.linear().inverse() * light_world).normalized().cast<float>();
+      DrawPush push{};
+      std::memcpy(push.clip_from_model, clip.data(), sizeof push.clip_from_model);
+      push.light[0] = light.x(), push.light[1] = light.y(), push.light[2] = light.z(), push.light[3] = kAmbient;
+      for (int i = 0; i < 4; ++i) push.base_color[i] = mesh.base_color[i];
+      push.info[0] = instance.id;
+      push.info[1] = mesh.texture >= 0 ? 1u : 0u;
+      const gpu::Image& texture = mesh.texture >= 0 ? textures[std::size_t(mesh.texture)] : white;
+      const VkDescriptorSet set = ctx.descriptors().allocate(pipeline->setLayout());
+      gpu::DescriptorWriter()
+          .image(0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, texture.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                 sampler.handle())
+          .update(ctx.device(), set);
+      pipeline->bindSet(cmd, set);
+      pipeline->pushConstants(cmd, push);
+      const VkBuffer vb = mesh.vertices.handle();
+      const VkDeviceSize zero = 0;
+      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+      vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+      vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
+    }
+  }
+  vkCmdEndRendering(cmd);
+}
+
+RenderResult Renderer::Impl::run(const Eigen::Matrix4d& clip, const Eigen::Vector3d& light,
+                                 const std::vector<Instance>& list) {
+  for (const Instance& i : list)
+    if (i.model < 0 || std::size_t(i.model) >= models.size())
+      throw InputError("renderer", "instance.model", "no model " + std::to_string(i.model) + " was added");
+  clip_from_world = clip;
+  light_world = light;
+  instances = &list;
+  graph->beginFrame();
+  graph->execute();
+  graph->wait();
+  instances = nullptr;
+  RenderResult r;
+  r.width = config.width;
+  r.height = config.height;
+  const std::size_t n = std::size_t(config.width) * std::size_t(config.height);
+  if (config.outputs & kRenderColour) r.rgba.assign(host_colour.mapped(), host_colour.mapped() + n * 4);
+  if (config.outputs & kRenderObjectId) {
+    r.ids.resize(n);
+    std::memcpy(r.ids.data(), host_ids.mapped(), n * 4);
+  }
+  if (config.outputs & kRenderDepth) {
+    r.depth.resize(n);
+    std::memcpy(r.depth.data(), host_depth.mapped(), n * 4);
+  }
+  return r;
+}
+
+Renderer::Renderer(gpu::Context& context, const RendererConfig& config) : impl_(std::make_unique<Impl>(context, config)) {}
+Renderer::~Renderer() = default;
+
+int Renderer::addModel(const Model& model) {
+  Impl& m = *impl_;
+  const int texture_base = int(m.textures.size());
+  for (const Texture& t : model.textures) {
+    if (t.width <= 0 || t.height <= 0 || t.rgba.size() != std::size_t(t.width) * std::size_t(t.height) * 4)
+      throw InputError(model.source, "texture '" + t.name + "'", "has no or inconsistent pixel data");
+    gpu::Image image(m.context, {std::uint32_t(t.width), std::uint32_t(t.height), kColourFormat,
+                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+    gpu::uploadImage(m.context, image, t.rgba, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    m.textures.push_back(std::move(image));
+  }
+  std::vector<GpuMesh> parts;
+  for (std::size_t n = 0; n < model.nodes.size(); ++n)
+    for (int mi : model.nodes[n].meshes) {
+      const Mesh& mesh = model.meshes[std::size_t(mi)];
+      if (mesh.indices.empty()) continue;
+      // Flat normals (one copy of each corner per triangle) where the mesh has none.
+      std::vector<Vertex> vertices;
+      std::vector<std::uint32_t> indices;
+      const bool flat = mesh.normals.size() != mesh.positions.size();
+      for (const std::uint32_t v : mesh.indices)
+        if (v >= mesh.positions.size()) throw InputError(model.source, "mesh '" + mesh.name + "'", "index out of range");
+      if (flat) {
+        for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
+          const Eigen::Vector3f& a = mesh.positions[mesh.indices[k]];
+          const Eigen::Vector3f normal =
+              (mesh.positions[mesh.indices[k + 1]] - a).cross(mesh.positions[mesh.indices[k + 2]] - a).normalized();
+          for (int c = 0; c < 3; ++c) {
+            const std::uint32_t v = mesh.indices[k + std::size_t(c)];
+            Vertex out{};
+            std::memcpy(out.position, mesh.positions[v].data(), 12);
+            std::memcpy(out.normal, normal.data(), 12);
+            if (v < mesh.uvs.size()) std::memcpy(out.uv, mesh.uvs[v].data(), 8);
+            indices.push_back(std::uint32_t(vertices.size()));
+            vertices.push_back(out);
+          }
+        }
+      } else {
+        for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+          Vertex out{};
+          std::memcpy(out.position, mesh.positions[v].data(), 12);
+          std::memcpy(out.normal, mesh.normals[v].data(), 12);
+          if (v < mesh.uvs.size()) std::memcpy(out.uv, mesh.uvs[v].data(), 8);
+          vertices.push_back(out);
+        }
+        indices = mesh.indices;
+      }
+      GpuMesh g;
+      g.vertices = gpu::Buffer(m.context, vertices.size() * sizeof(Vertex),
+                               VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::DeviceLocal);
+      gpu::uploadBuffer(m.context, g.vertices,
+                        {reinterpret_cast<const std::uint8_t*>(vertices.data()), vertices.size() * sizeof(Vertex)});
+      g.indices = gpu::Buffer(m.context, indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                              gpu::MemoryUsage::DeviceLocal);
+      gpu::uploadBuffer(m.context, g.indices, {reinterpret_cast<const std::uint8_t*>(indices.data()), indices.size() * 4});
+      g.index_count = std::uint32_t(indices.size());
+      g.model_from_node = model.modelFromNode(int(n));
+      if (mesh.material >= 0) {
+        if (std::size_t(mesh.material) >= model.materials.size())
+          throw InputError(model.source, "mesh '" + mesh.name + "'", "names a material that does not exist");
+        const Material& mat = model.materials[std::size_t(mesh.material)];
+        g.base_color = mat.base_color;
+        if (mat.texture >= 0) g.texture = texture_base + mat.texture;
+      }
+      parts.push_back(std::move(g));
+    }
+  m.models.push_back(std::move(parts));
+  return int(m.models.size() - 1);
+}
+
+Eigen::Matrix4d Renderer::clipFromCamera(const geometry::CameraModel& c, int width, int height, double n, double f) {
+  // OpenCV puts pixel centres at integer coordinates; Vulkan's framebuffer has them at
+  // +0.5, with y down like OpenCV's camera frame, so no flip is needed.
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  p(0, 0) = 2 * c.fx / width;
+  p(0, 2) = 2 * (c.cx + 0.5) / width - 1;
+  p(1, 1) = 2 * c.fy / height;
+  p(1, 2) = 2 * (c.cy + 0.5) / height - 1;
+  p(2, 2) = f / (f - n);
+  p(2, 3) = -f * n / (f - n);
+  p(3, 2) = 1;
+  return p;
+}
+
+RenderResult Renderer::render(const PerspectiveView& view, const std::vector<Instance>& instances) {
+  Impl& m = *impl_;
+  view.camera.validate("renderer camera");
+  if (!(view.near_plane > 0) || !(view.far_plane > view.near_plane))
+    throw InputError("renderer", "near/far", "need 0 < near < far");
+  const Eigen::Matrix4d clip =
+      clipFromCamera(view.camera, m.config.width, m.config.height, view.near_plane, view.far_plane) * view.cam_T_world.matrix();
+  // A headlight: light comes from the camera.
+  const Eigen::Vector3d towards_camera = view.cam_T_world.inverse().linear() * Eigen::Vector3d(0, 0, -1);
+  RenderResult r = m.run(clip, towards_camera, instances);
+  const double n = view.near_plane, f = view.far_plane;
+  for (float& d : r.depth) d = d >= 1.0f ? RenderResult::kEmpty : float(f * n / (f - double(d) * (f - n)));
+  return r;
+}
+
+RenderResult Renderer::render(const TopDownView& view, const std::vector<Instance>& instances) {
+  Impl& m = *impl_;
+  if (!(view.cell > 0) || !(view.z_max > view.z_min)) throw InputError("renderer", "top-down view", "needs cell > 0 and z_max > z_min");
+  const double w = m.config.width * view.cell, h = m.config.height * view.cell;
+  Eigen::Matrix4d clip = Eigen::Matrix4d::Zero();
+  clip(0, 0) = 2 / w;
+  clip(0, 3) = -2 * view.min_x / w - 1;
+  clip(1, 1) = -2 / h;
+  clip(1, 3) = 2 * view.max_y / h - 1;
+  clip(2, 2) = -1 / (view.z_max - view.z_min);
+  clip(2, 3) = view.z_max / (view.z_max - view.z_min);
+  clip(3, 3) = 1;
+  RenderResult r = m.run(clip, Eigen::Vector3d::UnitZ(), instances);
+  for (float& d : r.depth) d = d >= 1.0f ? RenderResult::kEmpty : float(view.z_max - double(d) * (view.z_max - view.z_min));
+  return r;
+}
+
+const graph::FrameTimings& Renderer::timings() const { return impl_->graph->timings(); }
+const RendererConfig& Renderer::config() const { return impl_->config; }
+
+Eigen::Vector3d unprojectPixel(const PerspectiveView& view, const RenderResult& result, int col, int row,
+                               const Eigen::Isometry3d& world_T_model) {
+  if (result.depth.empty()) throw Error("unprojectPixel: the render has no depth");
+  if (col < 0 || row < 0 || col >= result.width || row >= result.height) throw Error("unprojectPixel: pixel outside the image");
+  const float z = result.depth[std::size_t(row) * std::size_t(result.width) + std::size_t(col)];
+  if (!std::isfinite(z)) return Eigen::Vector3d::Constant(std::nan(""));
+  const Eigen::Vector3d in_camera = geometry::unprojectPinhole(view.camera, {double(col), double(row)}, double(z));
+  return (view.cam_T_world * world_T_model).inverse() * in_camera;
+}
+
+}  // namespace sensable::render
