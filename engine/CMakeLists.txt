@@ -30,11 +30,13 @@ add_library(sensable_engine STATIC
   render/load_model.cpp
   render/load_wrl.cpp
   render/model.cpp
+  render/procedural.cpp
   render/renderer.cpp
+  render/scene.cpp
   render/shapes.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine
   PUBLIC Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
-  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF)
+  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -22,10 +22,12 @@ add_executable(sensable_tests
   test_models.cpp
   test_projection.cpp
   test_renderer.cpp
+  test_scenes.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
 target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}")
 # Validation on for every test; results of one test never depend on another's cache.
 set(SENSABLE_TEST_ENV "SENSABLE_VALIDATION=1;XDG_RUNTIME_DIR=/tmp")
 catch_discover_tests(sensable_tests PROPERTIES ENVIRONMENT "${SENSABLE_TEST_ENV}")

@@ -1,5 +1,6 @@
 #include "engine/render/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/error.h"
@@ -76,6 +77,61 @@ Mesh disc(const Eigen::Vector3f& centre, const Eigen::Vector3f& p1, const Eigen:
   Mesh mesh;
   appendPolygon(mesh, rim);
   return mesh;
+}
+
+Mesh box(const Eigen::Vector3f& size) {
+  if (!(size.minCoeff() > 0)) throw Error("a box needs positive sizes");
+  const float x = size.x() / 2, y = size.y() / 2, z = size.z();
+  Mesh m;
+  appendPolygon(m, {{-x, -y, 0}, {-x, y, 0}, {x, y, 0}, {x, -y, 0}});  // bottom, facing down
+  appendPolygon(m, {{-x, -y, z}, {x, -y, z}, {x, y, z}, {-x, y, z}});
+  appendPolygon(m, {{-x, -y, 0}, {x, -y, 0}, {x, -y, z}, {-x, -y, z}});
+  appendPolygon(m, {{-x, y, 0}, {-x, y, z}, {x, y, z}, {x, y, 0}});
+  appendPolygon(m, {{-x, -y, 0}, {-x, -y, z}, {-x, y, z}, {-x, y, 0}});
+  appendPolygon(m, {{x, -y, 0}, {x, y, 0}, {x, y, z}, {x, -y, z}});
+  return m;
+}
+
+Mesh stairs(int steps, float width, float rise, float run) {
+  if (steps < 1 || !(width > 0) || !(rise > 0) || !(run > 0)) throw Error("stairs need steps >= 1 and positive sizes");
+  const float y = width / 2, depth = float(steps) * run, top = float(steps) * rise;
+  Mesh m;
+  appendPolygon(m, {{depth, -y, 0}, {depth, y, 0}, {depth, y, top}, {depth, -y, top}});  // back
+  // Per step: the floor strip under it, riser, tread and one column of each side from
+  // the floor to the tread. Faces meet edge to edge (no T-junctions), so the edge
+  // model finds the same edges on either side of every crease.
+  for (int i = 0; i < steps; ++i) {
+    const float x0 = float(i) * run, x1 = x0 + run, z0 = float(i) * rise, z1 = z0 + rise;
+    appendPolygon(m, {{x0, -y, 0}, {x0, y, 0}, {x1, y, 0}, {x1, -y, 0}});      // floor strip, facing down
+    appendPolygon(m, {{x0, -y, z0}, {x0, y, z0}, {x0, y, z1}, {x0, -y, z1}});  // riser, facing -x
+    appendPolygon(m, {{x0, -y, z1}, {x0, y, z1}, {x1, y, z1}, {x1, -y, z1}});  // tread
+    for (const float side : {-y, y}) {
+      // The column's left edge has a vertex at the previous tread's height, where the
+      // previous column ends; the fan starts there so no triangle is degenerate.
+      std::vector<Eigen::Vector3f> column;
+      if (i > 0) column.push_back({x0, side, z0});
+      column.insert(column.end(), {{x0, side, 0}, {x1, side, 0}, {x1, side, z1}, {x0, side, z1}});
+      if (side > 0) {  // outward on both sides, still starting at the extra vertex
+        std::reverse(column.begin(), column.end());
+        if (i > 0) std::rotate(column.rbegin(), column.rbegin() + 1, column.rend());
+      }
+      appendPolygon(m, column);
+    }
+  }
+  return m;
+}
+
+void planarUvs(Mesh& mesh, float metres_per_tile) {
+  if (!(metres_per_tile > 0)) throw Error("texture scale must be positive");
+  mesh.uvs.resize(mesh.positions.size());
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Eigen::Vector3f n = i < mesh.normals.size() ? mesh.normals[i] : Eigen::Vector3f::UnitZ();
+    int axis = 0;
+    n.cwiseAbs().maxCoeff(&axis);
+    const Eigen::Vector3f& p = mesh.positions[i];
+    const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;
+    mesh.uvs[i] = Eigen::Vector2f(p[a], -p[b]) / metres_per_tile;  // v grows downwards in the image
+  }
 }
 
 }  // namespace sensable::render

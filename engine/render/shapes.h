@@ -17,4 +17,15 @@ Mesh cylinderSide(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radi
 // the side of (p1 - centre) x (p2 - centre).
 Mesh disc(const Eigen::Vector3f& centre, const Eigen::Vector3f& p1, const Eigen::Vector3f& p2, float radius, int segments);
 
+// A box standing on z = 0, centred in x and y.
+Mesh box(const Eigen::Vector3f& size);
+
+// Stairs climbing along +x from x = 0: `steps` treads of depth `run`, each `rise`
+// higher, `width` wide (centred in y), one closed solid standing on z = 0.
+Mesh stairs(int steps, float width, float rise, float run);
+
+// Texture coordinates by planar projection along each vertex normal's dominant axis,
+// one texture tile per `metres_per_tile`, so textures keep their scale on every face.
+void planarUvs(Mesh& mesh, float metres_per_tile);
+
 }  // namespace sensable::render
