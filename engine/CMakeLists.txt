@@ -33,7 +33,9 @@ add_library(sensable_engine STATIC
   render/procedural.cpp
   render/renderer.cpp
   render/scene.cpp
+  render/sequence.cpp
   render/shapes.cpp
+  render/trajectory.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine

@@ -1,4 +1,4 @@
-add_library(sensable_cli_options STATIC cli_options.cpp)
+add_library(sensable_cli_options STATIC cli_options.cpp render_sequence.cpp)
 target_link_libraries(sensable_cli_options PUBLIC sensable_engine CLI11::CLI11 PRIVATE sensable_warnings)
 
 add_executable(sensable sensable.cpp)

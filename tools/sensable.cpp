@@ -1,4 +1,4 @@
-// The `sensable` command: device listing and benchmarks.
+// The `sensable` command: device listing, synthetic sequences and benchmarks.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -6,7 +6,9 @@
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
+#include "bench/render_bench.h"
 #include "tools/cli_options.h"
+#include "tools/render_sequence.h"
 
 namespace {
 
@@ -59,12 +61,25 @@ int main(int argc, char** argv) {
   sensable::bench::FrontendBenchOptions frontend_options;
   CLI::App* frontend = bench->add_subcommand("frontend", "GPU image front end against OpenCV on the same cores");
   sensable::tools::addFrontendBenchOptions(*frontend, frontend_options);
+  sensable::bench::RenderBenchOptions render_options;
+  CLI::App* render_bench = bench->add_subcommand("render", "frames per second of textured scene rendering");
+  render_bench->add_option("--scene", render_options.scene, "scene file")->capture_default_str();
+  render_bench->add_option("--width", render_options.width, "image width")->capture_default_str();
+  render_bench->add_option("--height", render_options.height, "image height")->capture_default_str();
+  render_bench->add_option("--frames", render_options.frames, "timed frames (median reported)")->capture_default_str();
+  render_bench->add_option("--device", render_options.device, "Vulkan device: index or name substring");
+  render_bench->add_option("--json", render_options.json_path, "where to write the JSON results")->capture_default_str();
+  sensable::tools::RenderSequenceOptions sequence_options;
+  CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
+  sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
   CLI11_PARSE(app, argc, argv);
 
   return sensable::tools::runGuarded("sensable", [&]() -> int {
     if (devices->parsed())
       return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device);
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
+    if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
+    if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
     return 1;
   });
 }
