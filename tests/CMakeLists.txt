@@ -23,6 +23,7 @@ add_executable(sensable_tests
   test_projection.cpp
   test_renderer.cpp
   test_scenes.cpp
+  test_sequences.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
@@ -46,5 +47,13 @@ sensable_cli_test(unknown_format nonzero "unknown pixel format 'yuv444'" bench f
 sensable_cli_test(bad_size nonzero "expected WIDTHxHEIGHT" bench frontend --sizes 640by480)
 sensable_cli_test(odd_i420 nonzero "even width and height" bench frontend --sizes 641x480 --frames 1)
 sensable_cli_test(missing_frames nonzero "cannot be read" bench frontend --cube-dir /nonexistent --frames 1)
+sensable_cli_test(sequence_unknown_trajectory nonzero "unknown trajectory 'orbit'" render-sequence
+                  ${SENSABLE_SCENES_DIR}/stairs_white.json orbit -o ${CMAKE_CURRENT_BINARY_DIR}/never)
+sensable_cli_test(sequence_missing_scene nonzero "nowhere.json: cannot be opened" render-sequence nowhere.json tripod
+                  -o ${CMAKE_CURRENT_BINARY_DIR}/never)
+sensable_cli_test(sequence_bad_distortion nonzero "expected 0, 4, 5 or 8 coefficients" render-sequence
+                  ${SENSABLE_SCENES_DIR}/stairs_white.json tripod -o ${CMAKE_CURRENT_BINARY_DIR}/never --distortion 0.1,0.2)
+sensable_cli_test(render_bench_smoke zero "frames per second" bench render --width 64 --height 48 --frames 2
+                  --json ${CMAKE_CURRENT_BINARY_DIR}/render_bench_smoke.json)
 sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
