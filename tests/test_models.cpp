@@ -217,6 +217,20 @@ TEST_CASE("glTF meshes, materials, textures and node transforms load from .gltf 
   }
 }
 
+TEST_CASE("glTF buffers and images may be external files beside the model", "[models]") {
+  const auto buffer = cubeBuffer();
+  test::writeFile("external_cube.bin", std::string(buffer.begin(), buffer.end()));
+  const auto png = texturePng();
+  test::writeFile("external_texture.png", std::string(png.begin(), png.end()));
+  const render::Model m =
+      render::loadModel(test::writeFile("external_cube.gltf", cubeGltfJson("external_cube.bin", buffer.size(), "external_texture.png")));
+  CHECK(m.triangleCount() == 12);
+  REQUIRE(m.textures.size() == 1);
+  CHECK(m.textures[0].width == 2);
+  std::remove((test::tempDir() + "/external_texture.png").c_str());
+  CHECK_THROWS_AS(render::loadModel(test::tempDir() + "/external_cube.gltf"), ParseError);
+}
+
 TEST_CASE("malformed models are refused with the file, the line and the problem", "[models][inputs]") {
   const auto refused = [](const std::string& name, const std::string& text) {
     const std::string path = test::writeFile(name, text);

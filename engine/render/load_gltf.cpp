@@ -157,6 +157,11 @@ Model loadGltf(const std::string& path, const LoadOptions&) {
   model.source = path;
   for (std::size_t i = 0; i < gltf.images.size(); ++i) {
     const tinygltf::Image& im = gltf.images[i];
+    // tinygltf only warns about a missing or undecodable image; a model without its
+    // texture is not what the file describes.
+    if (im.width <= 0 || im.height <= 0 || im.image.size() != std::size_t(im.width) * std::size_t(im.height) * 4)
+      reader.fail("image " + std::to_string(i) + (im.uri.empty() ? std::string() : " ('" + im.uri.substr(0, 80) + "')") +
+                  " could not be loaded" + (warn.empty() ? std::string() : ": " + warn.substr(0, warn.find('\n'))));
     model.textures.push_back({im.name.empty() ? im.uri : im.name, im.width, im.height, im.image});
   }
   for (const tinygltf::Material& m : gltf.materials) {
