@@ -35,6 +35,7 @@ add_library(sensable_engine STATIC
   render/scene.cpp
   render/sequence.cpp
   render/shapes.cpp
+  render/token_cursor.cpp
   render/trajectory.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")

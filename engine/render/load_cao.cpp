@@ -17,14 +17,10 @@
 #include "engine/core/error.h"
 #include "engine/render/model_loaders.h"
 #include "engine/render/shapes.h"
+#include "engine/render/token_cursor.h"
 
 namespace sensable::render {
 namespace {
-
-struct Token {
-  std::string text;
-  int line = 0;
-};
 
 std::vector<Token> tokenize(const std::string& path, std::istream& in) {
   std::vector<Token> tokens;
@@ -55,61 +51,36 @@ std::vector<Token> tokenize(const std::string& path, std::istream& in) {
   return tokens;
 }
 
-class CaoReader {
+class CaoReader : public TokenCursor {
  public:
-  CaoReader(std::string path, std::vector<Token> tokens) : path_(std::move(path)), tokens_(std::move(tokens)) {}
-
-  bool atEnd() const { return next_ >= tokens_.size(); }
-  const Token& peek() const { return tokens_[next_]; }
-  int line() const { return atEnd() ? (tokens_.empty() ? 0 : tokens_.back().line) : peek().line; }
-
-  [[noreturn]] void fail(const std::string& problem) const { throw ParseError(path_, line(), problem); }
-
-  const Token& take(const char* what) {
-    if (atEnd()) fail(std::string("file ends where ") + what + " was expected");
-    return tokens_[next_++];
-  }
+  using TokenCursor::TokenCursor;
 
   double number(const char* what) {
     const Token& t = take(what);
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(t.text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t.text.size() || !std::isfinite(v))
-      throw ParseError(path_, t.line, std::string("expected ") + what + ", got '" + t.text + "'");
-    return v;
+    const auto v = parseNumber(t.text);
+    if (!v) failAt(t, std::string("expected ") + what + ", got '" + t.text + "'");
+    return *v;
   }
 
   long integer(const char* what, long min, long max) {
     const Token& t = take(what);
-    std::size_t used = 0;
-    long v = 0;
-    try {
-      v = std::stol(t.text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != t.text.size()) throw ParseError(path_, t.line, std::string("expected ") + what + ", got '" + t.text + "'");
-    if (v < min || v > max)
-      throw ParseError(path_, t.line,
-                       std::string(what) + " " + std::to_string(v) + " is out of range [" + std::to_string(min) + ", " +
-                           std::to_string(max) + "]");
-    return v;
+    const auto v = parseInteger(t.text);
+    if (!v) failAt(t, std::string("expected ") + what + ", got '" + t.text + "'");
+    if (*v < min || *v > max)
+      failAt(t, std::string(what) + " " + std::to_string(*v) + " is out of range [" + std::to_string(min) + ", " +
+                    std::to_string(max) + "]");
+    return *v;
   }
 
   // key=value tokens left on the line of the token just read.
   Attributes attributes() {
     Attributes out;
-    const int line_of_item = tokens_[next_ - 1].line;
+    const int line_of_item = previous().line;
     while (!atEnd() && peek().line == line_of_item) {
       const Token& t = take("an attribute");
       const std::size_t eq = t.text.find('=');
       if (eq == std::string::npos || eq == 0)
-        throw ParseError(path_, t.line, "expected key=value after the item, got '" + t.text + "'");
+        failAt(t, "expected key=value after the item, got '" + t.text + "'");
       std::string value = t.text.substr(eq + 1);
       if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
       out[t.text.substr(0, eq)] = value;
@@ -122,11 +93,6 @@ class CaoReader {
     if (optional && atEnd()) return 0;
     return integer(what, 0, 10'000'000);
   }
-
- private:
-  std::string path_;
-  std::vector<Token> tokens_;
-  std::size_t next_ = 0;
 };
 
 // The polygon a face of lines encloses: consecutive lines share a point.

@@ -15,15 +15,10 @@
 #include "engine/core/error.h"
 #include "engine/render/model_loaders.h"
 #include "engine/render/shapes.h"
+#include "engine/render/token_cursor.h"
 
 namespace sensable::render {
 namespace {
-
-struct Token {
-  std::string text;
-  int line = 0;
-  bool quoted = false;
-};
 
 std::vector<Token> tokenize(const std::string& path, const std::string& text) {
   std::vector<Token> tokens;
@@ -86,9 +81,9 @@ bool isNumber(const Token& t) {
   return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.';
 }
 
-class Parser {
+class Parser : public TokenCursor {
  public:
-  Parser(std::string path, std::vector<Token> tokens) : path_(std::move(path)), tokens_(std::move(tokens)) {}
+  using TokenCursor::TokenCursor;
 
   std::vector<std::shared_ptr<const VrmlNode>> parseFile() {
     std::vector<std::shared_ptr<const VrmlNode>> roots;
@@ -97,26 +92,18 @@ class Parser {
   }
 
  private:
-  bool atEnd() const { return next_ >= tokens_.size(); }
-  const Token& peek() const { return tokens_[next_]; }
-  int line() const { return atEnd() ? (tokens_.empty() ? 1 : tokens_.back().line) : peek().line; }
-  [[noreturn]] void fail(const std::string& problem) const { throw ParseError(path_, line(), problem); }
-  const Token& take(const char* what) {
-    if (atEnd()) fail(std::string("file ends where ") + what + " was expected");
-    return tokens_[next_++];
-  }
   void expect(const char* symbol) {
     const Token& t = take(symbol);
-    if (t.quoted || t.text != symbol) throw ParseError(path_, t.line, std::string("expected '") + symbol + "', got '" + t.text + "'");
+    if (t.quoted || t.text != symbol) failAt(t, std::string("expected '") + symbol + "', got '" + t.text + "'");
   }
 
   std::shared_ptr<const VrmlNode> parseNode() {
     const Token& first = take("a node");
-    if (first.quoted) throw ParseError(path_, first.line, "expected a node, got a string");
+    if (first.quoted) failAt(first, "expected a node, got a string");
     if (first.text == "USE") {
       const Token& name = take("a DEF name");
       const auto it = defs_.find(name.text);
-      if (it == defs_.end()) throw ParseError(path_, name.line, "USE of '" + name.text + "', which no DEF names before");
+      if (it == defs_.end()) failAt(name, "USE of '" + name.text + "', which no DEF names before");
       return it->second;
     }
     std::string def;
@@ -126,9 +113,8 @@ class Parser {
       type = &take("a node type");
     }
     if (type->text == "PROTO" || type->text == "EXTERNPROTO" || type->text == "ROUTE" || type->text == "Script")
-      throw ParseError(path_, type->line, type->text + " is not supported");
-    if (!std::isupper(static_cast<unsigned char>(type->text[0])))
-      throw ParseError(path_, type->line, "expected a node type, got '" + type->text + "'");
+      failAt(*type, type->text + " is not supported");
+    if (!std::isupper(static_cast<unsigned char>(type->text[0]))) failAt(*type, "expected a node type, got '" + type->text + "'");
     auto node = std::make_shared<VrmlNode>();
     node->type = type->text;
     node->def = def;
@@ -136,15 +122,15 @@ class Parser {
     expect("{");
     if (++depth_ > 256) fail("nodes are nested too deeply");
     while (true) {
-      if (atEnd()) throw ParseError(path_, node->line, node->type + " is not closed");
+      if (atEnd()) throw ParseError(path(), node->line, node->type + " is not closed");
       if (!peek().quoted && peek().text == "}") break;
       const Token& name = take("a field name");
       if (name.quoted || !std::islower(static_cast<unsigned char>(name.text[0])))
-        throw ParseError(path_, name.line, "expected a field name in " + node->type + ", got '" + name.text + "'");
+        failAt(name, "expected a field name in " + node->type + ", got '" + name.text + "'");
       node->fields[name.text] = parseValue();
     }
     --depth_;
-    ++next_;  // '}'
+    take("'}'");
     if (!def.empty()) defs_[def] = node;
     return node;
   }
@@ -152,16 +138,10 @@ class Parser {
   void parseItem(Value& v) {
     const Token& t = peek();
     if (isNumber(t)) {
-      ++next_;
-      std::size_t used = 0;
-      double x = 0;
-      try {
-        x = std::stod(t.text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != t.text.size() || !std::isfinite(x)) throw ParseError(path_, t.line, "malformed number '" + t.text + "'");
-      v.numbers.push_back(x);
+      take("a number");
+      const auto x = parseNumber(t.text);
+      if (!x) failAt(t, "malformed number '" + t.text + "'");
+      v.numbers.push_back(*x);
     } else if (t.quoted) {
       v.strings.push_back(take("a string").text);
     } else if (t.text == "TRUE" || t.text == "FALSE" || t.text == "NULL") {
@@ -178,13 +158,13 @@ class Parser {
     v.line = line();
     if (atEnd()) fail("file ends where a field value was expected");
     if (!peek().quoted && peek().text == "[") {
-      ++next_;
+      take("'['");
       while (true) {
-        if (atEnd()) throw ParseError(path_, v.line, "'[' is not closed");
+        if (atEnd()) throw ParseError(path(), v.line, "'[' is not closed");
         if (!peek().quoted && peek().text == "]") break;
         parseItem(v);
       }
-      ++next_;
+      take("']'");
       return v;
     }
     parseItem(v);
@@ -192,9 +172,6 @@ class Parser {
     return v;
   }
 
-  std::string path_;
-  std::vector<Token> tokens_;
-  std::size_t next_ = 0;
   int depth_ = 0;
   std::map<std::string, std::shared_ptr<const VrmlNode>> defs_;
 };
