@@ -20,6 +20,7 @@ add_library(sensable_engine STATIC
   graph/resource.cpp
   geometry/camera.cpp
   geometry/projection.cpp
+  geometry/se3.cpp
   image/frontend.cpp
   image/frontend_passes.cpp
   image/pixel_format.cpp

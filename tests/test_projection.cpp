@@ -5,6 +5,7 @@
 #include <random>
 
 #include "engine/geometry/projection.h"
+#include "engine/geometry/se3.h"
 
 using namespace sensable;
 
@@ -56,4 +57,30 @@ TEST_CASE("pinhole unprojection inverts the projection", "[geometry]") {
   const Eigen::Vector3d p(0.12, -0.07, 1.3);
   const Eigen::Vector3d back = geometry::unprojectPinhole(camera, geometry::projectToPixel(camera, p), p.z());
   CHECK((back - p).norm() < 1e-12);
+}
+
+TEST_CASE("SE(3) exponential and logarithm invert each other; the adjoint moves twists", "[geometry]") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  for (const double scale : {1e-9, 1e-4, 0.3, 2.5}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      geometry::Vector6d xi;
+      for (int i = 0; i < 6; ++i) xi[i] = scale * n(rng);
+      if (xi.tail<3>().norm() > 3.0) xi.tail<3>() *= 3.0 / xi.tail<3>().norm();  // below pi
+      const Eigen::Isometry3d t = geometry::expSE3(xi);
+      INFO("scale " << scale);
+      CHECK((t.linear() * t.linear().transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+      CHECK((geometry::logSE3(t) - xi).norm() < 1e-9 * std::max(1.0, xi.norm()));
+      const Eigen::Isometry3d g = randomPose(rng);
+      const Eigen::Isometry3d lhs = g * t * g.inverse(), rhs = geometry::expSE3(geometry::adjoint(g) * xi);
+      CHECK((lhs.matrix() - rhs.matrix()).norm() < 1e-9);
+    }
+  }
+  // exp of a pure translation is that translation; of a rotation about z, that rotation.
+  geometry::Vector6d shift;
+  shift << 1, 2, 3, 0, 0, 0;
+  CHECK((geometry::expSE3(shift).translation() - Eigen::Vector3d(1, 2, 3)).norm() < 1e-15);
+  geometry::Vector6d turn;
+  turn << 0, 0, 0, 0, 0, M_PI / 2;
+  CHECK((geometry::expSE3(turn).linear() * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm() < 1e-12);
 }
