@@ -38,6 +38,7 @@ add_library(sensable_engine STATIC
   render/shapes.cpp
   render/token_cursor.cpp
   render/trajectory.cpp
+  track/edge_search.cpp
   track/irls.cpp
   track/jacobian.cpp
   track/pose_filter.cpp

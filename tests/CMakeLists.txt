@@ -14,6 +14,7 @@ add_executable(sensable_tests
   support/gpu_test.cpp
   support/images.cpp
   test_edge_model.cpp
+  test_edge_search.cpp
   test_frame_graph.cpp
   test_frontend_canny.cpp
   test_frontend_convert.cpp

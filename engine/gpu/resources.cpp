@@ -84,9 +84,11 @@ VkDeviceSize texelBytes(VkFormat format) {
   switch (format) {
     case VK_FORMAT_R8_UINT: return 1;
     case VK_FORMAT_R16_UINT: return 2;
-    case VK_FORMAT_R32_UINT: return 4;
+    case VK_FORMAT_R32_UINT:
+    case VK_FORMAT_R32_SFLOAT: return 4;
     case VK_FORMAT_R32G32_UINT: return 8;
-    case VK_FORMAT_R32G32B32A32_UINT: return 16;
+    case VK_FORMAT_R32G32B32A32_UINT:
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
     default: throw Error("texel buffer view: unsupported format " + std::to_string(static_cast<int>(format)));
   }
 }

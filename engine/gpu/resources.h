@@ -73,7 +73,8 @@ class Image {
 VkImageView createImageView(VkDevice device, VkImage image, VkFormat format, std::uint32_t mip_levels);
 
 // A texel-buffer view of the whole of `buffer` (`size` bytes) as unsigned-integer
-// texels of `format` (R8, R16, R32, R32G32 or R32G32B32A32 _UINT). On CPU
+// texels of `format` (R8, R16, R32, R32G32 or R32G32B32A32 _UINT; R32 or R32G32B32A32
+// _SFLOAT). On CPU
 // implementations texel fetches vectorise where storage-buffer loads run lane by
 // lane. Refuses views longer than maxTexelBufferElements.
 VkBufferView createBufferView(const Context& context, VkBuffer buffer, VkDeviceSize size, VkFormat format);

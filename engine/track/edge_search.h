@@ -1,0 +1,74 @@
+#pragma once
+// The GPU edge search of the control nodes, as a frame-graph compute pass that reads
+// the front end's edge image (and its gradient when the direction test is on), with
+// a CPU reference that defines the same results.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "engine/graph/resource.h"
+
+namespace sensable::gpu {
+class Context;
+}
+namespace sensable::graph {
+class FrameGraph;
+}
+
+namespace sensable::track {
+
+struct SearchNode {
+  float x = 0, y = 0;    // pixel, undistorted image
+  float nx = 0, ny = 0;  // unit edge normal in the image
+};
+
+struct EdgeSearchOptions {
+  int cutoff = 15;       // pixels each way along the normal
+  int hypotheses = 4;    // k nearest edges kept, 1..4
+  bool check_direction = false;  // an edge counts only if its gradient is near the normal
+  double max_angle_deg = 30;     // that test's tolerance
+};
+
+// Signed distances along the normal of up to `hypotheses` edges, nearest first (a
+// distance and its negative: the positive side first); count says how many.
+struct NodeHits {
+  std::array<float, 4> distance{};
+  int count = 0;
+};
+
+struct EdgeImage {
+  const std::uint8_t* edges = nullptr;      // 255 on edge pixels
+  const std::uint32_t* gradient = nullptr;  // int16 dx | dy << 16 per pixel, or null
+  int width = 0, height = 0;
+  std::size_t stride = 0;  // bytes per row of edges, entries per row of gradient
+};
+
+std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const SearchNode> nodes, const EdgeSearchOptions& options);
+
+class EdgeSearch {
+ public:
+  EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight);
+  ~EdgeSearch();
+  EdgeSearch(const EdgeSearch&) = delete;
+  EdgeSearch& operator=(const EdgeSearch&) = delete;
+
+  // Adds the search pass and the readback of its hits to `graph`, which must not be
+  // compiled yet. `edges` is the 8-bit edge image, `gradient` its (dx, dy) image (may
+  // be invalid unless the direction test is on), both `stride` wide.
+  void addTo(graph::FrameGraph& graph, graph::BufferHandle edges, graph::BufferHandle gradient, int width, int height,
+             int stride);
+  // The nodes of the frame about to be executed in `slot` (FrameGraph::beginFrame's).
+  void setNodes(std::uint32_t slot, std::span<const SearchNode> nodes);
+  // The hits of the frame last executed in `slot`, once it has completed.
+  std::vector<NodeHits> hits(std::uint32_t slot) const;
+  const EdgeSearchOptions& options() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sensable::track
