@@ -38,10 +38,12 @@ add_library(sensable_engine STATIC
   render/shapes.cpp
   render/token_cursor.cpp
   render/trajectory.cpp
+  track/control_nodes.cpp
   track/edge_search.cpp
   track/irls.cpp
   track/jacobian.cpp
   track/pose_filter.cpp
+  track/tracker.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine

@@ -26,6 +26,7 @@ add_executable(sensable_tests
   test_scenes.cpp
   test_sequences.cpp
   test_track_math.cpp
+  test_tracker.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})

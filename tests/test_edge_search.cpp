@@ -87,7 +87,7 @@ GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][g
     options.check_direction = direction;
     graph::FrameGraph g(test::context(), 1);
     track::EdgeSearch search(test::context(), 1000, options, 1);
-    search.addTo(g, g.importBuffer("edges", {&edges}), g.importBuffer("gradient", {&gradient}), w, h, w);
+    search.addTo(g, search.importNodes(g), g.importBuffer("edges", {&edges}), g.importBuffer("gradient", {&gradient}), w, h, w);
     g.compile();
     const std::uint32_t slot = g.beginFrame();
     search.setNodes(slot, nodes);

@@ -82,7 +82,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
     undistort = config.camera->hasDistortion();
   }
   lanes_down = context.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  stride = (config.width + 15) / 16 * 16;
+  stride = Frontend::rowStride(config.width);
   plane_words = ((config.width + 31) / 32 + 3) / 4 * 4;  // padded so sweeps can load four words at once
   // Inputs are read in words and 16-byte texels, up to 64 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)

@@ -5,6 +5,7 @@
 // Parameters (sigma, thresholds, region of interest) change per frame without
 // recompiling the graph. Free of Vulkan and OpenCV headers.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -19,6 +20,7 @@ class Context;
 }
 namespace sensable::graph {
 struct FrameTimings;
+class FrameGraph;
 }
 
 namespace sensable::image {
@@ -54,6 +56,11 @@ struct FrontendConfig {
   int hysteresis_rounds = 10;
   double max_sigma = 4.0;      // fixes the largest kernel (radius 3 sigma)
   std::uint32_t frames_in_flight = 2;
+  // Adds later passes (the tracker's edge search and fitting) to the front end's graph
+  // before it is compiled. They find the results through the graph's blackboard:
+  // "gray", "undistorted", "smoothed", "edges" and, with kOutputGradient, "gradient"
+  // (8-bit images and int16 pairs, rows of rowStride(width) pixels).
+  std::function<void(graph::FrameGraph&)> extend;
 };
 
 // A read-only view of one result; valid until the next submit() of the same slot.
@@ -99,6 +106,8 @@ class Frontend {
   // Per-pass GPU timestamps (the profiler; on by default). See FrameGraph::setGpuTimestamps.
   void setGpuTimestamps(bool enabled);
   std::string graphDot() const;
+  // Pixels per row of the 8-bit result images (the width rounded up to 16).
+  static int rowStride(int width) { return (width + 15) / 16 * 16; }
   const FrontendConfig& config() const;
 
   struct Impl;

@@ -380,6 +380,7 @@ void Frontend::Impl::buildGraph() {
   g.blackboard().put("edges", edge_image);
   read_back(kOutputEdges, edge_image, "edges");
 
+  if (config.extend) config.extend(g);
   g.compile();
 }
 

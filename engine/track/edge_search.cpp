@@ -87,16 +87,20 @@ EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOpt
 
 EdgeSearch::~EdgeSearch() = default;
 
-void EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle edges, graph::BufferHandle gradient, int width, int height,
-                       int stride) {
+graph::BufferHandle EdgeSearch::importNodes(graph::FrameGraph& g) {
+  std::vector<gpu::Buffer*> node_ptrs;
+  for (auto& b : impl_->node_buffers) node_ptrs.push_back(&b);
+  return g.importBuffer("control_nodes", node_ptrs);
+}
+
+graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle nodes, graph::BufferHandle edges,
+                                      graph::BufferHandle gradient, int width, int height, int stride) {
   Impl& m = *impl_;
   if (m.options.check_direction && !gradient.valid())
     throw InputError("edge search", "gradient", "the direction test needs the front end's gradient output");
   m.width = width, m.height = height, m.stride = stride;
-  std::vector<gpu::Buffer*> node_ptrs, hit_ptrs;
-  for (auto& b : m.node_buffers) node_ptrs.push_back(&b);
+  std::vector<gpu::Buffer*> hit_ptrs;
   for (auto& b : m.hit_buffers) hit_ptrs.push_back(&b);
-  const graph::BufferHandle nodes = g.importBuffer("control_nodes", node_ptrs);
   graph::ImportOptions host_read;
   host_read.host_reads_after_frame = true;
   const graph::BufferHandle host_hits = g.importBuffer("host_edge_hits", hit_ptrs, host_read);
@@ -136,7 +140,7 @@ void EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle edges, graph::B
   struct Copy {
     graph::BufferHandle out;
   };
-  g.addPass<Copy>(
+  return g.addPass<Copy>(
       "readback_edge_hits", graph::PassKind::Transfer,
       [&](graph::PassBuilder& b, Copy& d) {
         b.read(hits, graph::Access::TransferRead);
@@ -147,7 +151,7 @@ void EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle edges, graph::B
         if (count == 0) return;
         const VkBufferCopy region{0, 0, VkDeviceSize(count) * 16};
         vkCmdCopyBuffer(ctx.cmd(), ctx.buffer(hits), ctx.buffer(d.out), 1, &region);
-      });
+      }).out;
 }
 
 void EdgeSearch::setNodes(std::uint32_t slot, std::span<const SearchNode> nodes) {

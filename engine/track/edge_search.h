@@ -54,14 +54,20 @@ class EdgeSearch {
   EdgeSearch(const EdgeSearch&) = delete;
   EdgeSearch& operator=(const EdgeSearch&) = delete;
 
+  // Imports the per-slot node buffers (host visible) into `graph`: a host pass that
+  // writes them declares HostWrite on this handle and hands the new version to addTo.
+  graph::BufferHandle importNodes(graph::FrameGraph& graph);
   // Adds the search pass and the readback of its hits to `graph`, which must not be
   // compiled yet. `edges` is the 8-bit edge image, `gradient` its (dx, dy) image (may
-  // be invalid unless the direction test is on), both `stride` wide.
-  void addTo(graph::FrameGraph& graph, graph::BufferHandle edges, graph::BufferHandle gradient, int width, int height,
-             int stride);
-  // The nodes of the frame about to be executed in `slot` (FrameGraph::beginFrame's).
+  // be invalid unless the direction test is on), both `stride` wide. Returns the
+  // host-visible hits buffer's handle, for a host pass that reads them.
+  graph::BufferHandle addTo(graph::FrameGraph& graph, graph::BufferHandle nodes, graph::BufferHandle edges,
+                            graph::BufferHandle gradient, int width, int height, int stride);
+  // The nodes of the frame about to be executed in `slot` (FrameGraph::beginFrame's),
+  // before execute() or from a host pass ahead of the search.
   void setNodes(std::uint32_t slot, std::span<const SearchNode> nodes);
-  // The hits of the frame last executed in `slot`, once it has completed.
+  // The hits of the search last run in `slot`, once it has completed (after wait(), or
+  // in a host pass after the readback).
   std::vector<NodeHits> hits(std::uint32_t slot) const;
   const EdgeSearchOptions& options() const;
 

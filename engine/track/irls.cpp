@@ -51,9 +51,14 @@ IrlsResult solveIrls(const std::vector<NodeMeasurement>& nodes, const IrlsOption
     if (n.hypotheses <= 0) continue;
     const geometry::Matrix6d jj = n.jacobian * n.jacobian.transpose();
     out.information += jj;
-    for (int k = 0; k < n.hypotheses; ++k) {
+    if (options.start_from_all_hypotheses) {
+      for (int k = 0; k < n.hypotheses; ++k) {
+        a += jj;
+        b += n.distances[std::size_t(k)] * n.jacobian;
+      }
+    } else {  // the nearest hypothesis, the first the search recorded
       a += jj;
-      b += n.distances[std::size_t(k)] * n.jacobian;
+      b += n.distances[0] * n.jacobian;
     }
   }
   if (!weightedSolve(a, b, out.motion)) return out;

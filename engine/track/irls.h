@@ -21,6 +21,9 @@ struct NodeMeasurement {
 struct IrlsOptions {
   int max_iterations = 10;
   double tolerance = 1e-4;  // stop when the weighted residual RMS changes by less (pixels)
+  // The thesis starts from least squares over every hypothesis with equal weights;
+  // starting from each node's nearest one is less pulled by textured surfaces.
+  bool start_from_all_hypotheses = false;
 };
 
 struct IrlsResult {

@@ -1,0 +1,47 @@
+#include "engine/track/control_nodes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/geometry/projection.h"
+
+namespace sensable::track {
+
+void placeNodes(const geometry::CameraModel& camera, const std::vector<render::ModelEdge>& edges,
+                const Eigen::Isometry3d& cam_T_obj, int object, const render::RenderResult& depth, const NodeOptions& options,
+                std::vector<ControlNode>& nodes) {
+  const double near_z = 1e-3;
+  for (const render::ModelEdge& e : edges) {
+    const Eigen::Vector3d a = e.a.cast<double>(), b = e.b.cast<double>();
+    const Eigen::Vector3d ca = cam_T_obj * a, cb = cam_T_obj * b;
+    if (ca.z() < near_z || cb.z() < near_z) continue;  // edges crossing behind the camera are left out
+    const Eigen::Vector2d pa = geometry::projectToPixel(camera, ca), pb = geometry::projectToPixel(camera, cb);
+    const Eigen::Vector2d along = pb - pa;
+    const double length = along.norm();
+    if (length < options.spacing) continue;
+    const Eigen::Vector2d normal(-along.y() / length, along.x() / length);
+    const int count = int(std::floor(length / options.spacing));
+    for (int i = 0; i < count; ++i) {
+      const double t = (i + 0.5) / count;  // image-space parameter
+      // The 3D point under that image point: perspective-correct interpolation.
+      const double s = t * ca.z() / ((1 - t) * cb.z() + t * ca.z());
+      const Eigen::Vector3d point = a + s * (b - a), in_camera = cam_T_obj * point;
+      const Eigen::Vector2d pixel = geometry::projectToPixel(camera, in_camera);
+      if (pixel.x() < options.margin || pixel.y() < options.margin || pixel.x() > camera.width - 1 - options.margin ||
+          pixel.y() > camera.height - 1 - options.margin)
+        continue;
+      // Hidden when something is clearly nearer at the node's pixel or either side of
+      // it across the edge (the edge's own faces lie on one side or the other).
+      bool visible = false;
+      for (const double side : {0.0, 1.0, -1.0}) {
+        const int c = std::clamp(int(std::lround(pixel.x() + side * normal.x())), 0, depth.width - 1);
+        const int r = std::clamp(int(std::lround(pixel.y() + side * normal.y())), 0, depth.height - 1);
+        const float z = depth.depth[std::size_t(r) * std::size_t(depth.width) + std::size_t(c)];
+        if (!std::isfinite(z) || in_camera.z() <= double(z) * (1 + options.depth_tolerance) + 1e-3) visible = true;
+      }
+      if (visible) nodes.push_back({object, point, pixel, normal});
+    }
+  }
+}
+
+}  // namespace sensable::track

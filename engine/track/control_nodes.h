@@ -1,0 +1,36 @@
+#pragma once
+// Control nodes (thesis §6.2, §6.6): points placed evenly in image space along the
+// visible projected model edges, each with its model point, its pixel and the edge's
+// image normal. Visibility is the hidden-line test against a depth render of every
+// tracked object at the current poses.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+#include "engine/geometry/camera.h"
+#include "engine/render/edge_model.h"
+#include "engine/render/renderer.h"
+
+namespace sensable::track {
+
+struct ControlNode {
+  int object = 0;
+  Eigen::Vector3d point;   // object frame
+  Eigen::Vector2d pixel;   // undistorted image
+  Eigen::Vector2d normal;  // unit, perpendicular to the projected edge
+};
+
+struct NodeOptions {
+  double spacing = 10;           // pixels between nodes along an edge
+  double margin = 2;             // pixels kept clear of the image border
+  double depth_tolerance = 0.01;  // relative: a node is hidden when a surface is nearer by more
+};
+
+// Appends the nodes of one object's edges at cam_T_obj. `depth` is a perspective depth
+// render (camera-frame z) through `camera`'s pinhole part of every object.
+void placeNodes(const geometry::CameraModel& camera, const std::vector<render::ModelEdge>& edges,
+                const Eigen::Isometry3d& cam_T_obj, int object, const render::RenderResult& depth, const NodeOptions& options,
+                std::vector<ControlNode>& nodes);
+
+}  // namespace sensable::track

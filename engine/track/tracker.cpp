@@ -1,0 +1,236 @@
+#include "engine/track/tracker.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/graph/frame_graph.h"
+
+namespace sensable::track {
+namespace {
+
+std::vector<SearchNode> searchNodes(const std::vector<ControlNode>& nodes) {
+  std::vector<SearchNode> out;
+  out.reserve(nodes.size());
+  for (const ControlNode& n : nodes) out.push_back({float(n.pixel.x()), float(n.pixel.y()), float(n.normal.x()), float(n.normal.y())});
+  return out;
+}
+
+}  // namespace
+
+const char* trackStateName(TrackState state) {
+  switch (state) {
+    case TrackState::Tracking: return "tracking";
+    case TrackState::Degraded: return "degraded";
+    case TrackState::Lost: return "lost";
+  }
+  return "?";
+}
+
+struct Tracker::Impl {
+  Impl(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects);
+  void extendGraph(graph::FrameGraph& g);
+  void placeAllNodes();
+  void fit(int iteration);
+
+  gpu::Context& context;
+  TrackerConfig config;
+  std::vector<TrackedObject> objects;
+  geometry::CameraModel pinhole;  // the undistorted images' camera
+  std::vector<render::EdgeModel> edge_models;
+  render::Renderer renderer;
+  std::vector<int> render_ids;
+  std::vector<std::unique_ptr<EdgeSearch>> searches;  // one per outer iteration
+  std::unique_ptr<image::Frontend> frontend;
+
+  std::vector<Eigen::Isometry3d> poses;  // being refined this frame
+  std::vector<PoseFilter> filters;
+  std::vector<ObjectResult> results;
+  std::vector<ControlNode> nodes;  // of the current iteration
+  std::vector<double> weights;     // per node, of the last fit
+  std::vector<IrlsResult> fits;    // per object, of the last iteration
+  std::vector<geometry::Matrix6d> camera_information;  // J^T J from camera-side generators (moving-camera filter)
+  double last_time = 0;
+  bool started = false;
+};
+
+Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<TrackedObject> objs)
+    : context(ctx),
+      config(cfg),
+      objects(std::move(objs)),
+      pinhole([&] {
+        cfg.camera.validate("tracker camera");
+        geometry::CameraModel p = cfg.camera;
+        p.distortion.clear();
+        return p;
+      }()),
+      renderer(ctx, {cfg.camera.width, cfg.camera.height, render::kRenderDepth}) {
+  if (objects.empty()) throw InputError("tracker", "objects", "nothing to track");
+  if (config.outer_iterations < 1 || config.outer_iterations > 8) throw InputError("tracker", "outer_iterations", "must be in [1, 8]");
+  if (!(config.lost_below >= 0 && config.degraded_below >= config.lost_below && config.degraded_below <= 1))
+    throw InputError("tracker", "confidence thresholds", "need 0 <= lost <= degraded <= 1");
+  if (!(config.nodes.spacing >= 1)) throw InputError("tracker", "node spacing", "must be at least 1 pixel");
+  for (const TrackedObject& o : objects) {
+    const Eigen::Vector3d centre = o.initial_cam_T_obj * (0.5f * (o.model.bounds().min + o.model.bounds().max)).cast<double>();
+    if (!o.initial_cam_T_obj.matrix().allFinite()) throw InputError(o.name, "initial pose", "is not finite");
+    if (!(centre.z() > 0)) throw InputError(o.name, "initial pose", "puts the model behind the camera");
+    edge_models.push_back(render::EdgeModel::build(o.model, config.edges));
+    render_ids.push_back(renderer.addModel(o.model));
+    poses.push_back(o.initial_cam_T_obj);
+    filters.emplace_back(config.filter);
+    ObjectResult r;
+    r.cam_T_obj = o.initial_cam_T_obj;
+    results.push_back(r);
+  }
+  fits.resize(objects.size());
+  camera_information.assign(objects.size(), geometry::Matrix6d::Zero());
+  for (int i = 0; i < config.outer_iterations; ++i)
+    searches.push_back(std::make_unique<EdgeSearch>(ctx, config.max_nodes, config.search, 1));
+  image::FrontendConfig fc;
+  fc.width = config.camera.width;
+  fc.height = config.camera.height;
+  fc.format = config.format;
+  fc.camera = config.camera;
+  fc.outputs = config.search.check_direction ? unsigned(image::kOutputGradient) : 0u;
+  fc.frames_in_flight = 1;
+  fc.extend = [this](graph::FrameGraph& g) { extendGraph(g); };
+  frontend = std::make_unique<image::Frontend>(ctx, fc);
+  frontend->setCanny(config.canny);
+}
+
+void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
+  const auto edges = g.blackboard().get<graph::BufferHandle>("edges");
+  const graph::BufferHandle gradient =
+      config.search.check_direction ? g.blackboard().get<graph::BufferHandle>("gradient") : graph::BufferHandle{};
+  const int w = config.camera.width, h = config.camera.height, stride = image::Frontend::rowStride(w);
+  graph::BufferHandle node_buffer = searches[0]->importNodes(g);
+  for (int it = 0; it < config.outer_iterations; ++it) {
+    const graph::BufferHandle hits = searches[std::size_t(it)]->addTo(g, node_buffer, edges, gradient, w, h, stride);
+    const bool last = it + 1 == config.outer_iterations;
+    graph::BufferHandle next = last ? graph::BufferHandle{} : searches[std::size_t(it + 1)]->importNodes(g);
+    struct Fit {
+      graph::BufferHandle next_nodes;
+    };
+    next = g.addPass<Fit>(
+                "fit_" + std::to_string(it), graph::PassKind::Host,
+                [&](graph::PassBuilder& b, Fit& d) {
+                  b.read(hits, graph::Access::HostRead);
+                  if (next.valid()) d.next_nodes = b.write(next, graph::Access::HostWrite);
+                  else b.sideEffect();
+                },
+                [this, it, last](const Fit&, graph::PassContext&) {
+                  fit(it);
+                  if (last) return;
+                  placeAllNodes();
+                  searches[std::size_t(it + 1)]->setNodes(0, searchNodes(nodes));
+                })
+               .next_nodes;
+    node_buffer = next;
+  }
+}
+
+void Tracker::Impl::placeAllNodes() {
+  std::vector<render::Instance> instances;
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    Eigen::Isometry3d world_T_obj = poses[o];  // the camera frame serves as the world
+    instances.push_back({render_ids[o], world_T_obj, std::uint32_t(o + 1)});
+  }
+  const render::RenderResult depth = renderer.render(render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), 0.01, 100}, instances);
+  nodes.clear();
+  for (std::size_t o = 0; o < objects.size(); ++o)
+    placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), depth, config.nodes, nodes);
+  if (nodes.size() > std::size_t(config.max_nodes)) {
+    spdlog::warn("tracker: {} control nodes, keeping the first {} (raise max_nodes or the spacing)", nodes.size(), config.max_nodes);
+    nodes.resize(std::size_t(config.max_nodes));
+  }
+}
+
+void Tracker::Impl::fit(int iteration) {
+  const std::vector<NodeHits> hits = searches[std::size_t(iteration)]->hits(0);
+  weights.assign(nodes.size(), 0.0);
+  const bool last = iteration + 1 == config.outer_iterations;
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    std::vector<NodeMeasurement> measurements;
+    std::vector<std::size_t> index;
+    geometry::Matrix6d camera_info = geometry::Matrix6d::Zero();
+    for (std::size_t i = 0; i < nodes.size() && i < hits.size(); ++i) {
+      if (nodes[i].object != int(o)) continue;
+      NodeMeasurement m;
+      m.jacobian = nodeJacobian(pinhole, poses[o], nodes[i].point, nodes[i].normal, MotionFrame::Object);
+      m.hypotheses = hits[i].count;
+      for (int k = 0; k < hits[i].count; ++k) m.distances[std::size_t(k)] = hits[i].distance[std::size_t(k)];
+      if (last && m.hypotheses > 0 && config.filter.frame == MotionFrame::Camera) {
+        const geometry::Vector6d jc = nodeJacobian(pinhole, poses[o], nodes[i].point, nodes[i].normal, MotionFrame::Camera);
+        camera_info += jc * jc.transpose();
+      }
+      measurements.push_back(m);
+      index.push_back(i);
+    }
+    IrlsResult r = solveIrls(measurements, config.irls);
+    for (std::size_t k = 0; k < index.size(); ++k) weights[index[k]] = r.weights[k];
+    if (r.solved) poses[o] = applyMotion(poses[o], r.motion, MotionFrame::Object);
+    fits[o] = std::move(r);
+    if (last) camera_information[o] = camera_info;
+  }
+}
+
+Tracker::Tracker(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects)
+    : impl_(std::make_unique<Impl>(context, config, std::move(objects))) {}
+Tracker::~Tracker() = default;
+
+std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, double timestamp) {
+  Impl& m = *impl_;
+  if (!std::isfinite(timestamp)) throw InputError("tracker", "timestamp", "is not finite");
+  if (m.started && !(timestamp > m.last_time))
+    throw InputError("tracker", "timestamp", "must increase from frame to frame (got " + std::to_string(timestamp) + " after " +
+                                                 std::to_string(m.last_time) + ")");
+  const double dt = m.started ? timestamp - m.last_time : 0;
+  std::vector<Eigen::Isometry3d> predicted(m.objects.size());
+  for (std::size_t o = 0; o < m.objects.size(); ++o) {
+    if (m.config.use_filter && m.filters[o].initialised()) {
+      m.filters[o].predict(dt);
+      predicted[o] = m.filters[o].pose();
+    } else {
+      predicted[o] = m.results[o].cam_T_obj;
+    }
+    m.poses[o] = predicted[o];
+  }
+  m.placeAllNodes();
+  m.searches[0]->setNodes(0, searchNodes(m.nodes));
+  m.frontend->process(frame);  // front end, then search and fit per outer iteration
+
+  for (std::size_t o = 0; o < m.objects.size(); ++o) {
+    ObjectResult& r = m.results[o];
+    const IrlsResult& fit = m.fits[o];
+    r.nodes = int(fit.weights.size());
+    r.confidence = fit.solved ? fitConfidence(fit) : 0.0;
+    r.state = r.confidence < m.config.lost_below ? TrackState::Lost
+                                                 : (r.confidence < m.config.degraded_below ? TrackState::Degraded : TrackState::Tracking);
+    const bool measured = r.state != TrackState::Lost;
+    if (m.config.use_filter) {
+      if (!m.filters[o].initialised()) {
+        m.filters[o].reset(measured ? m.poses[o] : predicted[o]);
+      } else if (measured) {
+        const geometry::Matrix6d& info = m.config.filter.frame == MotionFrame::Object ? fit.information : m.camera_information[o];
+        const Eigen::FullPivLU<geometry::Matrix6d> lu(info);
+        if (lu.isInvertible()) m.filters[o].update(m.poses[o], lu.inverse());
+      }
+      r.cam_T_obj = measured ? m.poses[o] : m.filters[o].pose();
+      r.twist = m.filters[o].twist();
+      r.covariance = m.filters[o].covariance().topLeftCorner<6, 6>();
+    } else {
+      r.cam_T_obj = measured ? m.poses[o] : predicted[o];
+    }
+  }
+  m.last_time = timestamp;
+  m.started = true;
+  return m.results;
+}
+
+const TrackerConfig& Tracker::config() const { return impl_->config; }
+const graph::FrameTimings& Tracker::timings() const { return impl_->frontend->timings(); }
+const std::vector<ControlNode>& Tracker::lastNodes() const { return impl_->nodes; }
+const std::vector<double>& Tracker::lastWeights() const { return impl_->weights; }
+
+}  // namespace sensable::track
