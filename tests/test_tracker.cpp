@@ -1,6 +1,8 @@
 // The tracker end to end on a synthetic sequence with ground truth.
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/render/model_loaders.h"
 #include "engine/render/renderer.h"
 #include "engine/render/scene.h"
 #include "engine/render/sequence.h"
@@ -59,4 +61,33 @@ GPU_TEST_CASE("the tracker follows the white stairs around a semicircle", "[trac
   CHECK(lost == 0);
   CHECK(sum_translation / n < 0.005);
   CHECK(sum_rotation / n < 0.5);
+}
+
+GPU_TEST_CASE("the real ViSP cube sequence is tracked to the end", "[track][tracker][real]") {
+  const std::string dir = "/usr/share/visp-images-data/ViSP-images/mbt/";
+  const geometry::CameraModel camera{640, 480, 547.7367575, 542.0744058, 338.7036994, 234.5083345, {}};  // cube.xml
+  // cube.0.pos: translation, then the rotation as theta u.
+  const Eigen::Vector3d theta_u(2.100485509, 1.146812236, -0.4560126437);
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.linear() = Eigen::AngleAxisd(theta_u.norm(), theta_u.normalized()).toRotationMatrix();
+  start.translation() = Eigen::Vector3d(0.02231950571, 0.1071368004, 0.5071128378);
+  track::TrackerConfig config;
+  config.camera = camera;
+  track::Tracker tracker(test::context(), config, {{"cube", render::loadModel(dir + "cube.cao"), start}});
+  int lost = 0, frames = 0;
+  double min_confidence = 1, sum_confidence = 0;
+  for (int i = 0;; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "cube/image%04d.pgm", i);
+    const cv::Mat gray = cv::imread(dir + name, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) break;
+    const auto r = tracker.track({gray.data, gray.total()}, i / 30.0);
+    lost += r[0].state == track::TrackState::Lost;
+    min_confidence = std::min(min_confidence, r[0].confidence);
+    sum_confidence += r[0].confidence;
+    ++frames;
+  }
+  INFO(frames << " frames, " << lost << " lost, confidence mean " << sum_confidence / frames << " min " << min_confidence);
+  CHECK(frames == 218);
+  CHECK(lost == 0);
 }
