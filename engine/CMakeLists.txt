@@ -19,6 +19,7 @@ add_library(sensable_engine STATIC
   graph/frame_graph_execute.cpp
   graph/resource.cpp
   geometry/camera.cpp
+  geometry/pose_io.cpp
   geometry/projection.cpp
   geometry/se3.cpp
   image/frontend.cpp

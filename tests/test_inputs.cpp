@@ -4,6 +4,7 @@
 
 #include "engine/core/error.h"
 #include "engine/geometry/camera.h"
+#include "engine/geometry/pose_io.h"
 #include "engine/image/frontend.h"
 #include "engine/image/pixel_format.h"
 #include "tests/support/gpu_test.h"
@@ -98,4 +99,42 @@ GPU_TEST_CASE("the front end refuses frames of the wrong size and bad parameters
   image::FrontendConfig mismatched = cfg;
   mismatched.camera = geometry::CameraModel{640, 480, 500, 500, 320, 240, {}};
   CHECK_THROWS_WITH(image::Frontend(test::context(), mismatched), Contains("calibration is for 640x480"));
+}
+
+TEST_CASE("ViSP and ROS calibration files are read too", "[inputs]") {
+  const auto visp = geometry::loadCamera("/usr/share/visp-images-data/ViSP-images/mbt/cube.xml", 640, 480);
+  CHECK(visp.fx == Approx(547.7367575));
+  CHECK(visp.cy == Approx(234.5083345));
+  CHECK(visp.width == 640);
+  CHECK_THROWS_WITH(geometry::loadCamera("/usr/share/visp-images-data/ViSP-images/mbt/cube.xml"),
+                    Contains("cube.xml") && Contains("give the frame size"));
+  const std::string ros = writeTemp("ros_camera.yaml", R"(image_width: 640
+image_height: 480
+camera_name: head
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [500.0, 0.0, 320.5, 0.0, 505.0, 240.5, 0.0, 0.0, 1.0]
+distortion_model: plumb_bob
+distortion_coefficients:
+  rows: 1
+  cols: 5
+  data: [-0.2, 0.05, 0.001, 0.0, 0.0]
+)");
+  const auto cam = geometry::loadCamera(ros);
+  CHECK(cam.fy == 505.0);
+  CHECK(cam.distortion.size() == 5);
+  CHECK_THROWS_WITH(geometry::loadCamera(writeTemp("ros_bad.yaml", "image_width: 640\nimage_height: 480\ncamera_matrix:\n  data: [1, 2]\n")),
+                    Contains("camera_matrix.data") && Contains("9 numbers"));
+}
+
+TEST_CASE("pose files: 4x4 matrices and ViSP .pos vectors", "[inputs]") {
+  const auto pos = geometry::loadPose("/usr/share/visp-images-data/ViSP-images/mbt/cube.0.pos");
+  CHECK(pos.translation().z() == Approx(0.5071128378));
+  const auto m = geometry::loadPose(writeTemp("pose.txt", "1 0 0 0.1\n0 0 -1 0.2\n0 1 0 0.5\n0 0 0 1\n"));
+  CHECK(m.translation().y() == Approx(0.2));
+  CHECK((m.linear() * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
+  CHECK_THROWS_WITH(geometry::loadPose(writeTemp("pose_nan.txt", "0 0 nan 0 0 0")), Contains("pose_nan.txt") && Contains("not finite"));
+  CHECK_THROWS_WITH(geometry::loadPose(writeTemp("pose_short.txt", "0 0 1 0 0")), Contains("expected 16 numbers"));
+  CHECK_THROWS_WITH(geometry::loadPose(writeTemp("pose_skew.txt", "2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1")), Contains("not a rotation"));
 }

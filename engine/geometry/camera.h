@@ -18,9 +18,14 @@ struct CameraModel {
   void validate(const std::string& source = "camera") const;
 };
 
-// Reads an OpenCV calibration file (YAML or XML as written by cv::FileStorage, e.g. by
-// calibrateCamera samples): camera_matrix, distortion_coefficients, image_width,
-// image_height.
-CameraModel loadCamera(const std::string& path);
+// Reads a calibration file, recognised by its content:
+// - OpenCV YAML or XML as cv::FileStorage writes it: camera_matrix,
+//   distortion_coefficients, image_width, image_height;
+// - ROS camera_info YAML: image_width, image_height, camera_matrix.data,
+//   distortion_coefficients.data (plumb_bob);
+// - ViSP XML: <camera> with <px> <py> <u0> <v0> and optionally <kud> (ViSP's radial
+//   coefficient, OpenCV's k1). ViSP files may give no image size: then
+//   `fallback_width` x `fallback_height` is used (the frames' size), or it is an error.
+CameraModel loadCamera(const std::string& path, int fallback_width = 0, int fallback_height = 0);
 
 }  // namespace sensable::geometry
