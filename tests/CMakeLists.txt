@@ -58,5 +58,18 @@ sensable_cli_test(sequence_bad_distortion nonzero "expected 0, 4, 5 or 8 coeffic
                   ${SENSABLE_SCENES_DIR}/stairs_white.json tripod -o ${CMAKE_CURRENT_BINARY_DIR}/never --distortion 0.1,0.2)
 sensable_cli_test(render_bench_smoke zero "frames per second" bench render --width 64 --height 48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/render_bench_smoke.json)
+set(VISP_MBT /usr/share/visp-images-data/ViSP-images/mbt)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/behind.pos "0 0 -0.5 0 0 0\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/camera_800x600.yaml
+     "%YAML:1.0\nimage_width: 800\nimage_height: 600\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [500, 0, 400, 0, 500, 300, 0, 0, 1]\n")
+sensable_cli_test(track_cube zero "0 frames lost" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
+                  --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm)
+sensable_cli_test(track_camera_size nonzero "is 800x600 but the frames are 640x480" track --model ${VISP_MBT}/cube.cao
+                  --init-pose ${VISP_MBT}/cube.0.pos --camera ${CMAKE_CURRENT_BINARY_DIR}/camera_800x600.yaml
+                  --images ${VISP_MBT}/cube/image%04d.pgm)
+sensable_cli_test(track_behind nonzero "puts the model behind the camera" track --model ${VISP_MBT}/cube.cao
+                  --init-pose ${CMAKE_CURRENT_BINARY_DIR}/behind.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm)
+sensable_cli_test(track_no_frames nonzero "matches no file" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
+                  --camera ${VISP_MBT}/cube.xml --images "/nonexistent/*.pgm")
 sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)

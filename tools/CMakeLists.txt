@@ -1,5 +1,6 @@
-add_library(sensable_cli_options STATIC cli_options.cpp render_sequence.cpp)
-target_link_libraries(sensable_cli_options PUBLIC sensable_engine CLI11::CLI11 PRIVATE sensable_warnings)
+add_library(sensable_cli_options STATIC cli_options.cpp render_sequence.cpp track_command.cpp)
+target_link_libraries(sensable_cli_options PUBLIC sensable_engine CLI11::CLI11 PRIVATE sensable_warnings nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(sensable_cli_options SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(sensable sensable.cpp)
 target_link_libraries(sensable PRIVATE sensable_engine sensable_bench sensable_cli_options sensable_warnings)

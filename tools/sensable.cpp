@@ -1,4 +1,4 @@
-// The `sensable` command: device listing, synthetic sequences and benchmarks.
+// The `sensable` command: device listing, tracking, synthetic sequences and benchmarks.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include "bench/render_bench.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
+#include "tools/track_command.h"
 
 namespace {
 
@@ -72,6 +73,9 @@ int main(int argc, char** argv) {
   sensable::tools::RenderSequenceOptions sequence_options;
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
+  sensable::tools::TrackCommandOptions track_options;
+  CLI::App* track = app.add_subcommand("track", "track models through an image sequence");
+  sensable::tools::addTrackOptions(*track, track_options);
   CLI11_PARSE(app, argc, argv);
 
   return sensable::tools::runGuarded("sensable", [&]() -> int {
@@ -80,6 +84,7 @@ int main(int argc, char** argv) {
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
     if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
+    if (track->parsed()) return sensable::tools::runTrack(track_options);
     return 1;
   });
 }

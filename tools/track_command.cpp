@@ -1,0 +1,178 @@
+#include "tools/track_command.h"
+
+#include <glob.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/core/error.h"
+#include "engine/geometry/camera.h"
+#include "engine/geometry/pose_io.h"
+#include "engine/geometry/projection.h"
+#include "engine/gpu/context.h"
+#include "engine/render/model_loaders.h"
+#include "engine/track/tracker.h"
+
+namespace sensable::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The frame files: a printf pattern counted up from `first` until a file is missing,
+// or a glob in name order.
+std::vector<std::string> frameFiles(const std::string& pattern, int first) {
+  std::vector<std::string> files;
+  if (pattern.find('%') != std::string::npos) {
+    for (int i = first;; ++i) {
+      char name[4096];
+      if (std::snprintf(name, sizeof name, pattern.c_str(), i) >= int(sizeof name))
+        throw InputError("--images", pattern, "expands to a path that is too long");
+      if (!fs::exists(name)) break;
+      files.emplace_back(name);
+    }
+  } else {
+    glob_t g{};
+    if (::glob(pattern.c_str(), 0, nullptr, &g) == 0)
+      for (std::size_t i = 0; i < g.gl_pathc; ++i) files.emplace_back(g.gl_pathv[i]);
+    globfree(&g);
+    std::sort(files.begin(), files.end());
+  }
+  if (files.empty()) throw InputError("--images", pattern, "matches no file");
+  return files;
+}
+
+void drawOverlay(cv::Mat& bgr, const track::Tracker& tracker, const std::vector<track::ObjectResult>& results) {
+  const auto& nodes = tracker.lastNodes();
+  const auto& weights = tracker.lastWeights();
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const double w = i < weights.size() ? weights[i] : 0;
+    const cv::Point2d p(nodes[i].pixel.x(), nodes[i].pixel.y());
+    cv::circle(bgr, p, 2, cv::Scalar(0, 255 * w, 255 * (1 - w)), cv::FILLED, cv::LINE_AA);  // green inlier, red outlier
+  }
+  for (std::size_t o = 0; o < results.size(); ++o) {  // confidence bars, top left
+    const int y = 8 + int(o) * 14, width = int(std::lround(150 * results[o].confidence));
+    const cv::Scalar colour = results[o].state == track::TrackState::Tracking ? cv::Scalar(0, 200, 0)
+                              : results[o].state == track::TrackState::Degraded ? cv::Scalar(0, 200, 255)
+                                                                                 : cv::Scalar(0, 0, 255);
+    cv::rectangle(bgr, cv::Rect(8, y, 150, 10), cv::Scalar(60, 60, 60), cv::FILLED);
+    cv::rectangle(bgr, cv::Rect(8, y, std::max(width, 1), 10), colour, cv::FILLED);
+  }
+}
+
+}  // namespace
+
+void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
+  app.add_option("--model", o.models, "model file (.cao, .wrl, .gltf, .glb); repeat for several objects")->required();
+  app.add_option("--init-pose", o.init_poses, "initial cam_T_obj per model: 4x4 row-major or ViSP .pos")->required();
+  app.add_option("--camera", o.camera, "calibration: OpenCV YAML/XML, ROS camera_info YAML or ViSP XML")->required();
+  app.add_option("--images", o.images, "frames: a printf pattern (img%04d.pgm) or a glob")->required();
+  app.add_option("--first", o.first, "first index of a printf pattern")->capture_default_str();
+  app.add_option("--fps", o.fps, "frame rate for the timestamps")->capture_default_str();
+  app.add_option("--poses-out", o.poses_out, "one line per frame: [object] frame tx ty tz qx qy qz qw confidence");
+  app.add_option("--overlay", o.overlay_dir, "directory for frames with nodes (by IRLS weight) and confidence bars");
+  app.add_option("--report", o.report, "JSON summary");
+  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+}
+
+int runTrack(const TrackCommandOptions& o) {
+  if (o.models.size() != o.init_poses.size())
+    throw InputError("--init-pose", std::to_string(o.init_poses.size()) + " given", "need one per --model (" + std::to_string(o.models.size()) + ")");
+  if (!(o.fps > 0)) throw InputError("--fps", std::to_string(o.fps), "must be positive");
+  const std::vector<std::string> files = frameFiles(o.images, o.first);
+  const cv::Mat first = cv::imread(files.front(), cv::IMREAD_GRAYSCALE);
+  if (first.empty()) throw InputError(files.front(), "frame", "cannot be read as an image");
+  track::TrackerConfig config;
+  config.camera = geometry::loadCamera(o.camera, first.cols, first.rows);
+  if (config.camera.width != first.cols || config.camera.height != first.rows)
+    throw InputError(o.camera, "image size", "is " + std::to_string(config.camera.width) + "x" + std::to_string(config.camera.height) +
+                                                 " but the frames are " + std::to_string(first.cols) + "x" + std::to_string(first.rows));
+  std::vector<track::TrackedObject> objects;
+  for (std::size_t i = 0; i < o.models.size(); ++i)
+    objects.push_back({fs::path(o.models[i]).stem().string(), render::loadModel(o.models[i]), geometry::loadPose(o.init_poses[i])});
+  if (!o.overlay_dir.empty() && fs::exists(o.overlay_dir))
+    throw InputError(o.overlay_dir, "--overlay", "exists already; remove it or choose another");
+  gpu::ContextOptions context_options;
+  context_options.device = o.device;
+  gpu::Context context(context_options);
+  track::Tracker tracker(context, config, std::move(objects));
+
+  const std::string poses_partial = o.poses_out + ".partial", overlay_partial = o.overlay_dir + ".partial";
+  std::ofstream poses;
+  if (!o.poses_out.empty()) {
+    poses.open(poses_partial);
+    if (!poses) throw InputError(o.poses_out, "--poses-out", "cannot be written");
+  }
+  if (!o.overlay_dir.empty()) fs::create_directories(overlay_partial);
+  std::vector<double> ms;
+  std::vector<int> lost(o.models.size(), 0);
+  std::vector<double> confidence(o.models.size(), 0);
+  try {
+    for (std::size_t f = 0; f < files.size(); ++f) {
+      const cv::Mat gray = f == 0 ? first : cv::imread(files[f], cv::IMREAD_GRAYSCALE);
+      if (gray.empty()) throw InputError(files[f], "frame", "cannot be read as an image");
+      if (gray.cols != first.cols || gray.rows != first.rows) throw InputError(files[f], "frame", "changes size within the sequence");
+      const cv::Mat packed = gray.isContinuous() ? gray : gray.clone();
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto results = tracker.track({packed.data, packed.total()}, double(f) / o.fps);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      for (std::size_t k = 0; k < results.size(); ++k) {
+        lost[k] += results[k].state == track::TrackState::Lost;
+        confidence[k] += results[k].confidence;
+        if (poses) {
+          const Eigen::Quaterniond q(results[k].cam_T_obj.linear());
+          const Eigen::Vector3d t = results[k].cam_T_obj.translation();
+          if (results.size() > 1) poses << k << ' ';
+          char line[256];
+          std::snprintf(line, sizeof line, "%zu %.6f %.6f %.6f %.7f %.7f %.7f %.7f %.4f\n", f, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(),
+                        q.w(), results[k].confidence);
+          poses << line;
+        }
+      }
+      if (!o.overlay_dir.empty()) {
+        cv::Mat bgr;
+        cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+        drawOverlay(bgr, tracker, results);
+        char name[32];
+        std::snprintf(name, sizeof name, "%06zu.png", f);
+        if (!cv::imwrite((fs::path(overlay_partial) / name).string(), bgr)) throw Error("cannot write the overlay frames");
+      }
+    }
+  } catch (...) {
+    std::error_code ignored;
+    if (poses.is_open()) poses.close();
+    fs::remove(poses_partial, ignored);
+    fs::remove_all(overlay_partial, ignored);
+    throw;
+  }
+  if (poses.is_open()) {
+    poses.close();
+    fs::rename(poses_partial, o.poses_out);
+  }
+  if (!o.overlay_dir.empty()) fs::rename(overlay_partial, o.overlay_dir);
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  const double median_ms = sorted[sorted.size() / 2];
+  std::printf("tracked %zu frames, median %.2f ms per frame\n", files.size(), median_ms);
+  nlohmann::json report;
+  report["frames"] = files.size();
+  report["median_ms_per_frame"] = median_ms;
+  for (std::size_t k = 0; k < o.models.size(); ++k) {
+    std::printf("  %s: %d frames lost, mean confidence %.3f\n", o.models[k].c_str(), lost[k], confidence[k] / double(files.size()));
+    report["objects"].push_back({{"model", o.models[k]}, {"lost_frames", lost[k]}, {"mean_confidence", confidence[k] / double(files.size())}});
+  }
+  if (!o.report.empty()) {
+    std::ofstream out(o.report);
+    if (!out) throw InputError(o.report, "--report", "cannot be written");
+    out << report.dump(2) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace sensable::tools

@@ -1,0 +1,20 @@
+#pragma once
+// `sensable track`: the model-based tracker over an image sequence.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace sensable::tools {
+
+struct TrackCommandOptions {
+  std::vector<std::string> models, init_poses;
+  std::string camera, images, poses_out, overlay_dir, report, device;
+  int first = 0;
+  double fps = 30;
+};
+
+void addTrackOptions(CLI::App& app, TrackCommandOptions& options);
+int runTrack(const TrackCommandOptions& options);
+
+}  // namespace sensable::tools
