@@ -216,7 +216,7 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
         const Eigen::FullPivLU<geometry::Matrix6d> lu(info);
         if (lu.isInvertible()) m.filters[o].update(m.poses[o], lu.inverse());
       }
-      r.cam_T_obj = measured ? m.poses[o] : m.filters[o].pose();
+      r.cam_T_obj = m.filters[o].pose();  // the posterior: the measurement smoothed by the motion model
       r.twist = m.filters[o].twist();
       r.covariance = m.filters[o].covariance().topLeftCorner<6, 6>();
     } else {
