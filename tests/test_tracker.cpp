@@ -235,3 +235,30 @@ GPU_TEST_CASE("two objects overlapping in view are both tracked", "[track][track
     CHECK(sum / double(frames.size()) < (o == 0 ? 0.01 : 0.05));
   }
 }
+
+GPU_TEST_CASE("walking head camera: no loss, and the filter's prediction lowers the error", "[track][tracker]") {
+  const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
+  render::TrajectoryOptions t;
+  t.type = "walking";
+  t.fps = 30;
+  t.duration = 2;
+  t.target = render::sceneTarget(scene);
+  const auto samples = render::makeTrajectory(t);
+  double mean_error[2] = {0, 0};
+  for (const bool filter : {false, true}) {
+    track::TrackerConfig config;
+    config.use_filter = filter;
+    config.filter.frame = track::MotionFrame::Camera;
+    config.filter.process_noise = 1.0;  // a walking robot's head
+    const auto frames = runTracker(scene, {"stairs"}, samples, {640, 480, 600, 600, 319.5, 239.5, {}}, config, 1.0);
+    int lost = 0;
+    for (const auto& f : frames) {
+      lost += f.results[0].state == track::TrackState::Lost;
+      mean_error[filter] += (f.results[0].cam_T_obj.translation() - f.truth[0].translation()).norm() / double(frames.size());
+    }
+    INFO((filter ? "with" : "without") << " the filter: lost " << lost << ", mean error " << mean_error[filter] * 1000 << " mm");
+    CHECK(lost == 0);
+  }
+  INFO("mean error without the filter " << mean_error[0] * 1000 << " mm, with " << mean_error[1] * 1000 << " mm");
+  CHECK(mean_error[1] < mean_error[0]);
+}
