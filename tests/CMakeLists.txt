@@ -71,5 +71,7 @@ sensable_cli_test(track_behind nonzero "puts the model behind the camera" track 
                   --init-pose ${CMAKE_CURRENT_BINARY_DIR}/behind.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm)
 sensable_cli_test(track_no_frames nonzero "matches no file" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
                   --camera ${VISP_MBT}/cube.xml --images "/nonexistent/*.pgm")
+sensable_cli_test(track_bench_smoke zero "total per frame" bench track --sizes 160x120 --frames 4
+                  --json ${CMAKE_CURRENT_BINARY_DIR}/track_bench_smoke.json)
 sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)

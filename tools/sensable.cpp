@@ -7,6 +7,7 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
 #include "bench/render_bench.h"
+#include "bench/track_bench.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
 #include "tools/track_command.h"
@@ -73,6 +74,26 @@ int main(int argc, char** argv) {
   sensable::tools::RenderSequenceOptions sequence_options;
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
+  sensable::bench::TrackBenchOptions track_bench_options;
+  CLI::App* track_bench = bench->add_subcommand("track", "the tracker's per-subtask times (thesis Table 6.1)");
+  track_bench->add_option("--frames", track_bench_options.frames, "timed frames per size")->capture_default_str();
+  track_bench->add_option("--nodes", track_bench_options.target_nodes, "control nodes to aim for")->capture_default_str();
+  track_bench->add_option("--device", track_bench_options.device, "Vulkan device: index or name substring");
+  track_bench->add_option("--json", track_bench_options.json_path, "where to write the JSON results")->capture_default_str();
+  track_bench->add_option_function<std::vector<std::string>>(
+                 "--sizes",
+                 [&track_bench_options](const std::vector<std::string>& sizes) {
+                   track_bench_options.sizes.clear();
+                   for (const auto& text : sizes) {
+                     int w = 0, h = 0;
+                     char x = 0;
+                     if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0)
+                       throw sensable::InputError("--sizes", text, "expected WIDTHxHEIGHT");
+                     track_bench_options.sizes.emplace_back(w, h);
+                   }
+                 },
+                 "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
+      ->delimiter(',');
   sensable::tools::TrackCommandOptions track_options;
   CLI::App* track = app.add_subcommand("track", "track models through an image sequence");
   sensable::tools::addTrackOptions(*track, track_options);
@@ -83,6 +104,7 @@ int main(int argc, char** argv) {
       return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device);
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
+    if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
     if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
     if (track->parsed()) return sensable::tools::runTrack(track_options);
     return 1;

@@ -1,0 +1,20 @@
+#pragma once
+// `sensable bench track`: the tracker's per-subtask times, laid out like thesis
+// Table 6.1, on a rendered sequence of the white stairs at several frame sizes.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sensable::bench {
+
+struct TrackBenchOptions {
+  std::vector<std::pair<int, int>> sizes = {{640, 480}, {1024, 768}};
+  int frames = 60;
+  int target_nodes = 337;  // the thesis's Table 6.1 case
+  std::string device;
+  std::string json_path = "track_bench.json";
+};
+
+int runTrackBench(const TrackBenchOptions& options);
+
+}  // namespace sensable::bench
