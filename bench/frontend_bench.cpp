@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 
+#include "bench/bench_util.h"
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
@@ -24,13 +25,6 @@ namespace sensable::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 

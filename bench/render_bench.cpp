@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 
+#include "bench/bench_util.h"
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
@@ -17,12 +18,6 @@
 #include "engine/render/trajectory.h"
 
 namespace sensable::bench {
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
-}  // namespace
 
 int runRenderBench(const RenderBenchOptions& o) {
   if (o.frames < 1) throw InputError("bench render", "--frames", "must be at least 1");
@@ -73,10 +68,7 @@ int runRenderBench(const RenderBenchOptions& o) {
   std::printf("  frames per second     %12.1f\n", 1000.0 / frame_ms);
   json["wall_ms"] = frame_ms;
   json["fps"] = 1000.0 / frame_ms;
-  std::ofstream out(o.json_path);
-  if (!out) throw InputError(o.json_path, "--json", "cannot be written");
-  out << json.dump(2) << "\n";
-  std::printf("wrote %s\n", o.json_path.c_str());
+  writeJson(json, o.json_path);
   return 0;
 }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 
+#include "bench/bench_util.h"
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
@@ -20,11 +21,6 @@
 
 namespace sensable::bench {
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 // Which Table 6.1 row a frame-graph pass belongs to.
 std::string rowOf(const std::string& pass) {
@@ -110,10 +106,7 @@ int runTrackBench(const TrackBenchOptions& o) {
     c["total_ms"] = median(wall);
     json["cases"].push_back(c);
   }
-  std::ofstream out(o.json_path);
-  if (!out) throw InputError(o.json_path, "--json", "cannot be written");
-  out << json.dump(2) << "\n";
-  std::printf("wrote %s\n", o.json_path.c_str());
+  writeJson(json, o.json_path);
   return 0;
 }
 
