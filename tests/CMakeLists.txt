@@ -69,6 +69,10 @@ sensable_cli_test(track_camera_size nonzero "is 800x600 but the frames are 640x4
                   --images ${VISP_MBT}/cube/image%04d.pgm)
 sensable_cli_test(track_behind nonzero "puts the model behind the camera" track --model ${VISP_MBT}/cube.cao
                   --init-pose ${CMAKE_CURRENT_BINARY_DIR}/behind.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/times_backwards.txt "0.0\n0.033\n0.02\n")
+sensable_cli_test(track_bad_timestamps nonzero "times_backwards.txt:3: timestamp: must increase" track --model ${VISP_MBT}/cube.cao
+                  --init-pose ${VISP_MBT}/cube.0.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm
+                  --timestamps ${CMAKE_CURRENT_BINARY_DIR}/times_backwards.txt)
 sensable_cli_test(track_no_frames nonzero "matches no file" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
                   --camera ${VISP_MBT}/cube.xml --images "/nonexistent/*.pgm")
 sensable_cli_test(track_bench_smoke zero "total per frame" bench track --sizes 160x120 --frames 4

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +49,36 @@ std::vector<std::string> frameFiles(const std::string& pattern, int first) {
   return files;
 }
 
+// Frame times: from a file (one number per line, '#' comments), else frame / fps.
+std::vector<double> frameTimes(const std::string& path, std::size_t frames, double fps) {
+  std::vector<double> t;
+  if (path.empty()) {
+    for (std::size_t i = 0; i < frames; ++i) t.push_back(double(i) / fps);
+    return t;
+  }
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "--timestamps", "cannot be opened");
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    line = line.substr(0, line.find('#'));
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(line, &used);
+      if (line.find_first_not_of(" \t\r", used) != std::string::npos || !std::isfinite(v)) throw std::invalid_argument(line);
+      if (!t.empty() && !(v > t.back())) throw InputError(path + ":" + std::to_string(number), "timestamp", "must increase");
+      t.push_back(v);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception&) {
+      throw InputError(path + ":" + std::to_string(number), "timestamp", "'" + line + "' is not a number");
+    }
+  }
+  if (t.size() < frames)
+    throw InputError(path, "--timestamps", "has " + std::to_string(t.size()) + " times for " + std::to_string(frames) + " frames");
+  return t;
+}
+
 void drawOverlay(cv::Mat& bgr, const track::Tracker& tracker, const std::vector<track::ObjectResult>& results) {
   const auto& nodes = tracker.lastNodes();
   const auto& weights = tracker.lastWeights();
@@ -74,7 +105,8 @@ void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
   app.add_option("--camera", o.camera, "calibration: OpenCV YAML/XML, ROS camera_info YAML or ViSP XML")->required();
   app.add_option("--images", o.images, "frames: a printf pattern (img%04d.pgm) or a glob")->required();
   app.add_option("--first", o.first, "first index of a printf pattern")->capture_default_str();
-  app.add_option("--fps", o.fps, "frame rate for the timestamps")->capture_default_str();
+  app.add_option("--fps", o.fps, "frame rate, when there is no --timestamps file")->capture_default_str();
+  app.add_option("--timestamps", o.timestamps, "one time in seconds per frame, increasing");
   app.add_option("--poses-out", o.poses_out, "one line per frame: [object] frame tx ty tz qx qy qz qw confidence");
   app.add_option("--overlay", o.overlay_dir, "directory for frames with nodes (by IRLS weight) and confidence bars");
   app.add_option("--report", o.report, "JSON summary");
@@ -86,6 +118,7 @@ int runTrack(const TrackCommandOptions& o) {
     throw InputError("--init-pose", std::to_string(o.init_poses.size()) + " given", "need one per --model (" + std::to_string(o.models.size()) + ")");
   if (!(o.fps > 0)) throw InputError("--fps", std::to_string(o.fps), "must be positive");
   const std::vector<std::string> files = frameFiles(o.images, o.first);
+  const std::vector<double> times = frameTimes(o.timestamps, files.size(), o.fps);
   const cv::Mat first = cv::imread(files.front(), cv::IMREAD_GRAYSCALE);
   if (first.empty()) throw InputError(files.front(), "frame", "cannot be read as an image");
   track::TrackerConfig config;
@@ -120,7 +153,7 @@ int runTrack(const TrackCommandOptions& o) {
       if (gray.cols != first.cols || gray.rows != first.rows) throw InputError(files[f], "frame", "changes size within the sequence");
       const cv::Mat packed = gray.isContinuous() ? gray : gray.clone();
       const auto t0 = std::chrono::steady_clock::now();
-      const auto results = tracker.track({packed.data, packed.total()}, double(f) / o.fps);
+      const auto results = tracker.track({packed.data, packed.total()}, times[f]);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       for (std::size_t k = 0; k < results.size(); ++k) {
         lost[k] += results[k].state == track::TrackState::Lost;

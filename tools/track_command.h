@@ -9,7 +9,7 @@ namespace sensable::tools {
 
 struct TrackCommandOptions {
   std::vector<std::string> models, init_poses;
-  std::string camera, images, poses_out, overlay_dir, report, device;
+  std::string camera, images, timestamps, poses_out, overlay_dir, report, device;
   int first = 0;
   double fps = 30;
 };
