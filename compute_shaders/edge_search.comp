@@ -20,11 +20,12 @@ layout(push_constant) uniform Params {
   int cutoff;     // steps of one pixel along the normal, each way
   int k;          // hypotheses wanted, at most 4
   float min_cos;  // |cos| between gradient and normal an edge must reach (CHECK_DIRECTION)
+  ivec4 roi;      // x0, y0, x1, y1: the front end's valid rectangle; no edges outside
 } pc;
 
 bool edgeAt(vec2 p, vec2 normal) {
   ivec2 q = ivec2(floor(p + 0.5));
-  if (q.x < 0 || q.y < 0 || q.x >= pc.width || q.y >= pc.height) return false;
+  if (q.x < pc.roi.x || q.y < pc.roi.y || q.x >= pc.roi.z || q.y >= pc.roi.w) return false;
   int offset = q.y * pc.stride + q.x;
   if (texelFetch(edges, offset).x == 0u) return false;
   if (!CHECK_DIRECTION) return true;

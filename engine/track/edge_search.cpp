@@ -17,7 +17,10 @@ namespace {
 struct SearchPush {
   std::int32_t width, height, stride, node_count, cutoff, k;
   float min_cos;
+  std::int32_t padding;  // the shader's ivec4 starts at a 16-byte offset
+  std::int32_t roi[4];
 };
+static_assert(sizeof(SearchPush) == 48);
 
 void validate(const EdgeSearchOptions& o) {
   if (o.cutoff < 1 || o.cutoff > 256) throw InputError("edge search", "cutoff", "must be in [1, 256] pixels");
@@ -32,7 +35,10 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
   const float min_cos = float(std::cos(o.max_angle_deg * M_PI / 180));
   auto edge_at = [&](float x, float y, float nx, float ny) {
     const int qx = int(std::floor(x + 0.5f)), qy = int(std::floor(y + 0.5f));
-    if (qx < 0 || qy < 0 || qx >= image.width || qy >= image.height) return false;
+    const bool whole = image.roi == std::array<int, 4>{0, 0, 0, 0};
+    const int x0 = whole ? 0 : image.roi[0], y0 = whole ? 0 : image.roi[1];
+    const int x1 = whole ? image.width : image.roi[2], y1 = whole ? image.height : image.roi[3];
+    if (qx < x0 || qy < y0 || qx >= x1 || qy >= y1) return false;
     const std::size_t offset = std::size_t(qy) * image.stride + std::size_t(qx);
     if (image.edges[offset] == 0) return false;
     if (!o.check_direction) return true;
@@ -63,6 +69,7 @@ struct EdgeSearch::Impl {
   std::vector<gpu::Buffer> node_buffers, hit_buffers;  // per slot, host visible
   std::vector<int> node_counts;                        // per slot
   int width = 0, height = 0, stride = 0;
+  std::array<int, 4> roi{0, 0, 0, 0};  // zero: the whole image
 };
 
 EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight)
@@ -129,8 +136,11 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
                  .texelBuffer(2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(nodes, VK_FORMAT_R32G32B32A32_SFLOAT))
                  .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.hits))
                  .update(ctx.device(), set);
+             const bool whole = im.roi == std::array<int, 4>{0, 0, 0, 0};
              const SearchPush push{im.width, im.height, im.stride, count, im.options.cutoff, im.options.hypotheses,
-                                   float(std::cos(im.options.max_angle_deg * M_PI / 180))};
+                                   float(std::cos(im.options.max_angle_deg * M_PI / 180)), 0,
+                                   {whole ? 0 : im.roi[0], whole ? 0 : im.roi[1], whole ? im.width : im.roi[2],
+                                    whole ? im.height : im.roi[3]}};
              im.pipeline->bind(ctx.cmd());
              im.pipeline->bindSet(ctx.cmd(), set);
              im.pipeline->pushConstants(ctx.cmd(), push);
@@ -179,6 +189,8 @@ std::vector<NodeHits> EdgeSearch::hits(std::uint32_t slot) const {
     }
   return out;
 }
+
+void EdgeSearch::setRoi(int x0, int y0, int x1, int y1) { impl_->roi = {x0, y0, x1, y1}; }
 
 const EdgeSearchOptions& EdgeSearch::options() const { return impl_->options; }
 

@@ -43,6 +43,9 @@ struct EdgeImage {
   const std::uint32_t* gradient = nullptr;  // int16 dx | dy << 16 per pixel, or null
   int width = 0, height = 0;
   std::size_t stride = 0;  // bytes per row of edges, entries per row of gradient
+  // Where the edges are valid (the front end's region of interest): x0, y0, x1, y1;
+  // all zero means the whole image.
+  std::array<int, 4> roi{0, 0, 0, 0};
 };
 
 std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const SearchNode> nodes, const EdgeSearchOptions& options);
@@ -66,6 +69,9 @@ class EdgeSearch {
   // The nodes of the frame about to be executed in `slot` (FrameGraph::beginFrame's),
   // before execute() or from a host pass ahead of the search.
   void setNodes(std::uint32_t slot, std::span<const SearchNode> nodes);
+  // The rectangle of valid edges for the next searches (x0, y0, x1, y1; default the
+  // whole image): pixels outside count as no edge.
+  void setRoi(int x0, int y0, int x1, int y1);
   // The hits of the search last run in `slot`, once it has completed (after wait(), or
   // in a host pass after the readback).
   std::vector<NodeHits> hits(std::uint32_t slot) const;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/error.h"
@@ -198,6 +199,21 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
   }
   m.placeAllNodes();
   m.searches[0]->setNodes(0, searchNodes(m.nodes));
+  // Region of interest: where the nodes can look, with room for the later iterations.
+  const int w = m.config.camera.width, h = m.config.camera.height;
+  int x0 = 0, y0 = 0, x1 = w, y1 = h;
+  if (m.config.roi_margin >= 0 && !m.nodes.empty()) {
+    double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
+    for (const ControlNode& n : m.nodes) {
+      min_x = std::min(min_x, n.pixel.x()), max_x = std::max(max_x, n.pixel.x());
+      min_y = std::min(min_y, n.pixel.y()), max_y = std::max(max_y, n.pixel.y());
+    }
+    const double grow = m.config.search.cutoff + m.config.roi_margin;
+    x0 = std::max(0, int(std::floor(min_x - grow))), y0 = std::max(0, int(std::floor(min_y - grow)));
+    x1 = std::min(w, int(std::ceil(max_x + grow)) + 1), y1 = std::min(h, int(std::ceil(max_y + grow)) + 1);
+  }
+  m.frontend->setRoi(image::Roi{x0, y0, x1 - x0, y1 - y0});
+  for (auto& search : m.searches) search->setRoi(x0, y0, x1, y1);
   m.frontend->process(frame);  // front end, then search and fit per outer iteration
 
   for (std::size_t o = 0; o < m.objects.size(); ++o) {

@@ -54,6 +54,9 @@ struct TrackerConfig {
   PoseFilterOptions filter;
   double lost_below = 0.25;      // confidence under which an object is lost
   double degraded_below = 0.45;  // and under which it is degraded
+  // The front end runs on the bounding box of the first iteration's nodes grown by
+  // this many pixels beyond the search cutoff (-1: the whole frame).
+  int roi_margin = 24;
   int max_nodes = 4096;
 };
 
