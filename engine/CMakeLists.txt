@@ -45,9 +45,10 @@ add_library(sensable_engine STATIC
   track/jacobian.cpp
   track/pose_filter.cpp
   track/tracker.cpp
+  track/tracker_config.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine
   PUBLIC Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
-  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json yaml-cpp)
 target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -31,7 +31,8 @@ add_executable(sensable_tests
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
 target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}")
+target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}"
+                                                 SENSABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Validation on for every test; results of one test never depend on another's cache.
 set(SENSABLE_TEST_ENV "SENSABLE_VALIDATION=1;XDG_RUNTIME_DIR=/tmp")
 catch_discover_tests(sensable_tests PROPERTIES ENVIRONMENT "${SENSABLE_TEST_ENV}")
@@ -73,6 +74,9 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/times_backwards.txt "0.0\n0.033\n0.02\n")
 sensable_cli_test(track_bad_timestamps nonzero "times_backwards.txt:3: timestamp: must increase" track --model ${VISP_MBT}/cube.cao
                   --init-pose ${VISP_MBT}/cube.0.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm
                   --timestamps ${CMAKE_CURRENT_BINARY_DIR}/times_backwards.txt)
+sensable_cli_test(track_config zero "0 frames lost" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
+                  --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm
+                  --config ${PROJECT_SOURCE_DIR}/tools/tracker_defaults.yaml --node-spacing 8 --outer-iterations 1)
 sensable_cli_test(track_no_frames nonzero "matches no file" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
                   --camera ${VISP_MBT}/cube.xml --images "/nonexistent/*.pgm")
 sensable_cli_test(track_bench_smoke zero "total per frame" bench track --sizes 160x120 --frames 4

@@ -3,12 +3,16 @@
 // constant-velocity EKF on SE(3).
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "engine/geometry/projection.h"
 #include "engine/track/irls.h"
 #include "engine/track/jacobian.h"
+#include "engine/core/error.h"
 #include "engine/track/pose_filter.h"
+#include "engine/track/tracker_config.h"
 
 using namespace sensable;
 using geometry::Vector6d;
@@ -143,4 +147,30 @@ TEST_CASE("the pose filter conserves a constant-velocity motion, for objects and
     CHECK((filter.pose().translation() - next.translation()).norm() < 1e-5);
     CHECK(Eigen::AngleAxisd(filter.pose().linear().transpose() * next.linear()).angle() < 1e-4);
   }
+}
+
+TEST_CASE("tracker configuration files: the shipped defaults, overrides and refusals", "[track][inputs]") {
+  const track::TrackerConfig builtin;
+  const track::TrackerConfig shipped = track::loadTrackerConfig(std::string(SENSABLE_SOURCE_DIR) + "/tools/tracker_defaults.yaml");
+  CHECK(shipped.outer_iterations == builtin.outer_iterations);
+  CHECK(shipped.nodes.spacing == builtin.nodes.spacing);
+  CHECK(shipped.search.cutoff == builtin.search.cutoff);
+  CHECK(shipped.irls.tolerance == builtin.irls.tolerance);
+  CHECK(shipped.filter.process_noise == builtin.filter.process_noise);
+  CHECK(shipped.lost_below == builtin.lost_below);
+  CHECK(shipped.roi_margin == builtin.roi_margin);
+  const auto write = [](const std::string& name, const std::string& text) {
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    std::ofstream(path) << text;
+    return path;
+  };
+  const auto custom = track::loadTrackerConfig(write("tracker_custom.yaml", "tracker:\n  nodes: {spacing: 6}\n  filter: {moving_camera: true}\n"));
+  CHECK(custom.nodes.spacing == 6);
+  CHECK(custom.filter.frame == track::MotionFrame::Camera);
+  CHECK(custom.search.cutoff == builtin.search.cutoff);  // untouched keys keep their values
+  CHECK_THROWS_WITH(track::loadTrackerConfig(write("tracker_typo.yaml", "tracker:\n  nodes: {spacng: 6}\n")),
+                    Catch::Contains("tracker_typo.yaml") && Catch::Contains("tracker.nodes.spacng") && Catch::Contains("not a tracker setting"));
+  CHECK_THROWS_WITH(track::loadTrackerConfig(write("tracker_type.yaml", "tracker:\n  search: {cutoff: wide}\n")),
+                    Catch::Contains("tracker.search.cutoff") && Catch::Contains("wrong type"));
+  CHECK_THROWS_AS(track::loadTrackerConfig(write("tracker_broken.yaml", "tracker: [unclosed\n")), ParseError);
 }

@@ -13,7 +13,7 @@ packages=(
   # libraries named by the design card
   libeigen3-dev libopencv-dev libglm-dev libtinygltf-dev libflann-dev libspdlog-dev catch2
   # CLI11: the sensable command line; nlohmann-json: benchmark reports
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   # the bundled real-world sequence (mbt/cube)
   visp-images-data
 )

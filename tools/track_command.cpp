@@ -20,6 +20,7 @@
 #include "engine/gpu/context.h"
 #include "engine/render/model_loaders.h"
 #include "engine/track/tracker.h"
+#include "engine/track/tracker_config.h"
 
 namespace sensable::tools {
 namespace {
@@ -111,6 +112,13 @@ void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
   app.add_option("--overlay", o.overlay_dir, "directory for frames with nodes (by IRLS weight) and confidence bars");
   app.add_option("--report", o.report, "JSON summary");
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+  app.add_option("--config", o.config, "tracker settings (YAML, see tools/tracker_defaults.yaml)");
+  app.add_option("--node-spacing", o.node_spacing, "pixels between control nodes (overrides --config)");
+  app.add_option("--cutoff", o.cutoff, "edge search pixels each way (overrides --config)");
+  app.add_option("--hypotheses", o.hypotheses, "edges kept per node, 1-4 (overrides --config)");
+  app.add_option("--outer-iterations", o.outer_iterations, "fitting rounds per frame (overrides --config)");
+  app.add_option("--process-noise", o.process_noise, "filter sigma_p^2 per second (overrides --config)");
+  app.add_flag("--moving-camera", o.moving_camera, "filter for a moving camera among static objects");
 }
 
 int runTrack(const TrackCommandOptions& o) {
@@ -122,6 +130,13 @@ int runTrack(const TrackCommandOptions& o) {
   const cv::Mat first = cv::imread(files.front(), cv::IMREAD_GRAYSCALE);
   if (first.empty()) throw InputError(files.front(), "frame", "cannot be read as an image");
   track::TrackerConfig config;
+  if (!o.config.empty()) config = track::loadTrackerConfig(o.config);
+  if (o.node_spacing) config.nodes.spacing = *o.node_spacing;
+  if (o.cutoff) config.search.cutoff = *o.cutoff;
+  if (o.hypotheses) config.search.hypotheses = *o.hypotheses;
+  if (o.outer_iterations) config.outer_iterations = *o.outer_iterations;
+  if (o.process_noise) config.filter.process_noise = *o.process_noise;
+  if (o.moving_camera) config.filter.frame = track::MotionFrame::Camera;
   config.camera = geometry::loadCamera(o.camera, first.cols, first.rows);
   if (config.camera.width != first.cols || config.camera.height != first.rows)
     throw InputError(o.camera, "image size", "is " + std::to_string(config.camera.width) + "x" + std::to_string(config.camera.height) +

@@ -2,6 +2,7 @@
 // `sensable track`: the model-based tracker over an image sequence.
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,7 +10,11 @@ namespace sensable::tools {
 
 struct TrackCommandOptions {
   std::vector<std::string> models, init_poses;
-  std::string camera, images, timestamps, poses_out, overlay_dir, report, device;
+  std::string camera, images, timestamps, poses_out, overlay_dir, report, device, config;
+  // Overrides of the configuration file (unset: keep).
+  std::optional<double> node_spacing, process_noise;
+  std::optional<int> cutoff, hypotheses, outer_iterations;
+  bool moving_camera = false;
   int first = 0;
   double fps = 30;
 };

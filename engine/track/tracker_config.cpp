@@ -1,0 +1,83 @@
+#include "engine/track/tracker_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <functional>
+#include <map>
+
+#include "engine/core/error.h"
+
+namespace sensable::track {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  // Calls the handler of each key of `node` (a map), refusing keys without one.
+  void map(const YAML::Node& node, const std::string& prefix,
+           const std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>& handlers) const {
+    if (!node.IsMap()) fail(prefix, "must be a mapping");
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>(), field = prefix.empty() ? key : prefix + "." + key;
+      const auto it = handlers.find(key);
+      if (it == handlers.end()) fail(field, "is not a tracker setting");
+      it->second(item.second, field);
+    }
+  }
+  template <class T>
+  T get(const YAML::Node& node, const std::string& field) const {
+    try {
+      return node.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(field, "has the wrong type");
+    }
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& problem) const { throw InputError(path_, field, problem); }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig c) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "tracker configuration", "does not exist");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path, e.mark.line + 1, e.msg);
+  }
+  const Reader r(path);
+  using Handler = std::function<void(const YAML::Node&, const std::string&)>;
+  auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<double>(n, f); }); };
+  auto integer = [&r](int& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<int>(n, f); }); };
+  auto flag = [&r](bool& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<bool>(n, f); }); };
+  auto group = [&r](std::map<std::string, Handler> handlers) {
+    return Handler([&r, handlers](const YAML::Node& n, const std::string& f) { r.map(n, f, handlers); });
+  };
+  r.map(root, "", {{"tracker", group({
+      {"outer_iterations", integer(c.outer_iterations)},
+      {"max_nodes", integer(c.max_nodes)},
+      {"roi_margin", integer(c.roi_margin)},
+      {"nodes", group({{"spacing", number(c.nodes.spacing)}, {"margin", number(c.nodes.margin)},
+                       {"depth_tolerance", number(c.nodes.depth_tolerance)}})},
+      {"search", group({{"cutoff", integer(c.search.cutoff)}, {"hypotheses", integer(c.search.hypotheses)},
+                        {"check_direction", flag(c.search.check_direction)}, {"max_angle_deg", number(c.search.max_angle_deg)}})},
+      {"canny", group({{"sigma", number(c.canny.sigma)}, {"low", number(c.canny.low)}, {"high", number(c.canny.high)}})},
+      {"irls", group({{"max_iterations", integer(c.irls.max_iterations)}, {"tolerance", number(c.irls.tolerance)},
+                      {"start_from_all_hypotheses", flag(c.irls.start_from_all_hypotheses)}})},
+      {"edges", group({{"crease_angle_deg", number(c.edges.crease_angle_deg)}, {"short_edge_sigmas", number(c.edges.short_edge_sigmas)}})},
+      {"confidence", group({{"lost_below", number(c.lost_below)}, {"degraded_below", number(c.degraded_below)}})},
+      {"filter", group({{"enabled", flag(c.use_filter)},
+                        {"process_noise", number(c.filter.process_noise)},
+                        {"moving_camera", Handler([&r, &c](const YAML::Node& n, const std::string& f) {
+                           c.filter.frame = r.get<bool>(n, f) ? MotionFrame::Camera : MotionFrame::Object;
+                         })}})},
+  })}});
+  return c;
+}
+
+}  // namespace sensable::track
