@@ -1,7 +1,5 @@
 #include "tools/track_command.h"
 
-#include <glob.h>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -21,42 +19,16 @@
 #include "engine/render/model_loaders.h"
 #include "engine/track/tracker.h"
 #include "engine/track/tracker_config.h"
+#include "tools/frame_source.h"
 
 namespace sensable::tools {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The frame files: a printf pattern counted up from `first` until a file is missing,
-// or a glob in name order.
-std::vector<std::string> frameFiles(const std::string& pattern, int first) {
-  std::vector<std::string> files;
-  if (pattern.find('%') != std::string::npos) {
-    for (int i = first;; ++i) {
-      char name[4096];
-      if (std::snprintf(name, sizeof name, pattern.c_str(), i) >= int(sizeof name))
-        throw InputError("--images", pattern, "expands to a path that is too long");
-      if (!fs::exists(name)) break;
-      files.emplace_back(name);
-    }
-  } else {
-    glob_t g{};
-    if (::glob(pattern.c_str(), 0, nullptr, &g) == 0)
-      for (std::size_t i = 0; i < g.gl_pathc; ++i) files.emplace_back(g.gl_pathv[i]);
-    globfree(&g);
-    std::sort(files.begin(), files.end());
-  }
-  if (files.empty()) throw InputError("--images", pattern, "matches no file");
-  return files;
-}
-
-// Frame times: from a file (one number per line, '#' comments), else frame / fps.
-std::vector<double> frameTimes(const std::string& path, std::size_t frames, double fps) {
+// Frame times from a file: one number per line, '#' comments.
+std::vector<double> frameTimes(const std::string& path) {
   std::vector<double> t;
-  if (path.empty()) {
-    for (std::size_t i = 0; i < frames; ++i) t.push_back(double(i) / fps);
-    return t;
-  }
   std::ifstream in(path);
   if (!in) throw InputError(path, "--timestamps", "cannot be opened");
   std::string line;
@@ -75,8 +47,6 @@ std::vector<double> frameTimes(const std::string& path, std::size_t frames, doub
       throw InputError(path + ":" + std::to_string(number), "timestamp", "'" + line + "' is not a number");
     }
   }
-  if (t.size() < frames)
-    throw InputError(path, "--timestamps", "has " + std::to_string(t.size()) + " times for " + std::to_string(frames) + " frames");
   return t;
 }
 
@@ -104,7 +74,11 @@ void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
   app.add_option("--model", o.models, "model file (.cao, .wrl, .gltf, .glb); repeat for several objects")->required();
   app.add_option("--init-pose", o.init_poses, "initial cam_T_obj per model: 4x4 row-major or ViSP .pos")->required();
   app.add_option("--camera", o.camera, "calibration: OpenCV YAML/XML, ROS camera_info YAML or ViSP XML")->required();
-  app.add_option("--images", o.images, "frames: a printf pattern (img%04d.pgm) or a glob")->required();
+  app.add_option("--images", o.images, "frames: a printf pattern (img%04d.pgm) or a glob");
+  app.add_option("--video", o.video, "frames from a video file (OpenCV's decoders)");
+  app.add_option("--yuv", o.yuv, "frames from a raw stream of camera frames (see --yuv-format, --size)");
+  app.add_option("--yuv-format", o.yuv_format, "the raw stream's pixel format: uyvy, yuyv, uyyvyy, i420, nv12, gray8, rgb8, bgr8");
+  app.add_option("--size", o.size, "the raw stream's frame size, WIDTHxHEIGHT");
   app.add_option("--first", o.first, "first index of a printf pattern")->capture_default_str();
   app.add_option("--fps", o.fps, "frame rate, when there is no --timestamps file")->capture_default_str();
   app.add_option("--timestamps", o.timestamps, "one time in seconds per frame, increasing");
@@ -125,10 +99,22 @@ int runTrack(const TrackCommandOptions& o) {
   if (o.models.size() != o.init_poses.size())
     throw InputError("--init-pose", std::to_string(o.init_poses.size()) + " given", "need one per --model (" + std::to_string(o.models.size()) + ")");
   if (!(o.fps > 0)) throw InputError("--fps", std::to_string(o.fps), "must be positive");
-  const std::vector<std::string> files = frameFiles(o.images, o.first);
-  const std::vector<double> times = frameTimes(o.timestamps, files.size(), o.fps);
-  const cv::Mat first = cv::imread(files.front(), cv::IMREAD_GRAYSCALE);
-  if (first.empty()) throw InputError(files.front(), "frame", "cannot be read as an image");
+  if (int(!o.images.empty()) + int(!o.video.empty()) + int(!o.yuv.empty()) != 1)
+    throw InputError("frames", "--images/--video/--yuv", "give exactly one frame source");
+  std::unique_ptr<FrameSource> source;
+  if (!o.images.empty()) {
+    source = openImages(o.images, o.first);
+  } else if (!o.video.empty()) {
+    source = openVideo(o.video);
+  } else {
+    int w = 0, h = 0;
+    char x = 0;
+    if (std::sscanf(o.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0)
+      throw InputError("--size", o.size, "expected WIDTHxHEIGHT for the raw stream");
+    if (o.yuv_format.empty()) throw InputError("--yuv-format", "", "is needed with --yuv");
+    source = openRawStream(o.yuv, image::parsePixelFormat(o.yuv_format, "--yuv-format"), w, h);
+  }
+  const std::vector<double> times = o.timestamps.empty() ? std::vector<double>{} : frameTimes(o.timestamps);
   track::TrackerConfig config;
   if (!o.config.empty()) config = track::loadTrackerConfig(o.config);
   if (o.node_spacing) config.nodes.spacing = *o.node_spacing;
@@ -137,10 +123,12 @@ int runTrack(const TrackCommandOptions& o) {
   if (o.outer_iterations) config.outer_iterations = *o.outer_iterations;
   if (o.process_noise) config.filter.process_noise = *o.process_noise;
   if (o.moving_camera) config.filter.frame = track::MotionFrame::Camera;
-  config.camera = geometry::loadCamera(o.camera, first.cols, first.rows);
-  if (config.camera.width != first.cols || config.camera.height != first.rows)
+  config.camera = geometry::loadCamera(o.camera, source->width(), source->height());
+  config.format = source->format();
+  if (config.camera.width != source->width() || config.camera.height != source->height())
     throw InputError(o.camera, "image size", "is " + std::to_string(config.camera.width) + "x" + std::to_string(config.camera.height) +
-                                                 " but the frames are " + std::to_string(first.cols) + "x" + std::to_string(first.rows));
+                                                 " but the frames are " + std::to_string(source->width()) + "x" +
+                                                 std::to_string(source->height()));
   std::vector<track::TrackedObject> objects;
   for (std::size_t i = 0; i < o.models.size(); ++i)
     objects.push_back({fs::path(o.models[i]).stem().string(), render::loadModel(o.models[i]), geometry::loadPose(o.init_poses[i])});
@@ -161,14 +149,15 @@ int runTrack(const TrackCommandOptions& o) {
   std::vector<double> ms;
   std::vector<int> lost(o.models.size(), 0);
   std::vector<double> confidence(o.models.size(), 0);
+  std::size_t frame_count = 0;
   try {
-    for (std::size_t f = 0; f < files.size(); ++f) {
-      const cv::Mat gray = f == 0 ? first : cv::imread(files[f], cv::IMREAD_GRAYSCALE);
-      if (gray.empty()) throw InputError(files[f], "frame", "cannot be read as an image");
-      if (gray.cols != first.cols || gray.rows != first.rows) throw InputError(files[f], "frame", "changes size within the sequence");
-      const cv::Mat packed = gray.isContinuous() ? gray : gray.clone();
+    std::vector<std::uint8_t> frame;
+    for (std::size_t f = 0; source->next(frame); ++f) {
+      frame_count = f + 1;
+      if (!times.empty() && f >= times.size())
+        throw InputError(o.timestamps, "--timestamps", "has " + std::to_string(times.size()) + " times, but there are more frames");
       const auto t0 = std::chrono::steady_clock::now();
-      const auto results = tracker.track({packed.data, packed.total()}, times[f]);
+      const auto results = tracker.track(frame, times.empty() ? double(f) / o.fps : times[f]);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       for (std::size_t k = 0; k < results.size(); ++k) {
         lost[k] += results[k].state == track::TrackState::Lost;
@@ -184,14 +173,16 @@ int runTrack(const TrackCommandOptions& o) {
         }
       }
       if (!o.overlay_dir.empty()) {
+        std::vector<std::uint8_t> gray = FrameSource::grayOf(frame, source->format(), source->width(), source->height());
         cv::Mat bgr;
-        cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+        cv::cvtColor(cv::Mat(source->height(), source->width(), CV_8U, gray.data()), bgr, cv::COLOR_GRAY2BGR);
         drawOverlay(bgr, tracker, results);
         char name[32];
         std::snprintf(name, sizeof name, "%06zu.png", f);
         if (!cv::imwrite((fs::path(overlay_partial) / name).string(), bgr)) throw Error("cannot write the overlay frames");
       }
     }
+    if (frame_count == 0) throw InputError(source->where(), "frames", "the sequence is empty");
   } catch (...) {
     std::error_code ignored;
     if (poses.is_open()) poses.close();
@@ -207,13 +198,13 @@ int runTrack(const TrackCommandOptions& o) {
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   const double median_ms = sorted[sorted.size() / 2];
-  std::printf("tracked %zu frames, median %.2f ms per frame\n", files.size(), median_ms);
+  std::printf("tracked %zu frames, median %.2f ms per frame\n", frame_count, median_ms);
   nlohmann::json report;
-  report["frames"] = files.size();
+  report["frames"] = frame_count;
   report["median_ms_per_frame"] = median_ms;
   for (std::size_t k = 0; k < o.models.size(); ++k) {
-    std::printf("  %s: %d frames lost, mean confidence %.3f\n", o.models[k].c_str(), lost[k], confidence[k] / double(files.size()));
-    report["objects"].push_back({{"model", o.models[k]}, {"lost_frames", lost[k]}, {"mean_confidence", confidence[k] / double(files.size())}});
+    std::printf("  %s: %d frames lost, mean confidence %.3f\n", o.models[k].c_str(), lost[k], confidence[k] / double(frame_count));
+    report["objects"].push_back({{"model", o.models[k]}, {"lost_frames", lost[k]}, {"mean_confidence", confidence[k] / double(frame_count)}});
   }
   if (!o.report.empty()) {
     std::ofstream out(o.report);

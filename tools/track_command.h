@@ -10,7 +10,7 @@ namespace sensable::tools {
 
 struct TrackCommandOptions {
   std::vector<std::string> models, init_poses;
-  std::string camera, images, timestamps, poses_out, overlay_dir, report, device, config;
+  std::string camera, images, video, yuv, yuv_format, size, timestamps, poses_out, overlay_dir, report, device, config;
   // Overrides of the configuration file (unset: keep).
   std::optional<double> node_spacing, process_noise;
   std::optional<int> cutoff, hypotheses, outer_iterations;
