@@ -53,6 +53,11 @@ std::vector<double> frameTimes(const std::string& path) {
 void drawOverlay(cv::Mat& bgr, const track::Tracker& tracker, const std::vector<track::ObjectResult>& results) {
   const auto& nodes = tracker.lastNodes();
   const auto& weights = tracker.lastWeights();
+  // The visible parts of the model edges: consecutive nodes of one edge, joined.
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    if (nodes[i].object == nodes[i - 1].object && nodes[i].edge == nodes[i - 1].edge)
+      cv::line(bgr, cv::Point2d(nodes[i - 1].pixel.x(), nodes[i - 1].pixel.y()), cv::Point2d(nodes[i].pixel.x(), nodes[i].pixel.y()),
+               cv::Scalar(255, 160, 0), 1, cv::LINE_AA);
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const double w = i < weights.size() ? weights[i] : 0;
     const cv::Point2d p(nodes[i].pixel.x(), nodes[i].pixel.y());

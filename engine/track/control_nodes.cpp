@@ -11,7 +11,8 @@ void placeNodes(const geometry::CameraModel& camera, const std::vector<render::M
                 const Eigen::Isometry3d& cam_T_obj, int object, const render::RenderResult& depth, const NodeOptions& options,
                 std::vector<ControlNode>& nodes) {
   const double near_z = 1e-3;
-  for (const render::ModelEdge& e : edges) {
+  for (std::size_t edge_index = 0; edge_index < edges.size(); ++edge_index) {
+    const render::ModelEdge& e = edges[edge_index];
     const Eigen::Vector3d a = e.a.cast<double>(), b = e.b.cast<double>();
     const Eigen::Vector3d ca = cam_T_obj * a, cb = cam_T_obj * b;
     if (ca.z() < near_z || cb.z() < near_z) continue;  // edges crossing behind the camera are left out
@@ -39,7 +40,7 @@ void placeNodes(const geometry::CameraModel& camera, const std::vector<render::M
         const float z = depth.depth[std::size_t(r) * std::size_t(depth.width) + std::size_t(c)];
         if (!std::isfinite(z) || in_camera.z() <= double(z) * (1 + options.depth_tolerance) + 1e-3) visible = true;
       }
-      if (visible) nodes.push_back({object, point, pixel, normal});
+      if (visible) nodes.push_back({object, int(edge_index), point, pixel, normal});
     }
   }
 }

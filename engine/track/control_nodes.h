@@ -16,6 +16,7 @@ namespace sensable::track {
 
 struct ControlNode {
   int object = 0;
+  int edge = 0;            // index into the edge list it was placed on
   Eigen::Vector3d point;   // object frame
   Eigen::Vector2d pixel;   // undistorted image
   Eigen::Vector2d normal;  // unit, perpendicular to the projected edge
