@@ -26,12 +26,11 @@ constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
 constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 constexpr VkDescriptorType kStorageTexel = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
 
-// Constant 9 is block_grid.glsl's LANES_DOWN, set on CPU devices (SIMD lanes are
-// consecutive invocations there).
-std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char* shader,
+// Constant 9 is block_grid.glsl's LANES_DOWN.
+std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, bool lanes_down, const char* shader,
                                                    std::vector<VkDescriptorType> bindings, std::uint32_t push_bytes,
                                                    std::vector<gpu::SpecializationConstant> constants = {}) {
-  constants.push_back({9, ctx.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1u : 0u});
+  constants.push_back({9, lanes_down ? 1u : 0u});
   gpu::PipelineLayoutDesc layout;
   layout.bindings = std::move(bindings);
   layout.push_constant_bytes = push_bytes;
@@ -118,15 +117,15 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
 
   constexpr std::uint32_t kImagePush = 28;            // rect + width, height, stride
   const bool rgba = (config.outputs & kOutputRgba) != 0;
-  convert = makePipeline(context, "yuv_convert_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
+  convert = makePipeline(context, lanes_down, "yuv_convert_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
                          {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
                           {2, config.width % 16 == 0 ? 1u : 0u}});
-  if (undistort) remap = makePipeline(context, "undistort_comp", {kTexel, kTexel, kStorage}, kImagePush + 4);
-  sobel = makePipeline(context, "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
+  if (undistort) remap = makePipeline(context, lanes_down, "undistort_comp", {kTexel, kTexel, kStorage}, kImagePush + 4);
+  sobel = makePipeline(context, lanes_down, "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
                        {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
-  nms = makePipeline(context, "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
-  sweep = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 36);
-  edges = makePipeline(context, "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
+  nms = makePipeline(context, lanes_down, "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
+  sweep = makePipeline(context, lanes_down, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 36);
+  edges = makePipeline(context, lanes_down, "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();
 }
@@ -135,7 +134,7 @@ const gpu::ComputePipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, 
   auto& cache = columns_pass ? columns : rows;
   auto& pipe = cache[radius];
   if (!pipe)
-    pipe = makePipeline(context, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp",
+    pipe = makePipeline(context, lanes_down, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp",
                         columns_pass ? std::vector{kTexel, kStorage} : std::vector{kTexel, kStorage, kTexel}, kGaussPush,
                         {{0, static_cast<std::uint32_t>(radius)}});
   return *pipe;
