@@ -73,46 +73,34 @@ std::vector<Frame> runTracker(const render::Scene& scene, const std::vector<std:
   return out;
 }
 
+// A 30 fps trajectory of the given type, aimed at the scene's tracked objects.
+std::vector<render::CameraSample> sceneTrajectory(const render::Scene& scene, const std::string& type, double duration) {
+  render::TrajectoryOptions t;
+  t.type = type;
+  t.fps = 30;
+  t.duration = duration;
+  t.target = render::sceneTarget(scene);
+  return render::makeTrajectory(t);
+}
+
 }  // namespace
 
 GPU_TEST_CASE("the tracker follows the white stairs around a semicircle", "[track][tracker]") {
   const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
-  const int box = scene.findObject("stairs");
-  const geometry::CameraModel camera{640, 480, 600, 600, 319.5, 239.5, {}};
-  render::Renderer renderer(test::context(), {640, 480, render::kRenderColour});
-  std::vector<render::Instance> instances;
-  for (const auto& o : scene.objects) instances.push_back({renderer.addModel(scene.models[std::size_t(o.model)]), o.world_T_object, o.id});
-  render::TrajectoryOptions t;
-  t.type = "semicircle";
-  t.fps = 30;
-  t.duration = 3;
-  t.target = render::sceneTarget(scene);
-  const auto samples = render::makeTrajectory(t);
-  const Eigen::Isometry3d world_T_box = scene.objects[std::size_t(box)].world_T_object;
-
-  track::TrackerConfig config;
-  config.camera = camera;
-  config.format = image::PixelFormat::Gray8;
-  track::Tracker tracker(test::context(), config,
-                         {{"sake_box", scene.models[std::size_t(scene.objects[std::size_t(box)].model)],
-                           samples[0].world_T_cam.inverse() * world_T_box}});
+  const auto frames = runTracker(scene, {"stairs"}, sceneTrajectory(scene, "semicircle", 3), {640, 480, 600, 600, 319.5, 239.5, {}},
+                                 track::TrackerConfig{}, 0.0);
   double sum_translation = 0, sum_rotation = 0, worst_confidence = 1;
   int lost = 0;
-  for (std::size_t f = 0; f < samples.size(); ++f) {
-    const auto frame = renderer.render(render::PerspectiveView{camera, samples[f].world_T_cam.inverse(), 0.05, 50}, instances);
-    cv::Mat gray;
-    cv::cvtColor(cv::Mat(480, 640, CV_8UC4, const_cast<std::uint8_t*>(frame.rgba.data())), gray, cv::COLOR_RGBA2GRAY);
-    const auto results = tracker.track({gray.data, gray.total()}, samples[f].time);
-    const Eigen::Isometry3d truth = samples[f].world_T_cam.inverse() * world_T_box;
-    const double distance = truth.translation().norm();
-    sum_translation += (results[0].cam_T_obj.translation() - truth.translation()).norm() / distance;
-    sum_rotation += rotationErrorDeg(results[0].cam_T_obj, truth);
-    worst_confidence = std::min(worst_confidence, results[0].confidence);
-    lost += results[0].state == track::TrackState::Lost;
+  for (const auto& f : frames) {
+    const auto& result = f.results[0];
+    sum_translation += (result.cam_T_obj.translation() - f.truth[0].translation()).norm() / f.truth[0].translation().norm();
+    sum_rotation += rotationErrorDeg(result.cam_T_obj, f.truth[0]);
+    worst_confidence = std::min(worst_confidence, result.confidence);
+    lost += result.state == track::TrackState::Lost;
   }
-  const double n = double(samples.size());
+  const double n = double(frames.size());
   INFO("mean translation error " << 100 * sum_translation / n << " % of distance, rotation " << sum_rotation / n
-                                 << " deg, worst confidence " << worst_confidence << ", nodes " << tracker.lastNodes().size());
+                                 << " deg, worst confidence " << worst_confidence);
   CHECK(lost == 0);
   CHECK(sum_translation / n < 0.005);
   CHECK(sum_rotation / n < 0.5);
@@ -238,12 +226,7 @@ GPU_TEST_CASE("two objects overlapping in view are both tracked", "[track][track
 
 GPU_TEST_CASE("walking head camera: no loss, and the filter's prediction lowers the error", "[track][tracker]") {
   const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
-  render::TrajectoryOptions t;
-  t.type = "walking";
-  t.fps = 30;
-  t.duration = 2;
-  t.target = render::sceneTarget(scene);
-  const auto samples = render::makeTrajectory(t);
+  const auto samples = sceneTrajectory(scene, "walking", 2);
   double mean_error[2] = {0, 0};
   for (const bool filter : {false, true}) {
     track::TrackerConfig config;
