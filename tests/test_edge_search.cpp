@@ -1,5 +1,6 @@
-// The control-node edge search: the CPU reference's semantics, and the GPU pass
-// against it on a synthetic edge image, with and without the direction test.
+// The control-node edge search: the CPU reference's semantics and its sub-pixel
+// accuracy on known edges, and the GPU pass against it on a synthetic edge image,
+// with and without the direction test.
 #include <opencv2/imgproc.hpp>
 
 #include <random>
@@ -14,26 +15,56 @@ using namespace sensable;
 namespace {
 
 struct SyntheticEdges {
-  cv::Mat edges;                       // CV_8U, 0 / 255
-  std::vector<std::uint32_t> gradient; // int16 dx | dy << 16
+  cv::Mat edges;                        // CV_8U, 0 / 255
+  std::vector<std::uint32_t> gradient;  // int16 dx | dy << 16
+  std::vector<std::uint16_t> magnitude; // packMagnitudeSector
+  track::EdgeImage view() const {
+    return {edges.data, gradient.data(), magnitude.data(), edges.cols, edges.rows, std::size_t(edges.cols)};
+  }
 };
 
-SyntheticEdges drawEdges(int w, int h) {
+// The edge images the front end would make of `image` (Canny on an already smooth image).
+SyntheticEdges edgeImagesOf(const cv::Mat& image) {
   SyntheticEdges s;
+  cv::Canny(image, s.edges, 50, 150);
+  cv::Mat dx, dy;
+  cv::Sobel(image, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(image, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      const int gx = dx.at<std::int16_t>(y, x), gy = dy.at<std::int16_t>(y, x);
+      s.gradient.push_back(std::uint32_t(std::uint16_t(gx)) | (std::uint32_t(std::uint16_t(gy)) << 16));
+      s.magnitude.push_back(track::packMagnitudeSector(gx, gy));
+    }
+  return s;
+}
+
+SyntheticEdges drawEdges(int w, int h) {
   cv::Mat shapes = cv::Mat::zeros(h, w, CV_8U);
   cv::circle(shapes, {w / 3, h / 2}, h / 4, 200, cv::FILLED);
   cv::rectangle(shapes, cv::Rect(w / 2, h / 5, w / 3, h / 2), 120, cv::FILLED);
   cv::line(shapes, {0, h - 10}, {w - 1, h / 3}, 255, 3);
-  cv::Canny(shapes, s.edges, 50, 150);
-  cv::Mat dx, dy;
-  cv::Sobel(shapes, dx, CV_16S, 1, 0);
-  cv::Sobel(shapes, dy, CV_16S, 0, 1);
-  s.gradient.resize(std::size_t(w) * std::size_t(h));
+  cv::GaussianBlur(shapes, shapes, {5, 5}, 1.0);
+  return edgeImagesOf(shapes);
+}
+
+// A straight step edge through (x0, h/2) with unit normal (cos a, sin a), drawn by
+// area sampling (16x16 samples per pixel) and blurred like the front end's Gaussian.
+cv::Mat stepEdge(int w, int h, double x0, double angle) {
+  cv::Mat img(h, w, CV_32F);
+  const double nx = std::cos(angle), ny = std::sin(angle);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      s.gradient[std::size_t(y * w + x)] =
-          std::uint32_t(std::uint16_t(dx.at<std::int16_t>(y, x))) | (std::uint32_t(std::uint16_t(dy.at<std::int16_t>(y, x))) << 16);
-  return s;
+    for (int x = 0; x < w; ++x) {
+      int inside = 0;
+      for (int sy = 0; sy < 16; ++sy)
+        for (int sx = 0; sx < 16; ++sx)
+          inside += ((x - 0.5 + (sx + 0.5) / 16 - x0) * nx + (y - 0.5 + (sy + 0.5) / 16 - h / 2.0) * ny) > 0;
+      img.at<float>(y, x) = float(60 + 140 * inside / 256.0);
+    }
+  cv::GaussianBlur(img, img, {7, 7}, 1.0);
+  cv::Mat out;
+  img.convertTo(out, CV_8U);
+  return out;
 }
 
 }  // namespace
@@ -49,22 +80,71 @@ TEST_CASE("the CPU edge search finds the nearest edges on both sides, nearest fi
     gradient[std::size_t(y * 100 + 40)] = 100;
     gradient[std::size_t(y * 100 + 44)] = std::uint32_t(100) << 16;     // along y: wrong for a horizontal normal
   }
-  const track::EdgeImage image{edges.data, gradient.data(), 100, 40, 100};
+  const track::EdgeImage image{edges.data, gradient.data(), nullptr, 100, 40, 100};
   const std::vector<track::SearchNode> nodes{{45.3f, 20, 1, 0}, {45.3f, 20, 0, 1}, {99.0f, 20, 1, 0}};
   track::EdgeSearchOptions options;
+  CHECK_THROWS_WITH(track::searchEdgesCpu(image, nodes, options), Catch::Contains("magnitude"));
+  options.subpixel = false;  // each hit is its pixel centre's offset along the normal
   auto hits = track::searchEdgesCpu(image, nodes, options);
   REQUIRE(hits[0].count == 3);
-  CHECK(hits[0].distance[0] == -1);  // 44.3 rounds to 44
-  CHECK(hits[0].distance[1] == 5);
-  CHECK(hits[0].distance[2] == -5);
+  CHECK(hits[0].distance[0] == Approx(-1.3));  // 44.3 rounds to 44
+  CHECK(hits[0].distance[1] == Approx(4.7));
+  CHECK(hits[0].distance[2] == Approx(-5.3));
   CHECK(hits[1].count == 0);  // nothing along y
   CHECK(hits[2].count == 0);  // 49 to the left is past the 15 px cutoff; the image ends to the right
   options.check_direction = true;
   hits = track::searchEdgesCpu(image, nodes, options);
   REQUIRE(hits[0].count == 2);  // the edge at 44 has its gradient along y
-  CHECK(hits[0].distance[0] == 5);
+  CHECK(hits[0].distance[0] == Approx(4.7));
   options.hypotheses = 1;
   CHECK(track::searchEdgesCpu(image, nodes, options)[0].count == 1);
+  // A one-pixel, 8-connected line 20 degrees off horizontal: fixed unit steps along its
+  // normal slip between its diagonal pixels from some nodes; the walk never does.
+  cv::Mat slanted = cv::Mat::zeros(60, 100, CV_8U);
+  cv::line(slanted, {0, 20}, {99, 20 + int(std::lround(99 * std::tan(20 * M_PI / 180)))}, 255, 1, cv::LINE_8);
+  const float nx = float(-std::sin(20 * M_PI / 180)), ny = float(std::cos(20 * M_PI / 180));
+  std::vector<track::SearchNode> across;
+  for (int x = 10; x < 90; ++x) across.push_back({float(x) + 0.37f, 20.0f + float(x) * 0.364f - 6.1f, nx, ny});
+  options = {};
+  options.subpixel = false;
+  int found = 0;
+  for (const auto& hit : track::searchEdgesCpu({slanted.data, nullptr, nullptr, 100, 60, 100}, across, options)) found += hit.count >= 1;
+  CHECK(found == int(across.size()));
+}
+
+TEST_CASE("the sub-pixel step puts edges within a tenth of a pixel", "[track][search]") {
+  const int w = 64, h = 48;
+  for (const double angle_deg : {0.0, 20.0, 45.0, 70.0}) {
+    const double angle = angle_deg * M_PI / 180;
+    double sum_subpixel = 0, sum_pixel = 0, worst = 0;
+    int count = 0;
+    for (int i = 0; i < 10; ++i) {
+      const double x0 = 30 + 0.1 * i;
+      const SyntheticEdges s = edgeImagesOf(stepEdge(w, h, x0, angle));
+      const float nx = float(std::cos(angle)), ny = float(std::sin(angle));
+      std::vector<track::SearchNode> nodes;
+      for (int k = -4; k <= 4; ++k)  // along the edge, 3.3 px in front of it
+        nodes.push_back({float(x0 - ny * 2.1 * k - 3.3 * nx), float(h / 2.0 + nx * 2.1 * k - 3.3 * ny), nx, ny});
+      track::EdgeSearchOptions options;
+      options.hypotheses = 1;
+      const auto fine = track::searchEdgesCpu(s.view(), nodes, options);
+      options.subpixel = false;
+      const auto coarse = track::searchEdgesCpu(s.view(), nodes, options);
+      for (std::size_t n = 0; n < nodes.size(); ++n) {
+        REQUIRE(fine[n].count == 1);
+        REQUIRE(coarse[n].count == 1);
+        sum_subpixel += std::abs(fine[n].distance[0] - 3.3);
+        sum_pixel += std::abs(coarse[n].distance[0] - 3.3);
+        worst = std::max(worst, std::abs(fine[n].distance[0] - 3.3));
+        ++count;
+      }
+    }
+    INFO("edge at " << angle_deg << " deg: mean error " << sum_subpixel / count << " px sub-pixel, " << sum_pixel / count
+                    << " px at pixel centres; worst " << worst);
+    CHECK(sum_subpixel / count < 0.1);
+    CHECK(worst < 0.25);
+    CHECK(sum_subpixel / count < 0.6 * sum_pixel / count);
+  }
 }
 
 GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][gpu]") {
@@ -74,6 +154,8 @@ GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][g
   std::memcpy(edges.mapped(), s.edges.data, std::size_t(w * h));
   gpu::Buffer gradient(test::context(), VkDeviceSize(w * h * 4), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
   std::memcpy(gradient.mapped(), s.gradient.data(), s.gradient.size() * 4);
+  gpu::Buffer magnitude(test::context(), VkDeviceSize(w * h * 2), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
+  std::memcpy(magnitude.mapped(), s.magnitude.data(), s.magnitude.size() * 2);
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> px(-5, float(w) + 5), py(-5, float(h) + 5), angle(0, 6.2831853f);
   std::vector<track::SearchNode> nodes(700);
@@ -87,19 +169,21 @@ GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][g
     options.check_direction = direction;
     graph::FrameGraph g(test::context(), 1);
     track::EdgeSearch search(test::context(), 1000, options, 1);
-    search.addTo(g, search.importNodes(g), g.importBuffer("edges", {&edges}), g.importBuffer("gradient", {&gradient}), w, h, w);
+    search.addTo(g, search.importNodes(g),
+                 {g.importBuffer("edges", {&edges}), g.importBuffer("magnitude", {&magnitude}), g.importBuffer("gradient", {&gradient}), w, h, w});
     g.compile();
     const std::uint32_t slot = g.beginFrame();
     search.setNodes(slot, nodes);
     g.execute();
     g.wait();
     const auto gpu_hits = search.hits(slot);
-    const auto cpu_hits = track::searchEdgesCpu({s.edges.data, s.gradient.data(), w, h, std::size_t(w)}, nodes, options);
+    const auto cpu_hits = track::searchEdgesCpu(s.view(), nodes, options);
     REQUIRE(gpu_hits.size() == nodes.size());
     int same = 0, with_hits = 0;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       bool equal = gpu_hits[i].count == cpu_hits[i].count;
-      for (int k = 0; equal && k < cpu_hits[i].count; ++k) equal = gpu_hits[i].distance[std::size_t(k)] == cpu_hits[i].distance[std::size_t(k)];
+      for (int k = 0; equal && k < cpu_hits[i].count; ++k)
+        equal = std::abs(gpu_hits[i].distance[std::size_t(k)] - cpu_hits[i].distance[std::size_t(k)]) < 1e-4f;
       same += equal;
       with_hits += cpu_hits[i].count > 0;
     }

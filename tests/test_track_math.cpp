@@ -155,6 +155,7 @@ TEST_CASE("tracker configuration files: the shipped defaults, overrides and refu
   CHECK(shipped.outer_iterations == builtin.outer_iterations);
   CHECK(shipped.nodes.spacing == builtin.nodes.spacing);
   CHECK(shipped.search.cutoff == builtin.search.cutoff);
+  CHECK(shipped.search.subpixel == builtin.search.subpixel);
   CHECK(shipped.irls.tolerance == builtin.irls.tolerance);
   CHECK(shipped.filter.process_noise == builtin.filter.process_noise);
   CHECK(shipped.lost_below == builtin.lost_below);

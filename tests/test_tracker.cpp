@@ -145,26 +145,45 @@ GPU_TEST_CASE("a static camera 15 cm from a small box sees sub-millimetre jitter
   for (int i = 0; i < 40; ++i) samples.push_back({i / 30.0, render::lookAt(target + Eigen::Vector3d(-0.12, -0.05, 0.07), target)});
   track::TrackerConfig config;
   config.filter.process_noise = 1e-5;  // a tripod: hardly any acceleration
-  const auto frames = runTracker(scene, {"small_box"}, samples, {640, 480, 600, 600, 319.5, 239.5, {}}, config, 2.0);
+  const geometry::CameraModel camera{640, 480, 600, 600, 319.5, 239.5, {}};
   // Steady state: the last 30 frames, after 10 frames for the filter to settle.
-  const std::size_t settle = 10, n = frames.size() - settle;
-  Eigen::Vector3d mean_t = Eigen::Vector3d::Zero();
-  for (std::size_t i = settle; i < frames.size(); ++i) mean_t += frames[i].results[0].cam_T_obj.translation() / double(n);
-  const Eigen::Isometry3d reference = frames[settle + n / 2].results[0].cam_T_obj;
-  double t2 = 0, r2 = 0;
-  int lost = 0;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    lost += frames[i].results[0].state == track::TrackState::Lost;
-    if (i < settle) continue;
-    t2 += (frames[i].results[0].cam_T_obj.translation() - mean_t).squaredNorm();
-    const double r = rotationErrorDeg(frames[i].results[0].cam_T_obj, reference);
-    r2 += r * r;
+  const std::size_t settle = 10, n = samples.size() - settle;
+  for (const bool filter : {true, false}) {
+    config.use_filter = filter;
+    const auto frames = runTracker(scene, {"small_box"}, samples, camera, config, 5.0);  // sigma 5 grey levels: a webcam
+    // Spread about the mean pose: the mean translation, and the rotation mean as the
+    // average of the rotation vectors relative to one frame (exact enough at this spread).
+    Eigen::Vector3d mean_t = Eigen::Vector3d::Zero(), mean_w = Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d anchor = frames[settle].results[0].cam_T_obj.linear();
+    for (std::size_t i = settle; i < frames.size(); ++i) {
+      mean_t += frames[i].results[0].cam_T_obj.translation() / double(n);
+      const Eigen::AngleAxisd relative(anchor.transpose() * frames[i].results[0].cam_T_obj.linear());
+      mean_w += relative.angle() * relative.axis() / double(n);
+    }
+    const Eigen::Matrix3d mean_r = anchor * Eigen::AngleAxisd(mean_w.norm(), mean_w.normalized()).toRotationMatrix();
+    double t2 = 0, r2 = 0;
+    int lost = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      lost += frames[i].results[0].state == track::TrackState::Lost;
+      if (i < settle) continue;
+      t2 += (frames[i].results[0].cam_T_obj.translation() - mean_t).squaredNorm();
+      const double r = Eigen::AngleAxisd(mean_r.transpose() * frames[i].results[0].cam_T_obj.linear()).angle() * 180 / M_PI;
+      r2 += r * r;
+    }
+    const double t_rms = std::sqrt(t2 / double(n)), r_rms = std::sqrt(r2 / double(n));
+    const Eigen::Isometry3d& truth = frames.back().truth[0];
+    const double bias_t = (mean_t - truth.translation()).norm();
+    const double bias_r = Eigen::AngleAxisd(mean_r.transpose() * truth.linear()).angle() * 180 / M_PI;
+    INFO((filter ? "with" : "without") << " the filter: jitter RMS " << t_rms * 1000 << " mm, " << r_rms
+                                      << " deg (thesis 0.031 mm, 0.024 deg); mean pose off the truth by " << bias_t * 1000 << " mm, "
+                                      << bias_r << " deg");
+    CHECK(lost == 0);
+    CHECK(bias_t < 0.1e-3);
+    CHECK(bias_r < 0.1);
+    // The issue's targets; with sub-pixel edges even the unfiltered measurements meet them.
+    CHECK(t_rms < 0.05e-3);
+    CHECK(r_rms < 0.03);
   }
-  const double t_rms = std::sqrt(t2 / double(n)), r_rms = std::sqrt(r2 / double(n));
-  INFO("jitter: translation RMS " << t_rms * 1000 << " mm, rotation RMS " << r_rms << " deg (thesis 0.031 mm, 0.024 deg)");
-  CHECK(lost == 0);
-  CHECK(t_rms < 0.05e-3);
-  CHECK(r_rms < 0.15);  // the issue asks for 0.03 deg: not reached yet (about 0.09 deg here)
 }
 
 GPU_TEST_CASE("an occluder over much of the object lowers confidence without losing track", "[track][tracker]") {

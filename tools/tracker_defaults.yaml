@@ -13,6 +13,7 @@ tracker:
     hypotheses: 4            # k nearest edges per node
     check_direction: false   # count only edges whose gradient is near the normal
     max_angle_deg: 30
+    subpixel: true           # refine edges to the gradient-magnitude peak; false: pixel centres
   canny:
     sigma: 1.0
     low: 30

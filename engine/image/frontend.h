@@ -58,8 +58,9 @@ struct FrontendConfig {
   std::uint32_t frames_in_flight = 2;
   // Adds later passes (the tracker's edge search and fitting) to the front end's graph
   // before it is compiled. They find the results through the graph's blackboard:
-  // "gray", "undistorted", "smoothed", "edges" and, with kOutputGradient, "gradient"
-  // (8-bit images and int16 pairs, rows of rowStride(width) pixels).
+  // "gray", "undistorted", "smoothed", "edges", "magnitude_sector" (16-bit L1 Sobel
+  // magnitude and NMS sector, as track::packMagnitudeSector) and, with
+  // kOutputGradient, "gradient" (int16 pairs); rows of rowStride(width) pixels.
   std::function<void(graph::FrameGraph&)> extend;
 };
 

@@ -301,6 +301,7 @@ void Frontend::Impl::buildGraph() {
                       &pc, sizeof(pc), rects.sobel, kSobelRows);
       });
   const BufferHandle magnitude = grad.magnitude;
+  g.blackboard().put("magnitude_sector", magnitude);
   if (want_gradient) {
     g.blackboard().put("gradient", grad.gradient);
     read_back(kOutputGradient, grad.gradient, "gradient");

@@ -1,7 +1,10 @@
 #include "engine/track/edge_search.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
@@ -28,18 +31,49 @@ void validate(const EdgeSearchOptions& o) {
   if (!(o.max_angle_deg > 0 && o.max_angle_deg <= 90)) throw InputError("edge search", "max_angle_deg", "must be in (0, 90]");
 }
 
+// The pixels a ray enters, in order: edge_search.comp's Walk, float for float.
+struct PixelWalk {
+  static constexpr float kNever = 1e30f;
+  int x, y, step_x, step_y;
+  float next_x, next_y, delta_x, delta_y;
+  PixelWalk(float px, float py, float dx, float dy, int qx, int qy)
+      : x(qx), y(qy), step_x(dx > 0 ? 1 : -1), step_y(dy > 0 ? 1 : -1),
+        next_x(dx != 0 ? (float(qx) + 0.5f * float(step_x) - px) / dx : kNever),
+        next_y(dy != 0 ? (float(qy) + 0.5f * float(step_y) - py) / dy : kNever),
+        delta_x(dx != 0 ? 1.0f / std::abs(dx) : kNever),
+        delta_y(dy != 0 ? 1.0f / std::abs(dy) : kNever) {}
+  float advance() {
+    if (next_x <= next_y) {
+      x += step_x;
+      return std::exchange(next_x, next_x + delta_x);
+    }
+    y += step_y;
+    return std::exchange(next_y, next_y + delta_y);
+  }
+};
+
 }  // namespace
+
+std::uint16_t packMagnitudeSector(int dx, int dy) {
+  constexpr int kShift = 15, kTan22 = 13573;  // round(tan(22.5°) 2^15), as cv::Canny
+  const int ax = std::abs(dx), ay = std::abs(dy) << kShift;
+  const int tan22x = ax * kTan22, tan67x = tan22x + (ax << (kShift + 1));
+  const int sector = ay < tan22x ? 0 : (ay > tan67x ? 1 : ((dx ^ dy) < 0 ? 3 : 2));
+  return std::uint16_t(std::min(std::abs(dx) + std::abs(dy), 0x3FFF) | (sector << 14));
+}
 
 std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const SearchNode> nodes, const EdgeSearchOptions& o) {
   validate(o);
+  if (o.subpixel && !image.magnitude) throw InputError("edge search", "magnitude", "the sub-pixel step needs the magnitude image");
+  if (o.check_direction && !image.gradient) throw InputError("edge search", "gradient", "the direction test needs the gradient image");
   const float min_cos = float(std::cos(o.max_angle_deg * M_PI / 180));
-  auto edge_at = [&](float x, float y, float nx, float ny) {
-    const int qx = int(std::floor(x + 0.5f)), qy = int(std::floor(y + 0.5f));
-    const bool whole = image.roi == std::array<int, 4>{0, 0, 0, 0};
-    const int x0 = whole ? 0 : image.roi[0], y0 = whole ? 0 : image.roi[1];
-    const int x1 = whole ? image.width : image.roi[2], y1 = whole ? image.height : image.roi[3];
+  const bool whole = image.roi == std::array<int, 4>{0, 0, 0, 0};
+  const int x0 = whole ? 0 : image.roi[0], y0 = whole ? 0 : image.roi[1];
+  const int x1 = whole ? image.width : image.roi[2], y1 = whole ? image.height : image.roi[3];
+  auto offset_of = [&](int x, int y) { return std::size_t(y) * image.stride + std::size_t(x); };
+  auto edge_at = [&](int qx, int qy, float nx, float ny) {
     if (qx < x0 || qy < y0 || qx >= x1 || qy >= y1) return false;
-    const std::size_t offset = std::size_t(qy) * image.stride + std::size_t(qx);
+    const std::size_t offset = offset_of(qx, qy);
     if (image.edges[offset] == 0) return false;
     if (!o.check_direction) return true;
     const std::uint32_t g = image.gradient[offset];
@@ -47,16 +81,39 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
     const float len = std::sqrt(gx * gx + gy * gy);
     return len > 0 && std::abs(gx * nx + gy * ny) >= min_cos * len;
   };
+  auto magnitude_at = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= image.width || y >= image.height) return 0.0f;
+    return float(image.magnitude[offset_of(x, y)] & 0x3FFFu);
+  };
+  auto distance_to = [&](int qx, int qy, const SearchNode& n) {
+    float ex = float(qx), ey = float(qy);
+    if (o.subpixel) {
+      static constexpr int kStep[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+      const int* u = kStep[image.magnitude[offset_of(qx, qy)] >> 14];
+      const float before = magnitude_at(qx - u[0], qy - u[1]), at = magnitude_at(qx, qy), after = magnitude_at(qx + u[0], qy + u[1]);
+      const float curvature = before - 2.0f * at + after;
+      if (curvature < 0) {
+        const float t = std::clamp(0.5f * (before - after) / curvature, -0.5f, 0.5f);
+        ex += t * float(u[0]), ey += t * float(u[1]);
+      }
+    }
+    return (ex - n.x) * n.nx + (ey - n.y) * n.ny;
+  };
   std::vector<NodeHits> out(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const SearchNode& n = nodes[i];
     NodeHits& h = out[i];
-    for (int s = 0; s <= o.cutoff && h.count < o.hypotheses; ++s)
-      for (int side = 0; side < 2 && h.count < o.hypotheses; ++side) {
-        if (s == 0 && side == 1) break;
-        const float d = side == 0 ? float(s) : -float(s);
-        if (edge_at(n.x + d * n.nx, n.y + d * n.ny, n.nx, n.ny)) h.distance[std::size_t(h.count++)] = d;
-      }
+    const int qx = int(std::floor(n.x + 0.5f)), qy = int(std::floor(n.y + 0.5f));
+    if (edge_at(qx, qy, n.nx, n.ny)) h.distance[std::size_t(h.count++)] = distance_to(qx, qy, n);
+    PixelWalk ahead(n.x, n.y, n.nx, n.ny, qx, qy), behind(n.x, n.y, -n.nx, -n.ny, qx, qy);
+    float t_ahead = ahead.advance(), t_behind = behind.advance();
+    while (h.count < o.hypotheses) {
+      const bool forward = t_ahead <= t_behind;
+      if ((forward ? t_ahead : t_behind) > float(o.cutoff)) break;
+      const PixelWalk& w = forward ? ahead : behind;
+      if (edge_at(w.x, w.y, n.nx, n.ny)) h.distance[std::size_t(h.count++)] = distance_to(w.x, w.y, n);
+      (forward ? t_ahead : t_behind) = (forward ? ahead : behind).advance();
+    }
   }
   return out;
 }
@@ -78,11 +135,13 @@ EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOpt
   if (max_nodes < 1) throw InputError("edge search", "max_nodes", "must be positive");
   gpu::PipelineLayoutDesc layout;
   layout.bindings = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER};
   layout.push_constant_bytes = sizeof(SearchPush);
-  const gpu::SpecializationConstant check{0, options.check_direction ? 1u : 0u};
-  impl_->pipeline = std::make_unique<gpu::ComputePipeline>(context, "edge_search", gpu::engineShader("edge_search_comp"), layout,
-                                                           std::span(&check, 1));
+  const std::array<gpu::SpecializationConstant, 2> constants{
+      {{0, options.check_direction ? 1u : 0u}, {1, options.subpixel ? 1u : 0u}}};
+  impl_->pipeline =
+      std::make_unique<gpu::ComputePipeline>(context, "edge_search", gpu::engineShader("edge_search_comp"), layout, constants);
   for (std::uint32_t s = 0; s < frames_in_flight; ++s) {
     impl_->node_buffers.emplace_back(context, VkDeviceSize(max_nodes) * 16, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                      gpu::MemoryUsage::HostUpload);
@@ -100,12 +159,13 @@ graph::BufferHandle EdgeSearch::importNodes(graph::FrameGraph& g) {
   return g.importBuffer("control_nodes", node_ptrs);
 }
 
-graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle nodes, graph::BufferHandle edges,
-                                      graph::BufferHandle gradient, int width, int height, int stride) {
+graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle nodes, const Inputs& in) {
   Impl& m = *impl_;
-  if (m.options.check_direction && !gradient.valid())
+  if (m.options.check_direction && !in.gradient.valid())
     throw InputError("edge search", "gradient", "the direction test needs the front end's gradient output");
-  m.width = width, m.height = height, m.stride = stride;
+  if (m.options.subpixel && !in.magnitude.valid())
+    throw InputError("edge search", "magnitude", "the sub-pixel step needs the front end's magnitude image");
+  m.width = in.width, m.height = in.height, m.stride = in.stride;
   std::vector<gpu::Buffer*> hit_ptrs;
   for (auto& b : m.hit_buffers) hit_ptrs.push_back(&b);
   graph::ImportOptions host_read;
@@ -118,23 +178,27 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
       g.addPass<Search>(
            "edge_search", graph::PassKind::Compute,
            [&](graph::PassBuilder& b, Search& d) {
-             b.read(edges, graph::Access::SampledRead);
-             if (gradient.valid()) b.read(gradient, graph::Access::SampledRead);
+             b.read(in.edges, graph::Access::SampledRead);
+             if (in.gradient.valid()) b.read(in.gradient, graph::Access::SampledRead);
+             if (in.magnitude.valid()) b.read(in.magnitude, graph::Access::SampledRead);
              b.read(nodes, graph::Access::SampledRead);
              d.hits = b.write(b.createBuffer("edge_hits", {VkDeviceSize(m.max_nodes) * 16}), graph::Access::StorageWrite);
            },
-           [this, edges, gradient, nodes](const Search& d, graph::PassContext& ctx) {
+           [this, in, nodes](const Search& d, graph::PassContext& ctx) {
              Impl& im = *impl_;
              const int count = im.node_counts[ctx.slot()];
              if (count == 0) return;
-             const VkBufferView edge_view = ctx.texelView(edges, VK_FORMAT_R8_UINT);
+             // Unused inputs are bound to the edge image: the shader's constants never read them.
+             const VkBufferView edge_view = ctx.texelView(in.edges, VK_FORMAT_R8_UINT);
              const VkDescriptorSet set = ctx.descriptors().allocate(im.pipeline->setLayout());
              gpu::DescriptorWriter()
                  .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, edge_view)
                  .texelBuffer(1, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                              gradient.valid() ? ctx.texelView(gradient, VK_FORMAT_R32_UINT) : edge_view)
+                              in.gradient.valid() ? ctx.texelView(in.gradient, VK_FORMAT_R32_UINT) : edge_view)
                  .texelBuffer(2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(nodes, VK_FORMAT_R32G32B32A32_SFLOAT))
                  .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.hits))
+                 .texelBuffer(4, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                              in.magnitude.valid() ? ctx.texelView(in.magnitude, VK_FORMAT_R16_UINT) : edge_view)
                  .update(ctx.device(), set);
              const bool whole = im.roi == std::array<int, 4>{0, 0, 0, 0};
              const SearchPush push{im.width, im.height, im.stride, count, im.options.cutoff, im.options.hypotheses,

@@ -1,7 +1,8 @@
 #pragma once
 // The GPU edge search of the control nodes, as a frame-graph compute pass that reads
-// the front end's edge image (and its gradient when the direction test is on), with
-// a CPU reference that defines the same results.
+// the front end's edge image, its packed gradient magnitude (for the sub-pixel step)
+// and its gradient when the direction test is on, with a CPU reference that defines
+// the same results.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -29,10 +30,14 @@ struct EdgeSearchOptions {
   int hypotheses = 4;    // k nearest edges kept, 1..4
   bool check_direction = false;  // an edge counts only if its gradient is near the normal
   double max_angle_deg = 30;     // that test's tolerance
+  // Refine each edge pixel to the parabola peak of the gradient magnitude across the
+  // edge; off, a hit is its pixel centre's offset along the normal.
+  bool subpixel = true;
 };
 
-// Signed distances along the normal of up to `hypotheses` edges, nearest first (a
-// distance and its negative: the positive side first); count says how many.
+// Signed distances along the normal of up to `hypotheses` edges, nearest first by
+// the distance at which the ray enters their pixel (every pixel the ray crosses is
+// visited, so a slanted one-pixel edge cannot be stepped over); count says how many.
 struct NodeHits {
   std::array<float, 4> distance{};
   int count = 0;
@@ -41,12 +46,19 @@ struct NodeHits {
 struct EdgeImage {
   const std::uint8_t* edges = nullptr;      // 255 on edge pixels
   const std::uint32_t* gradient = nullptr;  // int16 dx | dy << 16 per pixel, or null
+  const std::uint16_t* magnitude = nullptr; // packMagnitudeSector per pixel (needed for sub-pixel)
   int width = 0, height = 0;
   std::size_t stride = 0;  // bytes per row of edges, entries per row of gradient
   // Where the edges are valid (the front end's region of interest): x0, y0, x1, y1;
   // all zero means the whole image.
   std::array<int, 4> roi{0, 0, 0, 0};
 };
+
+// The front end's per-pixel word for non-maximum suppression: the L1 Sobel magnitude
+// |dx| + |dy| in bits 0-13, and in bits 14-15 the sector whose neighbour pair Canny
+// compares (cv::Canny's integer tan 22.5° test): 0 along x, 1 along y, 2 the (1, 1)
+// diagonal, 3 the (1, -1) one.
+std::uint16_t packMagnitudeSector(int dx, int dy);
 
 std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const SearchNode> nodes, const EdgeSearchOptions& options);
 
@@ -60,12 +72,17 @@ class EdgeSearch {
   // Imports the per-slot node buffers (host visible) into `graph`: a host pass that
   // writes them declares HostWrite on this handle and hands the new version to addTo.
   graph::BufferHandle importNodes(graph::FrameGraph& graph);
+  // The front-end images the search reads, all `stride` pixels wide: the 8-bit edge
+  // image; the packed magnitude (may be invalid unless sub-pixel is on); the (dx, dy)
+  // image (may be invalid unless the direction test is on).
+  struct Inputs {
+    graph::BufferHandle edges, magnitude, gradient;
+    int width = 0, height = 0, stride = 0;
+  };
   // Adds the search pass and the readback of its hits to `graph`, which must not be
-  // compiled yet. `edges` is the 8-bit edge image, `gradient` its (dx, dy) image (may
-  // be invalid unless the direction test is on), both `stride` wide. Returns the
-  // host-visible hits buffer's handle, for a host pass that reads them.
-  graph::BufferHandle addTo(graph::FrameGraph& graph, graph::BufferHandle nodes, graph::BufferHandle edges,
-                            graph::BufferHandle gradient, int width, int height, int stride);
+  // compiled yet. Returns the host-visible hits buffer's handle, for a host pass that
+  // reads them.
+  graph::BufferHandle addTo(graph::FrameGraph& graph, graph::BufferHandle nodes, const Inputs& inputs);
   // The nodes of the frame about to be executed in `slot` (FrameGraph::beginFrame's),
   // before execute() or from a host pass ahead of the search.
   void setNodes(std::uint32_t slot, std::span<const SearchNode> nodes);

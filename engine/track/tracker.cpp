@@ -101,13 +101,15 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
 }
 
 void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
-  const auto edges = g.blackboard().get<graph::BufferHandle>("edges");
-  const graph::BufferHandle gradient =
-      config.search.check_direction ? g.blackboard().get<graph::BufferHandle>("gradient") : graph::BufferHandle{};
-  const int w = config.camera.width, h = config.camera.height, stride = image::Frontend::rowStride(w);
+  EdgeSearch::Inputs inputs;
+  inputs.edges = g.blackboard().get<graph::BufferHandle>("edges");
+  inputs.magnitude = g.blackboard().get<graph::BufferHandle>("magnitude_sector");
+  if (config.search.check_direction) inputs.gradient = g.blackboard().get<graph::BufferHandle>("gradient");
+  inputs.width = config.camera.width, inputs.height = config.camera.height;
+  inputs.stride = image::Frontend::rowStride(inputs.width);
   graph::BufferHandle node_buffer = searches[0]->importNodes(g);
   for (int it = 0; it < config.outer_iterations; ++it) {
-    const graph::BufferHandle hits = searches[std::size_t(it)]->addTo(g, node_buffer, edges, gradient, w, h, stride);
+    const graph::BufferHandle hits = searches[std::size_t(it)]->addTo(g, node_buffer, inputs);
     const bool last = it + 1 == config.outer_iterations;
     graph::BufferHandle next = last ? graph::BufferHandle{} : searches[std::size_t(it + 1)]->importNodes(g);
     struct Fit {
