@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "engine/geometry/projection.h"
@@ -184,4 +185,35 @@ GPU_TEST_CASE("colour renders are textured and lit", "[render]") {
   CHECK(px(24, 32)[2] < 16);
   CHECK(px(40, 32)[2] > 240);
   CHECK(px(2, 2)[0] == 0);  // background
+}
+
+GPU_TEST_CASE("a windowed render equals the whole render inside its window and is empty outside", "[render]") {
+  render::Renderer renderer(test::context(), {320, 240, render::kRenderColour | render::kRenderDepth | render::kRenderObjectId});
+  const int box = renderer.addModel(boxModel({0.3f, 0.2f, 0.25f}));
+  const geometry::CameraModel camera{320, 240, 300, 300, 159.5, 119.5, {}};
+  render::PerspectiveView view{camera, Eigen::Isometry3d::Identity(), 0.05, 20};
+  const std::vector<render::Instance> instances{{box, pose(0.4, -0.5, 0.3, {-0.05, 0.02, 1.0}), 3}};
+  const auto whole = renderer.render(view, instances);
+  view.window = {70, 40, 201, 173};  // cuts through the box
+  const auto part = renderer.render(view, instances);
+  int inside_box = 0, mismatches = 0, outside_drawn = 0;
+  for (int row = 0; row < 240; ++row)
+    for (int col = 0; col < 320; ++col) {
+      const std::size_t i = std::size_t(row) * 320 + std::size_t(col);
+      const bool in = col >= 70 && col < 201 && row >= 40 && row < 173;
+      if (in) {
+        inside_box += whole.ids[i] == 3;
+        mismatches += part.ids[i] != whole.ids[i] || part.depth[i] != whole.depth[i] ||
+                      std::memcmp(&part.rgba[4 * i], &whole.rgba[4 * i], 4) != 0;
+      } else {
+        outside_drawn += part.ids[i] != 0 || part.depth[i] != render::RenderResult::kEmpty || part.rgba[4 * i + 3] != 255 ||
+                         part.rgba[4 * i] != 0;
+      }
+    }
+  INFO(inside_box << " box pixels inside the window");
+  CHECK(inside_box > 2000);
+  CHECK(mismatches == 0);
+  CHECK(outside_drawn == 0);
+  view.window = {400, 0, 500, 100};  // beyond the image
+  CHECK_THROWS_WITH(renderer.render(view, instances), Catch::Contains("window"));
 }

@@ -1,5 +1,6 @@
 #include "engine/render/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -52,8 +53,11 @@ struct GpuMesh {
 struct Renderer::Impl {
   Impl(gpu::Context& ctx, const RendererConfig& cfg);
   void buildGraph();
+  // Draws and reads back `area`: raw depth (0..1) inside it, background outside it
+  // (the clear colour, id 0, depth RenderResult::kEmpty).
   RenderResult run(const Eigen::Matrix4d& clip_from_world, const Eigen::Vector3d& light_world,
-                   const std::vector<Instance>& instances);
+                   const std::vector<Instance>& instances, const VkRect2D& area);
+  VkRect2D wholeImage() const { return {{0, 0}, {std::uint32_t(config.width), std::uint32_t(config.height)}}; }
   void record(graph::PassContext& ctx, ImageHandle colour, ImageHandle ids, ImageHandle depth);
 
   gpu::Context& context;
@@ -70,6 +74,7 @@ struct Renderer::Impl {
   Eigen::Matrix4d clip_from_world = Eigen::Matrix4d::Identity();
   Eigen::Vector3d light_world = Eigen::Vector3d::UnitZ();
   const std::vector<Instance>* instances = nullptr;
+  VkRect2D area{};
 };
 
 Renderer::Impl::Impl(gpu::Context& ctx, const RendererConfig& cfg)
@@ -141,10 +146,13 @@ void Renderer::Impl::buildGraph() {
           b.read(image, Access::TransferRead);
           d.out = b.write(host, Access::TransferWrite);
         },
-        [image, aspect, w, h](const Copy& d, graph::PassContext& ctx) {
+        [this, image, aspect, w](const Copy& d, graph::PassContext& ctx) {
           VkBufferImageCopy region{};
+          region.bufferOffset = (VkDeviceSize(area.offset.y) * w + VkDeviceSize(area.offset.x)) * 4;  // every output has 4-byte texels
+          region.bufferRowLength = w;
           region.imageSubresource = {aspect, 0, 0, 1};
-          region.imageExtent = {w, h, 1};
+          region.imageOffset = {area.offset.x, area.offset.y, 0};
+          region.imageExtent = {area.extent.width, area.extent.height, 1};
           vkCmdCopyImageToBuffer(ctx.cmd(), ctx.image(image), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, ctx.buffer(d.out), 1,
                                  &region);
         });
@@ -177,16 +185,15 @@ void Renderer::Impl::record(graph::PassContext& ctx, ImageHandle colour, ImageHa
   const auto w = std::uint32_t(config.width), h = std::uint32_t(config.height);
   VkRenderingInfo info{};
   info.sType = VK_STRUCTURE_TYPE_RENDERING_INFO;
-  info.renderArea = {{0, 0}, {w, h}};
+  info.renderArea = area;  // also bounds the clears
   info.layerCount = 1;
   info.colorAttachmentCount = depth_only ? 0 : 2;
   info.pColorAttachments = colour_targets;
   info.pDepthAttachment = &depth_target;
   vkCmdBeginRendering(cmd, &info);
-  const VkViewport viewport{0, 0, float(w), float(h), 0, 1};
-  const VkRect2D scissor{{0, 0}, {w, h}};
+  const VkViewport viewport{0, 0, float(w), float(h), 0, 1};  // the whole image: the projection does not change
   vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  vkCmdSetScissor(cmd, 0, 1, &area);
   pipeline->bind(cmd);
   for (const Instance& instance : *instances) {
     for (const GpuMesh& mesh : models[std::size_t(instance.model)]) {
@@ -218,13 +225,14 @@ void Renderer::Impl::record(graph::PassContext& ctx, ImageHandle colour, ImageHa
 }
 
 RenderResult Renderer::Impl::run(const Eigen::Matrix4d& clip, const Eigen::Vector3d& light,
-                                 const std::vector<Instance>& list) {
+                                 const std::vector<Instance>& list, const VkRect2D& rect) {
   for (const Instance& i : list)
     if (i.model < 0 || std::size_t(i.model) >= models.size())
       throw InputError("renderer", "instance.model", "no model " + std::to_string(i.model) + " was added");
   clip_from_world = clip;
   light_world = light;
   instances = &list;
+  area = rect;
   graph->beginFrame();
   graph->execute();
   graph->wait();
@@ -233,14 +241,34 @@ RenderResult Renderer::Impl::run(const Eigen::Matrix4d& clip, const Eigen::Vecto
   r.width = config.width;
   r.height = config.height;
   const std::size_t n = std::size_t(config.width) * std::size_t(config.height);
-  if (config.outputs & kRenderColour) r.rgba.assign(host_colour.mapped(), host_colour.mapped() + n * 4);
+  const bool whole = rect.extent.width == std::uint32_t(config.width) && rect.extent.height == std::uint32_t(config.height);
+  // The area's rows from a host buffer (four bytes per texel); every other texel is `background`.
+  auto copy = [&](void* out, const std::uint8_t* host, std::uint32_t background) {
+    auto* bytes = static_cast<std::uint8_t*>(out);
+    if (whole) {
+      std::memcpy(bytes, host, n * 4);
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) std::memcpy(bytes + 4 * i, &background, 4);
+    for (std::uint32_t y = 0; y < rect.extent.height; ++y) {
+      const std::size_t first = (std::size_t(rect.offset.y) + y) * std::size_t(config.width) + std::size_t(rect.offset.x);
+      std::memcpy(bytes + 4 * first, host + 4 * first, std::size_t(rect.extent.width) * 4);
+    }
+  };
+  if (config.outputs & kRenderColour) {
+    r.rgba.resize(n * 4);
+    copy(r.rgba.data(), host_colour.mapped(), 0xFF000000u);  // opaque black (little endian), the clear colour
+  }
   if (config.outputs & kRenderObjectId) {
     r.ids.resize(n);
-    std::memcpy(r.ids.data(), host_ids.mapped(), n * 4);
+    copy(r.ids.data(), host_ids.mapped(), 0u);
   }
   if (config.outputs & kRenderDepth) {
     r.depth.resize(n);
-    std::memcpy(r.depth.data(), host_depth.mapped(), n * 4);
+    std::uint32_t empty_bits;
+    const float empty = RenderResult::kEmpty;
+    std::memcpy(&empty_bits, &empty, 4);
+    copy(r.depth.data(), host_depth.mapped(), empty_bits);
   }
   return r;
 }
@@ -341,9 +369,20 @@ RenderResult Renderer::render(const PerspectiveView& view, const std::vector<Ins
       clipFromCamera(view.camera, m.config.width, m.config.height, view.near_plane, view.far_plane) * view.cam_T_world.matrix();
   // A headlight: light comes from the camera.
   const Eigen::Vector3d towards_camera = view.cam_T_world.inverse().linear() * Eigen::Vector3d(0, 0, -1);
-  RenderResult r = m.run(clip, towards_camera, instances);
+  VkRect2D area = m.wholeImage();
+  if (view.window != std::array<int, 4>{0, 0, 0, 0}) {
+    const int x0 = std::clamp(view.window[0], 0, m.config.width), y0 = std::clamp(view.window[1], 0, m.config.height);
+    const int x1 = std::clamp(view.window[2], x0, m.config.width), y1 = std::clamp(view.window[3], y0, m.config.height);
+    if (x1 == x0 || y1 == y0) throw InputError("renderer", "window", "is empty inside the image");
+    area = {{x0, y0}, {std::uint32_t(x1 - x0), std::uint32_t(y1 - y0)}};
+  }
+  RenderResult r = m.run(clip, towards_camera, instances, area);
   const double n = view.near_plane, f = view.far_plane;
-  for (float& d : r.depth) d = d >= 1.0f ? RenderResult::kEmpty : float(f * n / (f - double(d) * (f - n)));
+  for (std::uint32_t y = 0; !r.depth.empty() && y < area.extent.height; ++y) {
+    float* row = r.depth.data() + (std::size_t(area.offset.y) + y) * std::size_t(r.width) + std::size_t(area.offset.x);
+    for (std::uint32_t x = 0; x < area.extent.width; ++x)
+      row[x] = row[x] >= 1.0f ? RenderResult::kEmpty : float(f * n / (f - double(row[x]) * (f - n)));
+  }
   return r;
 }
 
@@ -359,7 +398,7 @@ RenderResult Renderer::render(const TopDownView& view, const std::vector<Instanc
   clip(2, 2) = -1 / (view.z_max - view.z_min);
   clip(2, 3) = view.z_max / (view.z_max - view.z_min);
   clip(3, 3) = 1;
-  RenderResult r = m.run(clip, Eigen::Vector3d::UnitZ(), instances);
+  RenderResult r = m.run(clip, Eigen::Vector3d::UnitZ(), instances, m.wholeImage());
   for (float& d : r.depth) d = d >= 1.0f ? RenderResult::kEmpty : float(view.z_max - double(d) * (view.z_max - view.z_min));
   return r;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -42,6 +43,11 @@ struct PerspectiveView {
   Eigen::Isometry3d cam_T_world = Eigen::Isometry3d::Identity();
   double near_plane = 0.05;
   double far_plane = 50.0;
+  // Only this pixel rectangle (x0, y0, x1, y1, half open; clipped to the image) is
+  // drawn and read back, through the same projection; the rest of the result is
+  // background. All zero: the whole image. The tracker's hidden-line test only needs
+  // the pixels around the object, and on CPU devices cost follows the pixel count.
+  std::array<int, 4> window{0, 0, 0, 0};
 };
 
 // Looking down the world's -z: pixel (col, row) covers x = min_x + (col + 0.5) * cell,
