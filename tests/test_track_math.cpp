@@ -156,6 +156,7 @@ TEST_CASE("tracker configuration files: the shipped defaults, overrides and refu
   CHECK(shipped.nodes.spacing == builtin.nodes.spacing);
   CHECK(shipped.search.cutoff == builtin.search.cutoff);
   CHECK(shipped.search.subpixel == builtin.search.subpixel);
+  CHECK(shipped.gpu_timestamps == builtin.gpu_timestamps);
   CHECK(shipped.irls.tolerance == builtin.irls.tolerance);
   CHECK(shipped.filter.process_noise == builtin.filter.process_noise);
   CHECK(shipped.lost_below == builtin.lost_below);

@@ -3,13 +3,28 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "engine/core/error.h"
+#include "engine/geometry/projection.h"
 #include "engine/graph/frame_graph.h"
 
 namespace sensable::track {
 namespace {
+
+// Adds the wall time of its scope to a StageTimings field.
+class StageClock {
+ public:
+  explicit StageClock(double& total_ms) : total_ms_(total_ms), start_(std::chrono::steady_clock::now()) {}
+  ~StageClock() { total_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count(); }
+  StageClock(const StageClock&) = delete;
+  StageClock& operator=(const StageClock&) = delete;
+
+ private:
+  double& total_ms_;
+  std::chrono::steady_clock::time_point start_;
+};
 
 std::vector<SearchNode> searchNodes(const std::vector<ControlNode>& nodes) {
   std::vector<SearchNode> out;
@@ -33,6 +48,7 @@ struct Tracker::Impl {
   Impl(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects);
   void extendGraph(graph::FrameGraph& g);
   void placeAllNodes();
+  std::array<int, 4> modelWindow() const;
   void fit(int iteration);
 
   gpu::Context& context;
@@ -40,6 +56,7 @@ struct Tracker::Impl {
   std::vector<TrackedObject> objects;
   geometry::CameraModel pinhole;  // the undistorted images' camera
   std::vector<render::EdgeModel> edge_models;
+  std::vector<render::Bounds> bounds;  // per object, model frame
   render::Renderer renderer;
   std::vector<int> render_ids;
   std::vector<std::unique_ptr<EdgeSearch>> searches;  // one per outer iteration
@@ -54,6 +71,7 @@ struct Tracker::Impl {
   std::vector<geometry::Matrix6d> camera_information;  // J^T J from camera-side generators (moving-camera filter)
   double last_time = 0;
   bool started = false;
+  StageTimings stage_times;
 };
 
 Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<TrackedObject> objs)
@@ -77,6 +95,7 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
     if (!o.initial_cam_T_obj.matrix().allFinite()) throw InputError(o.name, "initial pose", "is not finite");
     if (!(centre.z() > 0)) throw InputError(o.name, "initial pose", "puts the model behind the camera");
     edge_models.push_back(render::EdgeModel::build(o.model, config.edges));
+    bounds.push_back(o.model.bounds());
     render_ids.push_back(renderer.addModel(o.model));
     poses.push_back(o.initial_cam_T_obj);
     filters.emplace_back(config.filter);
@@ -98,6 +117,7 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
   fc.extend = [this](graph::FrameGraph& g) { extendGraph(g); };
   frontend = std::make_unique<image::Frontend>(ctx, fc);
   frontend->setCanny(config.canny);
+  frontend->setGpuTimestamps(config.gpu_timestamps);
 }
 
 void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
@@ -133,13 +153,38 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
   }
 }
 
+// The pixels the objects can cover at their current poses: their bounding boxes'
+// projected corners, with room for the node test's neighbour samples. The whole image
+// (all zero) when a box reaches behind the camera.
+std::array<int, 4> Tracker::Impl::modelWindow() const {
+  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    const render::Bounds& b = bounds[o];
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p(corner & 1 ? b.max.x() : b.min.x(), corner & 2 ? b.max.y() : b.min.y(), corner & 4 ? b.max.z() : b.min.z());
+      const Eigen::Vector3d c = poses[o] * p;
+      if (c.z() < 0.02) return {0, 0, 0, 0};
+      const Eigen::Vector2d px = geometry::projectToPixel(pinhole, c);
+      x0 = std::min(x0, px.x()), y0 = std::min(y0, px.y()), x1 = std::max(x1, px.x()), y1 = std::max(y1, px.y());
+    }
+  }
+  const int w = pinhole.width, h = pinhole.height, pad = 3;
+  const std::array<int, 4> window{std::clamp(int(std::floor(x0)) - pad, 0, w), std::clamp(int(std::floor(y0)) - pad, 0, h),
+                                  std::clamp(int(std::ceil(x1)) + pad + 1, 0, w), std::clamp(int(std::ceil(y1)) + pad + 1, 0, h)};
+  if (window[2] <= window[0] || window[3] <= window[1]) return {0, 0, 0, 0};  // off screen: let the renderer see everything
+  return window;
+}
+
 void Tracker::Impl::placeAllNodes() {
+  const StageClock clock(stage_times.project);
   std::vector<render::Instance> instances;
   for (std::size_t o = 0; o < objects.size(); ++o) {
     Eigen::Isometry3d world_T_obj = poses[o];  // the camera frame serves as the world
     instances.push_back({render_ids[o], world_T_obj, std::uint32_t(o + 1)});
   }
-  const render::RenderResult depth = renderer.render(render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), 0.01, 100}, instances);
+  render::PerspectiveView view{pinhole, Eigen::Isometry3d::Identity(), 0.01, 100};
+  view.window = modelWindow();
+  const render::RenderResult depth = renderer.render(view, instances);
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
     placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), depth, config.nodes, nodes);
@@ -150,6 +195,7 @@ void Tracker::Impl::placeAllNodes() {
 }
 
 void Tracker::Impl::fit(int iteration) {
+  const StageClock clock(stage_times.fit);
   const std::vector<NodeHits> hits = searches[std::size_t(iteration)]->hits(0);
   weights.assign(nodes.size(), 0.0);
   const bool last = iteration + 1 == config.outer_iterations;
@@ -189,8 +235,11 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
     throw InputError("tracker", "timestamp", "must increase from frame to frame (got " + std::to_string(timestamp) + " after " +
                                                  std::to_string(m.last_time) + ")");
   const double dt = m.started ? timestamp - m.last_time : 0;
+  m.stage_times = {};
+  const StageClock total_clock(m.stage_times.total);
   std::vector<Eigen::Isometry3d> predicted(m.objects.size());
   for (std::size_t o = 0; o < m.objects.size(); ++o) {
+    const StageClock clock(m.stage_times.predict);
     if (m.config.use_filter && m.filters[o].initialised()) {
       m.filters[o].predict(dt);
       predicted[o] = m.filters[o].pose();
@@ -216,9 +265,13 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
   }
   m.frontend->setRoi(image::Roi{x0, y0, x1 - x0, y1 - y0});
   for (auto& search : m.searches) search->setRoi(x0, y0, x1, y1);
-  m.frontend->process(frame);  // front end, then search and fit per outer iteration
+  {
+    const StageClock clock(m.stage_times.graph);
+    m.frontend->process(frame);  // front end, then search and fit per outer iteration
+  }
 
   for (std::size_t o = 0; o < m.objects.size(); ++o) {
+    const StageClock clock(m.stage_times.filter);
     ObjectResult& r = m.results[o];
     const IrlsResult& fit = m.fits[o];
     r.nodes = int(fit.weights.size());
@@ -248,6 +301,7 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
 
 const TrackerConfig& Tracker::config() const { return impl_->config; }
 const graph::FrameTimings& Tracker::timings() const { return impl_->frontend->timings(); }
+const StageTimings& Tracker::stageTimings() const { return impl_->stage_times; }
 const std::vector<ControlNode>& Tracker::lastNodes() const { return impl_->nodes; }
 const std::vector<double>& Tracker::lastWeights() const { return impl_->weights; }
 

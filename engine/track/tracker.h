@@ -58,6 +58,9 @@ struct TrackerConfig {
   // this many pixels beyond the search cutoff (-1: the whole frame).
   int roi_margin = 24;
   int max_nodes = 4096;
+  // Per-pass GPU timestamps in timings(). Off by default: on lavapipe each end-of-pass
+  // timestamp flushes, which made a 640x480 frame 60 % slower in `bench track`.
+  bool gpu_timestamps = false;
 };
 
 struct ObjectResult {
@@ -67,6 +70,18 @@ struct ObjectResult {
   double confidence = 0;
   TrackState state = TrackState::Tracking;
   int nodes = 0;
+};
+
+// Host wall times of the last frame's stages, in milliseconds (thesis Table 6.1 rows).
+// The GPU passes inside `graph` are in timings(); project and fit run as host passes
+// inside it too, so graph >= project + fit (minus the first iteration's project).
+struct StageTimings {
+  double predict = 0;  // the filters' prediction
+  double project = 0;  // hidden-line depth renders and control-node placement, every iteration
+  double fit = 0;      // Jacobians and IRLS, every iteration
+  double graph = 0;    // the frame graph: upload, front end, searches, readbacks, host passes
+  double filter = 0;   // confidence and the filters' update
+  double total = 0;
 };
 
 class Tracker {
@@ -82,6 +97,7 @@ class Tracker {
   const TrackerConfig& config() const;
   // Per-pass times of the last frame (front end, searches, fits).
   const graph::FrameTimings& timings() const;
+  const StageTimings& stageTimings() const;
   // The control nodes of the last outer iteration and their IRLS weights (overlays).
   const std::vector<ControlNode>& lastNodes() const;
   const std::vector<double>& lastWeights() const;

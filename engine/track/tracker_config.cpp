@@ -62,6 +62,7 @@ TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig c) {
       {"outer_iterations", integer(c.outer_iterations)},
       {"max_nodes", integer(c.max_nodes)},
       {"roi_margin", integer(c.roi_margin)},
+      {"gpu_timestamps", flag(c.gpu_timestamps)},
       {"nodes", group({{"spacing", number(c.nodes.spacing)}, {"margin", number(c.nodes.margin)},
                        {"depth_tolerance", number(c.nodes.depth_tolerance)}})},
       {"search", group({{"cutoff", integer(c.search.cutoff)}, {"hypotheses", integer(c.search.hypotheses)},
