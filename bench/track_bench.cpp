@@ -1,18 +1,23 @@
 #include "bench/track_bench.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <map>
 
 #include "bench/bench_util.h"
+#include "bench/visp_baseline.h"
 #include "engine/core/error.h"
+#include "engine/geometry/pose_io.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/render/model_loaders.h"
 #include "engine/render/renderer.h"
 #include "engine/render/scene.h"
 #include "engine/render/sequence.h"
@@ -22,90 +27,236 @@
 namespace sensable::bench {
 namespace {
 
-// Which Table 6.1 row a frame-graph pass belongs to.
-std::string rowOf(const std::string& pass) {
-  if (pass == "yuv_convert" || pass == "undistort") return "retrieve & undistort";
-  if (pass.rfind("gaussian", 0) == 0 || pass == "sobel" || pass.rfind("canny", 0) == 0) return "Canny";
-  if (pass.rfind("edge_search", 0) == 0 || pass.rfind("readback_edge_hits", 0) == 0) return "search (all iterations)";
-  if (pass.rfind("fit_", 0) == 0) return "fit + next nodes (all iterations)";
-  return "other";
+// Thesis Table 6.1's rows. GPU rows come from a second run with per-pass timestamps,
+// because on lavapipe the timestamps themselves slow the frame down; the host rows and
+// the total come from the run without them.
+const char* const kRetrieve = "retrieve & undistort (GPU)";
+const char* const kCanny = "Canny (GPU)";
+const char* const kProject = "project x2: depth render, nodes";
+const char* const kSearch = "search x2 (GPU)";
+const char* const kFit = "fit x2: Jacobians, IRLS";
+const char* const kFilter = "EKF: predict, update";
+const char* const kRows[] = {kRetrieve, kCanny, kProject, kSearch, kFit, kFilter};
+
+const char* gpuRowOf(const std::string& pass) {
+  if (pass.rfind("upload", 0) == 0 || pass == "yuv_convert" || pass == "undistort") return kRetrieve;
+  if (pass.rfind("gaussian", 0) == 0 || pass == "sobel" || pass.rfind("canny", 0) == 0) return kCanny;
+  if (pass.rfind("edge_search", 0) == 0 || pass.rfind("readback_edge_hits", 0) == 0) return kSearch;
+  return nullptr;
+}
+
+struct Gray {
+  std::vector<cv::Mat> frames;  // CV_8U, continuous
+  std::vector<double> times;
+  std::vector<const std::uint8_t*> pointers() const {
+    std::vector<const std::uint8_t*> out;
+    for (const cv::Mat& f : frames) out.push_back(f.data);
+    return out;
+  }
+};
+
+struct Timed {
+  std::vector<double> wall;                       // per frame after the warm-up
+  std::map<std::string, std::vector<double>> rows;  // per Table 6.1 row
+  std::vector<Eigen::Isometry3d> poses;           // every frame
+  std::vector<double> nodes;
+  int lost = 0;
+  double last_confidence = 0;
+};
+
+// Tracks every frame; `warmup` first frames are tracked but not timed.
+Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const track::TrackedObject& object, const Gray& in,
+              int warmup) {
+  track::Tracker tracker(context, config, {object});
+  Timed out;
+  for (std::size_t i = 0; i < in.frames.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = tracker.track({in.frames[i].data, in.frames[i].total()}, in.times[i]);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.poses.push_back(r[0].cam_T_obj);
+    out.lost += r[0].state == track::TrackState::Lost;
+    out.last_confidence = r[0].confidence;
+    if (int(i) < warmup) continue;
+    out.wall.push_back(ms);
+    out.nodes.push_back(double(tracker.lastNodes().size()));
+    std::map<std::string, double> frame;
+    for (const auto& p : tracker.timings().passes)
+      if (const char* row = gpuRowOf(p.name)) frame[row] += p.gpu_ms;
+    const track::StageTimings& st = tracker.stageTimings();
+    frame[kProject] = st.project;
+    frame[kFit] = st.fit;
+    frame[kFilter] = st.predict + st.filter;
+    for (const auto& [row, v] : frame) out.rows[row].push_back(v);
+  }
+  return out;
+}
+
+// The Table 6.1 breakdown: host rows and the total from `plain`, GPU rows from `profiled`.
+nlohmann::json printBreakdown(const Timed& plain, const Timed& profiled) {
+  nlohmann::json rows;
+  std::printf("  %-36s %10s\n", "subtask", "median ms");
+  for (const char* row : kRows) {
+    const Timed& source = row == kRetrieve || row == kCanny || row == kSearch ? profiled : plain;
+    if (!source.rows.count(row)) {
+      std::printf("  %-36s %10s  (no such pass: gray frames without lens distortion)\n", row, "-");
+      continue;
+    }
+    const double v = median(source.rows.at(row));
+    std::printf("  %-36s %10.3f\n", row, v);
+    rows[row] = v;
+  }
+  std::printf("  %-36s %10.3f  (wall clock without timestamps; rows are medians and leave out\n"
+              "  %-36s %10s   submission and waits, so they need not add up)\n",
+              "total per frame", median(plain.wall), "", "");
+  return rows;
+}
+
+double rotationDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
+}
+
+// Mean translation error as a fraction of the distance, and mean rotation error.
+std::pair<double, double> errorAgainst(const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Isometry3d>& truth) {
+  double t = 0, r = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    t += (poses[i].translation() - truth[i].translation()).norm() / truth[i].translation().norm();
+    r += rotationDeg(poses[i], truth[i]);
+  }
+  return {t / double(poses.size()), r / double(poses.size())};
+}
+
+nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, int w, int h) {
+  const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
+  const auto& obj = scene.objects[std::size_t(scene.findObject("stairs"))];
+  const geometry::CameraModel camera{w, h, 0.94 * w, 0.94 * w, (w - 1) / 2.0, (h - 1) / 2.0, {}};
+  render::Renderer renderer(context, {w, h, render::kRenderColour});
+  std::vector<render::Instance> instances;
+  for (const auto& so : scene.objects) instances.push_back({renderer.addModel(scene.models[std::size_t(so.model)]), so.world_T_object, so.id});
+  render::TrajectoryOptions traj;
+  traj.target = render::sceneTarget(scene);
+  const auto samples = render::makeTrajectory(traj);
+  Gray in;
+  std::vector<Eigen::Isometry3d> truth;
+  for (int i = 0; i < o.frames; ++i) {
+    const auto& s = samples[std::size_t(i) % samples.size()];
+    const auto r = renderer.render(render::PerspectiveView{camera, s.world_T_cam.inverse(), 0.05, 50}, instances);
+    cv::Mat gray;
+    cv::cvtColor(cv::Mat(h, w, CV_8UC4, const_cast<std::uint8_t*>(r.rgba.data())), gray, cv::COLOR_RGBA2GRAY);
+    in.frames.push_back(gray);
+    in.times.push_back(s.time);
+    truth.push_back(s.world_T_cam.inverse() * obj.world_T_object);
+  }
+  const track::TrackedObject tracked{"stairs", scene.models[std::size_t(obj.model)], truth[0]};
+  track::TrackerConfig config;
+  config.camera = camera;
+  // A node spacing that gives about the wanted number of nodes on the first frame.
+  {
+    track::Tracker probe(context, config, {tracked});
+    probe.track({in.frames[0].data, in.frames[0].total()}, 0);
+    config.nodes.spacing *= std::max(0.2, double(probe.lastNodes().size()) / double(o.target_nodes));
+  }
+  const Timed plain = runOurs(context, config, tracked, in, 3);
+  config.gpu_timestamps = true;
+  const Timed profiled = runOurs(context, config, tracked, in, 3);
+  const auto [t_err, r_err] = errorAgainst(plain.poses, truth);
+  std::printf("== white stairs, semicircle, %dx%d: %.0f control nodes (spacing %.1f px), %d frames, %d lost ==\n", w, h,
+              median(plain.nodes), config.nodes.spacing, o.frames, plain.lost);
+  nlohmann::json c;
+  c["sequence"] = "stairs_white semicircle";
+  c["width"] = w;
+  c["height"] = h;
+  c["nodes"] = median(plain.nodes);
+  c["lost_frames"] = plain.lost;
+  c["subtask_ms"] = printBreakdown(plain, profiled);
+  c["total_ms"] = median(plain.wall);
+  c["mean_translation_error_percent"] = 100 * t_err;
+  c["mean_rotation_error_deg"] = r_err;
+  std::printf("  accuracy: mean error %.3f %% of the distance, %.3f deg\n", 100 * t_err, r_err);
+  std::printf("  thesis Table 6.1 (2008 GPU, 337 nodes): retrieve & undistort 5.8, Canny 0.7, project & search 12 x 2,\n"
+              "  fit 0.7 x 2, Kalman filter 0.1 ms: about 32 ms\n\n");
+  return c;
+}
+
+// The real ViSP cube sequence, ours beside vpMbGenericTracker (edge) from the same
+// model, camera and initial pose, with the ViSP settings shipped with the sequence.
+nlohmann::json benchCube(gpu::Context& context) {
+  const std::string dir = "/usr/share/visp-images-data/ViSP-images/mbt/";
+  const geometry::CameraModel camera = geometry::loadCamera(dir + "cube.xml", 640, 480);
+  const Eigen::Isometry3d start = geometry::loadPose(dir + "cube.0.pos");
+  Gray in;
+  for (int i = 0;; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "cube/image%04d.pgm", i);
+    if (!std::filesystem::exists(dir + name)) break;
+    cv::Mat gray = cv::imread(dir + name, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) throw InputError(dir + name, "image", "cannot be decoded");
+    in.frames.push_back(gray);
+    in.times.push_back(i / 30.0);
+  }
+  nlohmann::json c;
+  c["sequence"] = "visp-images-data mbt/cube";
+  if (in.frames.empty()) {
+    std::printf("== ViSP cube: skipped, %s not found (apt install visp-images-data) ==\n\n", dir.c_str());
+    c["skipped"] = "visp-images-data is not installed";
+    return c;
+  }
+  track::TrackerConfig config;
+  config.camera = camera;
+  const track::TrackedObject cube{"cube", render::loadModel(dir + "cube.cao"), start};
+  const Timed ours = runOurs(context, config, cube, in, 1);
+  VispSettings settings;
+  settings.config_xml = dir + "cube.xml";
+  const VispRun visp = runVisp(dir + "cube.cao", camera, in.pointers(), start, settings);
+  std::printf("== real ViSP cube, 640x480, %zu frames: ours beside ViSP %s vpMbGenericTracker (edge) ==\n", in.frames.size(),
+              visp.skipped.empty() ? vispVersion().c_str() : "");
+  std::printf("  %-36s %10s %10s\n", "", "ours", "ViSP");
+  c["width"] = camera.width;
+  c["height"] = camera.height;
+  c["frames"] = in.frames.size();
+  c["ours"] = {{"median_ms", median(ours.wall)}, {"lost_frames", ours.lost}, {"nodes", median(ours.nodes)}};
+  if (!visp.skipped.empty()) {
+    std::printf("  %-36s %10.3f %10s\n  ViSP skipped: %s\n\n", "median ms per frame", median(ours.wall), "-", visp.skipped.c_str());
+    c["visp"] = {{"skipped", visp.skipped}};
+    return c;
+  }
+  std::vector<double> dt, dr;
+  for (std::size_t i = 0; i < in.frames.size(); ++i) {
+    dt.push_back(1000 * (ours.poses[i].translation() - visp.poses[i].translation()).norm());
+    dr.push_back(rotationDeg(ours.poses[i], visp.poses[i]));
+  }
+  const double ratio = median(ours.wall) / median(visp.ms);
+  std::printf("  %-36s %10.3f %10.3f   ours / ViSP %.2fx\n", "median ms per frame", median(ours.wall), median(visp.ms), ratio);
+  std::printf("  %-36s %10.0f %10.0f\n", "control nodes (ViSP: moving edges)", median(ours.nodes), median(visp.features));
+  // Where the two part for good (more than 1 cm or 3 deg apart from then on), one of
+  // them has lost the cube; the overlays tell which.
+  std::size_t agree_until = dt.size();
+  while (agree_until > 0 && (dt[agree_until - 1] > 10 || dr[agree_until - 1] > 3)) --agree_until;
+  std::printf("  agreement with ViSP: translation median %.2f mm, max %.2f mm; rotation median %.2f deg, max %.2f deg\n",
+              median(dt), *std::max_element(dt.begin(), dt.end()), median(dr), *std::max_element(dr.begin(), dr.end()));
+  if (agree_until < dt.size())
+    std::printf("  the two part from frame %zu on (over 1 cm or 3 deg apart to the end); ours ends with confidence %.2f\n",
+                agree_until, ours.last_confidence);
+  std::printf("\n");
+  c["visp"] = {{"version", vispVersion()}, {"median_ms", median(visp.ms)}, {"features", median(visp.features)}, {"config", settings.config_xml}};
+  c["ratio_ours_to_visp"] = ratio;
+  c["agreement"] = {{"translation_mm_median", median(dt)}, {"translation_mm_max", *std::max_element(dt.begin(), dt.end())},
+                    {"rotation_deg_median", median(dr)}, {"rotation_deg_max", *std::max_element(dr.begin(), dr.end())},
+                    {"parted_from_frame", agree_until < dt.size() ? nlohmann::json(agree_until) : nlohmann::json()}};
+  return c;
 }
 
 }  // namespace
 
 int runTrackBench(const TrackBenchOptions& o) {
-  if (o.frames < 1) throw InputError("bench track", "--frames", "must be at least 1");
-  const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
-  const int stairs = scene.findObject("stairs");
+  if (o.frames < 5) throw InputError("bench track", "--frames", "must be at least 5");
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
   nlohmann::json json;
   json["device"] = context.deviceInfo().name;
-  std::printf("device: %s (%s)\nthe white stairs along the semicircle, %d frames per size, 2 outer iterations\n\n",
-              context.deviceInfo().name.c_str(), context.deviceInfo().driver.c_str(), o.frames);
-  for (const auto& [w, h] : o.sizes) {
-    const geometry::CameraModel camera{w, h, 0.94 * w, 0.94 * w, (w - 1) / 2.0, (h - 1) / 2.0, {}};
-    render::Renderer renderer(context, {w, h, render::kRenderColour});
-    std::vector<render::Instance> instances;
-    for (const auto& obj : scene.objects) instances.push_back({renderer.addModel(scene.models[std::size_t(obj.model)]), obj.world_T_object, obj.id});
-    render::TrajectoryOptions traj;
-    traj.target = render::sceneTarget(scene);
-    const auto samples = render::makeTrajectory(traj);
-    std::vector<cv::Mat> frames;
-    for (int i = 0; i < o.frames; ++i) {
-      const auto& s = samples[std::size_t(i) % samples.size()];
-      const auto r = renderer.render(render::PerspectiveView{camera, s.world_T_cam.inverse(), 0.05, 50}, instances);
-      cv::Mat gray;
-      cv::cvtColor(cv::Mat(h, w, CV_8UC4, const_cast<std::uint8_t*>(r.rgba.data())), gray, cv::COLOR_RGBA2GRAY);
-      frames.push_back(gray);
-    }
-    const auto& obj = scene.objects[std::size_t(stairs)];
-    const track::TrackedObject tracked{"stairs", scene.models[std::size_t(obj.model)], samples[0].world_T_cam.inverse() * obj.world_T_object};
-    track::TrackerConfig config;
-    config.camera = camera;
-    // A node spacing that gives about the wanted number of nodes on the first frame.
-    {
-      track::Tracker probe(context, config, {tracked});
-      probe.track({frames[0].data, frames[0].total()}, 0);
-      config.nodes.spacing *= std::max(0.2, double(probe.lastNodes().size()) / double(o.target_nodes));
-    }
-    track::Tracker tracker(context, config, {tracked});
-    std::map<std::string, std::vector<double>> rows;
-    std::vector<double> wall, nodes;
-    int lost = 0;
-    for (int i = 0; i < o.frames; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto r = tracker.track({frames[std::size_t(i)].data, frames[std::size_t(i)].total()}, samples[std::size_t(i) % samples.size()].time);
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      lost += r[0].state == track::TrackState::Lost;
-      if (i < 3) continue;
-      wall.push_back(ms);
-      nodes.push_back(double(tracker.lastNodes().size()));
-      std::map<std::string, double> frame_rows;
-      for (const auto& p : tracker.timings().passes) {
-        frame_rows[rowOf(p.name)] += p.gpu_ms > 0 ? p.gpu_ms : p.cpu_ms;
-      }
-      for (const auto& [row, v] : frame_rows) rows[row].push_back(v);
-    }
-    std::printf("== %dx%d, %.0f control nodes (spacing %.1f px), %d frames lost ==\n", w, h, median(nodes), config.nodes.spacing, lost);
-    std::printf("  %-36s %10s\n", "subtask", "median ms");
-    nlohmann::json c;
-    c["width"] = w;
-    c["height"] = h;
-    c["nodes"] = median(nodes);
-    c["lost_frames"] = lost;
-    for (const char* row : {"retrieve & undistort", "Canny", "search (all iterations)", "fit + next nodes (all iterations)", "other"}) {
-      if (!rows.count(row)) continue;
-      std::printf("  %-36s %10.3f\n", row, median(rows[row]));
-      c["subtask_ms"][row] = median(rows[row]);
-    }
-    std::printf("  %-36s %10.3f  (predict, nodes, front end, search and fit x2, EKF)\n", "total per frame", median(wall));
-    std::printf("  thesis Table 6.1 (2008 GPU, 337 nodes): retrieve & undistort 5.8, Canny 0.7, project & search 12 x 2,\n"
-                "  fit 0.7 x 2, Kalman filter 0.1 ms: about 32 ms\n\n");
-    c["total_ms"] = median(wall);
-    json["cases"].push_back(c);
-  }
+  std::printf("device: %s (%s), 2 outer iterations\n\n", context.deviceInfo().name.c_str(), context.deviceInfo().driver.c_str());
+  for (const auto& [w, h] : o.sizes) json["cases"].push_back(benchStairs(context, o, w, h));
+  if (o.visp_cube) json["cases"].push_back(benchCube(context));
   writeJson(json, o.json_path);
   return 0;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // `sensable bench track`: the tracker's per-subtask times, laid out like thesis
-// Table 6.1, on a rendered sequence of the white stairs at several frame sizes.
+// Table 6.1, on a rendered sequence of the white stairs at several frame sizes; then
+// the real ViSP cube sequence beside ViSP's own edge tracker.
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,7 @@ struct TrackBenchOptions {
   std::vector<std::pair<int, int>> sizes = {{640, 480}, {1024, 768}};
   int frames = 60;
   int target_nodes = 337;  // the thesis's Table 6.1 case
+  bool visp_cube = true;  // the real cube sequence, ours beside ViSP
   std::string device;
   std::string json_path = "track_bench.json";
 };

@@ -80,7 +80,7 @@ sensable_cli_test(track_config zero "0 frames lost" track --model ${VISP_MBT}/cu
                   --config ${PROJECT_SOURCE_DIR}/tools/tracker_defaults.yaml --node-spacing 8 --outer-iterations 1)
 sensable_cli_test(track_no_frames nonzero "matches no file" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
                   --camera ${VISP_MBT}/cube.xml --images "/nonexistent/*.pgm")
-sensable_cli_test(track_bench_smoke zero "total per frame" bench track --sizes 160x120 --frames 4
+sensable_cli_test(track_bench_smoke zero "median ms per frame" bench track --sizes 160x120 --frames 5
                   --json ${CMAKE_CURRENT_BINARY_DIR}/track_bench_smoke.json)
 sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)

@@ -75,10 +75,12 @@ int main(int argc, char** argv) {
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
   sensable::bench::TrackBenchOptions track_bench_options;
-  CLI::App* track_bench = bench->add_subcommand("track", "the tracker's per-subtask times (thesis Table 6.1)");
+  CLI::App* track_bench =
+      bench->add_subcommand("track", "the tracker's per-subtask times (thesis Table 6.1), and the real cube beside ViSP");
   track_bench->add_option("--frames", track_bench_options.frames, "timed frames per size")->capture_default_str();
   track_bench->add_option("--nodes", track_bench_options.target_nodes, "control nodes to aim for")->capture_default_str();
   track_bench->add_option("--device", track_bench_options.device, "Vulkan device: index or name substring");
+  track_bench->add_flag("!--no-cube", track_bench_options.visp_cube, "skip the real ViSP cube sequence and its ViSP baseline");
   track_bench->add_option("--json", track_bench_options.json_path, "where to write the JSON results")->capture_default_str();
   track_bench->add_option_function<std::vector<std::string>>(
                  "--sizes",

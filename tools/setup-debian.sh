@@ -16,6 +16,9 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   # the bundled real-world sequence (mbt/cube)
   visp-images-data
+  # ViSP's model-based tracker, the baseline of `sensable bench track` (bench only;
+  # the build goes on without it)
+  libvisp-mbt-dev
 )
 
 sudo_cmd=()
