@@ -85,25 +85,29 @@ std::vector<render::CameraSample> sceneTrajectory(const render::Scene& scene, co
 
 }  // namespace
 
-GPU_TEST_CASE("the tracker follows the white stairs around a semicircle", "[track][tracker]") {
+GPU_TEST_CASE("the tracker follows the white stairs around the whole 23 s semicircle", "[track][tracker]") {
   const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
-  const auto frames = runTracker(scene, {"stairs"}, sceneTrajectory(scene, "semicircle", 3), {640, 480, 600, 600, 319.5, 239.5, {}},
-                                 track::TrackerConfig{}, 0.0);
-  double sum_translation = 0, sum_rotation = 0, worst_confidence = 1;
-  int lost = 0;
-  for (const auto& f : frames) {
-    const auto& result = f.results[0];
-    sum_translation += (result.cam_T_obj.translation() - f.truth[0].translation()).norm() / f.truth[0].translation().norm();
-    sum_rotation += rotationErrorDeg(result.cam_T_obj, f.truth[0]);
-    worst_confidence = std::min(worst_confidence, result.confidence);
-    lost += result.state == track::TrackState::Lost;
+  const auto samples = sceneTrajectory(scene, "semicircle", 23);
+  for (const auto& [w, h] : {std::pair{640, 480}, std::pair{1024, 768}}) {
+    const geometry::CameraModel camera{w, h, 0.94 * w, 0.94 * w, (w - 1) / 2.0, (h - 1) / 2.0, {}};
+    const auto frames = runTracker(scene, {"stairs"}, samples, camera, track::TrackerConfig{}, 2.0);
+    double sum_translation = 0, sum_rotation = 0, worst_confidence = 1;
+    int lost = 0;
+    for (const auto& f : frames) {
+      const auto& result = f.results[0];
+      sum_translation += (result.cam_T_obj.translation() - f.truth[0].translation()).norm() / f.truth[0].translation().norm();
+      sum_rotation += rotationErrorDeg(result.cam_T_obj, f.truth[0]);
+      worst_confidence = std::min(worst_confidence, result.confidence);
+      lost += result.state == track::TrackState::Lost;
+    }
+    const double n = double(frames.size());
+    INFO(w << "x" << h << ", " << frames.size() << " frames: mean translation error " << 100 * sum_translation / n
+           << " % of distance, rotation " << sum_rotation / n << " deg, worst confidence " << worst_confidence);
+    CHECK(frames.size() == 690);
+    CHECK(lost == 0);
+    CHECK(sum_translation / n < 0.005);
+    CHECK(sum_rotation / n < 0.5);
   }
-  const double n = double(frames.size());
-  INFO("mean translation error " << 100 * sum_translation / n << " % of distance, rotation " << sum_rotation / n
-                                 << " deg, worst confidence " << worst_confidence);
-  CHECK(lost == 0);
-  CHECK(sum_translation / n < 0.005);
-  CHECK(sum_rotation / n < 0.5);
 }
 
 GPU_TEST_CASE("the real ViSP cube sequence is tracked to the end", "[track][tracker][real]") {
