@@ -80,6 +80,18 @@ sensable_cli_test(track_config zero "0 frames lost" track --model ${VISP_MBT}/cu
                   --config ${PROJECT_SOURCE_DIR}/tools/tracker_defaults.yaml --node-spacing 8 --outer-iterations 1)
 sensable_cli_test(track_no_frames nonzero "matches no file" track --model ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos
                   --camera ${VISP_MBT}/cube.xml --images "/nonexistent/*.pgm")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/nan.pos "0 0 nan 0 0 0\n")
+sensable_cli_test(track_nan_pose nonzero "nan.pos: pose: holds a value that is not finite" track --model ${VISP_MBT}/cube.cao
+                  --init-pose ${CMAKE_CURRENT_BINARY_DIR}/nan.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm)
+# Two good frames, then one cut off after its header.
+if(EXISTS ${VISP_MBT}/cube/image0001.pgm)
+  set(TRUNCATED ${CMAKE_CURRENT_BINARY_DIR}/truncated_sequence)
+  file(COPY ${VISP_MBT}/cube/image0000.pgm ${VISP_MBT}/cube/image0001.pgm DESTINATION ${TRUNCATED})
+  file(WRITE ${TRUNCATED}/image0002.pgm "P5\n640 480\n255\nonly a few bytes")
+  sensable_cli_test(track_truncated_frame nonzero "image0002.pgm: frame: cannot be read as an image" track --model
+                    ${VISP_MBT}/cube.cao --init-pose ${VISP_MBT}/cube.0.pos --camera ${VISP_MBT}/cube.xml
+                    --images ${TRUNCATED}/image%04d.pgm --poses-out ${TRUNCATED}/poses.txt)
+endif()
 sensable_cli_test(track_bench_smoke zero "median ms per frame" bench track --sizes 160x120 --frames 5
                   --json ${CMAKE_CURRENT_BINARY_DIR}/track_bench_smoke.json)
 sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
