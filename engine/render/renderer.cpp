@@ -48,6 +48,13 @@ struct GpuMesh {
   int texture = -1;  // index into Impl::textures
 };
 
+// A depth-buffer value of a perspective render as camera-frame z.
+double cameraZ(const PerspectiveView& view, float buffer_depth) {
+  if (!(buffer_depth < 1.0f)) return RenderResult::kEmpty;
+  const double n = view.near_plane, f = view.far_plane;
+  return f * n / (f - double(buffer_depth) * (f - n));
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -377,11 +384,9 @@ RenderResult Renderer::render(const PerspectiveView& view, const std::vector<Ins
     area = {{x0, y0}, {std::uint32_t(x1 - x0), std::uint32_t(y1 - y0)}};
   }
   RenderResult r = m.run(clip, towards_camera, instances, area);
-  const double n = view.near_plane, f = view.far_plane;
-  for (std::uint32_t y = 0; !r.depth.empty() && y < area.extent.height; ++y) {
+  for (std::uint32_t y = 0; view.metric_depth && !r.depth.empty() && y < area.extent.height; ++y) {
     float* row = r.depth.data() + (std::size_t(area.offset.y) + y) * std::size_t(r.width) + std::size_t(area.offset.x);
-    for (std::uint32_t x = 0; x < area.extent.width; ++x)
-      row[x] = row[x] >= 1.0f ? RenderResult::kEmpty : float(f * n / (f - double(row[x]) * (f - n)));
+    for (std::uint32_t x = 0; x < area.extent.width; ++x) row[x] = float(cameraZ(view, row[x]));
   }
   return r;
 }
@@ -405,6 +410,8 @@ RenderResult Renderer::render(const TopDownView& view, const std::vector<Instanc
 
 const graph::FrameTimings& Renderer::timings() const { return impl_->graph->timings(); }
 const RendererConfig& Renderer::config() const { return impl_->config; }
+
+double viewDepth(const PerspectiveView& view, float depth) { return view.metric_depth ? depth : cameraZ(view, depth); }
 
 Eigen::Vector3d unprojectPixel(const PerspectiveView& view, const RenderResult& result, int col, int row,
                                const Eigen::Isometry3d& world_T_model) {

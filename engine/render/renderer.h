@@ -48,6 +48,10 @@ struct PerspectiveView {
   // background. All zero: the whole image. The tracker's hidden-line test only needs
   // the pixels around the object, and on CPU devices cost follows the pixel count.
   std::array<int, 4> window{0, 0, 0, 0};
+  // False: depth stays as the depth buffer holds it, in [0, 1] (1 where nothing was
+  // drawn; kEmpty outside the window), which saves a division per pixel for callers
+  // that look at a few pixels and convert those with viewDepth().
+  bool metric_depth = true;
 };
 
 // Looking down the world's -z: pixel (col, row) covers x = min_x + (col + 0.5) * cell,
@@ -98,6 +102,10 @@ class Renderer {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+// The camera-frame z of a depth value of a render of `view` (either kind), or
+// RenderResult::kEmpty where nothing was drawn.
+double viewDepth(const PerspectiveView& view, float depth);
 
 // The model-frame point under a pixel of a perspective render (the thesis's
 // gluUnproject): the pixel's camera ray at the rendered depth, mapped through the

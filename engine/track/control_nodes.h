@@ -28,10 +28,10 @@ struct NodeOptions {
   double depth_tolerance = 0.01;  // relative: a node is hidden when a surface is nearer by more
 };
 
-// Appends the nodes of one object's edges at cam_T_obj. `depth` is a perspective depth
-// render (camera-frame z) through `camera`'s pinhole part of every object.
+// Appends the nodes of one object's edges at cam_T_obj. `depth` is a render of every
+// object through `view` (`camera`'s pinhole part, metric or buffer depth).
 void placeNodes(const geometry::CameraModel& camera, const std::vector<render::ModelEdge>& edges,
-                const Eigen::Isometry3d& cam_T_obj, int object, const render::RenderResult& depth, const NodeOptions& options,
-                std::vector<ControlNode>& nodes);
+                const Eigen::Isometry3d& cam_T_obj, int object, const render::PerspectiveView& view,
+                const render::RenderResult& depth, const NodeOptions& options, std::vector<ControlNode>& nodes);
 
 }  // namespace sensable::track

@@ -184,10 +184,11 @@ void Tracker::Impl::placeAllNodes() {
   }
   render::PerspectiveView view{pinhole, Eigen::Isometry3d::Identity(), 0.01, 100};
   view.window = modelWindow();
+  view.metric_depth = false;  // only the nodes' pixels are converted
   const render::RenderResult depth = renderer.render(view, instances);
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
-    placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), depth, config.nodes, nodes);
+    placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), view, depth, config.nodes, nodes);
   if (nodes.size() > std::size_t(config.max_nodes)) {
     spdlog::warn("tracker: {} control nodes, keeping the first {} (raise max_nodes or the spacing)", nodes.size(), config.max_nodes);
     nodes.resize(std::size_t(config.max_nodes));
