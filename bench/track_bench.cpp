@@ -9,9 +9,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <memory>
+#include <stdexcept>
 
 #include "bench/bench_util.h"
+#include "bench/stairs_cao.h"
 #include "bench/visp_baseline.h"
 #include "engine/core/error.h"
 #include "engine/geometry/pose_io.h"
@@ -48,11 +52,6 @@ const char* gpuRowOf(const std::string& pass) {
 struct Gray {
   std::vector<cv::Mat> frames;  // CV_8U, continuous
   std::vector<double> times;
-  std::vector<const std::uint8_t*> pointers() const {
-    std::vector<const std::uint8_t*> out;
-    for (const cv::Mat& f : frames) out.push_back(f.data);
-    return out;
-  }
 };
 
 struct Timed {
@@ -62,21 +61,35 @@ struct Timed {
   std::vector<double> nodes;
   int lost = 0;
   double last_confidence = 0;
+  // ViSP on the same frames, when it ran beside ours.
+  std::vector<double> visp_ms, visp_edges;
+  std::vector<Eigen::Isometry3d> visp_poses;
 };
 
-// Tracks every frame; `warmup` first frames are tracked but not timed.
+// Tracks every frame; `warmup` first frames are tracked but not timed. With `visp`,
+// ViSP tracks each frame right after or before ours (alternately), so that the noise
+// of a shared machine falls on both alike.
 Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const track::TrackedObject& object, const Gray& in,
-              int warmup) {
+              int warmup, VispTracker* visp = nullptr) {
   track::Tracker tracker(context, config, {object});
   Timed out;
   for (std::size_t i = 0; i < in.frames.size(); ++i) {
+    const bool timed = int(i) >= warmup;
+    auto run_visp = [&] {
+      if (!visp) return;
+      const double ms = visp->track(in.frames[i].data, object.initial_cam_T_obj);
+      out.visp_poses.push_back(visp->pose());
+      if (timed && i > 0) out.visp_ms.push_back(ms), out.visp_edges.push_back(visp->movingEdges());
+    };
+    if (i % 2 == 1) run_visp();
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = tracker.track({in.frames[i].data, in.frames[i].total()}, in.times[i]);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (i % 2 == 0) run_visp();
     out.poses.push_back(r[0].cam_T_obj);
     out.lost += r[0].state == track::TrackState::Lost;
     out.last_confidence = r[0].confidence;
-    if (int(i) < warmup) continue;
+    if (!timed) continue;
     out.wall.push_back(ms);
     out.nodes.push_back(double(tracker.lastNodes().size()));
     std::map<std::string, double> frame;
@@ -89,6 +102,17 @@ Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const t
     for (const auto& [row, v] : frame) out.rows[row].push_back(v);
   }
   return out;
+}
+
+// ViSP for a case, or null with the reason in `skipped`.
+std::unique_ptr<VispTracker> makeVisp(const std::string& model, const geometry::CameraModel& camera, const VispSettings& settings,
+                                      std::string& skipped) {
+  try {
+    return std::make_unique<VispTracker>(model, camera, settings);
+  } catch (const std::runtime_error& e) {
+    skipped = e.what();
+    return nullptr;
+  }
 }
 
 // The Table 6.1 breakdown: host rows and the total from `plain`, GPU rows from `profiled`.
@@ -125,8 +149,21 @@ std::pair<double, double> errorAgainst(const std::vector<Eigen::Isometry3d>& pos
   return {t / double(poses.size()), r / double(poses.size())};
 }
 
+// ViSP's .cao of the scene's stairs shape, written next to the JSON results.
+std::string writeStairsCao(const std::string& scene_path, const std::string& json_path) {
+  std::ifstream in(scene_path);
+  const nlohmann::json scene = nlohmann::json::parse(in);
+  const nlohmann::json& shape = scene.at("objects").at(0).at("shape");
+  if (shape.at("type") != "stairs") throw InputError(scene_path, "objects[0].shape", "is not the stairs");
+  const std::string path = json_path + ".stairs.cao";
+  std::ofstream(path) << stairsCao(shape.at("steps").get<int>(), shape.at("width").get<double>(), shape.at("rise").get<double>(),
+                                   shape.at("run").get<double>());
+  return path;
+}
+
 nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, int w, int h) {
-  const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json");
+  const std::string scene_path = std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json";
+  const render::Scene scene = render::loadScene(scene_path);
   const auto& obj = scene.objects[std::size_t(scene.findObject("stairs"))];
   const geometry::CameraModel camera{w, h, 0.94 * w, 0.94 * w, (w - 1) / 2.0, (h - 1) / 2.0, {}};
   render::Renderer renderer(context, {w, h, render::kRenderColour});
@@ -155,7 +192,16 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
     probe.track({in.frames[0].data, in.frames[0].total()}, 0);
     config.nodes.spacing *= std::max(0.2, double(probe.lastNodes().size()) / double(o.target_nodes));
   }
-  const Timed plain = runOurs(context, config, tracked, in, 3);
+  // ViSP on the same frames, model and initial pose, sampling edges as densely as our
+  // nodes and searching as far as our cutoff.
+  VispSettings settings;
+  settings.sample_step = std::max(1, int(std::lround(config.nodes.spacing)));
+  settings.range = config.search.cutoff;
+  const std::string cao = writeStairsCao(scene_path, o.json_path);
+  std::string skipped;
+  const std::unique_ptr<VispTracker> visp = makeVisp(cao, camera, settings, skipped);
+  const Timed plain = runOurs(context, config, tracked, in, 3, visp.get());
+  std::filesystem::remove(cao);
   config.gpu_timestamps = true;
   const Timed profiled = runOurs(context, config, tracked, in, 3);
   const auto [t_err, r_err] = errorAgainst(plain.poses, truth);
@@ -172,6 +218,20 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
   c["mean_translation_error_percent"] = 100 * t_err;
   c["mean_rotation_error_deg"] = r_err;
   std::printf("  accuracy: mean error %.3f %% of the distance, %.3f deg\n", 100 * t_err, r_err);
+  if (visp) {
+    const auto [vt, vr] = errorAgainst(plain.visp_poses, truth);
+    const double ratio = median(plain.wall) / median(plain.visp_ms);
+    std::printf("  ViSP %s (edge, sample step %d px, range %d px, %.0f moving edges), frames alternating with ours:\n"
+                "  %.3f ms per frame, ours / ViSP %.2fx; its accuracy: mean error %.3f %% of the distance, %.3f deg\n",
+                VispTracker::version().c_str(), settings.sample_step, settings.range, median(plain.visp_edges), median(plain.visp_ms),
+                ratio, 100 * vt, vr);
+    c["visp"] = {{"median_ms", median(plain.visp_ms)}, {"moving_edges", median(plain.visp_edges)}, {"sample_step", settings.sample_step},
+                 {"range", settings.range}, {"mean_translation_error_percent", 100 * vt}, {"mean_rotation_error_deg", vr}};
+    c["ratio_ours_to_visp"] = ratio;
+  } else {
+    std::printf("  ViSP skipped: %s\n", skipped.c_str());
+    c["visp"] = {{"skipped", skipped}};
+  }
   std::printf("  thesis Table 6.1 (2008 GPU, 337 nodes): retrieve & undistort 5.8, Canny 0.7, project & search 12 x 2,\n"
               "  fit 0.7 x 2, Kalman filter 0.1 ms: about 32 ms\n\n");
   return c;
@@ -203,30 +263,31 @@ nlohmann::json benchCube(gpu::Context& context) {
   track::TrackerConfig config;
   config.camera = camera;
   const track::TrackedObject cube{"cube", render::loadModel(dir + "cube.cao"), start};
-  const Timed ours = runOurs(context, config, cube, in, 1);
   VispSettings settings;
   settings.config_xml = dir + "cube.xml";
-  const VispRun visp = runVisp(dir + "cube.cao", camera, in.pointers(), start, settings);
-  std::printf("== real ViSP cube, 640x480, %zu frames: ours beside ViSP %s vpMbGenericTracker (edge) ==\n", in.frames.size(),
-              visp.skipped.empty() ? vispVersion().c_str() : "");
+  std::string skipped;
+  const std::unique_ptr<VispTracker> visp = makeVisp(dir + "cube.cao", camera, settings, skipped);
+  const Timed ours = runOurs(context, config, cube, in, 1, visp.get());
+  std::printf("== real ViSP cube, 640x480, %zu frames: ours beside ViSP %s vpMbGenericTracker (edge), frames alternating ==\n",
+              in.frames.size(), VispTracker::version().c_str());
   std::printf("  %-36s %10s %10s\n", "", "ours", "ViSP");
   c["width"] = camera.width;
   c["height"] = camera.height;
   c["frames"] = in.frames.size();
   c["ours"] = {{"median_ms", median(ours.wall)}, {"lost_frames", ours.lost}, {"nodes", median(ours.nodes)}};
-  if (!visp.skipped.empty()) {
-    std::printf("  %-36s %10.3f %10s\n  ViSP skipped: %s\n\n", "median ms per frame", median(ours.wall), "-", visp.skipped.c_str());
-    c["visp"] = {{"skipped", visp.skipped}};
+  if (!visp) {
+    std::printf("  %-36s %10.3f %10s\n  ViSP skipped: %s\n\n", "median ms per frame", median(ours.wall), "-", skipped.c_str());
+    c["visp"] = {{"skipped", skipped}};
     return c;
   }
   std::vector<double> dt, dr;
   for (std::size_t i = 0; i < in.frames.size(); ++i) {
-    dt.push_back(1000 * (ours.poses[i].translation() - visp.poses[i].translation()).norm());
-    dr.push_back(rotationDeg(ours.poses[i], visp.poses[i]));
+    dt.push_back(1000 * (ours.poses[i].translation() - ours.visp_poses[i].translation()).norm());
+    dr.push_back(rotationDeg(ours.poses[i], ours.visp_poses[i]));
   }
-  const double ratio = median(ours.wall) / median(visp.ms);
-  std::printf("  %-36s %10.3f %10.3f   ours / ViSP %.2fx\n", "median ms per frame", median(ours.wall), median(visp.ms), ratio);
-  std::printf("  %-36s %10.0f %10.0f\n", "control nodes (ViSP: moving edges)", median(ours.nodes), median(visp.features));
+  const double ratio = median(ours.wall) / median(ours.visp_ms);
+  std::printf("  %-36s %10.3f %10.3f   ours / ViSP %.2fx\n", "median ms per frame", median(ours.wall), median(ours.visp_ms), ratio);
+  std::printf("  %-36s %10.0f %10.0f\n", "control nodes (ViSP: moving edges)", median(ours.nodes), median(ours.visp_edges));
   // Where the two part for good (more than 1 cm or 3 deg apart from then on), one of
   // them has lost the cube; the overlays tell which.
   std::size_t agree_until = dt.size();
@@ -237,7 +298,8 @@ nlohmann::json benchCube(gpu::Context& context) {
     std::printf("  the two part from frame %zu on (over 1 cm or 3 deg apart to the end); ours ends with confidence %.2f\n",
                 agree_until, ours.last_confidence);
   std::printf("\n");
-  c["visp"] = {{"version", vispVersion()}, {"median_ms", median(visp.ms)}, {"features", median(visp.features)}, {"config", settings.config_xml}};
+  c["visp"] = {{"version", VispTracker::version()}, {"median_ms", median(ours.visp_ms)}, {"moving_edges", median(ours.visp_edges)},
+               {"config", settings.config_xml}};
   c["ratio_ours_to_visp"] = ratio;
   c["agreement"] = {{"translation_mm_median", median(dt)}, {"translation_mm_max", *std::max_element(dt.begin(), dt.end())},
                     {"rotation_deg_median", median(dr)}, {"rotation_deg_max", *std::max_element(dr.begin(), dr.end())},

@@ -2,12 +2,12 @@
 // ViSP's model-based edge tracker (vpMbGenericTracker with EDGE_TRACKER) as the
 // tracking benchmark's baseline, behind a plain interface so that no ViSP header
 // reaches the rest of the bench. It is compiled only when Debian's libvisp-mbt-dev
-// is present; otherwise vispAvailable() is false and runVisp() says it skipped.
+// is present; otherwise constructing a VispTracker throws, saying so.
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <memory>
 #include <string>
-#include <vector>
 
 #include "engine/geometry/camera.h"
 
@@ -19,19 +19,27 @@ struct VispSettings {
   int range = 0;           // moving-edge search range in pixels (0: keep)
 };
 
-struct VispRun {
-  std::string skipped;                  // why it did not run; empty when it did
-  std::vector<double> ms;               // per frame after the first (init) one
-  std::vector<Eigen::Isometry3d> poses; // cam_T_obj per frame, the first being the initial pose
-  std::vector<double> features;         // moving-edge sites tracked per frame after the first
+class VispTracker {
+ public:
+  // The model file is .cao or .wrl; the camera must have no distortion (ViSP's own
+  // distortion model differs). Throws std::runtime_error with the reason it cannot run.
+  VispTracker(const std::string& model_path, const geometry::CameraModel& camera, const VispSettings& settings);
+  ~VispTracker();
+  VispTracker(const VispTracker&) = delete;
+  VispTracker& operator=(const VispTracker&) = delete;
+
+  // One 8-bit frame, width x height, tightly packed: the first initialises the tracker
+  // at `cam_T_obj`, later ones track. Returns the wall milliseconds ViSP took.
+  double track(const std::uint8_t* frame, const Eigen::Isometry3d& cam_T_obj);
+  Eigen::Isometry3d pose() const;
+  int movingEdges() const;  // sites tracked in the last frame
+
+  static std::string version();  // empty when ViSP is absent
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
 };
-
-bool vispAvailable();
-std::string vispVersion();
-
-// Tracks 8-bit frames (width x height, tightly packed) with the model file (.cao or
-// .wrl) from `cam_T_obj`. The camera must have no distortion (ViSP's own model differs).
-VispRun runVisp(const std::string& model_path, const geometry::CameraModel& camera, const std::vector<const std::uint8_t*>& frames,
-                const Eigen::Isometry3d& cam_T_obj, const VispSettings& settings);
 
 }  // namespace sensable::bench
