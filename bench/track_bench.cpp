@@ -77,7 +77,7 @@ Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const t
     const bool timed = int(i) >= warmup;
     auto run_visp = [&] {
       if (!visp) return;
-      const double ms = visp->track(in.frames[i].data, object.initial_cam_T_obj);
+      const double ms = visp->track(in.frames[i].data);
       out.visp_poses.push_back(visp->pose());
       if (timed && i > 0) out.visp_ms.push_back(ms), out.visp_edges.push_back(visp->movingEdges());
     };
@@ -105,10 +105,10 @@ Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const t
 }
 
 // ViSP for a case, or null with the reason in `skipped`.
-std::unique_ptr<VispTracker> makeVisp(const std::string& model, const geometry::CameraModel& camera, const VispSettings& settings,
-                                      std::string& skipped) {
+std::unique_ptr<VispTracker> makeVisp(const std::string& model, const geometry::CameraModel& camera, const Eigen::Isometry3d& start,
+                                      const VispSettings& settings, std::string& skipped) {
   try {
-    return std::make_unique<VispTracker>(model, camera, settings);
+    return std::make_unique<VispTracker>(model, camera, start, settings);
   } catch (const std::runtime_error& e) {
     skipped = e.what();
     return nullptr;
@@ -199,7 +199,7 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
   settings.range = config.search.cutoff;
   const std::string cao = writeStairsCao(scene_path, o.json_path);
   std::string skipped;
-  const std::unique_ptr<VispTracker> visp = makeVisp(cao, camera, settings, skipped);
+  const std::unique_ptr<VispTracker> visp = makeVisp(cao, camera, truth[0], settings, skipped);
   const Timed plain = runOurs(context, config, tracked, in, 3, visp.get());
   std::filesystem::remove(cao);
   config.gpu_timestamps = true;
@@ -266,7 +266,7 @@ nlohmann::json benchCube(gpu::Context& context) {
   VispSettings settings;
   settings.config_xml = dir + "cube.xml";
   std::string skipped;
-  const std::unique_ptr<VispTracker> visp = makeVisp(dir + "cube.cao", camera, settings, skipped);
+  const std::unique_ptr<VispTracker> visp = makeVisp(dir + "cube.cao", camera, start, settings, skipped);
   const Timed ours = runOurs(context, config, cube, in, 1, visp.get());
   std::printf("== real ViSP cube, 640x480, %zu frames: ours beside ViSP %s vpMbGenericTracker (edge), frames alternating ==\n",
               in.frames.size(), VispTracker::version().c_str());

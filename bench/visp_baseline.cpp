@@ -24,11 +24,14 @@ vpHomogeneousMatrix toVisp(const Eigen::Isometry3d& pose) {
 struct VispTracker::Impl {
   vpMbGenericTracker tracker{1, vpMbGenericTracker::EDGE_TRACKER};
   vpImage<unsigned char> image;
+  vpHomogeneousMatrix initial_pose;
   bool started = false;
 };
 
-VispTracker::VispTracker(const std::string& model_path, const geometry::CameraModel& camera, const VispSettings& settings)
+VispTracker::VispTracker(const std::string& model_path, const geometry::CameraModel& camera,
+                         const Eigen::Isometry3d& initial_cam_T_obj, const VispSettings& settings)
     : impl_(std::make_unique<Impl>()) {
+  impl_->initial_pose = toVisp(initial_cam_T_obj);
   if (camera.hasDistortion()) throw std::runtime_error("the camera has distortion coefficients, which ViSP models differently");
   try {
     vpMbGenericTracker& t = impl_->tracker;
@@ -51,12 +54,12 @@ VispTracker::VispTracker(const std::string& model_path, const geometry::CameraMo
 
 VispTracker::~VispTracker() = default;
 
-double VispTracker::track(const std::uint8_t* frame, const Eigen::Isometry3d& cam_T_obj) {
+double VispTracker::track(const std::uint8_t* frame) {
   Impl& m = *impl_;
   std::memcpy(m.image.bitmap, frame, std::size_t(m.image.getWidth()) * m.image.getHeight());
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    if (!m.started) m.tracker.initFromPose(m.image, toVisp(cam_T_obj));
+    if (!m.started) m.tracker.initFromPose(m.image, m.initial_pose);
     else m.tracker.track(m.image);
   } catch (const vpException& e) {
     throw std::runtime_error(std::string("ViSP failed to track: ") + e.what());

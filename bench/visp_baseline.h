@@ -22,15 +22,17 @@ struct VispSettings {
 class VispTracker {
  public:
   // The model file is .cao or .wrl; the camera must have no distortion (ViSP's own
-  // distortion model differs). Throws std::runtime_error with the reason it cannot run.
-  VispTracker(const std::string& model_path, const geometry::CameraModel& camera, const VispSettings& settings);
+  // distortion model differs); tracking starts at `initial_cam_T_obj`. Throws
+  // std::runtime_error with the reason it cannot run.
+  VispTracker(const std::string& model_path, const geometry::CameraModel& camera, const Eigen::Isometry3d& initial_cam_T_obj,
+              const VispSettings& settings);
   ~VispTracker();
   VispTracker(const VispTracker&) = delete;
   VispTracker& operator=(const VispTracker&) = delete;
 
   // One 8-bit frame, width x height, tightly packed: the first initialises the tracker
-  // at `cam_T_obj`, later ones track. Returns the wall milliseconds ViSP took.
-  double track(const std::uint8_t* frame, const Eigen::Isometry3d& cam_T_obj);
+  // at the initial pose, later ones track. Returns the wall milliseconds ViSP took.
+  double track(const std::uint8_t* frame);
   Eigen::Isometry3d pose() const;
   int movingEdges() const;  // sites tracked in the last frame
 

@@ -7,12 +7,12 @@ namespace sensable::bench {
 
 struct VispTracker::Impl {};
 
-VispTracker::VispTracker(const std::string&, const geometry::CameraModel&, const VispSettings&) {
+VispTracker::VispTracker(const std::string&, const geometry::CameraModel&, const Eigen::Isometry3d&, const VispSettings&) {
   throw std::runtime_error("ViSP (libvisp-mbt-dev) was not found when Sensable was configured");
 }
 
 VispTracker::~VispTracker() = default;
-double VispTracker::track(const std::uint8_t*, const Eigen::Isometry3d&) { return 0; }
+double VispTracker::track(const std::uint8_t*) { return 0; }
 Eigen::Isometry3d VispTracker::pose() const { return Eigen::Isometry3d::Identity(); }
 int VispTracker::movingEdges() const { return 0; }
 std::string VispTracker::version() { return {}; }

@@ -112,7 +112,8 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
       if ((forward ? t_ahead : t_behind) > float(o.cutoff)) break;
       const PixelWalk& w = forward ? ahead : behind;
       if (edge_at(w.x, w.y, n.nx, n.ny)) h.distance[std::size_t(h.count++)] = distance_to(w.x, w.y, n);
-      (forward ? t_ahead : t_behind) = (forward ? ahead : behind).advance();
+      if (forward) t_ahead = ahead.advance();
+      else t_behind = behind.advance();
     }
   }
   return out;
