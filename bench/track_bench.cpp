@@ -36,15 +36,17 @@ namespace {
 // the total come from the run without them.
 const char* const kRetrieve = "retrieve & undistort (GPU)";
 const char* const kCanny = "Canny (GPU)";
-const char* const kProject = "project x2: depth render, nodes";
+const char* const kDepth = "hidden-line depth render x2 (GPU)";
+const char* const kProject = "project x2: control nodes";
 const char* const kSearch = "search x2 (GPU)";
 const char* const kFit = "fit x2: Jacobians, IRLS";
 const char* const kFilter = "EKF: predict, update";
-const char* const kRows[] = {kRetrieve, kCanny, kProject, kSearch, kFit, kFilter};
+const char* const kRows[] = {kRetrieve, kCanny, kDepth, kProject, kSearch, kFit, kFilter};
 
 const char* gpuRowOf(const std::string& pass) {
   if (pass.rfind("upload", 0) == 0 || pass == "yuv_convert" || pass == "undistort") return kRetrieve;
   if (pass.rfind("gaussian", 0) == 0 || pass == "sobel" || pass.rfind("canny", 0) == 0) return kCanny;
+  if (pass.rfind("hidden_line_depth", 0) == 0) return kDepth;
   if (pass.rfind("edge_search", 0) == 0 || pass.rfind("readback_edge_hits", 0) == 0) return kSearch;
   return nullptr;
 }
@@ -120,7 +122,7 @@ nlohmann::json printBreakdown(const Timed& plain, const Timed& profiled) {
   nlohmann::json rows;
   std::printf("  %-36s %10s\n", "subtask", "median ms");
   for (const char* row : kRows) {
-    const Timed& source = row == kRetrieve || row == kCanny || row == kSearch ? profiled : plain;
+    const Timed& source = row == kRetrieve || row == kCanny || row == kDepth || row == kSearch ? profiled : plain;
     if (!source.rows.count(row)) {
       std::printf("  %-36s %10s  (no such pass: gray frames without lens distortion)\n", row, "-");
       continue;

@@ -11,12 +11,17 @@ layout(local_size_x = 64) in;
 
 layout(constant_id = 0) const bool CHECK_DIRECTION = false;
 layout(constant_id = 1) const bool SUBPIXEL = true;
+// Each node first takes the hidden-line test against a depth render of every tracked
+// object: it is hidden, and searches nothing, when a surface is clearly nearer at its
+// pixel and on both sides of it across the edge (the edge's own faces lie on one side
+// or the other). Hidden nodes come back as -infinity.
 
 layout(binding = 0) uniform usamplerBuffer edges;     // R8: 255 on edge pixels
 layout(binding = 1) uniform usamplerBuffer gradient;  // R32: int16 dx, dy per pixel (used when CHECK_DIRECTION)
-layout(binding = 2) uniform samplerBuffer nodes;      // R32G32B32A32_SFLOAT: x, y, normal x, normal y
+layout(binding = 2) uniform samplerBuffer nodes;      // R32G32B32A32_SFLOAT, two per node: x, y, normal x, normal y; camera z
 layout(std430, binding = 3) writeonly buffer Hits { vec4 hits[]; };  // per node: K distances, NaN when unused
 layout(binding = 4) uniform usamplerBuffer magnitude;  // R16: L1 magnitude (bits 0-13) and NMS sector (14-15)
+layout(binding = 5) uniform sampler2D depth;  // D32 buffer depth of the objects
 
 layout(push_constant) uniform Params {
   int width;
@@ -27,7 +32,23 @@ layout(push_constant) uniform Params {
   int k;          // hypotheses wanted, at most 4
   float min_cos;  // |cos| between gradient and normal an edge must reach (CHECK_DIRECTION)
   ivec4 roi;      // x0, y0, x1, y1: the front end's valid rectangle; no edges outside
+  ivec4 window;   // where the depth render is defined; nothing is drawn outside it
+  float near_plane, far_plane;  // of the depth render
+  float tolerance;  // relative depth difference that hides a node
 } pc;
+
+bool visible(vec2 p, vec2 n, float z) {
+  for (int side = 0; side < 3; ++side) {
+    vec2 s = p + (side == 0 ? 0.0 : (side == 1 ? 1.0 : -1.0)) * n;
+    ivec2 q = clamp(ivec2(floor(s + 0.5)), ivec2(0), ivec2(pc.width - 1, pc.height - 1));
+    if (q.x < pc.window.x || q.y < pc.window.y || q.x >= pc.window.z || q.y >= pc.window.w) return true;
+    float d = texelFetch(depth, q, 0).x;
+    if (d >= 1.0) return true;
+    float surface = pc.far_plane * pc.near_plane / (pc.far_plane - d * (pc.far_plane - pc.near_plane));
+    if (z <= surface * (1.0 + pc.tolerance) + 1e-3) return true;
+  }
+  return false;
+}
 
 bool edgeAt(ivec2 q, vec2 normal) {
   if (q.x < pc.roi.x || q.y < pc.roi.y || q.x >= pc.roi.z || q.y >= pc.roi.w) return false;
@@ -95,8 +116,12 @@ float advance(inout Walk w) {
 void main() {
   int i = int(gl_GlobalInvocationID.x);
   if (i >= pc.node_count) return;
-  vec4 node = texelFetch(nodes, i);
+  vec4 node = texelFetch(nodes, 2 * i);
   vec2 p = node.xy, n = node.zw;
+  if (!visible(p, n, texelFetch(nodes, 2 * i + 1).x)) {
+    hits[i] = vec4(uintBitsToFloat(0xFF800000u));  // -infinity: hidden
+    return;
+  }
   vec4 found = vec4(uintBitsToFloat(0x7FC00000u));  // quiet NaN: no hypothesis
   int count = 0;
   ivec2 q0 = ivec2(floor(p + 0.5));

@@ -7,6 +7,8 @@
 
 #include "engine/gpu/resources.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/render/renderer.h"
+#include "engine/render/scene.h"
 #include "engine/track/edge_search.h"
 #include "tests/support/gpu_test.h"
 
@@ -147,7 +149,7 @@ TEST_CASE("the sub-pixel step puts edges within a tenth of a pixel", "[track][se
   }
 }
 
-GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][gpu]") {
+GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference", "[track][search][gpu]") {
   const int w = 240, h = 160;
   const SyntheticEdges s = drawEdges(w, h);
   gpu::Buffer edges(test::context(), VkDeviceSize(w * h), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
@@ -156,12 +158,26 @@ GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][g
   std::memcpy(gradient.mapped(), s.gradient.data(), s.gradient.size() * 4);
   gpu::Buffer magnitude(test::context(), VkDeviceSize(w * h * 2), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
   std::memcpy(magnitude.mapped(), s.magnitude.data(), s.magnitude.size() * 2);
+  gpu::Buffer depth_host(test::context(), VkDeviceSize(w * h * 4), VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUsage::HostReadback);
+  // The occluder: a box a metre away, covering the middle of the image; the depth render
+  // is drawn inside a window that cuts through it.
+  const render::Scene scene = render::parseScene(R"({"objects": [{"name": "box", "shape": {"type": "box", "size": [0.8, 0.5, 0.2]}}]})",
+                                                 "box.json", ".");
+  render::Renderer renderer(test::context(), {w, h, render::kRenderDepth});
+  const int box = renderer.addModel(scene.models[0]);
+  render::DepthPassFrame frame;
+  frame.view = {{w, h, 200, 200, (w - 1) / 2.0, (h - 1) / 2.0, {}}, Eigen::Isometry3d::Identity(), 0.01, 100};
+  frame.view.window = {40, 20, 200, 140};
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+  at.translation() = Eigen::Vector3d(0.05, 0, 1.0);
+  frame.instances = {{box, at, 1}};
+  const track::HiddenLineTest hidden_line{0.01, 100, 0.01, frame.view.window};
   std::mt19937 rng(9);
-  std::uniform_real_distribution<float> px(-5, float(w) + 5), py(-5, float(h) + 5), angle(0, 6.2831853f);
+  std::uniform_real_distribution<float> px(-5, float(w) + 5), py(-5, float(h) + 5), angle(0, 6.2831853f), depth(0.5f, 2.0f);
   std::vector<track::SearchNode> nodes(700);
   for (auto& n : nodes) {
     const float a = angle(rng);
-    n = {px(rng), py(rng), std::cos(a), std::sin(a)};
+    n = {px(rng), py(rng), std::cos(a), std::sin(a), depth(rng)};
   }
   for (const bool direction : {false, true}) {
     INFO("direction test " << direction);
@@ -169,26 +185,51 @@ GPU_TEST_CASE("the GPU edge search equals the CPU reference", "[track][search][g
     options.check_direction = direction;
     graph::FrameGraph g(test::context(), 1);
     track::EdgeSearch search(test::context(), 1000, options, 1);
+    const graph::ImageHandle depth_image = renderer.addDepthPass(g, "occluder_depth", [&]() -> const render::DepthPassFrame& { return frame; });
     search.addTo(g, search.importNodes(g),
-                 {g.importBuffer("edges", {&edges}), g.importBuffer("magnitude", {&magnitude}), g.importBuffer("gradient", {&gradient}), w, h, w});
+                 {g.importBuffer("edges", {&edges}), g.importBuffer("magnitude", {&magnitude}), g.importBuffer("gradient", {&gradient}),
+                  depth_image, w, h, w});
+    struct Copy {
+      graph::BufferHandle out;
+    };
+    const graph::BufferHandle depth_copy = g.importBuffer("depth_host", {&depth_host}, {true});
+    g.addPass<Copy>(  // the render as the CPU reference sees it
+        "read_depth", graph::PassKind::Transfer,
+        [&](graph::PassBuilder& b, Copy& d) {
+          b.read(depth_image, graph::Access::TransferRead);
+          d.out = b.write(depth_copy, graph::Access::TransferWrite);
+        },
+        [&](const Copy& d, graph::PassContext& ctx) {
+          VkBufferImageCopy region{};
+          region.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+          region.imageExtent = {std::uint32_t(w), std::uint32_t(h), 1};
+          vkCmdCopyImageToBuffer(ctx.cmd(), ctx.image(depth_image), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, ctx.buffer(d.out), 1, &region);
+        });
     g.compile();
     const std::uint32_t slot = g.beginFrame();
     search.setNodes(slot, nodes);
+    search.setHiddenLine(hidden_line);
     g.execute();
     g.wait();
     const auto gpu_hits = search.hits(slot);
-    const auto cpu_hits = track::searchEdgesCpu(s.view(), nodes, options);
+    track::EdgeImage image = s.view();
+    image.depth = reinterpret_cast<const float*>(depth_host.mapped());
+    image.hidden_line = hidden_line;
+    const auto cpu_hits = track::searchEdgesCpu(image, nodes, options);
     REQUIRE(gpu_hits.size() == nodes.size());
-    int same = 0, with_hits = 0;
+    int same = 0, with_hits = 0, hidden = 0;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      bool equal = gpu_hits[i].count == cpu_hits[i].count;
+      bool equal = gpu_hits[i].count == cpu_hits[i].count && gpu_hits[i].hidden == cpu_hits[i].hidden;
       for (int k = 0; equal && k < cpu_hits[i].count; ++k)
         equal = std::abs(gpu_hits[i].distance[std::size_t(k)] - cpu_hits[i].distance[std::size_t(k)]) < 1e-4f;
       same += equal;
       with_hits += cpu_hits[i].count > 0;
+      hidden += cpu_hits[i].hidden;
     }
-    INFO(same << " of " << nodes.size() << " nodes identical, " << with_hits << " with hits");
-    CHECK(with_hits > (direction ? 60 : 200));  // random normals rarely lie along the gradient
+    INFO(same << " of " << nodes.size() << " nodes identical, " << with_hits << " with hits, " << hidden << " hidden");
+    CHECK(with_hits > (direction ? 40 : 100));  // random normals rarely lie along the gradient
+    CHECK(hidden > 100);                        // behind the box, inside the window
+    CHECK(hidden < 350);
     // A sample landing exactly half way between pixels may round either way after a
     // fused multiply-add; nothing else may differ.
     CHECK(same >= int(nodes.size()) - 3);

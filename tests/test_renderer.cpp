@@ -214,15 +214,6 @@ GPU_TEST_CASE("a windowed render equals the whole render inside its window and i
   CHECK(inside_box > 2000);
   CHECK(mismatches == 0);
   CHECK(outside_drawn == 0);
-  view.metric_depth = false;  // buffer depth, converted per pixel by viewDepth
-  const auto raw = renderer.render(view, instances);
-  double worst = 0;
-  for (std::size_t i = 0; i < raw.depth.size(); ++i) {
-    const double z = render::viewDepth(view, raw.depth[i]);
-    if (std::isfinite(part.depth[i])) worst = std::max(worst, std::abs(z - double(part.depth[i])));
-    else CHECK(!std::isfinite(z));
-  }
-  CHECK(worst < 1e-6);
   view.window = {400, 0, 500, 100};  // beyond the image
   CHECK_THROWS_WITH(renderer.render(view, instances), Catch::Contains("window"));
 }

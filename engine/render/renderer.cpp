@@ -65,6 +65,8 @@ struct Renderer::Impl {
   RenderResult run(const Eigen::Matrix4d& clip_from_world, const Eigen::Vector3d& light_world,
                    const std::vector<Instance>& instances, const VkRect2D& area);
   VkRect2D wholeImage() const { return {{0, 0}, {std::uint32_t(config.width), std::uint32_t(config.height)}}; }
+  struct Perspective;
+  Perspective perspective(const PerspectiveView& view) const;
   void record(graph::PassContext& ctx, ImageHandle colour, ImageHandle ids, ImageHandle depth);
 
   gpu::Context& context;
@@ -367,24 +369,37 @@ Eigen::Matrix4d Renderer::clipFromCamera(const geometry::CameraModel& c, int wid
   return p;
 }
 
-RenderResult Renderer::render(const PerspectiveView& view, const std::vector<Instance>& instances) {
-  Impl& m = *impl_;
+// The checks and projection every perspective render starts from.
+struct Renderer::Impl::Perspective {
+  Eigen::Matrix4d clip_from_world;
+  Eigen::Vector3d towards_camera;  // a headlight: light comes from the camera
+  VkRect2D area;
+};
+
+Renderer::Impl::Perspective Renderer::Impl::perspective(const PerspectiveView& view) const {
   view.camera.validate("renderer camera");
   if (!(view.near_plane > 0) || !(view.far_plane > view.near_plane))
     throw InputError("renderer", "near/far", "need 0 < near < far");
-  const Eigen::Matrix4d clip =
-      clipFromCamera(view.camera, m.config.width, m.config.height, view.near_plane, view.far_plane) * view.cam_T_world.matrix();
-  // A headlight: light comes from the camera.
-  const Eigen::Vector3d towards_camera = view.cam_T_world.inverse().linear() * Eigen::Vector3d(0, 0, -1);
-  VkRect2D area = m.wholeImage();
+  Perspective p;
+  p.clip_from_world =
+      clipFromCamera(view.camera, config.width, config.height, view.near_plane, view.far_plane) * view.cam_T_world.matrix();
+  p.towards_camera = view.cam_T_world.inverse().linear() * Eigen::Vector3d(0, 0, -1);
+  p.area = wholeImage();
   if (view.window != std::array<int, 4>{0, 0, 0, 0}) {
-    const int x0 = std::clamp(view.window[0], 0, m.config.width), y0 = std::clamp(view.window[1], 0, m.config.height);
-    const int x1 = std::clamp(view.window[2], x0, m.config.width), y1 = std::clamp(view.window[3], y0, m.config.height);
+    const int x0 = std::clamp(view.window[0], 0, config.width), y0 = std::clamp(view.window[1], 0, config.height);
+    const int x1 = std::clamp(view.window[2], x0, config.width), y1 = std::clamp(view.window[3], y0, config.height);
     if (x1 == x0 || y1 == y0) throw InputError("renderer", "window", "is empty inside the image");
-    area = {{x0, y0}, {std::uint32_t(x1 - x0), std::uint32_t(y1 - y0)}};
+    p.area = {{x0, y0}, {std::uint32_t(x1 - x0), std::uint32_t(y1 - y0)}};
   }
-  RenderResult r = m.run(clip, towards_camera, instances, area);
-  for (std::uint32_t y = 0; view.metric_depth && !r.depth.empty() && y < area.extent.height; ++y) {
+  return p;
+}
+
+RenderResult Renderer::render(const PerspectiveView& view, const std::vector<Instance>& instances) {
+  Impl& m = *impl_;
+  const Impl::Perspective p = m.perspective(view);
+  const VkRect2D& area = p.area;
+  RenderResult r = m.run(p.clip_from_world, p.towards_camera, instances, area);
+  for (std::uint32_t y = 0; !r.depth.empty() && y < area.extent.height; ++y) {
     float* row = r.depth.data() + (std::size_t(area.offset.y) + y) * std::size_t(r.width) + std::size_t(area.offset.x);
     for (std::uint32_t x = 0; x < area.extent.width; ++x) row[x] = float(cameraZ(view, row[x]));
   }
@@ -408,10 +423,35 @@ RenderResult Renderer::render(const TopDownView& view, const std::vector<Instanc
   return r;
 }
 
+graph::ImageHandle Renderer::addDepthPass(graph::FrameGraph& g, const std::string& name, std::function<const DepthPassFrame&()> frame) {
+  Impl& m = *impl_;
+  if (!m.depth_only) throw Error("renderer: addDepthPass needs a renderer whose only output is depth");
+  struct Target {
+    ImageHandle depth;
+  };
+  const auto w = std::uint32_t(m.config.width), h = std::uint32_t(m.config.height);
+  return g.addPass<Target>(
+              name, PassKind::Graphics,
+              [&](graph::PassBuilder& b, Target& d) { d.depth = b.write(b.createImage(name, {w, h, kDepthFormat}), Access::DepthAttachment); },
+              [this, frame = std::move(frame)](const Target& d, graph::PassContext& ctx) {
+                Impl& im = *impl_;
+                const DepthPassFrame& f = frame();
+                for (const Instance& i : f.instances)
+                  if (i.model < 0 || std::size_t(i.model) >= im.models.size())
+                    throw InputError("renderer", "instance.model", "no model " + std::to_string(i.model) + " was added");
+                const Impl::Perspective p = im.perspective(f.view);
+                im.clip_from_world = p.clip_from_world;
+                im.light_world = p.towards_camera;
+                im.instances = &f.instances;
+                im.area = p.area;
+                im.record(ctx, {}, {}, d.depth);
+                im.instances = nullptr;
+              })
+      .depth;
+}
+
 const graph::FrameTimings& Renderer::timings() const { return impl_->graph->timings(); }
 const RendererConfig& Renderer::config() const { return impl_->config; }
-
-double viewDepth(const PerspectiveView& view, float depth) { return view.metric_depth ? depth : cameraZ(view, depth); }
 
 Eigen::Vector3d unprojectPixel(const PerspectiveView& view, const RenderResult& result, int col, int row,
                                const Eigen::Isometry3d& world_T_model) {

@@ -9,11 +9,14 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/geometry/camera.h"
+#include "engine/graph/resource.h"
 #include "engine/render/model.h"
 
 namespace sensable::gpu {
@@ -21,6 +24,7 @@ class Context;
 }
 namespace sensable::graph {
 struct FrameTimings;
+class FrameGraph;
 }
 
 namespace sensable::render {
@@ -48,10 +52,6 @@ struct PerspectiveView {
   // background. All zero: the whole image. The tracker's hidden-line test only needs
   // the pixels around the object, and on CPU devices cost follows the pixel count.
   std::array<int, 4> window{0, 0, 0, 0};
-  // False: depth stays as the depth buffer holds it, in [0, 1] (1 where nothing was
-  // drawn; kEmpty outside the window), which saves a division per pixel for callers
-  // that look at a few pixels and convert those with viewDepth().
-  bool metric_depth = true;
 };
 
 // Looking down the world's -z: pixel (col, row) covers x = min_x + (col + 0.5) * cell,
@@ -77,6 +77,12 @@ struct RenderResult {
   static constexpr float kEmpty = std::numeric_limits<float>::infinity();
 };
 
+// What an in-graph depth pass draws, read when the pass is recorded.
+struct DepthPassFrame {
+  PerspectiveView view;  // its window bounds what is drawn
+  std::vector<Instance> instances;
+};
+
 class Renderer {
  public:
   Renderer(gpu::Context& context, const RendererConfig& config);
@@ -89,6 +95,12 @@ class Renderer {
 
   RenderResult render(const PerspectiveView& view, const std::vector<Instance>& instances);
   RenderResult render(const TopDownView& view, const std::vector<Instance>& instances);
+  // Adds a depth-only raster pass to another frame graph (not compiled yet) of this
+  // renderer's size, so that later passes there sample the depth without a readback:
+  // a D32 image in buffer depth (0 near .. 1 far or nothing drawn), defined inside
+  // frame().view.window only. The renderer must have been made with depth as its only
+  // output, and must outlive the graph.
+  graph::ImageHandle addDepthPass(graph::FrameGraph& graph, const std::string& name, std::function<const DepthPassFrame&()> frame);
 
   // The OpenCV-convention projection (camera frame to Vulkan clip space).
   static Eigen::Matrix4d clipFromCamera(const geometry::CameraModel& camera, int width, int height, double near_plane,
@@ -102,10 +114,6 @@ class Renderer {
  private:
   std::unique_ptr<Impl> impl_;
 };
-
-// The camera-frame z of a depth value of a render of `view` (either kind), or
-// RenderResult::kEmpty where nothing was drawn.
-double viewDepth(const PerspectiveView& view, float depth);
 
 // The model-frame point under a pixel of a perspective render (the thesis's
 // gluUnproject): the pixel's camera ray at the rendered depth, mapped through the

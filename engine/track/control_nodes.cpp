@@ -1,6 +1,5 @@
 #include "engine/track/control_nodes.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "engine/geometry/projection.h"
@@ -8,8 +7,7 @@
 namespace sensable::track {
 
 void placeNodes(const geometry::CameraModel& camera, const std::vector<render::ModelEdge>& edges,
-                const Eigen::Isometry3d& cam_T_obj, int object, const render::PerspectiveView& view,
-                const render::RenderResult& depth, const NodeOptions& options, std::vector<ControlNode>& nodes) {
+                const Eigen::Isometry3d& cam_T_obj, int object, const NodeOptions& options, std::vector<ControlNode>& nodes) {
   const double near_z = 1e-3;
   for (std::size_t edge_index = 0; edge_index < edges.size(); ++edge_index) {
     const render::ModelEdge& e = edges[edge_index];
@@ -31,16 +29,7 @@ void placeNodes(const geometry::CameraModel& camera, const std::vector<render::M
       if (pixel.x() < options.margin || pixel.y() < options.margin || pixel.x() > camera.width - 1 - options.margin ||
           pixel.y() > camera.height - 1 - options.margin)
         continue;
-      // Hidden when something is clearly nearer at the node's pixel or either side of
-      // it across the edge (the edge's own faces lie on one side or the other).
-      bool visible = false;
-      for (const double side : {0.0, 1.0, -1.0}) {
-        const int c = std::clamp(int(std::lround(pixel.x() + side * normal.x())), 0, depth.width - 1);
-        const int r = std::clamp(int(std::lround(pixel.y() + side * normal.y())), 0, depth.height - 1);
-        const double z = render::viewDepth(view, depth.depth[std::size_t(r) * std::size_t(depth.width) + std::size_t(c)]);
-        if (!std::isfinite(z) || in_camera.z() <= z * (1 + options.depth_tolerance) + 1e-3) visible = true;
-      }
-      if (visible) nodes.push_back({object, int(edge_index), point, pixel, normal});
+      nodes.push_back({object, int(edge_index), point, pixel, normal, in_camera.z()});
     }
   }
 }

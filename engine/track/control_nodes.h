@@ -1,8 +1,8 @@
 #pragma once
 // Control nodes (thesis §6.2, §6.6): points placed evenly in image space along the
-// visible projected model edges, each with its model point, its pixel and the edge's
-// image normal. Visibility is the hidden-line test against a depth render of every
-// tracked object at the current poses.
+// projected model edges, each with its model point, its pixel, its depth and the
+// edge's image normal. Which of them are visible is the edge search's hidden-line
+// test against a depth render of every tracked object (edge_search.h).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -10,7 +10,6 @@
 
 #include "engine/geometry/camera.h"
 #include "engine/render/edge_model.h"
-#include "engine/render/renderer.h"
 
 namespace sensable::track {
 
@@ -20,18 +19,18 @@ struct ControlNode {
   Eigen::Vector3d point;   // object frame
   Eigen::Vector2d pixel;   // undistorted image
   Eigen::Vector2d normal;  // unit, perpendicular to the projected edge
+  double depth = 0;        // camera-frame z of the point
 };
 
 struct NodeOptions {
   double spacing = 10;           // pixels between nodes along an edge
   double margin = 2;             // pixels kept clear of the image border
-  double depth_tolerance = 0.01;  // relative: a node is hidden when a surface is nearer by more
+  double depth_tolerance = 0.01;  // relative: a node is hidden when a surface is nearer by more (the edge search's test)
 };
 
-// Appends the nodes of one object's edges at cam_T_obj. `depth` is a render of every
-// object through `view` (`camera`'s pinhole part, metric or buffer depth).
+// Appends the nodes of one object's edges at cam_T_obj that project into the image
+// (through `camera`'s pinhole part), hidden or not.
 void placeNodes(const geometry::CameraModel& camera, const std::vector<render::ModelEdge>& edges,
-                const Eigen::Isometry3d& cam_T_obj, int object, const render::PerspectiveView& view,
-                const render::RenderResult& depth, const NodeOptions& options, std::vector<ControlNode>& nodes);
+                const Eigen::Isometry3d& cam_T_obj, int object, const NodeOptions& options, std::vector<ControlNode>& nodes);
 
 }  // namespace sensable::track

@@ -22,8 +22,15 @@ struct SearchPush {
   float min_cos;
   std::int32_t padding;  // the shader's ivec4 starts at a 16-byte offset
   std::int32_t roi[4];
+  std::int32_t window[4];
+  float near_plane, far_plane, tolerance, padding2;
 };
-static_assert(sizeof(SearchPush) == 48);
+static_assert(sizeof(SearchPush) == 80);
+
+// The hidden-line test's window, resolved against the image (zero: the whole image).
+std::array<int, 4> windowOf(const HiddenLineTest& t, int width, int height) {
+  return t.window == std::array<int, 4>{0, 0, 0, 0} ? std::array<int, 4>{0, 0, width, height} : t.window;
+}
 
 void validate(const EdgeSearchOptions& o) {
   if (o.cutoff < 1 || o.cutoff > 256) throw InputError("edge search", "cutoff", "must be in [1, 256] pixels");
@@ -99,10 +106,30 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
     }
     return (ex - n.x) * n.nx + (ey - n.y) * n.ny;
   };
+  const std::array<int, 4> window = windowOf(image.hidden_line, image.width, image.height);
+  const HiddenLineTest& hl = image.hidden_line;
+  auto visible = [&](const SearchNode& n) {  // edge_search.comp's visible(), float for float
+    if (!image.depth) return true;
+    for (const float side : {0.0f, 1.0f, -1.0f}) {
+      const int qx = std::clamp(int(std::floor(n.x + side * n.nx + 0.5f)), 0, image.width - 1);
+      const int qy = std::clamp(int(std::floor(n.y + side * n.ny + 0.5f)), 0, image.height - 1);
+      if (qx < window[0] || qy < window[1] || qx >= window[2] || qy >= window[3]) return true;
+      const float d = image.depth[std::size_t(qy) * std::size_t(image.width) + std::size_t(qx)];
+      if (d >= 1.0f) return true;
+      const float f = float(hl.far_plane), near = float(hl.near_plane);
+      const float surface = f * near / (f - d * (f - near));
+      if (n.z <= surface * (1.0f + float(hl.tolerance)) + 1e-3f) return true;
+    }
+    return false;
+  };
   std::vector<NodeHits> out(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const SearchNode& n = nodes[i];
     NodeHits& h = out[i];
+    if (!visible(n)) {
+      h.hidden = true;
+      continue;
+    }
     const int qx = int(std::floor(n.x + 0.5f)), qy = int(std::floor(n.y + 0.5f));
     if (edge_at(qx, qy, n.nx, n.ny)) h.distance[std::size_t(h.count++)] = distance_to(qx, qy, n);
     PixelWalk ahead(n.x, n.y, n.nx, n.ny, qx, qy), behind(n.x, n.y, -n.nx, -n.ny, qx, qy);
@@ -120,6 +147,8 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
 }
 
 struct EdgeSearch::Impl {
+  Impl(gpu::Context& c, const EdgeSearchOptions& o, int max)
+      : context(c), options(o), max_nodes(max), nearest(c, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE) {}
   gpu::Context& context;
   EdgeSearchOptions options;
   int max_nodes;
@@ -128,23 +157,25 @@ struct EdgeSearch::Impl {
   std::vector<int> node_counts;                        // per slot
   int width = 0, height = 0, stride = 0;
   std::array<int, 4> roi{0, 0, 0, 0};  // zero: the whole image
+  HiddenLineTest hidden_line;
+  gpu::Sampler nearest;  // for the depth image
 };
 
 EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight)
-    : impl_(std::make_unique<Impl>(Impl{context, options, max_nodes, {}, {}, {}, {}})) {
+    : impl_(std::make_unique<Impl>(context, options, max_nodes)) {
   validate(options);
   if (max_nodes < 1) throw InputError("edge search", "max_nodes", "must be positive");
   gpu::PipelineLayoutDesc layout;
   layout.bindings = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                      VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER};
+                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
   layout.push_constant_bytes = sizeof(SearchPush);
   const std::array<gpu::SpecializationConstant, 2> constants{
       {{0, options.check_direction ? 1u : 0u}, {1, options.subpixel ? 1u : 0u}}};
   impl_->pipeline =
       std::make_unique<gpu::ComputePipeline>(context, "edge_search", gpu::engineShader("edge_search_comp"), layout, constants);
   for (std::uint32_t s = 0; s < frames_in_flight; ++s) {
-    impl_->node_buffers.emplace_back(context, VkDeviceSize(max_nodes) * 16, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+    impl_->node_buffers.emplace_back(context, VkDeviceSize(max_nodes) * sizeof(SearchNode), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                      gpu::MemoryUsage::HostUpload);
     impl_->hit_buffers.emplace_back(context, VkDeviceSize(max_nodes) * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                     gpu::MemoryUsage::HostReadback);
@@ -166,6 +197,7 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
     throw InputError("edge search", "gradient", "the direction test needs the front end's gradient output");
   if (m.options.subpixel && !in.magnitude.valid())
     throw InputError("edge search", "magnitude", "the sub-pixel step needs the front end's magnitude image");
+  if (!in.depth.valid()) throw InputError("edge search", "depth", "the hidden-line test needs a depth render of the objects");
   m.width = in.width, m.height = in.height, m.stride = in.stride;
   std::vector<gpu::Buffer*> hit_ptrs;
   for (auto& b : m.hit_buffers) hit_ptrs.push_back(&b);
@@ -182,6 +214,7 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
              b.read(in.edges, graph::Access::SampledRead);
              if (in.gradient.valid()) b.read(in.gradient, graph::Access::SampledRead);
              if (in.magnitude.valid()) b.read(in.magnitude, graph::Access::SampledRead);
+             b.read(in.depth, graph::Access::SampledRead);
              b.read(nodes, graph::Access::SampledRead);
              d.hits = b.write(b.createBuffer("edge_hits", {VkDeviceSize(m.max_nodes) * 16}), graph::Access::StorageWrite);
            },
@@ -200,12 +233,18 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
                  .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.hits))
                  .texelBuffer(4, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                               in.magnitude.valid() ? ctx.texelView(in.magnitude, VK_FORMAT_R16_UINT) : edge_view)
+                 .image(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, ctx.view(in.depth), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                        im.nearest.handle())
                  .update(ctx.device(), set);
              const bool whole = im.roi == std::array<int, 4>{0, 0, 0, 0};
+             const std::array<int, 4> window = windowOf(im.hidden_line, im.width, im.height);
              const SearchPush push{im.width, im.height, im.stride, count, im.options.cutoff, im.options.hypotheses,
                                    float(std::cos(im.options.max_angle_deg * M_PI / 180)), 0,
                                    {whole ? 0 : im.roi[0], whole ? 0 : im.roi[1], whole ? im.width : im.roi[2],
-                                    whole ? im.height : im.roi[3]}};
+                                    whole ? im.height : im.roi[3]},
+                                   {window[0], window[1], window[2], window[3]},
+                                   float(im.hidden_line.near_plane), float(im.hidden_line.far_plane),
+                                   float(im.hidden_line.tolerance), 0};
              im.pipeline->bind(ctx.cmd());
              im.pipeline->bindSet(ctx.cmd(), set);
              im.pipeline->pushConstants(ctx.cmd(), push);
@@ -235,7 +274,7 @@ void EdgeSearch::setNodes(std::uint32_t slot, std::span<const SearchNode> nodes)
   if (nodes.size() > std::size_t(m.max_nodes))
     throw InputError("edge search", "nodes", std::to_string(nodes.size()) + " exceed the " + std::to_string(m.max_nodes) + " reserved");
   for (const SearchNode& n : nodes)
-    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.nx) || !std::isfinite(n.ny))
+    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.nx) || !std::isfinite(n.ny) || !std::isfinite(n.z))
       throw InputError("edge search", "nodes", "a node position or normal is not finite");
   std::memcpy(m.node_buffers[slot].mapped(), nodes.data(), nodes.size() * sizeof(SearchNode));
   m.node_counts[slot] = int(nodes.size());
@@ -248,6 +287,10 @@ std::vector<NodeHits> EdgeSearch::hits(std::uint32_t slot) const {
   for (std::size_t i = 0; i < out.size(); ++i)
     for (int k = 0; k < 4; ++k) {
       const float d = raw[4 * i + std::size_t(k)];
+      if (std::isinf(d) && d < 0) {  // the shader's mark of a hidden node
+        out[i].hidden = true;
+        break;
+      }
       if (std::isnan(d)) break;
       out[i].distance[std::size_t(k)] = d;
       out[i].count = k + 1;
@@ -256,6 +299,12 @@ std::vector<NodeHits> EdgeSearch::hits(std::uint32_t slot) const {
 }
 
 void EdgeSearch::setRoi(int x0, int y0, int x1, int y1) { impl_->roi = {x0, y0, x1, y1}; }
+
+void EdgeSearch::setHiddenLine(const HiddenLineTest& test) {
+  if (!(test.near_plane > 0) || !(test.far_plane > test.near_plane) || !(test.tolerance >= 0))
+    throw InputError("edge search", "hidden-line test", "needs 0 < near < far and a tolerance >= 0");
+  impl_->hidden_line = test;
+}
 
 const EdgeSearchOptions& EdgeSearch::options() const { return impl_->options; }
 

@@ -1,8 +1,10 @@
 #pragma once
 // The GPU edge search of the control nodes, as a frame-graph compute pass that reads
-// the front end's edge image, its packed gradient magnitude (for the sub-pixel step)
-// and its gradient when the direction test is on, with a CPU reference that defines
-// the same results.
+// the front end's edge image, its packed gradient magnitude (for the sub-pixel step),
+// its gradient when the direction test is on, and a depth render of the objects for
+// the hidden-line test of each node; with a CPU reference that defines the same
+// results. Doing the hidden-line test here, on a depth image drawn in the same graph,
+// spares the tracker a depth readback and a queue round trip per outer iteration.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -23,6 +25,17 @@ namespace sensable::track {
 struct SearchNode {
   float x = 0, y = 0;    // pixel, undistorted image
   float nx = 0, ny = 0;  // unit edge normal in the image
+  float z = 0;           // camera-frame depth of its model point (the hidden-line test)
+  float unused[3]{};     // the shader reads two vec4 per node
+};
+static_assert(sizeof(SearchNode) == 32);
+
+// A node is hidden when the depth render is clearly nearer at its pixel and at the
+// pixels one step either side along its normal (its edge's own faces lie on one side).
+struct HiddenLineTest {
+  double near_plane = 0.01, far_plane = 100;  // of the depth render, whose values are buffer depth
+  double tolerance = 0.01;                    // relative depth difference that hides a node
+  std::array<int, 4> window{0, 0, 0, 0};      // where the render is defined (x0, y0, x1, y1); zero: whole image
 };
 
 struct EdgeSearchOptions {
@@ -38,9 +51,11 @@ struct EdgeSearchOptions {
 // Signed distances along the normal of up to `hypotheses` edges, nearest first by
 // the distance at which the ray enters their pixel (every pixel the ray crosses is
 // visited, so a slanted one-pixel edge cannot be stepped over); count says how many.
+// A hidden node has no hits.
 struct NodeHits {
   std::array<float, 4> distance{};
   int count = 0;
+  bool hidden = false;
 };
 
 struct EdgeImage {
@@ -52,6 +67,8 @@ struct EdgeImage {
   // Where the edges are valid (the front end's region of interest): x0, y0, x1, y1;
   // all zero means the whole image.
   std::array<int, 4> roi{0, 0, 0, 0};
+  const float* depth = nullptr;  // buffer depth, width x height, tightly packed; null: every node is visible
+  HiddenLineTest hidden_line{};
 };
 
 // The front end's per-pixel word for non-maximum suppression: the L1 Sobel magnitude
@@ -72,11 +89,13 @@ class EdgeSearch {
   // Imports the per-slot node buffers (host visible) into `graph`: a host pass that
   // writes them declares HostWrite on this handle and hands the new version to addTo.
   graph::BufferHandle importNodes(graph::FrameGraph& graph);
-  // The front-end images the search reads, all `stride` pixels wide: the 8-bit edge
-  // image; the packed magnitude (may be invalid unless sub-pixel is on); the (dx, dy)
-  // image (may be invalid unless the direction test is on).
+  // What the search reads: the front-end images, all `stride` pixels wide (the 8-bit
+  // edge image; the packed magnitude, which may be invalid unless sub-pixel is on; the
+  // (dx, dy) image, which may be invalid unless the direction test is on), and the
+  // depth render of the objects for the hidden-line test (a D32 image, width x height).
   struct Inputs {
     graph::BufferHandle edges, magnitude, gradient;
+    graph::ImageHandle depth;
     int width = 0, height = 0, stride = 0;
   };
   // Adds the search pass and the readback of its hits to `graph`, which must not be
@@ -89,6 +108,8 @@ class EdgeSearch {
   // The rectangle of valid edges for the next searches (x0, y0, x1, y1; default the
   // whole image): pixels outside count as no edge.
   void setRoi(int x0, int y0, int x1, int y1);
+  // The depth render's planes and window for the next searches.
+  void setHiddenLine(const HiddenLineTest& test);
   // The hits of the search last run in `slot`, once it has completed (after wait(), or
   // in a host pass after the readback).
   std::vector<NodeHits> hits(std::uint32_t slot) const;

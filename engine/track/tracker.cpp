@@ -9,6 +9,7 @@
 #include "engine/core/error.h"
 #include "engine/geometry/projection.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/render/renderer.h"
 
 namespace sensable::track {
 namespace {
@@ -29,7 +30,8 @@ class StageClock {
 std::vector<SearchNode> searchNodes(const std::vector<ControlNode>& nodes) {
   std::vector<SearchNode> out;
   out.reserve(nodes.size());
-  for (const ControlNode& n : nodes) out.push_back({float(n.pixel.x()), float(n.pixel.y()), float(n.normal.x()), float(n.normal.y())});
+  for (const ControlNode& n : nodes)
+    out.push_back({float(n.pixel.x()), float(n.pixel.y()), float(n.normal.x()), float(n.normal.y()), float(n.depth)});
   return out;
 }
 
@@ -44,10 +46,13 @@ const char* trackStateName(TrackState state) {
   return "?";
 }
 
+// The planes of the hidden-line depth renders: the camera frame, 1 cm to 100 m.
+constexpr double kNear = 0.01, kFar = 100;
+
 struct Tracker::Impl {
   Impl(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects);
   void extendGraph(graph::FrameGraph& g);
-  void placeAllNodes();
+  void placeAllNodes(int iteration);
   std::array<int, 4> modelWindow() const;
   void fit(int iteration);
 
@@ -65,8 +70,10 @@ struct Tracker::Impl {
   std::vector<Eigen::Isometry3d> poses;  // being refined this frame
   std::vector<PoseFilter> filters;
   std::vector<ObjectResult> results;
-  std::vector<ControlNode> nodes;  // of the current iteration
-  std::vector<double> weights;     // per node, of the last fit
+  std::vector<ControlNode> nodes;  // of the current iteration, hidden or not
+  std::vector<render::DepthPassFrame> depth_frames;  // per outer iteration: what its hidden-line render draws
+  std::vector<ControlNode> shown_nodes;  // the visible nodes of the last fit
+  std::vector<double> shown_weights;     // and their IRLS weights
   std::vector<IrlsResult> fits;    // per object, of the last iteration
   std::vector<geometry::Matrix6d> camera_information;  // J^T J from camera-side generators (moving-camera filter)
   double last_time = 0;
@@ -105,6 +112,7 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
   }
   fits.resize(objects.size());
   camera_information.assign(objects.size(), geometry::Matrix6d::Zero());
+  depth_frames.resize(std::size_t(config.outer_iterations));
   for (int i = 0; i < config.outer_iterations; ++i)
     searches.push_back(std::make_unique<EdgeSearch>(ctx, config.max_nodes, config.search, 1));
   image::FrontendConfig fc;
@@ -129,6 +137,10 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
   inputs.stride = image::Frontend::rowStride(inputs.width);
   graph::BufferHandle node_buffer = searches[0]->importNodes(g);
   for (int it = 0; it < config.outer_iterations; ++it) {
+    // Passes run in declaration order, so this render is recorded after the previous
+    // fit has set the poses it draws at.
+    inputs.depth = renderer.addDepthPass(g, "hidden_line_depth_" + std::to_string(it),
+                                         [this, it]() -> const render::DepthPassFrame& { return depth_frames[std::size_t(it)]; });
     const graph::BufferHandle hits = searches[std::size_t(it)]->addTo(g, node_buffer, inputs);
     const bool last = it + 1 == config.outer_iterations;
     graph::BufferHandle next = last ? graph::BufferHandle{} : searches[std::size_t(it + 1)]->importNodes(g);
@@ -144,9 +156,7 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
                 },
                 [this, it, last](const Fit&, graph::PassContext&) {
                   fit(it);
-                  if (last) return;
-                  placeAllNodes();
-                  searches[std::size_t(it + 1)]->setNodes(0, searchNodes(nodes));
+                  if (!last) placeAllNodes(it + 1);
                 })
                .next_nodes;
     node_buffer = next;
@@ -175,37 +185,39 @@ std::array<int, 4> Tracker::Impl::modelWindow() const {
   return window;
 }
 
-void Tracker::Impl::placeAllNodes() {
+// Places the candidate nodes at the current poses, and sets up what the iteration's
+// depth render draws and its search's hidden-line test.
+void Tracker::Impl::placeAllNodes(int iteration) {
   const StageClock clock(stage_times.project);
-  std::vector<render::Instance> instances;
-  for (std::size_t o = 0; o < objects.size(); ++o) {
-    Eigen::Isometry3d world_T_obj = poses[o];  // the camera frame serves as the world
-    instances.push_back({render_ids[o], world_T_obj, std::uint32_t(o + 1)});
-  }
-  render::PerspectiveView view{pinhole, Eigen::Isometry3d::Identity(), 0.01, 100};
-  view.window = modelWindow();
-  view.metric_depth = false;  // only the nodes' pixels are converted
-  const render::RenderResult depth = renderer.render(view, instances);
+  render::DepthPassFrame& frame = depth_frames[std::size_t(iteration)];
+  frame.instances.clear();
+  for (std::size_t o = 0; o < objects.size(); ++o)
+    frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
+  frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
+  frame.view.window = modelWindow();
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
-    placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), view, depth, config.nodes, nodes);
+    placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), config.nodes, nodes);
   if (nodes.size() > std::size_t(config.max_nodes)) {
     spdlog::warn("tracker: {} control nodes, keeping the first {} (raise max_nodes or the spacing)", nodes.size(), config.max_nodes);
     nodes.resize(std::size_t(config.max_nodes));
   }
+  EdgeSearch& search = *searches[std::size_t(iteration)];
+  search.setNodes(0, searchNodes(nodes));
+  search.setHiddenLine({kNear, kFar, config.nodes.depth_tolerance, frame.view.window});
 }
 
 void Tracker::Impl::fit(int iteration) {
   const StageClock clock(stage_times.fit);
   const std::vector<NodeHits> hits = searches[std::size_t(iteration)]->hits(0);
-  weights.assign(nodes.size(), 0.0);
+  std::vector<double> weights(nodes.size(), 0.0);
   const bool last = iteration + 1 == config.outer_iterations;
   for (std::size_t o = 0; o < objects.size(); ++o) {
     std::vector<NodeMeasurement> measurements;
     std::vector<std::size_t> index;
     geometry::Matrix6d camera_info = geometry::Matrix6d::Zero();
     for (std::size_t i = 0; i < nodes.size() && i < hits.size(); ++i) {
-      if (nodes[i].object != int(o)) continue;
+      if (nodes[i].object != int(o) || hits[i].hidden) continue;
       NodeMeasurement m;
       m.jacobian = nodeJacobian(pinhole, poses[o], nodes[i].point, nodes[i].normal, MotionFrame::Object);
       m.hypotheses = hits[i].count;
@@ -222,6 +234,14 @@ void Tracker::Impl::fit(int iteration) {
     if (r.solved) poses[o] = applyMotion(poses[o], r.motion, MotionFrame::Object);
     fits[o] = std::move(r);
     if (last) camera_information[o] = camera_info;
+  }
+  if (!last) return;
+  shown_nodes.clear();
+  shown_weights.clear();
+  for (std::size_t i = 0; i < nodes.size() && i < hits.size(); ++i) {
+    if (hits[i].hidden) continue;
+    shown_nodes.push_back(nodes[i]);
+    shown_weights.push_back(weights[i]);
   }
 }
 
@@ -249,8 +269,7 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
     }
     m.poses[o] = predicted[o];
   }
-  m.placeAllNodes();
-  m.searches[0]->setNodes(0, searchNodes(m.nodes));
+  m.placeAllNodes(0);
   // Region of interest: where the nodes can look, with room for the later iterations.
   const int w = m.config.camera.width, h = m.config.camera.height;
   int x0 = 0, y0 = 0, x1 = w, y1 = h;
@@ -303,7 +322,7 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
 const TrackerConfig& Tracker::config() const { return impl_->config; }
 const graph::FrameTimings& Tracker::timings() const { return impl_->frontend->timings(); }
 const StageTimings& Tracker::stageTimings() const { return impl_->stage_times; }
-const std::vector<ControlNode>& Tracker::lastNodes() const { return impl_->nodes; }
-const std::vector<double>& Tracker::lastWeights() const { return impl_->weights; }
+const std::vector<ControlNode>& Tracker::lastNodes() const { return impl_->shown_nodes; }
+const std::vector<double>& Tracker::lastWeights() const { return impl_->shown_weights; }
 
 }  // namespace sensable::track
