@@ -336,8 +336,6 @@ GPU_TEST_CASE("frame graph executes with aliased memory, host passes and frames 
       });
   g.compile();
   CHECK(g.plan().resources[c.index].offset == g.plan().resources[a.index].offset);
-  // The host pass already saw `result`: nothing is left to submit after it.
-  CHECK(g.plan().final_barriers.empty());
 
   for (std::uint32_t frame = 0; frame < 5; ++frame) {
     frame_value = 1000 * frame;

@@ -334,8 +334,7 @@ void FrameGraph::compile() {
       b.dst_stages = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
       b.dst_access = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
       plan_.final_barriers.push_back(b);
-    } else if (!node.is_image && node.options.host_reads_after_frame && t.write_stages &&
-               !(t.visible_stages & VK_PIPELINE_STAGE_2_HOST_BIT)) {  // not already shown to a host pass
+    } else if (!node.is_image && node.options.host_reads_after_frame && t.write_stages) {
       b.src_stages = t.write_stages;
       b.dst_stages = VK_PIPELINE_STAGE_2_HOST_BIT;
       b.dst_access = VK_ACCESS_2_HOST_READ_BIT;

@@ -108,7 +108,7 @@ void FrameGraph::createFrameResources() {
 FrameGraph::~FrameGraph() {
   VkDevice device = context_.device();
   for (auto& slot : impl_->slots)
-    if (slot.pending && slot.fence_submitted) vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX);
+    if (slot.pending) vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX);
   for (auto& slot : impl_->slots) {
     for (const auto& [key, view] : slot.texel_views) vkDestroyBufferView(device, view, nullptr);
     for (std::size_t r = 0; r < impl_->resources.size(); ++r) {
@@ -126,10 +126,8 @@ FrameGraph::~FrameGraph() {
 void FrameGraph::collect(std::uint32_t index) {
   FrameSlot& slot = impl_->slots[index];
   if (!slot.pending) return;
-  if (slot.fence_submitted) {
-    SENSABLE_VK_CHECK(vkWaitForFences(context_.device(), 1, &slot.fence, VK_TRUE, UINT64_MAX));
-    SENSABLE_VK_CHECK(vkResetFences(context_.device(), 1, &slot.fence));
-  }
+  SENSABLE_VK_CHECK(vkWaitForFences(context_.device(), 1, &slot.fence, VK_TRUE, UINT64_MAX));
+  SENSABLE_VK_CHECK(vkResetFences(context_.device(), 1, &slot.fence));
   slot.pending = false;
   FrameTimings t;
   t.wall_ms = msSince(slot.submitted);
@@ -198,16 +196,8 @@ void FrameGraph::execute() {
     slot.cpu_ms[s] = msSince(t0);
     if (slot.timed) slot.timestamps->write(cmd, 2 * s + 1, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT);
   }
-  // A frame that ends in a host pass has nothing left for the GPU (its results were
-  // waited for before the pass): skip the empty submission and its round trip.
-  const bool ends_in_host_pass = !plan_.steps.empty() && impl_->passes[plan_.steps.back().pass].kind == PassKind::Host;
-  slot.fence_submitted = !ends_in_host_pass || !plan_.final_barriers.empty();
-  if (slot.fence_submitted) {
-    recordBarriers(cmd, plan_.final_barriers, slot, impl_->resources);
-    submit(context_.queue(), cmd, slot.fence);
-  } else {
-    SENSABLE_VK_CHECK(vkEndCommandBuffer(cmd));
-  }
+  recordBarriers(cmd, plan_.final_barriers, slot, impl_->resources);
+  submit(context_.queue(), cmd, slot.fence);
   slot.pending = true;
   impl_->last_submitted = index;
   impl_->current_slot = -1;

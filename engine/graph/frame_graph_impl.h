@@ -58,7 +58,6 @@ struct FrameSlot {
   std::vector<VkCommandBuffer> cmds;  // one per segment (host passes split segments)
   VkFence fence = VK_NULL_HANDLE;
   bool pending = false;
-  bool fence_submitted = false;  // false: the frame ended in a host pass, with nothing left to submit
   std::vector<double> cpu_ms;  // per step
   std::chrono::steady_clock::time_point submitted;
 };
