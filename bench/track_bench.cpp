@@ -36,7 +36,7 @@ namespace {
 // the total come from the run without them.
 const char* const kRetrieve = "retrieve & undistort (GPU)";
 const char* const kCanny = "Canny (GPU)";
-const char* const kDepth = "hidden-line depth render x2 (GPU)";
+const char* const kDepth = "hidden-line depth render (GPU)";
 const char* const kProject = "project x2: control nodes";
 const char* const kSearch = "search x2 (GPU)";
 const char* const kFit = "fit x2: Jacobians, IRLS";

@@ -35,9 +35,11 @@ layout(push_constant) uniform Params {
   ivec4 window;   // where the depth render is defined; nothing is drawn outside it
   float near_plane, far_plane;  // of the depth render
   float tolerance;  // relative depth difference that hides a node
+  int hidden_line;  // nonzero: the test is on; zero: every node is searched
 } pc;
 
 bool visible(vec2 p, vec2 n, float z) {
+  if (pc.hidden_line == 0) return true;
   for (int side = 0; side < 3; ++side) {
     vec2 s = p + (side == 0 ? 0.0 : (side == 1 ? 1.0 : -1.0)) * n;
     ivec2 q = clamp(ivec2(floor(s + 0.5)), ivec2(0), ivec2(pc.width - 1, pc.height - 1));

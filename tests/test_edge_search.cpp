@@ -171,7 +171,7 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
   Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
   at.translation() = Eigen::Vector3d(0.05, 0, 1.0);
   frame.instances = {{box, at, 1}};
-  const track::HiddenLineTest hidden_line{0.01, 100, 0.01, frame.view.window};
+  const track::HiddenLineTest test_on{true, 0.01, 100, 0.01, frame.view.window};
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> px(-5, float(w) + 5), py(-5, float(h) + 5), angle(0, 6.2831853f), depth(0.5f, 2.0f);
   std::vector<track::SearchNode> nodes(700);
@@ -179,8 +179,11 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
     const float a = angle(rng);
     n = {px(rng), py(rng), std::cos(a), std::sin(a), depth(rng)};
   }
-  for (const bool direction : {false, true}) {
-    INFO("direction test " << direction);
+  for (const bool direction : {false, true})
+  for (const bool hidden_line_on : {true, false}) {
+    INFO("direction test " << direction << ", hidden-line test " << hidden_line_on);
+    track::HiddenLineTest hidden_line = test_on;
+    hidden_line.enabled = hidden_line_on;
     track::EdgeSearchOptions options;
     options.check_direction = direction;
     graph::FrameGraph g(test::context(), 1);
@@ -228,8 +231,12 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
     }
     INFO(same << " of " << nodes.size() << " nodes identical, " << with_hits << " with hits, " << hidden << " hidden");
     CHECK(with_hits > (direction ? 40 : 100));  // random normals rarely lie along the gradient
-    CHECK(hidden > 100);                        // behind the box, inside the window
-    CHECK(hidden < 350);
+    if (hidden_line_on) {
+      CHECK(hidden > 100);  // behind the box, inside the window
+      CHECK(hidden < 350);
+    } else {
+      CHECK(hidden == 0);  // the test off: every node searched, the depth image unread
+    }
     // A sample landing exactly half way between pixels may round either way after a
     // fused multiply-add; nothing else may differ.
     CHECK(same >= int(nodes.size()) - 3);

@@ -1,4 +1,4 @@
-// The tracker's CPU side: node Jacobians against finite differences, IRLS with Tukey
+// The tracker's CPU side: control-node placement and reprojection, node Jacobians against finite differences, IRLS with Tukey
 // weights under outliers and competing hypotheses, the confidence measure, and the
 // constant-velocity EKF on SE(3).
 #include <catch2/catch.hpp>
@@ -8,6 +8,7 @@
 #include <random>
 
 #include "engine/geometry/projection.h"
+#include "engine/track/control_nodes.h"
 #include "engine/track/irls.h"
 #include "engine/track/jacobian.h"
 #include "engine/core/error.h"
@@ -43,7 +44,82 @@ std::vector<track::NodeMeasurement> randomNodes(std::mt19937& rng, int count, co
   return nodes;
 }
 
+// The twelve edges of a 10 cm cube centred on the origin.
+std::vector<render::ModelEdge> cubeEdges() {
+  std::vector<render::ModelEdge> edges;
+  for (int corner = 0; corner < 8; ++corner)
+    for (int axis = 0; axis < 3; ++axis) {
+      if (corner & (1 << axis)) continue;
+      const auto at = [](int c) { return Eigen::Vector3f(c & 1 ? 0.05f : -0.05f, c & 2 ? 0.05f : -0.05f, c & 4 ? 0.05f : -0.05f); };
+      render::ModelEdge e;
+      e.a = at(corner), e.b = at(corner | (1 << axis));
+      edges.push_back(e);
+    }
+  return edges;
+}
+
+// Distance of pixel p from the line through the projections of a and b.
+double offLine(const Eigen::Isometry3d& pose, const render::ModelEdge& e, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d a = geometry::project(kCamera, pose, e.a.cast<double>()), b = geometry::project(kCamera, pose, e.b.cast<double>());
+  const Eigen::Vector2d along = (b - a).normalized();
+  return std::abs(along.x() * (p - a).y() - along.y() * (p - a).x());
+}
+
 }  // namespace
+
+TEST_CASE("control nodes lie on the projected edges, and reprojection moves them with the pose", "[track]") {
+  const std::vector<render::ModelEdge> edges = cubeEdges();
+  REQUIRE(edges.size() == 12);
+  track::NodeOptions options;
+  options.spacing = 6;
+  std::vector<track::ControlNode> nodes;
+  track::placeNodes(kCamera, edges, testPose(), 0, options, nodes);
+  REQUIRE(nodes.size() > 60);
+  for (const auto& n : nodes) {
+    const render::ModelEdge& e = edges[std::size_t(n.edge)];
+    CHECK(offLine(testPose(), e, n.pixel) < 1e-9);
+    CHECK((geometry::project(kCamera, testPose(), n.point) - n.pixel).norm() < 1e-9);
+    CHECK(std::abs(n.normal.norm() - 1) < 1e-12);
+    CHECK(n.direction.isApprox((e.b - e.a).cast<double>().normalized()));
+    CHECK(std::abs(n.depth - (testPose() * n.point).z()) < 1e-12);
+  }
+  // Neighbours along an edge are one spacing apart in the image.
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    if (nodes[i].edge == nodes[i - 1].edge) CHECK(std::abs((nodes[i].pixel - nodes[i - 1].pixel).norm() - options.spacing) < 1.0);
+
+  // A few millimetres and a degree later, as between two outer iterations.
+  Eigen::Isometry3d moved = testPose();
+  moved.translate(Eigen::Vector3d(0.004, -0.003, 0.002));
+  moved.rotate(Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 2, 3).normalized()));
+  std::vector<track::ControlNode> at_moved = nodes;
+  track::reprojectNodes(kCamera, {moved}, options, at_moved);
+  REQUIRE(at_moved.size() == nodes.size());
+  std::vector<track::ControlNode> placed;  // fresh nodes at the moved pose: their normals, edge by edge
+  track::placeNodes(kCamera, edges, moved, 0, options, placed);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const track::ControlNode& n = at_moved[i];
+    CHECK(n.point == nodes[i].point);
+    CHECK((geometry::project(kCamera, moved, n.point) - n.pixel).norm() < 1e-9);
+    CHECK(std::abs(n.depth - (moved * n.point).z()) < 1e-12);
+    CHECK(offLine(moved, edges[std::size_t(n.edge)], n.pixel) < 1e-9);
+    for (const auto& p : placed)
+      if (p.edge == n.edge) CHECK((p.normal - n.normal).norm() < 1e-9);  // the same normal, sign included
+  }
+
+  // Nodes that leave the image or pass behind the camera are dropped.
+  Eigen::Isometry3d aside = testPose();
+  aside.translation().x() += 0.3;  // the right part of the cube leaves the image
+  std::vector<track::ControlNode> partly = nodes;
+  track::reprojectNodes(kCamera, {aside}, options, partly);
+  CHECK(partly.size() < nodes.size());
+  CHECK(!partly.empty());
+  for (const auto& n : partly) CHECK(n.pixel.x() <= kCamera.width - 1 - options.margin);
+  Eigen::Isometry3d behind = testPose();
+  behind.translation().z() = -1;
+  std::vector<track::ControlNode> none = nodes;
+  track::reprojectNodes(kCamera, {behind}, options, none);
+  CHECK(none.empty());
+}
 
 TEST_CASE("node Jacobians match finite differences for object and camera motions", "[track]") {
   const Eigen::Isometry3d pose = testPose();

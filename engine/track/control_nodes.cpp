@@ -29,9 +29,34 @@ void placeNodes(const geometry::CameraModel& camera, const std::vector<render::M
       if (pixel.x() < options.margin || pixel.y() < options.margin || pixel.x() > camera.width - 1 - options.margin ||
           pixel.y() > camera.height - 1 - options.margin)
         continue;
-      nodes.push_back({object, int(edge_index), point, pixel, normal, in_camera.z()});
+      nodes.push_back({object, int(edge_index), point, (b - a).normalized(), pixel, normal, in_camera.z()});
     }
   }
+}
+
+void reprojectNodes(const geometry::CameraModel& camera, const std::vector<Eigen::Isometry3d>& cam_T_obj, const NodeOptions& options,
+                    std::vector<ControlNode>& nodes) {
+  const double near_z = 1e-3;
+  std::size_t kept = 0;
+  for (ControlNode& n : nodes) {
+    const Eigen::Isometry3d& pose = cam_T_obj.at(std::size_t(n.object));
+    const Eigen::Vector3d p = pose * n.point, d = pose.linear() * n.direction;
+    if (p.z() < near_z) continue;
+    // The image tangent of the projected edge at the point: the derivative of the
+    // pinhole projection along d.
+    const Eigen::Vector2d tangent(camera.fx * (d.x() * p.z() - p.x() * d.z()), camera.fy * (d.y() * p.z() - p.y() * d.z()));
+    const double length = tangent.norm();
+    if (!(length > 1e-9 * p.z() * p.z() * std::max(camera.fx, camera.fy))) continue;
+    const Eigen::Vector2d pixel = geometry::projectToPixel(camera, p);
+    if (pixel.x() < options.margin || pixel.y() < options.margin || pixel.x() > camera.width - 1 - options.margin ||
+        pixel.y() > camera.height - 1 - options.margin)
+      continue;
+    n.pixel = pixel;
+    n.normal = Eigen::Vector2d(-tangent.y() / length, tangent.x() / length);
+    n.depth = p.z();
+    nodes[kept++] = n;
+  }
+  nodes.resize(kept);
 }
 
 }  // namespace sensable::track

@@ -17,6 +17,7 @@ struct ControlNode {
   int object = 0;
   int edge = 0;            // index into the edge list it was placed on
   Eigen::Vector3d point;   // object frame
+  Eigen::Vector3d direction;  // of its edge, object frame, unit
   Eigen::Vector2d pixel;   // undistorted image
   Eigen::Vector2d normal;  // unit, perpendicular to the projected edge
   double depth = 0;        // camera-frame z of the point
@@ -32,5 +33,14 @@ struct NodeOptions {
 // (through `camera`'s pinhole part), hidden or not.
 void placeNodes(const geometry::CameraModel& camera, const std::vector<render::ModelEdge>& edges,
                 const Eigen::Isometry3d& cam_T_obj, int object, const NodeOptions& options, std::vector<ControlNode>& nodes);
+
+// Moves nodes to new poses (cam_T_obj per object; `camera` without distortion, that of
+// the undistorted images): each keeps its model point, and
+// takes that point's new pixel and depth and the normal of its edge's new projection.
+// Nodes that leave the image (by options.margin), pass behind the camera or whose edge
+// turns end-on are dropped. Within a frame this keeps the nodes, and so the hidden-line
+// test, of the first outer iteration, as ViSP keeps its moving-edge sites.
+void reprojectNodes(const geometry::CameraModel& camera, const std::vector<Eigen::Isometry3d>& cam_T_obj, const NodeOptions& options,
+                    std::vector<ControlNode>& nodes);
 
 }  // namespace sensable::track

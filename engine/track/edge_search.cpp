@@ -23,7 +23,8 @@ struct SearchPush {
   std::int32_t padding;  // the shader's ivec4 starts at a 16-byte offset
   std::int32_t roi[4];
   std::int32_t window[4];
-  float near_plane, far_plane, tolerance, padding2;
+  float near_plane, far_plane, tolerance;
+  std::int32_t hidden_line;  // the test on
 };
 static_assert(sizeof(SearchPush) == 80);
 
@@ -109,7 +110,7 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
   const std::array<int, 4> window = windowOf(image.hidden_line, image.width, image.height);
   const HiddenLineTest& hl = image.hidden_line;
   auto visible = [&](const SearchNode& n) {  // edge_search.comp's visible(), float for float
-    if (!image.depth) return true;
+    if (!image.depth || !hl.enabled) return true;
     for (const float side : {0.0f, 1.0f, -1.0f}) {
       const int qx = std::clamp(int(std::floor(n.x + side * n.nx + 0.5f)), 0, image.width - 1);
       const int qy = std::clamp(int(std::floor(n.y + side * n.ny + 0.5f)), 0, image.height - 1);
@@ -244,7 +245,7 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
                                     whole ? im.height : im.roi[3]},
                                    {window[0], window[1], window[2], window[3]},
                                    float(im.hidden_line.near_plane), float(im.hidden_line.far_plane),
-                                   float(im.hidden_line.tolerance), 0};
+                                   float(im.hidden_line.tolerance), im.hidden_line.enabled ? 1 : 0};
              im.pipeline->bind(ctx.cmd());
              im.pipeline->bindSet(ctx.cmd(), set);
              im.pipeline->pushConstants(ctx.cmd(), push);

@@ -32,7 +32,10 @@ static_assert(sizeof(SearchNode) == 32);
 
 // A node is hidden when the depth render is clearly nearer at its pixel and at the
 // pixels one step either side along its normal (its edge's own faces lie on one side).
+// Off, every node is searched and the depth image is not read: for nodes already
+// tested this frame, such as the tracker's later outer iterations.
 struct HiddenLineTest {
+  bool enabled = true;
   double near_plane = 0.01, far_plane = 100;  // of the depth render, whose values are buffer depth
   double tolerance = 0.01;                    // relative depth difference that hides a node
   std::array<int, 4> window{0, 0, 0, 0};      // where the render is defined (x0, y0, x1, y1); zero: whole image
@@ -67,7 +70,7 @@ struct EdgeImage {
   // Where the edges are valid (the front end's region of interest): x0, y0, x1, y1;
   // all zero means the whole image.
   std::array<int, 4> roi{0, 0, 0, 0};
-  const float* depth = nullptr;  // buffer depth, width x height, tightly packed; null: every node is visible
+  const float* depth = nullptr;  // buffer depth, width x height, tightly packed; null or the test off: every node is visible
   HiddenLineTest hidden_line{};
 };
 
@@ -92,7 +95,8 @@ class EdgeSearch {
   // What the search reads: the front-end images, all `stride` pixels wide (the 8-bit
   // edge image; the packed magnitude, which may be invalid unless sub-pixel is on; the
   // (dx, dy) image, which may be invalid unless the direction test is on), and the
-  // depth render of the objects for the hidden-line test (a D32 image, width x height).
+  // depth render of the objects for the hidden-line test (a D32 image, width x height,
+  // bound even while setHiddenLine turns the test off).
   struct Inputs {
     graph::BufferHandle edges, magnitude, gradient;
     graph::ImageHandle depth;

@@ -52,7 +52,8 @@ constexpr double kNear = 0.01, kFar = 100;
 struct Tracker::Impl {
   Impl(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects);
   void extendGraph(graph::FrameGraph& g);
-  void placeAllNodes(int iteration);
+  void placeAllNodes();
+  void moveNodes(int iteration);
   std::array<int, 4> modelWindow() const;
   void fit(int iteration);
 
@@ -71,7 +72,8 @@ struct Tracker::Impl {
   std::vector<PoseFilter> filters;
   std::vector<ObjectResult> results;
   std::vector<ControlNode> nodes;  // of the current iteration, hidden or not
-  std::vector<render::DepthPassFrame> depth_frames;  // per outer iteration: what its hidden-line render draws
+  std::vector<NodeHits> hits;      // their search results, once read back
+  render::DepthPassFrame depth_frame;  // what the hidden-line render draws
   std::vector<ControlNode> shown_nodes;  // the visible nodes of the last fit
   std::vector<double> shown_weights;     // and their IRLS weights
   std::vector<IrlsResult> fits;    // per object, of the last iteration
@@ -112,7 +114,6 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
   }
   fits.resize(objects.size());
   camera_information.assign(objects.size(), geometry::Matrix6d::Zero());
-  depth_frames.resize(std::size_t(config.outer_iterations));
   for (int i = 0; i < config.outer_iterations; ++i)
     searches.push_back(std::make_unique<EdgeSearch>(ctx, config.max_nodes, config.search, 1));
   image::FrontendConfig fc;
@@ -135,13 +136,12 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
   if (config.search.check_direction) inputs.gradient = g.blackboard().get<graph::BufferHandle>("gradient");
   inputs.width = config.camera.width, inputs.height = config.camera.height;
   inputs.stride = image::Frontend::rowStride(inputs.width);
+  // One hidden-line render per frame, at the predicted poses: the later iterations move
+  // the nodes it tested instead of placing new ones.
+  inputs.depth = renderer.addDepthPass(g, "hidden_line_depth", [this]() -> const render::DepthPassFrame& { return depth_frame; });
   graph::BufferHandle node_buffer = searches[0]->importNodes(g);
   for (int it = 0; it < config.outer_iterations; ++it) {
-    // Passes run in declaration order, so this render is recorded after the previous
-    // fit has set the poses it draws at.
-    inputs.depth = renderer.addDepthPass(g, "hidden_line_depth_" + std::to_string(it),
-                                         [this, it]() -> const render::DepthPassFrame& { return depth_frames[std::size_t(it)]; });
-    const graph::BufferHandle hits = searches[std::size_t(it)]->addTo(g, node_buffer, inputs);
+    const graph::BufferHandle found = searches[std::size_t(it)]->addTo(g, node_buffer, inputs);
     const bool last = it + 1 == config.outer_iterations;
     graph::BufferHandle next = last ? graph::BufferHandle{} : searches[std::size_t(it + 1)]->importNodes(g);
     struct Fit {
@@ -150,13 +150,13 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
     next = g.addPass<Fit>(
                 "fit_" + std::to_string(it), graph::PassKind::Host,
                 [&](graph::PassBuilder& b, Fit& d) {
-                  b.read(hits, graph::Access::HostRead);
+                  b.read(found, graph::Access::HostRead);
                   if (next.valid()) d.next_nodes = b.write(next, graph::Access::HostWrite);
                   else b.sideEffect();
                 },
                 [this, it, last](const Fit&, graph::PassContext&) {
                   fit(it);
-                  if (!last) placeAllNodes(it + 1);
+                  if (!last) moveNodes(it + 1);
                 })
                .next_nodes;
     node_buffer = next;
@@ -185,16 +185,15 @@ std::array<int, 4> Tracker::Impl::modelWindow() const {
   return window;
 }
 
-// Places the candidate nodes at the current poses, and sets up what the iteration's
-// depth render draws and its search's hidden-line test.
-void Tracker::Impl::placeAllNodes(int iteration) {
+// Places the candidate nodes at the predicted poses, and sets up what the depth render
+// draws and the first search's hidden-line test.
+void Tracker::Impl::placeAllNodes() {
   const StageClock clock(stage_times.project);
-  render::DepthPassFrame& frame = depth_frames[std::size_t(iteration)];
-  frame.instances.clear();
+  depth_frame.instances.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
-    frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
-  frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
-  frame.view.window = modelWindow();
+    depth_frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
+  depth_frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
+  depth_frame.view.window = modelWindow();
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
     placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), config.nodes, nodes);
@@ -202,14 +201,29 @@ void Tracker::Impl::placeAllNodes(int iteration) {
     spdlog::warn("tracker: {} control nodes, keeping the first {} (raise max_nodes or the spacing)", nodes.size(), config.max_nodes);
     nodes.resize(std::size_t(config.max_nodes));
   }
+  searches[0]->setNodes(0, searchNodes(nodes));
+  searches[0]->setHiddenLine({true, kNear, kFar, config.nodes.depth_tolerance, depth_frame.view.window});
+}
+
+// The visible nodes of the last search, moved to the refined poses for the next one,
+// which needs no hidden-line test.
+void Tracker::Impl::moveNodes(int iteration) {
+  const StageClock clock(stage_times.project);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < nodes.size() && i < hits.size(); ++i)
+    if (!hits[i].hidden) nodes[kept++] = nodes[i];
+  nodes.resize(kept);
+  reprojectNodes(pinhole, poses, config.nodes, nodes);
   EdgeSearch& search = *searches[std::size_t(iteration)];
   search.setNodes(0, searchNodes(nodes));
-  search.setHiddenLine({kNear, kFar, config.nodes.depth_tolerance, frame.view.window});
+  HiddenLineTest off;
+  off.enabled = false;
+  search.setHiddenLine(off);
 }
 
 void Tracker::Impl::fit(int iteration) {
   const StageClock clock(stage_times.fit);
-  const std::vector<NodeHits> hits = searches[std::size_t(iteration)]->hits(0);
+  hits = searches[std::size_t(iteration)]->hits(0);
   std::vector<double> weights(nodes.size(), 0.0);
   const bool last = iteration + 1 == config.outer_iterations;
   for (std::size_t o = 0; o < objects.size(); ++o) {
@@ -269,7 +283,7 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
     }
     m.poses[o] = predicted[o];
   }
-  m.placeAllNodes(0);
+  m.placeAllNodes();
   // Region of interest: where the nodes can look, with room for the later iterations.
   const int w = m.config.camera.width, h = m.config.camera.height;
   int x0 = 0, y0 = 0, x1 = w, y1 = h;

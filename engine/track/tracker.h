@@ -1,10 +1,11 @@
 #pragma once
 // The model-based 3D edge tracker of thesis chapter 6, for several objects at once.
-// Per frame: EKF prediction, the GPU front end (conversion, undistortion, Canny) and
-// `outer_iterations` rounds of {control nodes, hidden-line depth render, GPU edge
-// search with the hidden-line test, IRLS fit, pose update}, all in one frame graph
-// (the fits are host passes between the searches); then confidence, track state and
-// the EKF update per object.
+// Per frame: EKF prediction, control nodes at the predicted poses, the GPU front end
+// (conversion, undistortion, Canny) and a hidden-line depth render, then
+// `outer_iterations` rounds of {GPU edge search, IRLS fit, pose update}, all in one
+// frame graph (the fits are host passes between the searches). The first search drops
+// the hidden nodes; the later ones search the visible nodes, moved to the refined
+// poses. Then confidence, track state and the EKF update per object.
 //
 // Threading: a Tracker is used from one thread at a time; track() blocks until the
 // frame's results are ready. Several Trackers may share a gpu::Context from different
@@ -78,7 +79,7 @@ struct ObjectResult {
 // inside it too, so graph >= project + fit (minus the first iteration's project).
 struct StageTimings {
   double predict = 0;  // the filters' prediction
-  double project = 0;  // control-node placement, every iteration (the depth renders are GPU passes)
+  double project = 0;  // control-node placement, then their reprojection every later iteration
   double fit = 0;      // Jacobians and IRLS, every iteration
   double graph = 0;    // the frame graph: upload, front end, searches, readbacks, host passes
   double filter = 0;   // confidence and the filters' update
