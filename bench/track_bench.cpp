@@ -65,12 +65,27 @@ struct Timed {
   double last_confidence = 0;
   // ViSP on the same frames, when it ran beside ours.
   std::vector<double> visp_ms, visp_edges;
-  std::vector<Eigen::Isometry3d> visp_poses;
+  std::vector<Eigen::Isometry3d> visp_poses;  // up to the frame it failed on, if it did
+  std::string visp_failure;                   // empty while it tracked every frame
 };
+
+// Our median time over the frames ViSP tracked too, over its median: the ratio.
+double ratioToVisp(const Timed& t) {
+  const std::vector<double> both(t.wall.begin(), t.wall.begin() + std::ptrdiff_t(std::min(t.wall.size(), t.visp_ms.size())));
+  return median(both) / median(t.visp_ms);
+}
+
+// What to print after ViSP's figures when it gave up part way.
+std::string vispFailureNote(const Timed& t, std::size_t frames) {
+  if (t.visp_failure.empty()) return "";
+  return "  ViSP gave up at frame " + std::to_string(t.visp_poses.size()) + " of " + std::to_string(frames) + " (" + t.visp_failure +
+         "); its figures cover the frames before\n";
+}
 
 // Tracks every frame; `warmup` first frames are tracked but not timed. With `visp`,
 // ViSP tracks each frame right after or before ours (alternately), so that the noise
-// of a shared machine falls on both alike.
+// of a shared machine falls on both alike. When ViSP throws (it has lost the object),
+// it is left out of the remaining frames.
 Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const track::TrackedObject& object, const Gray& in,
               int warmup, VispTracker* visp = nullptr) {
   track::Tracker tracker(context, config, {object});
@@ -79,7 +94,14 @@ Timed runOurs(gpu::Context& context, const track::TrackerConfig& config, const t
     const bool timed = int(i) >= warmup;
     auto run_visp = [&] {
       if (!visp) return;
-      const double ms = visp->track(in.frames[i].data);
+      double ms = 0;
+      try {
+        ms = visp->track(in.frames[i].data);
+      } catch (const std::runtime_error& e) {
+        out.visp_failure = e.what();
+        visp = nullptr;
+        return;
+      }
       out.visp_poses.push_back(visp->pose());
       if (timed && i > 0) out.visp_ms.push_back(ms), out.visp_edges.push_back(visp->movingEdges());
     };
@@ -222,13 +244,15 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
   std::printf("  accuracy: mean error %.3f %% of the distance, %.3f deg\n", 100 * t_err, r_err);
   if (visp) {
     const auto [vt, vr] = errorAgainst(plain.visp_poses, truth);
-    const double ratio = median(plain.wall) / median(plain.visp_ms);
+    const double ratio = ratioToVisp(plain);
     std::printf("  ViSP %s (edge, sample step %d px, range %d px, %.0f moving edges), frames alternating with ours:\n"
                 "  %.3f ms per frame, ours / ViSP %.2fx; its accuracy: mean error %.3f %% of the distance, %.3f deg\n",
                 VispTracker::version().c_str(), settings.sample_step, settings.range, median(plain.visp_edges), median(plain.visp_ms),
                 ratio, 100 * vt, vr);
+    std::printf("%s", vispFailureNote(plain, in.frames.size()).c_str());
     c["visp"] = {{"median_ms", median(plain.visp_ms)}, {"moving_edges", median(plain.visp_edges)}, {"sample_step", settings.sample_step},
-                 {"range", settings.range}, {"mean_translation_error_percent", 100 * vt}, {"mean_rotation_error_deg", vr}};
+                 {"range", settings.range}, {"mean_translation_error_percent", 100 * vt}, {"mean_rotation_error_deg", vr},
+                 {"tracked_frames", plain.visp_poses.size()}, {"failure", plain.visp_failure}};
     c["ratio_ours_to_visp"] = ratio;
   } else {
     std::printf("  ViSP skipped: %s\n", skipped.c_str());
@@ -283,13 +307,14 @@ nlohmann::json benchCube(gpu::Context& context) {
     return c;
   }
   std::vector<double> dt, dr;
-  for (std::size_t i = 0; i < in.frames.size(); ++i) {
+  for (std::size_t i = 0; i < ours.visp_poses.size(); ++i) {
     dt.push_back(1000 * (ours.poses[i].translation() - ours.visp_poses[i].translation()).norm());
     dr.push_back(rotationDeg(ours.poses[i], ours.visp_poses[i]));
   }
-  const double ratio = median(ours.wall) / median(ours.visp_ms);
+  const double ratio = ratioToVisp(ours);
   std::printf("  %-36s %10.3f %10.3f   ours / ViSP %.2fx\n", "median ms per frame", median(ours.wall), median(ours.visp_ms), ratio);
   std::printf("  %-36s %10.0f %10.0f\n", "control nodes (ViSP: moving edges)", median(ours.nodes), median(ours.visp_edges));
+  std::printf("%s", vispFailureNote(ours, in.frames.size()).c_str());
   // Where the two part for good (more than 1 cm or 3 deg apart from then on), one of
   // them has lost the cube; the overlays tell which.
   std::size_t agree_until = dt.size();
@@ -301,7 +326,7 @@ nlohmann::json benchCube(gpu::Context& context) {
                 agree_until, ours.last_confidence);
   std::printf("\n");
   c["visp"] = {{"version", VispTracker::version()}, {"median_ms", median(ours.visp_ms)}, {"moving_edges", median(ours.visp_edges)},
-               {"config", settings.config_xml}};
+               {"config", settings.config_xml}, {"tracked_frames", ours.visp_poses.size()}, {"failure", ours.visp_failure}};
   c["ratio_ours_to_visp"] = ratio;
   c["agreement"] = {{"translation_mm_median", median(dt)}, {"translation_mm_max", *std::max_element(dt.begin(), dt.end())},
                     {"rotation_deg_median", median(dr)}, {"rotation_deg_max", *std::max_element(dr.begin(), dr.end())},
