@@ -3,7 +3,7 @@
 tracker:
   outer_iterations: 2        # fitting rounds per frame (the thesis's "x2")
   max_nodes: 4096
-  roi_margin: 24             # pixels beyond the search cutoff around the nodes; -1: whole frame
+  roi_margin: 6              # pixels beyond the search cutoff around the nodes; -1: whole frame
   gpu_timestamps: false      # per-pass GPU times (the profiler); they slow lavapipe down
   nodes:
     spacing: 10              # pixels between control nodes along an edge

@@ -57,8 +57,10 @@ struct TrackerConfig {
   double lost_below = 0.25;      // confidence under which an object is lost
   double degraded_below = 0.45;  // and under which it is degraded
   // The front end runs on the bounding box of the first iteration's nodes grown by
-  // this many pixels beyond the search cutoff (-1: the whole frame).
-  int roi_margin = 24;
+  // this many pixels beyond the search cutoff (-1: the whole frame): room for the
+  // later iterations' nodes, which move with the first fit's correction. Its cost
+  // follows the pixel count: 24 instead of 6 made a 640x480 stairs frame 7 % slower.
+  int roi_margin = 6;
   int max_nodes = 4096;
   // Per-pass GPU timestamps in timings(). Off by default: on lavapipe each end-of-pass
   // timestamp flushes, which made a 640x480 frame 60 % slower in `bench track`.
