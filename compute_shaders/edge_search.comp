@@ -1,7 +1,7 @@
 #version 460
 // The control-node edge search (thesis §6.4, Fig. 6.2): from each node, walk along
 // its edge normal in both directions, nearest first, up to the cutoff, and record the
-// signed distances of the first K edge pixels of the binary edge image. Optionally an
+// signed distances of the first K edge pixels of the Canny bit plane. Optionally an
 // edge pixel only counts when its gradient lies within an angle of the normal.
 // With SUBPIXEL each edge pixel is refined to the peak of a parabola through its
 // gradient magnitude and its two non-maximum-suppression neighbours, and the distance
@@ -16,7 +16,7 @@ layout(constant_id = 1) const bool SUBPIXEL = true;
 // pixel and on both sides of it across the edge (the edge's own faces lie on one side
 // or the other). Hidden nodes come back as -infinity.
 
-layout(binding = 0) uniform usamplerBuffer edges;     // R8: 255 on edge pixels
+layout(binding = 0) uniform usamplerBuffer edges;     // R32: a bit per pixel, set on edges (the Canny bit plane)
 layout(binding = 1) uniform usamplerBuffer gradient;  // R32: int16 dx, dy per pixel (used when CHECK_DIRECTION)
 layout(binding = 2) uniform samplerBuffer nodes;      // R32G32B32A32_SFLOAT, two per node: x, y, normal x, normal y; camera z
 layout(std430, binding = 3) writeonly buffer Hits { vec4 hits[]; };  // per node: K distances, NaN when unused
@@ -26,11 +26,12 @@ layout(binding = 5) uniform sampler2D depth;  // D32 buffer depth of the objects
 layout(push_constant) uniform Params {
   int width;
   int height;
-  int stride;     // bytes per row of the edge image; gradient entries per row
+  int stride;     // entries per row of the gradient and magnitude images
   int node_count;
   int cutoff;     // steps of one pixel along the normal, each way
   int k;          // hypotheses wanted, at most 4
   float min_cos;  // |cos| between gradient and normal an edge must reach (CHECK_DIRECTION)
+  int edge_words; // words per row of the edge bits
   ivec4 roi;      // x0, y0, x1, y1: the front end's valid rectangle; no edges outside
   ivec4 window;   // where the depth render is defined; nothing is drawn outside it
   float near_plane, far_plane;  // of the depth render
@@ -54,8 +55,8 @@ bool visible(vec2 p, vec2 n, float z) {
 
 bool edgeAt(ivec2 q, vec2 normal) {
   if (q.x < pc.roi.x || q.y < pc.roi.y || q.x >= pc.roi.z || q.y >= pc.roi.w) return false;
+  if (((texelFetch(edges, q.y * pc.edge_words + (q.x >> 5)).x >> uint(q.x & 31)) & 1u) == 0u) return false;
   int offset = q.y * pc.stride + q.x;
-  if (texelFetch(edges, offset).x == 0u) return false;
   if (!CHECK_DIRECTION) return true;
   uint g = texelFetch(gradient, offset).x;
   vec2 grad = vec2(float(int(g << 16) >> 16), float(int(g) >> 16));

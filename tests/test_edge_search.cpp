@@ -16,19 +16,36 @@ using namespace sensable;
 
 namespace {
 
+// An odd number of words per row, wider than needed, so row addressing is exercised.
+std::size_t wordsFor(int width) { return std::size_t(width + 31) / 32 + 3; }
+
+// An 8-bit edge image as the search's bit plane, with the other images it may read.
 struct SyntheticEdges {
   cv::Mat edges;                        // CV_8U, 0 / 255
+  std::vector<std::uint32_t> bits;      // packEdgeBits of edges
   std::vector<std::uint32_t> gradient;  // int16 dx | dy << 16
   std::vector<std::uint16_t> magnitude; // packMagnitudeSector
   track::EdgeImage view() const {
-    return {edges.data, gradient.data(), magnitude.data(), edges.cols, edges.rows, std::size_t(edges.cols)};
+    track::EdgeImage v{bits.data(), gradient.empty() ? nullptr : gradient.data(), magnitude.empty() ? nullptr : magnitude.data(),
+                       edges.cols, edges.rows, std::size_t(edges.cols)};
+    v.edge_words = wordsFor(edges.cols);
+    return v;
   }
 };
 
+SyntheticEdges withBits(cv::Mat edges, std::vector<std::uint32_t> gradient = {}) {
+  SyntheticEdges s;
+  s.bits = track::packEdgeBits(edges.data, edges.cols, edges.rows, edges.step, wordsFor(edges.cols));
+  s.edges = std::move(edges);
+  s.gradient = std::move(gradient);
+  return s;
+}
+
 // The edge images the front end would make of `image` (Canny on an already smooth image).
 SyntheticEdges edgeImagesOf(const cv::Mat& image) {
-  SyntheticEdges s;
-  cv::Canny(image, s.edges, 50, 150);
+  cv::Mat edges;
+  cv::Canny(image, edges, 50, 150);
+  SyntheticEdges s = withBits(edges);
   cv::Mat dx, dy;
   cv::Sobel(image, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
   cv::Sobel(image, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
@@ -82,7 +99,8 @@ TEST_CASE("the CPU edge search finds the nearest edges on both sides, nearest fi
     gradient[std::size_t(y * 100 + 40)] = 100;
     gradient[std::size_t(y * 100 + 44)] = std::uint32_t(100) << 16;     // along y: wrong for a horizontal normal
   }
-  const track::EdgeImage image{edges.data, gradient.data(), nullptr, 100, 40, 100};
+  const SyntheticEdges lines = withBits(edges, gradient);
+  const track::EdgeImage image = lines.view();
   const std::vector<track::SearchNode> nodes{{45.3f, 20, 1, 0}, {45.3f, 20, 0, 1}, {99.0f, 20, 1, 0}};
   track::EdgeSearchOptions options;
   CHECK_THROWS_WITH(track::searchEdgesCpu(image, nodes, options), Catch::Contains("magnitude"));
@@ -110,7 +128,7 @@ TEST_CASE("the CPU edge search finds the nearest edges on both sides, nearest fi
   options = {};
   options.subpixel = false;
   int found = 0;
-  for (const auto& hit : track::searchEdgesCpu({slanted.data, nullptr, nullptr, 100, 60, 100}, across, options)) found += hit.count >= 1;
+  for (const auto& hit : track::searchEdgesCpu(withBits(slanted).view(), across, options)) found += hit.count >= 1;
   CHECK(found == int(across.size()));
 }
 
@@ -152,8 +170,8 @@ TEST_CASE("the sub-pixel step puts edges within a tenth of a pixel", "[track][se
 GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference", "[track][search][gpu]") {
   const int w = 240, h = 160;
   const SyntheticEdges s = drawEdges(w, h);
-  gpu::Buffer edges(test::context(), VkDeviceSize(w * h), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
-  std::memcpy(edges.mapped(), s.edges.data, std::size_t(w * h));
+  gpu::Buffer edges(test::context(), VkDeviceSize(s.bits.size() * 4), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
+  std::memcpy(edges.mapped(), s.bits.data(), s.bits.size() * 4);
   gpu::Buffer gradient(test::context(), VkDeviceSize(w * h * 4), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
   std::memcpy(gradient.mapped(), s.gradient.data(), s.gradient.size() * 4);
   gpu::Buffer magnitude(test::context(), VkDeviceSize(w * h * 2), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
@@ -191,7 +209,7 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
     const graph::ImageHandle depth_image = renderer.addDepthPass(g, "occluder_depth", [&]() -> const render::DepthPassFrame& { return frame; });
     search.addTo(g, search.importNodes(g),
                  {g.importBuffer("edges", {&edges}), g.importBuffer("magnitude", {&magnitude}), g.importBuffer("gradient", {&gradient}),
-                  depth_image, w, h, w});
+                  depth_image, w, h, w, int(wordsFor(w))});
     struct Copy {
       graph::BufferHandle out;
     };

@@ -82,7 +82,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   }
   lanes_down = context.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   stride = Frontend::rowStride(config.width);
-  plane_words = ((config.width + 31) / 32 + 3) / 4 * 4;  // padded so sweeps can load four words at once
+  plane_words = Frontend::edgeWordsPerRow(config.width);
   // Inputs are read in words and 16-byte texels, up to 64 bytes past the last pixel.
   for (std::uint32_t s = 0; s < config.frames_in_flight; ++s)
     inputs.emplace_back(context, frame_bytes + 64,

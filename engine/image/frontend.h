@@ -60,7 +60,10 @@ struct FrontendConfig {
   // before it is compiled. They find the results through the graph's blackboard:
   // "gray", "undistorted", "smoothed", "edges", "magnitude_sector" (16-bit L1 Sobel
   // magnitude and NMS sector, as track::packMagnitudeSector) and, with
-  // kOutputGradient, "gradient" (int16 pairs); rows of rowStride(width) pixels.
+  // kOutputGradient, "gradient" (int16 pairs); rows of rowStride(width) pixels. Also
+  // "edge_bits": the edges as a bit plane, bit x % 32 of word
+  // y * edgeWordsPerRow(width) + x / 32 (valid inside the region of interest). The
+  // 8-bit "edges" image is made only if something reads it.
   std::function<void(graph::FrameGraph&)> extend;
 };
 
@@ -109,6 +112,9 @@ class Frontend {
   std::string graphDot() const;
   // Pixels per row of the 8-bit result images (the width rounded up to 16).
   static int rowStride(int width) { return (width + 15) / 16 * 16; }
+  // Words per row of the Canny bit planes (32 pixels a word, padded to four words so
+  // the hysteresis sweeps can load four at once).
+  static int edgeWordsPerRow(int width) { return ((width + 31) / 32 + 3) / 4 * 4; }
   const FrontendConfig& config() const;
 
   struct Impl;

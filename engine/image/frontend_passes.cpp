@@ -362,6 +362,7 @@ void Frontend::Impl::buildGraph() {
                    }
                  })
                 .classes;
+  g.blackboard().put("edge_bits", classes);  // the strong plane comes first
 
   BufferHandle edge_image = g.addPass<Single>(
                                  "canny_edges", PassKind::Compute,

@@ -20,7 +20,7 @@ namespace {
 struct SearchPush {
   std::int32_t width, height, stride, node_count, cutoff, k;
   float min_cos;
-  std::int32_t padding;  // the shader's ivec4 starts at a 16-byte offset
+  std::int32_t edge_words;
   std::int32_t roi[4];
   std::int32_t window[4];
   float near_plane, far_plane, tolerance;
@@ -70,6 +70,15 @@ std::uint16_t packMagnitudeSector(int dx, int dy) {
   return std::uint16_t(std::min(std::abs(dx) + std::abs(dy), 0x3FFF) | (sector << 14));
 }
 
+std::vector<std::uint32_t> packEdgeBits(const std::uint8_t* edges, int width, int height, std::size_t stride, std::size_t words_per_row) {
+  if (words_per_row * 32 < std::size_t(width)) throw InputError("edge bits", "words_per_row", "too few for the image width");
+  std::vector<std::uint32_t> bits(words_per_row * std::size_t(height), 0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (edges[std::size_t(y) * stride + std::size_t(x)]) bits[std::size_t(y) * words_per_row + std::size_t(x) / 32] |= 1u << (x % 32);
+  return bits;
+}
+
 std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const SearchNode> nodes, const EdgeSearchOptions& o) {
   validate(o);
   if (o.subpixel && !image.magnitude) throw InputError("edge search", "magnitude", "the sub-pixel step needs the magnitude image");
@@ -82,7 +91,7 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
   auto edge_at = [&](int qx, int qy, float nx, float ny) {
     if (qx < x0 || qy < y0 || qx >= x1 || qy >= y1) return false;
     const std::size_t offset = offset_of(qx, qy);
-    if (image.edges[offset] == 0) return false;
+    if (((image.edges[std::size_t(qy) * image.edge_words + std::size_t(qx) / 32] >> (qx % 32)) & 1u) == 0) return false;
     if (!o.check_direction) return true;
     const std::uint32_t g = image.gradient[offset];
     const float gx = float(std::int16_t(g & 0xFFFFu)), gy = float(std::int16_t(g >> 16));
@@ -156,7 +165,7 @@ struct EdgeSearch::Impl {
   std::unique_ptr<gpu::ComputePipeline> pipeline;
   std::vector<gpu::Buffer> node_buffers, hit_buffers;  // per slot, host visible
   std::vector<int> node_counts;                        // per slot
-  int width = 0, height = 0, stride = 0;
+  int width = 0, height = 0, stride = 0, edge_words = 0;
   std::array<int, 4> roi{0, 0, 0, 0};  // zero: the whole image
   HiddenLineTest hidden_line;
   gpu::Sampler nearest;  // for the depth image
@@ -199,7 +208,8 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
   if (m.options.subpixel && !in.magnitude.valid())
     throw InputError("edge search", "magnitude", "the sub-pixel step needs the front end's magnitude image");
   if (!in.depth.valid()) throw InputError("edge search", "depth", "the hidden-line test needs a depth render of the objects");
-  m.width = in.width, m.height = in.height, m.stride = in.stride;
+  if (in.edge_words * 32 < in.width) throw InputError("edge search", "edge_words", "the edge bit plane is narrower than the image");
+  m.width = in.width, m.height = in.height, m.stride = in.stride, m.edge_words = in.edge_words;
   std::vector<gpu::Buffer*> hit_ptrs;
   for (auto& b : m.hit_buffers) hit_ptrs.push_back(&b);
   graph::ImportOptions host_read;
@@ -223,8 +233,8 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
              Impl& im = *impl_;
              const int count = im.node_counts[ctx.slot()];
              if (count == 0) return;
-             // Unused inputs are bound to the edge image: the shader's constants never read them.
-             const VkBufferView edge_view = ctx.texelView(in.edges, VK_FORMAT_R8_UINT);
+             // Unused inputs are bound to the edge bits: the shader's constants never read them.
+             const VkBufferView edge_view = ctx.texelView(in.edges, VK_FORMAT_R32_UINT);
              const VkDescriptorSet set = ctx.descriptors().allocate(im.pipeline->setLayout());
              gpu::DescriptorWriter()
                  .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, edge_view)
@@ -233,14 +243,15 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
                  .texelBuffer(2, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(nodes, VK_FORMAT_R32G32B32A32_SFLOAT))
                  .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.hits))
                  .texelBuffer(4, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
-                              in.magnitude.valid() ? ctx.texelView(in.magnitude, VK_FORMAT_R16_UINT) : edge_view)
+                              in.magnitude.valid() ? ctx.texelView(in.magnitude, VK_FORMAT_R16_UINT)
+                                                   : ctx.texelView(in.edges, VK_FORMAT_R16_UINT))
                  .image(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, ctx.view(in.depth), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                         im.nearest.handle())
                  .update(ctx.device(), set);
              const bool whole = im.roi == std::array<int, 4>{0, 0, 0, 0};
              const std::array<int, 4> window = windowOf(im.hidden_line, im.width, im.height);
              const SearchPush push{im.width, im.height, im.stride, count, im.options.cutoff, im.options.hypotheses,
-                                   float(std::cos(im.options.max_angle_deg * M_PI / 180)), 0,
+                                   float(std::cos(im.options.max_angle_deg * M_PI / 180)), im.edge_words,
                                    {whole ? 0 : im.roi[0], whole ? 0 : im.roi[1], whole ? im.width : im.roi[2],
                                     whole ? im.height : im.roi[3]},
                                    {window[0], window[1], window[2], window[3]},

@@ -1,6 +1,6 @@
 #pragma once
 // The GPU edge search of the control nodes, as a frame-graph compute pass that reads
-// the front end's edge image, its packed gradient magnitude (for the sub-pixel step),
+// the front end's Canny edges as bit planes, its packed gradient magnitude (for the sub-pixel step),
 // its gradient when the direction test is on, and a depth render of the objects for
 // the hidden-line test of each node; with a CPU reference that defines the same
 // results. Doing the hidden-line test here, on a depth image drawn in the same graph,
@@ -62,11 +62,14 @@ struct NodeHits {
 };
 
 struct EdgeImage {
-  const std::uint8_t* edges = nullptr;      // 255 on edge pixels
+  // Edge pixels as bits: bit x % 32 of word y * edge_words + x / 32 (the front end's
+  // Canny bit plane, image::Frontend::edgeWordsPerRow; packEdgeBits makes one).
+  const std::uint32_t* edges = nullptr;
   const std::uint32_t* gradient = nullptr;  // int16 dx | dy << 16 per pixel, or null
   const std::uint16_t* magnitude = nullptr; // packMagnitudeSector per pixel (needed for sub-pixel)
   int width = 0, height = 0;
-  std::size_t stride = 0;  // bytes per row of edges, entries per row of gradient
+  std::size_t stride = 0;  // entries per row of gradient and magnitude
+  std::size_t edge_words = 0;  // words per row of edges
   // Where the edges are valid (the front end's region of interest): x0, y0, x1, y1;
   // all zero means the whole image.
   std::array<int, 4> roi{0, 0, 0, 0};
@@ -80,6 +83,10 @@ struct EdgeImage {
 // diagonal, 3 the (1, -1) one.
 std::uint16_t packMagnitudeSector(int dx, int dy);
 
+// An 8-bit edge image (nonzero on edges, `stride` bytes per row) as EdgeImage's bits,
+// `words_per_row` words per row (at least (width + 31) / 32).
+std::vector<std::uint32_t> packEdgeBits(const std::uint8_t* edges, int width, int height, std::size_t stride, std::size_t words_per_row);
+
 std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const SearchNode> nodes, const EdgeSearchOptions& options);
 
 class EdgeSearch {
@@ -92,15 +99,16 @@ class EdgeSearch {
   // Imports the per-slot node buffers (host visible) into `graph`: a host pass that
   // writes them declares HostWrite on this handle and hands the new version to addTo.
   graph::BufferHandle importNodes(graph::FrameGraph& graph);
-  // What the search reads: the front-end images, all `stride` pixels wide (the 8-bit
-  // edge image; the packed magnitude, which may be invalid unless sub-pixel is on; the
-  // (dx, dy) image, which may be invalid unless the direction test is on), and the
+  // What the search reads: the front end's Canny bit plane ("edge_bits", edge_words
+  // words per row), its images `stride` pixels wide (the packed magnitude, which may be
+  // invalid unless sub-pixel is on; the (dx, dy) image, which may be invalid unless
+  // the direction test is on), and the
   // depth render of the objects for the hidden-line test (a D32 image, width x height,
   // bound even while setHiddenLine turns the test off).
   struct Inputs {
     graph::BufferHandle edges, magnitude, gradient;
     graph::ImageHandle depth;
-    int width = 0, height = 0, stride = 0;
+    int width = 0, height = 0, stride = 0, edge_words = 0;
   };
   // Adds the search pass and the readback of its hits to `graph`, which must not be
   // compiled yet. Returns the host-visible hits buffer's handle, for a host pass that

@@ -131,11 +131,12 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
 
 void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
   EdgeSearch::Inputs inputs;
-  inputs.edges = g.blackboard().get<graph::BufferHandle>("edges");
+  inputs.edges = g.blackboard().get<graph::BufferHandle>("edge_bits");
   inputs.magnitude = g.blackboard().get<graph::BufferHandle>("magnitude_sector");
   if (config.search.check_direction) inputs.gradient = g.blackboard().get<graph::BufferHandle>("gradient");
   inputs.width = config.camera.width, inputs.height = config.camera.height;
   inputs.stride = image::Frontend::rowStride(inputs.width);
+  inputs.edge_words = image::Frontend::edgeWordsPerRow(inputs.width);
   // One hidden-line render per frame, at the predicted poses: the later iterations move
   // the nodes it tested instead of placing new ones.
   inputs.depth = renderer.addDepthPass(g, "hidden_line_depth", [this]() -> const render::DepthPassFrame& { return depth_frame; });
