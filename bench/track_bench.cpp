@@ -146,7 +146,9 @@ nlohmann::json printBreakdown(const Timed& plain, const Timed& profiled) {
   for (const char* row : kRows) {
     const Timed& source = row == kRetrieve || row == kCanny || row == kDepth || row == kSearch ? profiled : plain;
     if (!source.rows.count(row)) {
-      std::printf("  %-36s %10s  (no such pass: gray frames without lens distortion)\n", row, "-");
+      std::printf("  %-36s %10s  (no such pass: %s)\n", row, "-",
+                  row == kDepth ? "the hidden-line test casts rays at the triangles, in the search"
+                                : "gray frames without lens distortion");
       continue;
     }
     const double v = median(source.rows.at(row));
@@ -226,6 +228,11 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
   const std::unique_ptr<VispTracker> visp = makeVisp(cao, camera, truth[0], settings, skipped);
   const Timed plain = runOurs(context, config, tracked, in, 3, visp.get());
   std::filesystem::remove(cao);
+  // The same with the hidden-line test on a depth render, as for models over
+  // nodes.raycast_triangles triangles.
+  track::TrackerConfig with_render = config;
+  with_render.nodes.raycast_triangles = 0;
+  const Timed rendered = runOurs(context, with_render, tracked, in, 3);
   config.gpu_timestamps = true;
   const Timed profiled = runOurs(context, config, tracked, in, 3);
   const auto [t_err, r_err] = errorAgainst(plain.poses, truth);
@@ -242,6 +249,13 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
   c["mean_translation_error_percent"] = 100 * t_err;
   c["mean_rotation_error_deg"] = r_err;
   std::printf("  accuracy: mean error %.3f %% of the distance, %.3f deg\n", 100 * t_err, r_err);
+  const auto [rt_err, rr_err] = errorAgainst(rendered.poses, truth);
+  std::printf("  with the hidden-line test on a depth render instead of rays (%zu triangles): %.3f ms per frame, %d lost,\n"
+              "  mean error %.3f %% of the distance, %.3f deg\n",
+              tracked.model.triangleCount(), median(rendered.wall), rendered.lost, 100 * rt_err, rr_err);
+  c["triangles"] = tracked.model.triangleCount();
+  c["depth_render_hidden_line"] = {{"total_ms", median(rendered.wall)}, {"lost_frames", rendered.lost},
+                                   {"mean_translation_error_percent", 100 * rt_err}, {"mean_rotation_error_deg", rr_err}};
   if (visp) {
     const auto [vt, vr] = errorAgainst(plain.visp_poses, truth);
     const double ratio = ratioToVisp(plain);

@@ -167,7 +167,8 @@ TEST_CASE("the sub-pixel step puts edges within a tenth of a pixel", "[track][se
   }
 }
 
-GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference", "[track][search][gpu]") {
+GPU_TEST_CASE("the GPU edge search and hidden-line test, on a depth render or by rays, equal the CPU reference",
+              "[track][search][gpu]") {
   const int w = 240, h = 160;
   const SyntheticEdges s = drawEdges(w, h);
   gpu::Buffer edges(test::context(), VkDeviceSize(s.bits.size() * 4), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
@@ -189,7 +190,19 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
   Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
   at.translation() = Eigen::Vector3d(0.05, 0, 1.0);
   frame.instances = {{box, at, 1}};
-  const track::HiddenLineTest test_on{true, 0.01, 100, 0.01, frame.view.window};
+  const track::HiddenLineTest test_on{true, 0.01, 100, 0.01, frame.view.window, {200, 200, (w - 1) / 2.0, (h - 1) / 2.0}};
+  std::vector<track::OccluderTriangle> triangles;  // the box's, in the camera frame, for the rays
+  const std::vector<Eigen::Vector3f> corners = scene.models[0].trianglePositions();
+  for (std::size_t k = 0; k < corners.size(); k += 3) {
+    track::OccluderTriangle t;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3f p = (at.cast<float>() * corners[k + std::size_t(c)]);
+      auto& out = c == 0 ? t.a : (c == 1 ? t.b : t.c);
+      out = {p.x(), p.y(), p.z(), 0};
+    }
+    triangles.push_back(t);
+  }
+  REQUIRE(triangles.size() == 12);
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> px(-5, float(w) + 5), py(-5, float(h) + 5), angle(0, 6.2831853f), depth(0.5f, 2.0f);
   std::vector<track::SearchNode> nodes(700);
@@ -198,14 +211,15 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
     n = {px(rng), py(rng), std::cos(a), std::sin(a), depth(rng)};
   }
   for (const bool direction : {false, true})
-  for (const bool hidden_line_on : {true, false}) {
-    INFO("direction test " << direction << ", hidden-line test " << hidden_line_on);
+  for (const bool hidden_line_on : {true, false})
+  for (const bool rays : {false, true}) {
+    INFO("direction test " << direction << ", hidden-line test " << hidden_line_on << ", by rays " << rays);
     track::HiddenLineTest hidden_line = test_on;
     hidden_line.enabled = hidden_line_on;
     track::EdgeSearchOptions options;
     options.check_direction = direction;
     graph::FrameGraph g(test::context(), 1);
-    track::EdgeSearch search(test::context(), 1000, options, 1);
+    track::EdgeSearch search(test::context(), 1000, options, 1, rays ? 64 : 0);
     const graph::ImageHandle depth_image = renderer.addDepthPass(g, "occluder_depth", [&]() -> const render::DepthPassFrame& { return frame; });
     search.addTo(g, search.importNodes(g),
                  {g.importBuffer("edges", {&edges}), g.importBuffer("magnitude", {&magnitude}), g.importBuffer("gradient", {&gradient}),
@@ -230,13 +244,30 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
     const std::uint32_t slot = g.beginFrame();
     search.setNodes(slot, nodes);
     search.setHiddenLine(hidden_line);
+    if (rays) search.setOccluders(slot, triangles);
     g.execute();
     g.wait();
     const auto gpu_hits = search.hits(slot);
     track::EdgeImage image = s.view();
     image.depth = reinterpret_cast<const float*>(depth_host.mapped());
     image.hidden_line = hidden_line;
+    const auto by_depth = track::searchEdgesCpu(image, nodes, options);
+    if (rays) image.occluders = triangles;
     const auto cpu_hits = track::searchEdgesCpu(image, nodes, options);
+    if (rays && hidden_line_on) {
+      // The two tests agree wherever the render is drawn, but for nodes within a pixel
+      // of the box's outline, where the render's pixel centres and the rays part.
+      int inside = 0, agree = 0;
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const auto& n = nodes[i];
+        if (n.x < 42 || n.y < 22 || n.x > 197 || n.y > 137) continue;
+        ++inside;
+        agree += by_depth[i].hidden == cpu_hits[i].hidden;
+      }
+      INFO(agree << " of " << inside << " nodes inside the window have the same visibility by rays and by the render");
+      CHECK(inside > 200);
+      CHECK(agree >= inside - inside / 30);
+    }
     REQUIRE(gpu_hits.size() == nodes.size());
     int same = 0, with_hits = 0, hidden = 0;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -250,8 +281,8 @@ GPU_TEST_CASE("the GPU edge search and hidden-line test equal the CPU reference"
     INFO(same << " of " << nodes.size() << " nodes identical, " << with_hits << " with hits, " << hidden << " hidden");
     CHECK(with_hits > (direction ? 40 : 100));  // random normals rarely lie along the gradient
     if (hidden_line_on) {
-      CHECK(hidden > 100);  // behind the box, inside the window
-      CHECK(hidden < 350);
+      CHECK(hidden > 100);  // behind the box (inside the window, for the render)
+      CHECK(hidden < (rays ? 450 : 350));
     } else {
       CHECK(hidden == 0);  // the test off: every node searched, the depth image unread
     }

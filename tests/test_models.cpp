@@ -205,6 +205,15 @@ TEST_CASE("glTF meshes, materials, textures and node transforms load from .gltf 
     CHECK(m.nodes[1].parent == 0);
     // Rotated 90 degrees about z, then moved by (1, 2, 3): x in [0, 1] -> [0, 1] - y.
     checkBounds(m, {0, 2, 3}, {1, 3, 4});
+    // The triangle corners come placed by their node, and span the same box.
+    const std::vector<Eigen::Vector3f> corners = m.trianglePositions();
+    REQUIRE(corners.size() == 3 * m.triangleCount());
+    render::Bounds placed;
+    for (const auto& p : corners) placed.add(p);
+    CHECK(placed.min.isApprox(m.bounds().min, 1e-5f));
+    CHECK(placed.max.isApprox(m.bounds().max, 1e-5f));
+    for (std::size_t k = 0; k < corners.size(); k += 3)
+      CHECK((corners[k + 1] - corners[k]).cross(corners[k + 2] - corners[k]).norm() > 0.5f);  // half of a unit face
     REQUIRE(m.materials.size() == 1);
     CHECK(m.materials[0].base_color.isApprox(Eigen::Vector4f(1, 0.5f, 0.25f, 1)));
     REQUIRE(m.textures.size() == 1);

@@ -220,7 +220,7 @@ GPU_TEST_CASE("an occluder over much of the object lowers confidence without los
   CHECK((frames.back().results[0].cam_T_obj.translation() - frames.back().truth[0].translation()).norm() < 0.01);
 }
 
-GPU_TEST_CASE("two objects overlapping in view are both tracked", "[track][tracker]") {
+GPU_TEST_CASE("two objects overlapping in view are both tracked, hiding nodes by rays or by a depth render", "[track][tracker]") {
   const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/table_top.json");
   // Looking from beyond the carton towards the sake box, a little to the side, so the
   // carton covers part of the box; the camera drifts sideways.
@@ -231,7 +231,11 @@ GPU_TEST_CASE("two objects overlapping in view are both tracked", "[track][track
     const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(away) * (0.06 + 0.002 * i);
     samples.push_back({i / 30.0, render::lookAt(carton + 0.35 * away + side + Eigen::Vector3d(0, 0, 0.12), 0.5 * (carton + sake))});
   }
-  const auto frames = runTracker(scene, {"tea_carton", "sake_box"}, samples, {640, 480, 600, 600, 319.5, 239.5, {}}, {}, 1.0);
+  for (const int raycast_triangles : {256, 0}) {
+  INFO("nodes.raycast_triangles " << raycast_triangles);
+  track::TrackerConfig config;
+  config.nodes.raycast_triangles = raycast_triangles;
+  const auto frames = runTracker(scene, {"tea_carton", "sake_box"}, samples, {640, 480, 600, 600, 319.5, 239.5, {}}, config, 1.0);
   for (int o = 0; o < 2; ++o) {
     int lost = 0;
     double sum = 0;
@@ -244,6 +248,7 @@ GPU_TEST_CASE("two objects overlapping in view are both tracked", "[track][track
     // The carton in front is tracked cleanly; the box it partly hides less well.
     CHECK(lost <= (o == 0 ? 0 : 2));
     CHECK(sum / double(frames.size()) < (o == 0 ? 0.01 : 0.05));
+  }
   }
 }
 

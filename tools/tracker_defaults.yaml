@@ -9,6 +9,7 @@ tracker:
     spacing: 10              # pixels between control nodes along an edge
     margin: 2                # pixels kept clear of the image border
     depth_tolerance: 0.01    # relative depth difference that hides a node
+    raycast_triangles: 256   # hidden-line test by rays up to this many triangles in all; a depth render above
   search:
     cutoff: 15               # pixels each way along the edge normal
     hypotheses: 4            # k nearest edges per node

@@ -33,6 +33,20 @@ std::size_t Model::triangleCount() const {
   return n;
 }
 
+std::vector<Eigen::Vector3f> Model::trianglePositions() const {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(3 * triangleCount());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Eigen::Affine3f t = modelFromNode(static_cast<int>(i));
+    for (int m : nodes[i].meshes) {
+      const Mesh& mesh = meshes[static_cast<std::size_t>(m)];
+      for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3)
+        for (std::size_t c = 0; c < 3; ++c) out.push_back(t * mesh.positions[mesh.indices[k + c]]);
+    }
+  }
+  return out;
+}
+
 Bounds Model::bounds() const {
   Bounds b;
   for (std::size_t i = 0; i < nodes.size(); ++i) {

@@ -79,6 +79,9 @@ struct Model {
   // Vertex and triangle totals over every mesh instance placed by a node.
   std::size_t vertexCount() const;
   std::size_t triangleCount() const;
+  // The corners of every triangle of every placed mesh, in the model frame, three per
+  // triangle.
+  std::vector<Eigen::Vector3f> trianglePositions() const;
   // Bounds of every placed vertex and segment end, in the model frame.
   Bounds bounds() const;
   // The node of that name, or -1.

@@ -27,6 +27,10 @@ struct NodeOptions {
   double spacing = 10;           // pixels between nodes along an edge
   double margin = 2;             // pixels kept clear of the image border
   double depth_tolerance = 0.01;  // relative: a node is hidden when a surface is nearer by more (the edge search's test)
+  // That test casts rays at the objects' triangles when they have at most this many
+  // together, and reads a depth render otherwise: on lavapipe a raster pass costs
+  // about 0.8 ms whatever it draws, while rays cost per triangle.
+  int raycast_triangles = 256;
 };
 
 // Appends the nodes of one object's edges at cam_T_obj that project into the image

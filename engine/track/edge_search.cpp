@@ -1,5 +1,7 @@
 #include "engine/track/edge_search.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -25,8 +27,10 @@ struct SearchPush {
   std::int32_t window[4];
   float near_plane, far_plane, tolerance;
   std::int32_t hidden_line;  // the test on
+  float intrinsics[4];
+  std::int32_t triangle_count, padding[3];
 };
-static_assert(sizeof(SearchPush) == 80);
+static_assert(sizeof(SearchPush) == 112);
 
 // The hidden-line test's window, resolved against the image (zero: the whole image).
 std::array<int, 4> windowOf(const HiddenLineTest& t, int width, int height) {
@@ -118,8 +122,39 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
   };
   const std::array<int, 4> window = windowOf(image.hidden_line, image.width, image.height);
   const HiddenLineTest& hl = image.hidden_line;
-  auto visible = [&](const SearchNode& n) {  // edge_search.comp's visible(), float for float
-    if (!image.depth || !hl.enabled) return true;
+  const float fx = float(hl.intrinsics[0]), fy = float(hl.intrinsics[1]), cx = float(hl.intrinsics[2]), cy = float(hl.intrinsics[3]);
+  // edge_search_raycast.comp's nearestSurface(), float for float.
+  auto nearest_surface = [&](float sx, float sy) {
+    const Eigen::Vector3f dir((sx - cx) / fx, (sy - cy) / fy, 1.0f);
+    float nearest = 1e30f;
+    for (const OccluderTriangle& t : image.occluders) {
+      const Eigen::Vector3f a(t.a[0], t.a[1], t.a[2]);
+      const Eigen::Vector3f e1 = Eigen::Vector3f(t.b[0], t.b[1], t.b[2]) - a, e2 = Eigen::Vector3f(t.c[0], t.c[1], t.c[2]) - a;
+      const Eigen::Vector3f h = dir.cross(e2);
+      const float det = e1.dot(h);
+      if (std::abs(det) < 1e-20f) continue;
+      const float inv = 1.0f / det;
+      const Eigen::Vector3f from_a = -a;
+      const float u = from_a.dot(h) * inv;
+      if (u < 0.0f || u > 1.0f) continue;
+      const Eigen::Vector3f q = from_a.cross(e1);
+      const float v = dir.dot(q) * inv;
+      if (v < 0.0f || u + v > 1.0f) continue;
+      const float depth = e2.dot(q) * inv;
+      if (depth > 0.0f) nearest = std::min(nearest, depth);
+    }
+    return nearest;
+  };
+  auto visible = [&](const SearchNode& n) {  // the shaders' visible(), float for float
+    if (!hl.enabled) return true;
+    if (!image.occluders.empty()) {
+      for (const float side : {0.0f, 1.0f, -1.0f}) {
+        const float surface = nearest_surface(n.x + side * n.nx, n.y + side * n.ny);
+        if (surface >= 1e30f || n.z <= surface * (1.0f + float(hl.tolerance)) + 1e-3f) return true;
+      }
+      return false;
+    }
+    if (!image.depth) return true;
     for (const float side : {0.0f, 1.0f, -1.0f}) {
       const int qx = std::clamp(int(std::floor(n.x + side * n.nx + 0.5f)), 0, image.width - 1);
       const int qy = std::clamp(int(std::floor(n.y + side * n.ny + 0.5f)), 0, image.height - 1);
@@ -166,24 +201,36 @@ struct EdgeSearch::Impl {
   std::vector<gpu::Buffer> node_buffers, hit_buffers;  // per slot, host visible
   std::vector<int> node_counts;                        // per slot
   int width = 0, height = 0, stride = 0, edge_words = 0;
+  int max_occluders = 0;                          // > 0: the ray-cast variant
+  std::vector<gpu::Buffer> occluder_buffers;      // per slot, host visible
+  std::vector<int> occluder_counts;               // per slot
   std::array<int, 4> roi{0, 0, 0, 0};  // zero: the whole image
   HiddenLineTest hidden_line;
   gpu::Sampler nearest;  // for the depth image
 };
 
-EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight)
+EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight,
+                       int max_occluders)
     : impl_(std::make_unique<Impl>(context, options, max_nodes)) {
   validate(options);
   if (max_nodes < 1) throw InputError("edge search", "max_nodes", "must be positive");
+  if (max_occluders < 0) throw InputError("edge search", "max_occluders", "must not be negative");
+  const bool rays = max_occluders > 0;
+  impl_->max_occluders = max_occluders;
   gpu::PipelineLayoutDesc layout;
   layout.bindings = {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                      VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+                     VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                     rays ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
   layout.push_constant_bytes = sizeof(SearchPush);
   const std::array<gpu::SpecializationConstant, 2> constants{
       {{0, options.check_direction ? 1u : 0u}, {1, options.subpixel ? 1u : 0u}}};
-  impl_->pipeline =
-      std::make_unique<gpu::ComputePipeline>(context, "edge_search", gpu::engineShader("edge_search_comp"), layout, constants);
+  impl_->pipeline = std::make_unique<gpu::ComputePipeline>(
+      context, "edge_search", gpu::engineShader(rays ? "edge_search_raycast_comp" : "edge_search_comp"), layout, constants);
+  for (std::uint32_t s = 0; s < frames_in_flight && rays; ++s)
+    impl_->occluder_buffers.emplace_back(context, VkDeviceSize(max_occluders) * sizeof(OccluderTriangle),
+                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
+  impl_->occluder_counts.assign(frames_in_flight, 0);
   for (std::uint32_t s = 0; s < frames_in_flight; ++s) {
     impl_->node_buffers.emplace_back(context, VkDeviceSize(max_nodes) * sizeof(SearchNode), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                      gpu::MemoryUsage::HostUpload);
@@ -207,7 +254,14 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
     throw InputError("edge search", "gradient", "the direction test needs the front end's gradient output");
   if (m.options.subpixel && !in.magnitude.valid())
     throw InputError("edge search", "magnitude", "the sub-pixel step needs the front end's magnitude image");
-  if (!in.depth.valid()) throw InputError("edge search", "depth", "the hidden-line test needs a depth render of the objects");
+  const bool rays = m.max_occluders > 0;
+  if (!rays && !in.depth.valid()) throw InputError("edge search", "depth", "the hidden-line test needs a depth render of the objects");
+  graph::BufferHandle occluders;
+  if (rays) {
+    std::vector<gpu::Buffer*> ptrs;
+    for (auto& b : m.occluder_buffers) ptrs.push_back(&b);
+    occluders = g.importBuffer("occluder_triangles", ptrs);
+  }
   if (in.edge_words * 32 < in.width) throw InputError("edge search", "edge_words", "the edge bit plane is narrower than the image");
   m.width = in.width, m.height = in.height, m.stride = in.stride, m.edge_words = in.edge_words;
   std::vector<gpu::Buffer*> hit_ptrs;
@@ -225,18 +279,24 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
              b.read(in.edges, graph::Access::SampledRead);
              if (in.gradient.valid()) b.read(in.gradient, graph::Access::SampledRead);
              if (in.magnitude.valid()) b.read(in.magnitude, graph::Access::SampledRead);
-             b.read(in.depth, graph::Access::SampledRead);
+             if (rays) b.read(occluders, graph::Access::SampledRead);
+             else b.read(in.depth, graph::Access::SampledRead);
              b.read(nodes, graph::Access::SampledRead);
              d.hits = b.write(b.createBuffer("edge_hits", {VkDeviceSize(m.max_nodes) * 16}), graph::Access::StorageWrite);
            },
-           [this, in, nodes](const Search& d, graph::PassContext& ctx) {
+           [this, in, nodes, occluders](const Search& d, graph::PassContext& ctx) {
              Impl& im = *impl_;
              const int count = im.node_counts[ctx.slot()];
              if (count == 0) return;
              // Unused inputs are bound to the edge bits: the shader's constants never read them.
              const VkBufferView edge_view = ctx.texelView(in.edges, VK_FORMAT_R32_UINT);
              const VkDescriptorSet set = ctx.descriptors().allocate(im.pipeline->setLayout());
-             gpu::DescriptorWriter()
+             gpu::DescriptorWriter writer;
+             if (occluders.valid()) writer.texelBuffer(5, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                                                       ctx.texelView(occluders, VK_FORMAT_R32G32B32A32_SFLOAT));
+             else writer.image(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, ctx.view(in.depth), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                               im.nearest.handle());
+             writer
                  .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, edge_view)
                  .texelBuffer(1, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                               in.gradient.valid() ? ctx.texelView(in.gradient, VK_FORMAT_R32_UINT) : edge_view)
@@ -245,8 +305,6 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
                  .texelBuffer(4, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                               in.magnitude.valid() ? ctx.texelView(in.magnitude, VK_FORMAT_R16_UINT)
                                                    : ctx.texelView(in.edges, VK_FORMAT_R16_UINT))
-                 .image(5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, ctx.view(in.depth), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                        im.nearest.handle())
                  .update(ctx.device(), set);
              const bool whole = im.roi == std::array<int, 4>{0, 0, 0, 0};
              const std::array<int, 4> window = windowOf(im.hidden_line, im.width, im.height);
@@ -256,7 +314,10 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
                                     whole ? im.height : im.roi[3]},
                                    {window[0], window[1], window[2], window[3]},
                                    float(im.hidden_line.near_plane), float(im.hidden_line.far_plane),
-                                   float(im.hidden_line.tolerance), im.hidden_line.enabled ? 1 : 0};
+                                   float(im.hidden_line.tolerance), im.hidden_line.enabled ? 1 : 0,
+                                   {float(im.hidden_line.intrinsics[0]), float(im.hidden_line.intrinsics[1]),
+                                    float(im.hidden_line.intrinsics[2]), float(im.hidden_line.intrinsics[3])},
+                                   im.occluder_counts[ctx.slot()], {0, 0, 0}};
              im.pipeline->bind(ctx.cmd());
              im.pipeline->bindSet(ctx.cmd(), set);
              im.pipeline->pushConstants(ctx.cmd(), push);
@@ -315,7 +376,24 @@ void EdgeSearch::setRoi(int x0, int y0, int x1, int y1) { impl_->roi = {x0, y0, 
 void EdgeSearch::setHiddenLine(const HiddenLineTest& test) {
   if (!(test.near_plane > 0) || !(test.far_plane > test.near_plane) || !(test.tolerance >= 0))
     throw InputError("edge search", "hidden-line test", "needs 0 < near < far and a tolerance >= 0");
+  if (impl_->max_occluders > 0 && test.enabled && !(test.intrinsics[0] > 0 && test.intrinsics[1] > 0))
+    throw InputError("edge search", "hidden-line test", "casting rays needs the focal lengths fx, fy > 0");
   impl_->hidden_line = test;
+}
+
+void EdgeSearch::setOccluders(std::uint32_t slot, std::span<const OccluderTriangle> triangles) {
+  Impl& m = *impl_;
+  if (m.max_occluders == 0) throw Error("edge search: setOccluders on a search that reads a depth render");
+  if (slot >= m.occluder_buffers.size()) throw Error("edge search: no frame slot " + std::to_string(slot));
+  if (triangles.size() > std::size_t(m.max_occluders))
+    throw InputError("edge search", "occluders",
+                     std::to_string(triangles.size()) + " triangles exceed the " + std::to_string(m.max_occluders) + " reserved");
+  for (const OccluderTriangle& t : triangles)
+    for (const auto* corner : {&t.a, &t.b, &t.c})
+      if (!std::isfinite((*corner)[0]) || !std::isfinite((*corner)[1]) || !std::isfinite((*corner)[2]))
+        throw InputError("edge search", "occluders", "a triangle corner is not finite");
+  std::memcpy(m.occluder_buffers[slot].mapped(), triangles.data(), triangles.size() * sizeof(OccluderTriangle));
+  m.occluder_counts[slot] = int(triangles.size());
 }
 
 const EdgeSearchOptions& EdgeSearch::options() const { return impl_->options; }

@@ -3,8 +3,9 @@
 // the front end's Canny edges as bit planes, its packed gradient magnitude (for the sub-pixel step),
 // its gradient when the direction test is on, and a depth render of the objects for
 // the hidden-line test of each node; with a CPU reference that defines the same
-// results. Doing the hidden-line test here, on a depth image drawn in the same graph,
-// spares the tracker a depth readback and a queue round trip per outer iteration.
+// results. Doing the hidden-line test here, on a depth image drawn in the same graph
+// or by casting rays at the objects' triangles, spares the tracker a depth readback
+// and a queue round trip per outer iteration.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -34,12 +35,21 @@ static_assert(sizeof(SearchNode) == 32);
 // pixels one step either side along its normal (its edge's own faces lie on one side).
 // Off, every node is searched and the depth image is not read: for nodes already
 // tested this frame, such as the tracker's later outer iterations.
+// The nearer surface comes from a depth render, or from the first triangle each ray
+// through those pixels meets (for small models; see EdgeSearch's max_occluders).
 struct HiddenLineTest {
   bool enabled = true;
   double near_plane = 0.01, far_plane = 100;  // of the depth render, whose values are buffer depth
   double tolerance = 0.01;                    // relative depth difference that hides a node
   std::array<int, 4> window{0, 0, 0, 0};      // where the render is defined (x0, y0, x1, y1); zero: whole image
+  std::array<double, 4> intrinsics{0, 0, 0, 0};  // fx, fy, cx, cy of the node pixels, for the rays
 };
+
+// An occluding triangle for the ray-cast test: its corners in the camera frame.
+struct OccluderTriangle {
+  std::array<float, 4> a{}, b{}, c{};  // x, y, z; the fourth is unused
+};
+static_assert(sizeof(OccluderTriangle) == 48);
 
 struct EdgeSearchOptions {
   int cutoff = 15;       // pixels each way along the normal
@@ -74,6 +84,7 @@ struct EdgeImage {
   // all zero means the whole image.
   std::array<int, 4> roi{0, 0, 0, 0};
   const float* depth = nullptr;  // buffer depth, width x height, tightly packed; null or the test off: every node is visible
+  std::span<const OccluderTriangle> occluders{};  // when not empty, rays are cast at these instead of reading depth
   HiddenLineTest hidden_line{};
 };
 
@@ -91,7 +102,10 @@ std::vector<NodeHits> searchEdgesCpu(const EdgeImage& image, std::span<const Sea
 
 class EdgeSearch {
  public:
-  EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight);
+  // With max_occluders > 0 the hidden-line test casts rays at up to that many
+  // triangles (setOccluders) and the search needs no depth image.
+  EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOptions& options, std::uint32_t frames_in_flight,
+             int max_occluders = 0);
   ~EdgeSearch();
   EdgeSearch(const EdgeSearch&) = delete;
   EdgeSearch& operator=(const EdgeSearch&) = delete;
@@ -104,7 +118,7 @@ class EdgeSearch {
   // invalid unless sub-pixel is on; the (dx, dy) image, which may be invalid unless
   // the direction test is on), and the
   // depth render of the objects for the hidden-line test (a D32 image, width x height,
-  // bound even while setHiddenLine turns the test off).
+  // bound even while setHiddenLine turns the test off; unused with occluders).
   struct Inputs {
     graph::BufferHandle edges, magnitude, gradient;
     graph::ImageHandle depth;
@@ -120,8 +134,10 @@ class EdgeSearch {
   // The rectangle of valid edges for the next searches (x0, y0, x1, y1; default the
   // whole image): pixels outside count as no edge.
   void setRoi(int x0, int y0, int x1, int y1);
-  // The depth render's planes and window for the next searches.
+  // The depth render's planes and window, or the rays' intrinsics, for the next searches.
   void setHiddenLine(const HiddenLineTest& test);
+  // The triangles the rays of the frame in `slot` are cast at (ray-cast searches only).
+  void setOccluders(std::uint32_t slot, std::span<const OccluderTriangle> triangles);
   // The hits of the search last run in `slot`, once it has completed (after wait(), or
   // in a host pass after the readback).
   std::vector<NodeHits> hits(std::uint32_t slot) const;

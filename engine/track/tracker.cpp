@@ -74,6 +74,10 @@ struct Tracker::Impl {
   std::vector<ControlNode> nodes;  // of the current iteration, hidden or not
   std::vector<NodeHits> hits;      // their search results, once read back
   render::DepthPassFrame depth_frame;  // what the hidden-line render draws
+  // The objects' triangles, model frame, when the hidden-line test casts rays at them
+  // instead (empty otherwise); and those of this frame, in the camera frame.
+  std::vector<std::vector<Eigen::Vector3f>> triangles;
+  std::vector<OccluderTriangle> occluders;
   std::vector<ControlNode> shown_nodes;  // the visible nodes of the last fit
   std::vector<double> shown_weights;     // and their IRLS weights
   std::vector<IrlsResult> fits;    // per object, of the last iteration
@@ -112,10 +116,16 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
     r.cam_T_obj = o.initial_cam_T_obj;
     results.push_back(r);
   }
+  std::size_t triangle_total = 0;
+  for (const TrackedObject& o : objects) triangle_total += o.model.triangleCount();
+  if (config.nodes.raycast_triangles < 0) throw InputError("tracker", "nodes.raycast_triangles", "must not be negative");
+  if (triangle_total <= std::size_t(config.nodes.raycast_triangles))
+    for (const TrackedObject& o : objects) triangles.push_back(o.model.trianglePositions());
+  const int max_occluders = triangles.empty() ? 0 : std::max(1, int(triangle_total));
   fits.resize(objects.size());
   camera_information.assign(objects.size(), geometry::Matrix6d::Zero());
   for (int i = 0; i < config.outer_iterations; ++i)
-    searches.push_back(std::make_unique<EdgeSearch>(ctx, config.max_nodes, config.search, 1));
+    searches.push_back(std::make_unique<EdgeSearch>(ctx, config.max_nodes, config.search, 1, max_occluders));
   image::FrontendConfig fc;
   fc.width = config.camera.width;
   fc.height = config.camera.height;
@@ -137,9 +147,11 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
   inputs.width = config.camera.width, inputs.height = config.camera.height;
   inputs.stride = image::Frontend::rowStride(inputs.width);
   inputs.edge_words = image::Frontend::edgeWordsPerRow(inputs.width);
-  // One hidden-line render per frame, at the predicted poses: the later iterations move
-  // the nodes it tested instead of placing new ones.
-  inputs.depth = renderer.addDepthPass(g, "hidden_line_depth", [this]() -> const render::DepthPassFrame& { return depth_frame; });
+  // One hidden-line test per frame, at the predicted poses: the later iterations move
+  // the nodes it passed instead of placing new ones. Its depth render, unless it casts
+  // rays.
+  if (triangles.empty())
+    inputs.depth = renderer.addDepthPass(g, "hidden_line_depth", [this]() -> const render::DepthPassFrame& { return depth_frame; });
   graph::BufferHandle node_buffer = searches[0]->importNodes(g);
   for (int it = 0; it < config.outer_iterations; ++it) {
     const graph::BufferHandle found = searches[std::size_t(it)]->addTo(g, node_buffer, inputs);
@@ -186,15 +198,32 @@ std::array<int, 4> Tracker::Impl::modelWindow() const {
   return window;
 }
 
-// Places the candidate nodes at the predicted poses, and sets up what the depth render
-// draws and the first search's hidden-line test.
+// Places the candidate nodes at the predicted poses, and sets up the first search's
+// hidden-line test: what the depth render draws, or the triangles the rays meet.
 void Tracker::Impl::placeAllNodes() {
   const StageClock clock(stage_times.project);
-  depth_frame.instances.clear();
-  for (std::size_t o = 0; o < objects.size(); ++o)
-    depth_frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
-  depth_frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
-  depth_frame.view.window = modelWindow();
+  HiddenLineTest test{true, kNear, kFar, config.nodes.depth_tolerance, {0, 0, 0, 0}, {pinhole.fx, pinhole.fy, pinhole.cx, pinhole.cy}};
+  if (triangles.empty()) {
+    depth_frame.instances.clear();
+    for (std::size_t o = 0; o < objects.size(); ++o)
+      depth_frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
+    depth_frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
+    depth_frame.view.window = test.window = modelWindow();
+  } else {
+    occluders.clear();
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      const Eigen::Affine3f pose = poses[o].cast<float>();
+      for (std::size_t k = 0; k + 2 < triangles[o].size(); k += 3) {
+        OccluderTriangle t;
+        for (auto [corner, c] : {std::pair{&t.a, 0}, std::pair{&t.b, 1}, std::pair{&t.c, 2}}) {
+          const Eigen::Vector3f p = pose * triangles[o][k + std::size_t(c)];
+          *corner = {p.x(), p.y(), p.z(), 0};
+        }
+        occluders.push_back(t);
+      }
+    }
+    searches[0]->setOccluders(0, occluders);
+  }
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
     placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), config.nodes, nodes);
@@ -203,7 +232,7 @@ void Tracker::Impl::placeAllNodes() {
     nodes.resize(std::size_t(config.max_nodes));
   }
   searches[0]->setNodes(0, searchNodes(nodes));
-  searches[0]->setHiddenLine({true, kNear, kFar, config.nodes.depth_tolerance, depth_frame.view.window});
+  searches[0]->setHiddenLine(test);
 }
 
 // The visible nodes of the last search, moved to the refined poses for the next one,
