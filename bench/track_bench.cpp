@@ -47,7 +47,7 @@ const char* gpuRowOf(const std::string& pass) {
   if (pass.rfind("upload", 0) == 0 || pass == "yuv_convert" || pass == "undistort") return kRetrieve;
   if (pass.rfind("gaussian", 0) == 0 || pass == "sobel" || pass.rfind("canny", 0) == 0) return kCanny;
   if (pass.rfind("hidden_line_depth", 0) == 0) return kDepth;
-  if (pass.rfind("edge_search", 0) == 0 || pass.rfind("readback_edge_hits", 0) == 0) return kSearch;
+  if (pass.rfind("edge_search", 0) == 0) return kSearch;
   return nullptr;
 }
 

@@ -234,7 +234,7 @@ EdgeSearch::EdgeSearch(gpu::Context& context, int max_nodes, const EdgeSearchOpt
   for (std::uint32_t s = 0; s < frames_in_flight; ++s) {
     impl_->node_buffers.emplace_back(context, VkDeviceSize(max_nodes) * sizeof(SearchNode), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                                      gpu::MemoryUsage::HostUpload);
-    impl_->hit_buffers.emplace_back(context, VkDeviceSize(max_nodes) * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+    impl_->hit_buffers.emplace_back(context, VkDeviceSize(max_nodes) * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                     gpu::MemoryUsage::HostReadback);
   }
   impl_->node_counts.assign(frames_in_flight, 0);
@@ -272,8 +272,7 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
   struct Search {
     graph::BufferHandle hits;
   };
-  const graph::BufferHandle hits =
-      g.addPass<Search>(
+  return g.addPass<Search>(
            "edge_search", graph::PassKind::Compute,
            [&](graph::PassBuilder& b, Search& d) {
              b.read(in.edges, graph::Access::SampledRead);
@@ -282,7 +281,8 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
              if (rays) b.read(occluders, graph::Access::SampledRead);
              else b.read(in.depth, graph::Access::SampledRead);
              b.read(nodes, graph::Access::SampledRead);
-             d.hits = b.write(b.createBuffer("edge_hits", {VkDeviceSize(m.max_nodes) * 16}), graph::Access::StorageWrite);
+             // Straight into host-visible memory: a few kilobytes, not worth a copy pass.
+             d.hits = b.write(host_hits, graph::Access::StorageWrite);
            },
            [this, in, nodes, occluders](const Search& d, graph::PassContext& ctx) {
              Impl& im = *impl_;
@@ -323,22 +323,7 @@ graph::BufferHandle EdgeSearch::addTo(graph::FrameGraph& g, graph::BufferHandle 
              im.pipeline->pushConstants(ctx.cmd(), push);
              vkCmdDispatch(ctx.cmd(), std::uint32_t((count + 63) / 64), 1, 1);
            })
-          .hits;
-  struct Copy {
-    graph::BufferHandle out;
-  };
-  return g.addPass<Copy>(
-      "readback_edge_hits", graph::PassKind::Transfer,
-      [&](graph::PassBuilder& b, Copy& d) {
-        b.read(hits, graph::Access::TransferRead);
-        d.out = b.write(host_hits, graph::Access::TransferWrite);
-      },
-      [this, hits](const Copy& d, graph::PassContext& ctx) {
-        const int count = impl_->node_counts[ctx.slot()];
-        if (count == 0) return;
-        const VkBufferCopy region{0, 0, VkDeviceSize(count) * 16};
-        vkCmdCopyBuffer(ctx.cmd(), ctx.buffer(hits), ctx.buffer(d.out), 1, &region);
-      }).out;
+      .hits;
 }
 
 void EdgeSearch::setNodes(std::uint32_t slot, std::span<const SearchNode> nodes) {

@@ -124,9 +124,9 @@ class EdgeSearch {
     graph::ImageHandle depth;
     int width = 0, height = 0, stride = 0, edge_words = 0;
   };
-  // Adds the search pass and the readback of its hits to `graph`, which must not be
-  // compiled yet. Returns the host-visible hits buffer's handle, for a host pass that
-  // reads them.
+  // Adds the search pass to `graph`, which must not be compiled yet. It writes its
+  // hits straight into a host-visible buffer, whose handle it returns for a host pass
+  // that reads them.
   graph::BufferHandle addTo(graph::FrameGraph& graph, graph::BufferHandle nodes, const Inputs& inputs);
   // The nodes of the frame about to be executed in `slot` (FrameGraph::beginFrame's),
   // before execute() or from a host pass ahead of the search.
