@@ -18,6 +18,8 @@ add_library(sensable_engine STATIC
   graph/frame_graph_dot.cpp
   graph/frame_graph_execute.cpp
   graph/resource.cpp
+  eval/pose_metrics.cpp
+  eval/reference_poses.cpp
   geometry/camera.cpp
   geometry/pose_io.cpp
   geometry/projection.cpp

@@ -15,6 +15,7 @@ add_executable(sensable_tests
   support/images.cpp
   test_edge_model.cpp
   test_edge_search.cpp
+  test_eval.cpp
   test_frame_graph.cpp
   test_frontend_canny.cpp
   test_frontend_convert.cpp
