@@ -237,6 +237,7 @@ TEST_CASE("tracker configuration files: the shipped defaults, overrides and refu
   CHECK(shipped.filter.process_noise == builtin.filter.process_noise);
   CHECK(shipped.lost_below == builtin.lost_below);
   CHECK(shipped.roi_margin == builtin.roi_margin);
+  CHECK(shipped.nodes.raycast_triangles == builtin.nodes.raycast_triangles);
   const auto write = [](const std::string& name, const std::string& text) {
     const std::string path = (std::filesystem::temp_directory_path() / name).string();
     std::ofstream(path) << text;
@@ -251,4 +252,11 @@ TEST_CASE("tracker configuration files: the shipped defaults, overrides and refu
   CHECK_THROWS_WITH(track::loadTrackerConfig(write("tracker_type.yaml", "tracker:\n  search: {cutoff: wide}\n")),
                     Catch::Contains("tracker.search.cutoff") && Catch::Contains("wrong type"));
   CHECK_THROWS_AS(track::loadTrackerConfig(write("tracker_broken.yaml", "tracker: [unclosed\n")), ParseError);
+  // The same keys from text, as a benchmark suite's per-sequence overrides.
+  const auto inline_config = track::parseTrackerConfig("tracker: {roi_margin: 3}", "suite.yaml: sequences[0].config", custom);
+  CHECK(inline_config.roi_margin == 3);
+  CHECK(inline_config.nodes.spacing == 6);  // the base's value
+  CHECK(track::parseTrackerConfig("", "empty", custom).nodes.spacing == 6);
+  CHECK_THROWS_WITH(track::parseTrackerConfig("tracker: {roi: 3}", "suite.yaml: sequences[0].config"),
+                    Catch::Contains("suite.yaml: sequences[0].config: tracker.roi: is not a tracker setting"));
 }

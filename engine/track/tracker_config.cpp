@@ -40,16 +40,8 @@ class Reader {
   std::string path_;
 };
 
-}  // namespace
-
-TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig c) {
-  if (!std::filesystem::exists(path)) throw InputError(path, "tracker configuration", "does not exist");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ParseError(path, e.mark.line + 1, e.msg);
-  }
+// Applies the keys of a parsed configuration document to c; `path` names its source.
+TrackerConfig applyKeys(const YAML::Node& root, const std::string& path, TrackerConfig c) {
   const Reader r(path);
   using Handler = std::function<void(const YAML::Node&, const std::string&)>;
   auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<double>(n, f); }); };
@@ -81,6 +73,30 @@ TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig c) {
                          })}})},
   })}});
   return c;
+}
+
+}  // namespace
+
+TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig base) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "tracker configuration", "does not exist");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path, e.mark.line + 1, e.msg);
+  }
+  return applyKeys(root, path, std::move(base));
+}
+
+TrackerConfig parseTrackerConfig(const std::string& yaml, const std::string& source, TrackerConfig base) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(source, e.mark.line + 1, e.msg);
+  }
+  if (root.IsNull()) return base;
+  return applyKeys(root, source, std::move(base));
 }
 
 }  // namespace sensable::track

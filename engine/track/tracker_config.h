@@ -9,5 +9,8 @@
 namespace sensable::track {
 
 TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig base = {});
+// The same from YAML text (an empty document changes nothing); `source` names it in
+// messages, e.g. "suite.yaml: sequences[1].config".
+TrackerConfig parseTrackerConfig(const std::string& yaml, const std::string& source, TrackerConfig base = {});
 
 }  // namespace sensable::track
