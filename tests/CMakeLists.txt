@@ -25,12 +25,13 @@ add_executable(sensable_tests
   test_projection.cpp
   test_renderer.cpp
   test_scenes.cpp
+  test_suite.cpp
   test_sequences.cpp
   test_track_cli.cpp
   test_track_math.cpp
   test_tracker.cpp
 )
-target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
+target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
 target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}"

@@ -1,0 +1,174 @@
+#include "bench/suite.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "engine/core/error.h"
+#include "engine/track/tracker_config.h"
+
+namespace sensable::bench {
+namespace fs = std::filesystem;
+namespace {
+
+// Reads one mapping of the suite with strict keys; `where` is its place, such as
+// "suite.yaml: sequences[2]".
+class Fields {
+ public:
+  Fields(const YAML::Node& node, std::string where, std::set<std::string> known) : node_(node), where_(std::move(where)) {
+    if (!node.IsMap()) throw InputError(where_, "value", "must be a mapping of keys");
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>();
+      if (!known.count(key)) throw InputError(where_, key, "is not a suite key");
+    }
+  }
+  bool has(const std::string& key) const { return bool(node_[key]); }
+  template <class T>
+  T get(const std::string& key) const {
+    if (!has(key)) throw InputError(where_, key, "is missing");
+    try {
+      return node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      throw InputError(where_, key, "has the wrong type");
+    }
+  }
+  template <class T>
+  T get(const std::string& key, T fallback) const {
+    return has(key) ? get<T>(key) : fallback;
+  }
+  // A string, or a list of them.
+  std::vector<std::string> strings(const std::string& key) const {
+    if (!has(key)) throw InputError(where_, key, "is missing");
+    if (node_[key].IsSequence()) return get<std::vector<std::string>>(key);
+    return {get<std::string>(key)};
+  }
+  const YAML::Node& node() const { return node_; }
+  const std::string& where() const { return where_; }
+
+ private:
+  YAML::Node node_;
+  std::string where_;
+};
+
+// `path` relative to the suite's directory, which must exist.
+std::string existing(const fs::path& base, const std::string& path, const std::string& where, const std::string& key) {
+  const fs::path full = fs::path(path).is_absolute() ? fs::path(path) : base / path;
+  if (!fs::exists(full)) throw InputError(where, key, path + " does not exist");
+  return full.lexically_normal().string();
+}
+
+std::string firstImage(const std::string& pattern, int first) {
+  std::vector<char> name(pattern.size() + 32);
+  std::snprintf(name.data(), name.size(), pattern.c_str(), first);
+  return name.data();
+}
+
+SuiteFrames framesOf(const Fields& f, const fs::path& base) {
+  const int kinds = int(f.has("images")) + int(f.has("video")) + int(f.has("raw"));
+  if (kinds != 1) throw InputError(f.where(), "frames", "give exactly one of images, video or raw");
+  SuiteFrames frames;
+  if (f.has("images")) {
+    const std::string pattern = f.get<std::string>("images");
+    frames.first = f.get<int>("first", 0);
+    const fs::path full = fs::path(pattern).is_absolute() ? fs::path(pattern) : base / pattern;
+    frames.path = full.lexically_normal().string();
+    if (std::count(pattern.begin(), pattern.end(), '%') != 1)
+      throw InputError(f.where(), "images", "needs one integer conversion such as %04d");
+    if (!fs::exists(firstImage(frames.path, frames.first)))
+      throw InputError(f.where(), "images", "no frame " + std::to_string(frames.first) + " at " + pattern);
+  } else if (f.has("video")) {
+    frames.kind = SuiteFrames::Kind::Video;
+    frames.path = existing(base, f.get<std::string>("video"), f.where(), "video");
+  } else {
+    frames.kind = SuiteFrames::Kind::Raw;
+    const Fields raw(f.node()["raw"], f.where() + ".raw", {"path", "format"});
+    frames.path = existing(base, raw.get<std::string>("path"), raw.where(), "path");
+    frames.format = image::parsePixelFormat(raw.get<std::string>("format"), raw.where() + ": format");
+  }
+  if (f.has("first") && frames.kind != SuiteFrames::Kind::Images) throw InputError(f.where(), "first", "applies to images only");
+  return frames;
+}
+
+eval::ReferenceSpec referenceOf(const YAML::Node& node, const std::string& where, const fs::path& base) {
+  const Fields g(node, where, {"format", "path", "first", "object", "time_tolerance"});
+  eval::ReferenceSpec spec;
+  spec.format = eval::poseFormatNamed(g.get<std::string>("format"), where);
+  const std::string path = g.get<std::string>("path");
+  // A matrices pattern names files that need not all exist; the others must.
+  spec.path = spec.format == eval::PoseFormat::Matrices ? (base / path).lexically_normal().string() : existing(base, path, where, "path");
+  spec.first_index = g.get<int>("first", 0);
+  spec.object = g.get<int>("object", 0);
+  spec.time_tolerance = g.get<double>("time_tolerance", spec.time_tolerance);
+  if (!(spec.time_tolerance > 0)) throw InputError(where, "time_tolerance", "must be positive");
+  return spec;
+}
+
+SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const fs::path& base) {
+  const Fields f(node, where, {"name", "images", "first", "video", "raw", "camera", "models", "init", "fps", "timestamps",
+                               "ground_truth", "config"});
+  SuiteSequence s;
+  s.where = where;
+  s.name = f.get<std::string>("name");
+  if (s.name.empty() || s.name.find_first_of("/\\ ") != std::string::npos)
+    throw InputError(where, "name", "must be a non-empty file name without spaces or slashes");
+  s.frames = framesOf(f, base);
+  s.camera = existing(base, f.get<std::string>("camera"), where, "camera");
+  for (const std::string& m : f.strings("models")) s.models.push_back(existing(base, m, where, "models"));
+  const std::vector<std::string> init = f.strings("init");
+  if (init.size() == 1 && init[0] == "auto")
+    throw InputError(where, "init", "auto-initialisation is not available yet; give a pose file per model");
+  if (init.size() != s.models.size())
+    throw InputError(where, "init", std::to_string(init.size()) + " poses for " + std::to_string(s.models.size()) + " models");
+  for (const std::string& p : init) s.init.push_back(existing(base, p, where, "init"));
+  s.fps = f.get<double>("fps", 30);
+  if (!(s.fps > 0)) throw InputError(where, "fps", "must be positive");
+  if (f.has("timestamps")) s.timestamps = existing(base, f.get<std::string>("timestamps"), where, "timestamps");
+  if (f.has("ground_truth")) {
+    const YAML::Node gt = node["ground_truth"];
+    if (gt.IsSequence()) {
+      for (std::size_t i = 0; i < gt.size(); ++i)
+        s.ground_truth.push_back(referenceOf(gt[i], where + ".ground_truth[" + std::to_string(i) + "]", base));
+    } else {
+      s.ground_truth.push_back(referenceOf(gt, where + ".ground_truth", base));
+    }
+    if (s.ground_truth.size() != s.models.size())
+      throw InputError(where, "ground_truth", std::to_string(s.ground_truth.size()) + " references for " +
+                                                  std::to_string(s.models.size()) + " models");
+  }
+  if (f.has("config")) {
+    s.config = YAML::Dump(node["config"]);
+    track::parseTrackerConfig(s.config, where + ".config");  // refuse bad keys now, not after an hour of running
+  }
+  return s;
+}
+
+}  // namespace
+
+Suite loadSuite(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, "suite", "does not exist");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path, e.mark.line + 1, e.msg);
+  }
+  const Fields top(root, path, {"suite", "sequences"});
+  Suite suite;
+  suite.path = path;
+  suite.name = top.get<std::string>("suite", fs::path(path).stem().string());
+  const YAML::Node list = root["sequences"];
+  if (!list || !list.IsSequence() || list.size() == 0) throw InputError(path, "sequences", "must be a non-empty list");
+  const fs::path base = fs::absolute(path).parent_path();
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    SuiteSequence s = sequenceOf(list[i], path + ": sequences[" + std::to_string(i) + "]", base);
+    if (!names.insert(s.name).second) throw InputError(s.where, "name", "'" + s.name + "' is used twice");
+    suite.sequences.push_back(std::move(s));
+  }
+  return suite;
+}
+
+}  // namespace sensable::bench

@@ -1,0 +1,58 @@
+#pragma once
+// A benchmark suite for `sensable bench run SUITE.yaml`: the recorded sequences to
+// track, each with its frames, camera, models, initial poses, optional ground truth
+// and tracker overrides. For example:
+//
+//   suite: default
+//   sequences:
+//     - name: visp-cube
+//       images: cube/image%04d.pgm        # or  video: FILE  or  raw: {path: FILE, format: uyvy}
+//       camera: cube.xml                  # ViSP .xml or the project's camera YAML
+//       models: cube.cao                  # one path, or a list for several objects
+//       init: cube.0.pos                  # one pose file per model (auto: not yet available)
+//       fps: 30                           # or  timestamps: FILE (one time in seconds per line)
+//       ground_truth: {format: tum, path: cube_gt.txt}   # or a list, one per model
+//       config: {tracker: {roi_margin: 8}}                 # keys of tools/tracker_defaults.yaml
+//
+// Paths are relative to the suite file. loadSuite refuses unknown keys, wrong types,
+// missing files and duplicate names with one message naming the suite file and the
+// key, e.g. "suite.yaml: sequences[1].camera: cube.xml does not exist".
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/eval/reference_poses.h"
+#include "engine/image/pixel_format.h"
+
+namespace sensable::bench {
+
+struct SuiteFrames {
+  enum class Kind { Images, Video, Raw };
+  Kind kind = Kind::Images;
+  std::string path;  // the printf pattern for images; the file otherwise
+  int first = 0;     // images: the index of the first frame
+  image::PixelFormat format = image::PixelFormat::Gray8;  // raw: the pixel format (size from the camera)
+};
+
+struct SuiteSequence {
+  std::string name;
+  SuiteFrames frames;
+  std::string camera;
+  std::vector<std::string> models;
+  std::vector<std::string> init;  // one pose file per model
+  double fps = 30;
+  std::string timestamps;  // empty: frames are 1 / fps apart
+  std::vector<eval::ReferenceSpec> ground_truth;  // empty, or one per model
+  std::string config;  // tracker overrides as YAML text (track::parseTrackerConfig), already checked
+  std::string where;   // "suite.yaml: sequences[i]", for messages
+};
+
+struct Suite {
+  std::string name;
+  std::string path;
+  std::vector<SuiteSequence> sequences;
+};
+
+Suite loadSuite(const std::string& path);
+
+}  // namespace sensable::bench
