@@ -12,43 +12,15 @@
 #include <fstream>
 
 #include "engine/core/error.h"
-#include "engine/geometry/camera.h"
-#include "engine/geometry/pose_io.h"
-#include "engine/geometry/projection.h"
 #include "engine/gpu/context.h"
-#include "engine/render/model_loaders.h"
-#include "engine/track/tracker.h"
 #include "engine/track/tracker_config.h"
 #include "tools/frame_source.h"
+#include "tools/tracking_inputs.h"
 
 namespace sensable::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Frame times from a file: one number per line, '#' comments.
-std::vector<double> frameTimes(const std::string& path) {
-  std::vector<double> t;
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "--timestamps", "cannot be opened");
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    line = line.substr(0, line.find('#'));
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(line, &used);
-      if (line.find_first_not_of(" \t\r", used) != std::string::npos || !std::isfinite(v)) throw std::invalid_argument(line);
-      if (!t.empty() && !(v > t.back())) throw InputError(path + ":" + std::to_string(number), "timestamp", "must increase");
-      t.push_back(v);
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception&) {
-      throw InputError(path + ":" + std::to_string(number), "timestamp", "'" + line + "' is not a number");
-    }
-  }
-  return t;
-}
 
 void drawOverlay(cv::Mat& bgr, const track::Tracker& tracker, const std::vector<track::ObjectResult>& results) {
   const auto& nodes = tracker.lastNodes();
@@ -106,20 +78,22 @@ int runTrack(const TrackCommandOptions& o) {
   if (!(o.fps > 0)) throw InputError("--fps", std::to_string(o.fps), "must be positive");
   if (int(!o.images.empty()) + int(!o.video.empty()) + int(!o.yuv.empty()) != 1)
     throw InputError("frames", "--images/--video/--yuv", "give exactly one frame source");
-  std::unique_ptr<FrameSource> source;
+  SequenceSource sequence;
+  sequence.camera = o.camera, sequence.timestamps = o.timestamps, sequence.fps = o.fps;
+  sequence.models = o.models, sequence.init_poses = o.init_poses;
   if (!o.images.empty()) {
-    source = openImages(o.images, o.first);
+    sequence.path = o.images, sequence.first = o.first;
   } else if (!o.video.empty()) {
-    source = openVideo(o.video);
+    sequence.kind = SequenceSource::Kind::Video, sequence.path = o.video;
   } else {
-    int w = 0, h = 0;
     char x = 0;
-    if (std::sscanf(o.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0)
+    if (std::sscanf(o.size.c_str(), "%d%c%d", &sequence.width, &x, &sequence.height) != 3 || x != 'x' || sequence.width <= 0 ||
+        sequence.height <= 0)
       throw InputError("--size", o.size, "expected WIDTHxHEIGHT for the raw stream");
     if (o.yuv_format.empty()) throw InputError("--yuv-format", "", "is needed with --yuv");
-    source = openRawStream(o.yuv, image::parsePixelFormat(o.yuv_format, "--yuv-format"), w, h);
+    sequence.kind = SequenceSource::Kind::Raw, sequence.path = o.yuv;
+    sequence.format = image::parsePixelFormat(o.yuv_format, "--yuv-format");
   }
-  const std::vector<double> times = o.timestamps.empty() ? std::vector<double>{} : frameTimes(o.timestamps);
   track::TrackerConfig config;
   if (!o.config.empty()) config = track::loadTrackerConfig(o.config);
   if (o.node_spacing) config.nodes.spacing = *o.node_spacing;
@@ -128,21 +102,14 @@ int runTrack(const TrackCommandOptions& o) {
   if (o.outer_iterations) config.outer_iterations = *o.outer_iterations;
   if (o.process_noise) config.filter.process_noise = *o.process_noise;
   if (o.moving_camera) config.filter.frame = track::MotionFrame::Camera;
-  config.camera = geometry::loadCamera(o.camera, source->width(), source->height());
-  config.format = source->format();
-  if (config.camera.width != source->width() || config.camera.height != source->height())
-    throw InputError(o.camera, "image size", "is " + std::to_string(config.camera.width) + "x" + std::to_string(config.camera.height) +
-                                                 " but the frames are " + std::to_string(source->width()) + "x" +
-                                                 std::to_string(source->height()));
-  std::vector<track::TrackedObject> objects;
-  for (std::size_t i = 0; i < o.models.size(); ++i)
-    objects.push_back({fs::path(o.models[i]).stem().string(), render::loadModel(o.models[i]), geometry::loadPose(o.init_poses[i])});
+  TrackingInputs inputs = openTrackingInputs(sequence, config);
+  FrameSource* source = inputs.frames.get();
   if (!o.overlay_dir.empty() && fs::exists(o.overlay_dir))
     throw InputError(o.overlay_dir, "--overlay", "exists already; remove it or choose another");
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
-  track::Tracker tracker(context, config, std::move(objects));
+  track::Tracker tracker(context, inputs.config, std::move(inputs.objects));
 
   const std::string poses_partial = o.poses_out + ".partial", overlay_partial = o.overlay_dir + ".partial";
   std::ofstream poses;
@@ -159,10 +126,9 @@ int runTrack(const TrackCommandOptions& o) {
     std::vector<std::uint8_t> frame;
     for (std::size_t f = 0; source->next(frame); ++f) {
       frame_count = f + 1;
-      if (!times.empty() && f >= times.size())
-        throw InputError(o.timestamps, "--timestamps", "has " + std::to_string(times.size()) + " times, but there are more frames");
+      const double time = inputs.timeOf(f);
       const auto t0 = std::chrono::steady_clock::now();
-      const auto results = tracker.track(frame, times.empty() ? double(f) / o.fps : times[f]);
+      const auto results = tracker.track(frame, time);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       for (std::size_t k = 0; k < results.size(); ++k) {
         lost[k] += results[k].state == track::TrackState::Lost;
