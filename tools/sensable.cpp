@@ -1,6 +1,8 @@
 // The `sensable` command: device listing, tracking, synthetic sequences and benchmarks.
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 
 #include "engine/core/error.h"
@@ -8,11 +10,14 @@
 #include "engine/gpu/device_selection.h"
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
+#include "tools/bench_run.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
 #include "tools/track_command.h"
 
 namespace {
+
+std::atomic<bool> g_stop{false};  // set by SIGINT: a benchmark run ends after the current frame
 
 std::string version(std::uint32_t v) {
   return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
@@ -96,6 +101,15 @@ int main(int argc, char** argv) {
                  },
                  "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
       ->delimiter(',');
+  sensable::tools::BenchRunOptions run_options;
+  CLI::App* run_bench = bench->add_subcommand("run", "a benchmark suite of recorded sequences, ours beside ViSP; report in OUTDIR");
+  run_bench->add_option("suite", run_options.suite, "the suite file (YAML, see bench/suite.h)")->required();
+  run_bench->add_option("-o,--out", run_options.out_dir, "where report.json and summary.md go")->capture_default_str();
+  run_bench->add_option("--baseline", run_options.baseline, "visp or none")->capture_default_str();
+  run_bench->add_option("--frames", run_options.max_frames, "at most this many frames per sequence (0: all)")->capture_default_str();
+  run_bench->add_option("--timed-every", run_options.timed_every, "one frame in this many with per-pass GPU timestamps")
+      ->capture_default_str();
+  run_bench->add_option("--device", run_options.device, "Vulkan device: index or name substring");
   sensable::tools::TrackCommandOptions track_options;
   CLI::App* track = app.add_subcommand("track", "track models through an image sequence");
   sensable::tools::addTrackOptions(*track, track_options);
@@ -107,6 +121,10 @@ int main(int argc, char** argv) {
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
+    if (run_bench->parsed()) {
+      std::signal(SIGINT, [](int) { g_stop = true; });
+      return sensable::tools::runBenchSuite(run_options, g_stop);
+    }
     if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
     if (track->parsed()) return sensable::tools::runTrack(track_options);
     return 1;

@@ -366,6 +366,7 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
 const TrackerConfig& Tracker::config() const { return impl_->config; }
 const graph::FrameTimings& Tracker::timings() const { return impl_->frontend->timings(); }
 const StageTimings& Tracker::stageTimings() const { return impl_->stage_times; }
+void Tracker::setGpuTimestamps(bool enabled) { impl_->frontend->setGpuTimestamps(enabled); }
 const std::vector<ControlNode>& Tracker::lastNodes() const { return impl_->shown_nodes; }
 const std::vector<double>& Tracker::lastWeights() const { return impl_->shown_weights; }
 

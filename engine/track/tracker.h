@@ -102,6 +102,9 @@ class Tracker {
   // Per-pass times of the last frame (front end, searches, fits).
   const graph::FrameTimings& timings() const;
   const StageTimings& stageTimings() const;
+  // Turns the per-pass GPU timestamps on or off from the next frame on, so that a
+  // benchmark can time some frames pass by pass and the rest undisturbed.
+  void setGpuTimestamps(bool enabled);
   // The control nodes of the last outer iteration and their IRLS weights (overlays).
   const std::vector<ControlNode>& lastNodes() const;
   const std::vector<double>& lastWeights() const;

@@ -1,0 +1,122 @@
+// `sensable bench run` on the real ViSP cube: the report's fields, the summary, and an
+// interrupted run that keeps the sequences it finished.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "bench/visp_baseline.h"
+#include "engine/geometry/pose_io.h"
+#include "tests/support/files.h"
+#include "tests/support/gpu_test.h"
+#include "tools/bench_run.h"
+
+using namespace sensable;
+using nlohmann::json;
+
+namespace {
+
+const std::string kMbt = "/usr/share/visp-images-data/ViSP-images/mbt/";
+
+json readJson(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in);
+  return json::parse(in);
+}
+
+// The fields docs/bench_report.md promises, with their types.
+void checkReport(const json& r) {
+  CHECK(r.at("schema") == "sensable-bench-report/1");
+  CHECK(r.at("suite").is_string());
+  CHECK(r.at("started").is_string());
+  CHECK(r.at("interrupted").is_boolean());
+  CHECK(r.at("not_run").is_array());
+  for (const char* key : {"host", "os", "device", "driver"}) CHECK(r.at("machine").at(key).is_string());
+  CHECK(r.at("machine").at("cpus").is_number_integer());
+  for (const json& s : r.at("sequences")) {
+    CHECK(s.at("name").is_string());
+    CHECK(s.at("frames").is_number_integer());
+    CHECK(s.at("time_ms").at("median").is_number());
+    REQUIRE(s.at("passes").is_array());
+    for (const json& p : s.at("passes")) {
+      CHECK(p.at("name").is_string());
+      CHECK(p.at("gpu_ms_median").is_number());
+    }
+    for (const json& o : s.at("objects")) {
+      CHECK(o.at("lost_frames").is_number_integer());
+      CHECK(o.at("confidence").at("mean").is_number());
+      CHECK((o.at("accuracy").is_null() || o.at("accuracy").at("translation_mm").at("mean").is_number()));
+    }
+    CHECK(s.at("baseline").at("name").is_string());
+    CHECK(s.at("per_frame").size() == s.at("frames").get<std::size_t>());
+    CHECK(s.at("per_frame")[0].at("objects")[0].at("pose").size() == 7);
+  }
+}
+
+}  // namespace
+
+GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps those it finished", "[bench][cli]") {
+  REQUIRE(std::filesystem::exists(kMbt + "cube.cao"));  // tools/setup-debian.sh installs visp-images-data
+  // "Ground truth" for the first sequence: the initial pose held for ten frames, in the
+  // --poses-out format; the cube moves little in them.
+  std::filesystem::create_directories(test::tempDir() + "/bench_run");
+  const Eigen::Isometry3d start = geometry::loadPose(kMbt + "cube.0.pos");
+  const Eigen::Quaterniond q(start.linear());
+  std::string truth;
+  for (int f = 0; f < 10; ++f)
+    truth += std::to_string(f) + " " + std::to_string(start.translation().x()) + " " + std::to_string(start.translation().y()) + " " +
+             std::to_string(start.translation().z()) + " " + std::to_string(q.x()) + " " + std::to_string(q.y()) + " " +
+             std::to_string(q.z()) + " " + std::to_string(q.w()) + " 1\n";
+  test::writeFile("bench_run/held.poses", truth);
+  std::string sequence = "    images: " + kMbt + "cube/image%04d.pgm\n    camera: " + kMbt + "cube.xml\n    models: " + kMbt +
+                         "cube.cao\n    init: " + kMbt + "cube.0.pos\n";
+  const std::string suite = test::writeFile("bench_run/suite.yaml", "suite: smoke\nsequences:\n  - name: first\n" + sequence +
+                                                                        "    ground_truth: {format: poses, path: held.poses}\n"
+                                                                        "  - name: second\n" + sequence);
+  tools::BenchRunOptions options;
+  options.suite = suite;
+  options.max_frames = 10;
+  options.timed_every = 4;
+  options.out_dir = test::tempDir() + "/bench_run/full";
+  std::atomic<bool> stop{false};
+  REQUIRE(tools::runBenchSuite(options, stop) == 0);
+  const json report = readJson(options.out_dir + "/report.json");
+  checkReport(report);
+  CHECK(!report["interrupted"].get<bool>());
+  CHECK(report["not_run"].empty());
+  REQUIRE(report["sequences"].size() == 2);
+  const json& first = report["sequences"][0];
+  CHECK(first["frames"] == 10);
+  CHECK(!first["passes"].empty());
+  CHECK(first["objects"][0]["lost_frames"] == 0);
+  REQUIRE(!first["objects"][0]["accuracy"].is_null());
+  CHECK(first["objects"][0]["accuracy"]["frames"] == 10);
+  CHECK(first["objects"][0]["accuracy"]["translation_mm"]["max"].get<double>() < 20);
+  CHECK(first["objects"][0]["accuracy"]["success_5cm_5deg"] == 1.0);
+  CHECK(report["sequences"][1]["objects"][0]["accuracy"].is_null());  // no ground truth
+  if (!bench::VispTracker::version().empty()) {
+    CHECK(first["baseline"]["time_ms"]["median"].get<double>() > 0);
+    CHECK(first["baseline"]["agreement"]["translation_mm"]["median"].get<double>() < 20);  // both locked on the cube
+  }
+  std::ifstream summary(options.out_dir + "/summary.md");
+  const std::string md((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  CHECK_THAT(md, Catch::Contains("| first | 10 |") && Catch::Contains("| second | 10 |"));
+
+  // Stopped (as SIGINT does) four frames into the second sequence.
+  options.out_dir = test::tempDir() + "/bench_run/interrupted";
+  const auto stop_in_second = [&](const std::string& name, std::size_t frame) {
+    if (name == "second" && frame == 3) stop = true;
+  };
+  CHECK(tools::runBenchSuite(options, stop, stop_in_second) == 130);
+  const json partial = readJson(options.out_dir + "/report.json");
+  checkReport(partial);
+  CHECK(partial["interrupted"].get<bool>());
+  REQUIRE(partial["sequences"].size() == 1);
+  CHECK(partial["sequences"][0]["name"] == "first");
+  CHECK(partial["not_run"] == json::array({"second"}));
+  CHECK(!std::filesystem::exists(options.out_dir + "/report.json.partial"));
+  std::ifstream partial_summary(options.out_dir + "/summary.md");
+  const std::string partial_md((std::istreambuf_iterator<char>(partial_summary)), std::istreambuf_iterator<char>());
+  CHECK_THAT(partial_md, Catch::Contains("Interrupted; not run: second"));
+}

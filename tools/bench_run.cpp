@@ -1,0 +1,343 @@
+#include "tools/bench_run.h"
+
+#include <nlohmann/json.hpp>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "bench/bench_util.h"
+#include "bench/suite.h"
+#include "bench/visp_baseline.h"
+#include "engine/core/error.h"
+#include "engine/eval/pose_metrics.h"
+#include "engine/eval/reference_poses.h"
+#include "engine/gpu/context.h"
+#include "engine/graph/frame_graph.h"
+#include "engine/track/tracker.h"
+#include "engine/track/tracker_config.h"
+#include "tools/tracking_inputs.h"
+
+namespace sensable::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// What one sequence's run collected, frame by frame.
+struct SequenceRun {
+  std::vector<double> times, ours_ms, visp_ms;
+  std::vector<std::vector<eval::TrackedPose>> ours;  // per object
+  std::vector<std::vector<double>> confidence, nodes, inliers;  // per object
+  std::vector<eval::TrackedPose> visp;  // object 0, while ViSP tracked
+  std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;  // timestamped frames, summed per pass name
+  std::map<std::string, std::vector<double>> stage_ms;
+  std::string visp_skipped;  // why ViSP did not run, or stopped
+  bool interrupted = false;
+};
+
+json poseJson(const Eigen::Isometry3d& p) {
+  const Eigen::Quaterniond q(p.linear());
+  const Eigen::Vector3d t = p.translation();
+  return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+}
+
+json statsJson(const eval::ErrorStats& s) { return {{"mean", s.mean}, {"median", s.median}, {"rms", s.rms}, {"max", s.max}}; }
+
+json accuracyJson(const eval::Accuracy& a) {
+  json j = {{"frames", a.frames},
+            {"translation_mm", statsJson(a.translation)},
+            {"rotation_deg", statsJson(a.rotation)},
+            {"success_5cm_5deg", a.success_5cm_5deg},
+            {"success_2cm_2deg", a.success_2cm_2deg},
+            {"losses", a.losses}};
+  j["auc_add"] = a.auc ? json(*a.auc) : json();
+  return j;
+}
+
+json timeJson(const std::vector<double>& ms) {
+  const eval::ErrorStats s = eval::statsOf(ms);
+  return {{"median", s.median}, {"mean", s.mean}, {"max", s.max}, {"frames", ms.size()}};
+}
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+json machineJson(const gpu::Context& context) {
+  utsname u{};
+  uname(&u);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return {{"host", host},
+          {"os", std::string(u.sysname) + " " + u.release + " " + u.machine},
+          {"cpus", std::thread::hardware_concurrency()},
+          {"device", context.deviceInfo().name},
+          {"driver", context.deviceInfo().driver}};
+}
+
+SequenceSource sourceOf(const bench::SuiteSequence& s) {
+  SequenceSource src;
+  src.kind = s.frames.kind == bench::SuiteFrames::Kind::Images  ? SequenceSource::Kind::Images
+             : s.frames.kind == bench::SuiteFrames::Kind::Video ? SequenceSource::Kind::Video
+                                                                 : SequenceSource::Kind::Raw;
+  src.path = s.frames.path, src.first = s.frames.first, src.format = s.frames.format;
+  src.camera = s.camera, src.timestamps = s.timestamps, src.fps = s.fps;
+  src.models = s.models, src.init_poses = s.init;
+  return src;
+}
+
+// ViSP beside ours when it can take the sequence, else null with the reason.
+std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const bench::SuiteSequence& s, const TrackingInputs& in,
+                                                std::string& skipped) {
+  if (o.baseline == "none") return skipped = "not asked for (--baseline none)", nullptr;
+  if (s.models.size() != 1) return skipped = "ViSP's baseline here tracks one object", nullptr;
+  if (in.config.camera.hasDistortion()) return skipped = "the camera has lens distortion, which ViSP models differently", nullptr;
+  // Our settings where ViSP has the same one: it samples moving edges as densely as
+  // our node spacing and searches as far as our cutoff.
+  bench::VispSettings settings;
+  settings.sample_step = std::max(1, int(std::lround(in.config.nodes.spacing)));
+  settings.range = in.config.search.cutoff;
+  try {
+    return std::make_unique<bench::VispTracker>(s.models[0], in.config.camera, in.objects[0].initial_cam_T_obj, settings);
+  } catch (const std::runtime_error& e) {
+    skipped = e.what();
+    return nullptr;
+  }
+}
+
+SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const bench::SuiteSequence& s, TrackingInputs& in,
+                        const std::atomic<bool>& stop, const FrameProgress& progress) {
+  SequenceRun run;
+  std::unique_ptr<bench::VispTracker> visp = baselineFor(o, s, in, run.visp_skipped);
+  const std::size_t objects = in.objects.size();
+  track::Tracker tracker(context, in.config, std::move(in.objects));
+  run.ours.resize(objects), run.confidence.resize(objects), run.nodes.resize(objects), run.inliers.resize(objects);
+  std::vector<std::uint8_t> frame;
+  for (std::size_t f = 0; (o.max_frames <= 0 || f < std::size_t(o.max_frames)) && in.frames->next(frame); ++f) {
+    if (stop) {
+      run.interrupted = true;
+      return run;
+    }
+    const double time = in.timeOf(f);
+    const bool timed = o.timed_every > 0 && f % std::size_t(o.timed_every) == 0;
+    tracker.setGpuTimestamps(timed);
+    auto run_visp = [&] {
+      if (!visp) return;
+      try {
+        const std::vector<std::uint8_t> gray = FrameSource::grayOf(frame, in.frames->format(), in.frames->width(), in.frames->height());
+        run.visp_ms.push_back(visp->track(gray.data()));
+        run.visp.push_back({visp->pose(), false});
+      } catch (const std::runtime_error& e) {
+        run.visp_skipped = std::string("stopped at frame ") + std::to_string(f) + ": " + e.what();
+        visp.reset();
+      }
+    };
+    if (f % 2 == 1) run_visp();  // alternate which goes first, so machine noise falls on both
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<track::ObjectResult> results = tracker.track(frame, time);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (f % 2 == 0) run_visp();
+    run.times.push_back(time);
+    if (!timed) run.ours_ms.push_back(ms);  // timestamps slow lavapipe down: those frames only give the passes
+    std::vector<int> inliers(objects, 0);
+    for (std::size_t i = 0; i < tracker.lastNodes().size() && i < tracker.lastWeights().size(); ++i)
+      inliers[std::size_t(tracker.lastNodes()[i].object)] += tracker.lastWeights()[i] > 0.5;
+    for (std::size_t k = 0; k < objects; ++k) {
+      run.ours[k].push_back({results[k].cam_T_obj, results[k].state == track::TrackState::Lost});
+      run.confidence[k].push_back(results[k].confidence);
+      run.nodes[k].push_back(results[k].nodes);
+      run.inliers[k].push_back(inliers[k]);
+    }
+    if (timed) {
+      std::map<std::string, double> gpu, cpu;
+      for (const auto& p : tracker.timings().passes) gpu[p.name] += p.gpu_ms, cpu[p.name] += p.cpu_ms;
+      for (const auto& [name, v] : gpu) run.pass_gpu_ms[name].push_back(v), run.pass_cpu_ms[name].push_back(cpu[name]);
+    }
+    const track::StageTimings& st = tracker.stageTimings();
+    for (const auto& [name, v] : {std::pair{"predict", st.predict}, {"project", st.project}, {"fit", st.fit}, {"graph", st.graph},
+                                  {"filter", st.filter}})
+      run.stage_ms[name].push_back(v);
+    if (progress) progress(s.name, f);
+  }
+  if (run.times.empty()) throw InputError(in.frames->where(), "frames", "the sequence is empty");
+  return run;
+}
+
+json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const TrackingInputs& in) {
+  json j;
+  j["name"] = s.name;
+  j["frames"] = run.times.size();
+  j["width"] = in.config.camera.width, j["height"] = in.config.camera.height;
+  j["time_ms"] = timeJson(run.ours_ms);
+  for (const auto& [name, v] : run.pass_gpu_ms)
+    j["passes"].push_back({{"name", name}, {"gpu_ms_median", bench::median(v)}, {"cpu_ms_median", bench::median(run.pass_cpu_ms.at(name))}});
+  for (const auto& [name, v] : run.stage_ms) j["stages_ms_median"][name] = bench::median(v);
+  for (std::size_t k = 0; k < run.ours.size(); ++k) {
+    json o;
+    o["model"] = s.models[k];
+    int lost = 0;
+    for (const auto& p : run.ours[k]) lost += p.lost;
+    o["lost_frames"] = lost;
+    o["confidence"] = statsJson(eval::statsOf(run.confidence[k]));
+    o["nodes_median"] = bench::median(run.nodes[k]);
+    o["inliers_median"] = bench::median(run.inliers[k]);
+    if (!s.ground_truth.empty()) {
+      const auto truth = eval::loadReferencePoses(s.ground_truth[k], run.times);
+      eval::AccuracyOptions options;
+      const eval::Accuracy a = eval::compare(run.ours[k], truth, options);
+      o["accuracy"] = accuracyJson(a);
+      o["losses"] = a.losses;
+    } else {
+      o["accuracy"] = json();
+    }
+    j["objects"].push_back(o);
+  }
+  json b;
+  b["name"] = "ViSP " + bench::VispTracker::version() + " vpMbGenericTracker (edge)";
+  if (!run.visp_ms.empty()) {
+    b["time_ms"] = timeJson(run.visp_ms);
+    b["frames"] = run.visp.size();
+    b["ratio_ours_to_baseline"] = bench::median(run.ours_ms) / bench::median(run.visp_ms);
+    // Agreement: our poses against ViSP's, over the frames it tracked.
+    const std::vector<eval::TrackedPose> ours(run.ours[0].begin(), run.ours[0].begin() + std::ptrdiff_t(run.visp.size()));
+    std::vector<std::optional<Eigen::Isometry3d>> visp_poses;
+    for (const auto& p : run.visp) visp_poses.emplace_back(p.cam_T_obj);
+    b["agreement"] = accuracyJson(eval::compare(ours, visp_poses));
+    if (!s.ground_truth.empty()) {
+      const std::vector<double> times(run.times.begin(), run.times.begin() + std::ptrdiff_t(run.visp.size()));
+      b["accuracy"] = accuracyJson(eval::compare(run.visp, eval::loadReferencePoses(s.ground_truth[0], times)));
+    }
+  }
+  if (!run.visp_skipped.empty()) b["skipped"] = run.visp_skipped;
+  j["baseline"] = b;
+  for (std::size_t f = 0; f < run.times.size(); ++f) {
+    json frame = {{"t", run.times[f]}};
+    for (std::size_t k = 0; k < run.ours.size(); ++k)
+      frame["objects"].push_back({{"pose", poseJson(run.ours[k][f].cam_T_obj)},
+                                  {"confidence", run.confidence[k][f]},
+                                  {"lost", run.ours[k][f].lost},
+                                  {"nodes", run.nodes[k][f]},
+                                  {"inliers", run.inliers[k][f]}});
+    if (f < run.visp.size()) frame["baseline_pose"] = poseJson(run.visp[f].cam_T_obj);
+    j["per_frame"].push_back(frame);
+  }
+  return j;
+}
+
+std::string number(const json& v, const char* format) {
+  if (!v.is_number()) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, format, v.get<double>());
+  return text;
+}
+
+std::string summaryOf(const json& report) {
+  std::string md = "# Benchmark suite `" + report["suite"].get<std::string>() + "`\n\n";
+  md += report["started"].get<std::string>() + " on " + report["machine"]["device"].get<std::string>() + ", " +
+        std::to_string(report["machine"]["cpus"].get<int>()) + " CPUs (" + report["machine"]["host"].get<std::string>() + ")\n\n";
+  md += "| sequence | frames | ours ms | baseline ms | ours / baseline | lost frames | error mm (mean) | error deg (mean) | "
+        "success 5 cm 5 deg | baseline error mm | agreement mm (median) |\n";
+  md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  std::vector<double> ratios;
+  for (const json& s : report["sequences"]) {
+    for (const json& o : s["objects"]) {
+      const json& b = s["baseline"];
+      const json none;
+      const json& acc = o["accuracy"];
+      md += "| " + s["name"].get<std::string>() + (s["objects"].size() > 1 ? " / " + fs::path(o["model"].get<std::string>()).stem().string() : "") +
+            " | " + std::to_string(s["frames"].get<int>()) + " | " + number(s["time_ms"]["median"], "%.2f") + " | " +
+            number(b.contains("time_ms") ? b["time_ms"]["median"] : none, "%.2f") + " | " +
+            number(b.contains("ratio_ours_to_baseline") ? b["ratio_ours_to_baseline"] : none, "%.2fx") + " | " +
+            std::to_string(o["lost_frames"].get<int>()) + " | " +
+            number(acc.is_null() ? none : acc["translation_mm"]["mean"], "%.2f") + " | " +
+            number(acc.is_null() ? none : acc["rotation_deg"]["mean"], "%.3f") + " | " +
+            number(acc.is_null() ? none : json(100 * acc["success_5cm_5deg"].get<double>()), "%.0f %%") + " | " +
+            number(b.contains("accuracy") ? b["accuracy"]["translation_mm"]["mean"] : none, "%.2f") + " | " +
+            number(b.contains("agreement") ? b["agreement"]["translation_mm"]["median"] : none, "%.2f") + " |\n";
+    }
+    if (s["baseline"].contains("ratio_ours_to_baseline")) ratios.push_back(s["baseline"]["ratio_ours_to_baseline"].get<double>());
+    if (s["baseline"].contains("skipped")) md += "\n" + s["name"].get<std::string>() + ": baseline " + s["baseline"]["skipped"].get<std::string>() + "\n";
+  }
+  if (!ratios.empty()) md += "\nOverall: median ours / baseline time " + number(json(bench::median(ratios)), "%.2fx") + " over " +
+                             std::to_string(ratios.size()) + " sequences.\n";
+  if (report["interrupted"].get<bool>()) {
+    md += "\nInterrupted; not run:";
+    for (const json& n : report["not_run"]) md += " " + n.get<std::string>();
+    md += "\n";
+  }
+  return md;
+}
+
+// Writes `text` to `path` through a temporary file, so a reader never sees half of it.
+void writeAtomically(const fs::path& path, const std::string& text) {
+  const fs::path partial = path.string() + ".partial";
+  {
+    std::ofstream out(partial);
+    if (!out) throw InputError(path.string(), "output", "cannot be written");
+    out << text;
+    if (!out) throw InputError(path.string(), "output", "cannot be written");
+  }
+  fs::rename(partial, path);
+}
+
+}  // namespace
+
+int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const FrameProgress& progress) {
+  if (o.baseline != "visp" && o.baseline != "none") throw InputError("--baseline", o.baseline, "must be visp or none");
+  const bench::Suite suite = bench::loadSuite(o.suite);
+  fs::create_directories(o.out_dir);
+  gpu::ContextOptions context_options;
+  context_options.device = o.device;
+  gpu::Context context(context_options);
+  json report;
+  report["schema"] = "sensable-bench-report/1";
+  report["suite"] = suite.name;
+  report["suite_file"] = fs::absolute(suite.path).string();
+  report["started"] = utcNow();
+  report["machine"] = machineJson(context);
+  report["interrupted"] = false;
+  report["sequences"] = json::array();
+  report["not_run"] = json::array();
+  for (const auto& s : suite.sequences) report["not_run"].push_back(s.name);
+  const fs::path out(o.out_dir);
+  auto write = [&] {
+    writeAtomically(out / "report.json", report.dump(1) + "\n");
+    writeAtomically(out / "summary.md", summaryOf(report));
+  };
+  write();
+  for (const bench::SuiteSequence& s : suite.sequences) {
+    const auto t0 = std::chrono::steady_clock::now();
+    TrackingInputs inputs = openTrackingInputs(sourceOf(s), track::parseTrackerConfig(s.config, s.where + ".config"));
+    const SequenceRun run = runSequence(o, context, s, inputs, stop, progress);
+    if (run.interrupted) {
+      report["interrupted"] = true;
+      write();
+      std::fprintf(stderr, "interrupted during %s: %zu of %zu sequences written to %s\n", s.name.c_str(),
+                   report["sequences"].size(), suite.sequences.size(), o.out_dir.c_str());
+      return 130;
+    }
+    report["sequences"].push_back(sequenceJson(s, run, inputs));
+    report["not_run"].erase(report["not_run"].begin());
+    write();
+    std::fprintf(stderr, "%s: %zu frames in %.1f s\n", s.name.c_str(), run.times.size(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::printf("%s", summaryOf(report).c_str());
+  return 0;
+}
+
+}  // namespace sensable::tools

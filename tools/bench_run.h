@@ -1,0 +1,31 @@
+#pragma once
+// `sensable bench run SUITE.yaml`: tracks every sequence of a benchmark suite
+// (bench/suite.h), with ViSP's edge tracker beside ours on the same frames when it can
+// run. OUTDIR receives report.json (the whole result, see docs/bench_report.md) and
+// summary.md (a table per sequence and overall). Both are rewritten after each
+// sequence, so an interrupted run leaves the finished sequences' results, valid,
+// with the ones not run listed.
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+
+namespace sensable::tools {
+
+struct BenchRunOptions {
+  std::string suite;
+  std::string out_dir = "bench_out";
+  std::string baseline = "visp";  // or "none"
+  std::string device;
+  int max_frames = 0;   // per sequence; 0: all of them
+  int timed_every = 10;  // one frame in this many runs with per-pass GPU timestamps
+};
+
+// Called after each tracked frame with the sequence's name and the frame's index.
+using FrameProgress = std::function<void(const std::string& sequence, std::size_t frame)>;
+
+// Returns 0, or 130 when `stop` became true (SIGINT in the CLI) before the end; the
+// sequence then running is left out and reported as not run.
+int runBenchSuite(const BenchRunOptions& options, const std::atomic<bool>& stop, const FrameProgress& progress = {});
+
+}  // namespace sensable::tools
