@@ -99,6 +99,13 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
     CHECK(first["baseline"]["time_ms"]["median"].get<double>() > 0);
     CHECK(first["baseline"]["agreement"]["translation_mm"]["median"].get<double>() < 20);  // both locked on the cube
   }
+  for (const char* plot : {"over_time", "passes"}) {
+    const std::string file = options.out_dir + "/" + first["plots"][plot].get<std::string>();
+    std::ifstream png(file, std::ios::binary);
+    char magic[8] = {};
+    png.read(magic, 8);
+    CHECK(std::string(magic + 1, 3) == "PNG");
+  }
   std::ifstream summary(options.out_dir + "/summary.md");
   const std::string md((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
   CHECK_THAT(md, Catch::Contains("| first | 10 |") && Catch::Contains("| second | 10 |"));

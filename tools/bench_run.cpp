@@ -26,6 +26,7 @@
 #include "engine/graph/frame_graph.h"
 #include "engine/track/tracker.h"
 #include "engine/track/tracker_config.h"
+#include "tools/plots.h"
 #include "tools/tracking_inputs.h"
 
 namespace sensable::tools {
@@ -41,6 +42,7 @@ struct SequenceRun {
   std::vector<std::vector<double>> confidence, nodes, inliers;  // per object
   std::vector<eval::TrackedPose> visp;  // object 0, while ViSP tracked
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;  // timestamped frames, summed per pass name
+  std::vector<std::string> pass_order;  // the names in execution order
   std::map<std::string, std::vector<double>> stage_ms;
   std::string visp_skipped;  // why ViSP did not run, or stopped
   bool interrupted = false;
@@ -165,6 +167,8 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     if (timed) {
       std::map<std::string, double> gpu, cpu;
       for (const auto& p : tracker.timings().passes) gpu[p.name] += p.gpu_ms, cpu[p.name] += p.cpu_ms;
+      for (const auto& p : tracker.timings().passes)
+        if (std::find(run.pass_order.begin(), run.pass_order.end(), p.name) == run.pass_order.end()) run.pass_order.push_back(p.name);
       for (const auto& [name, v] : gpu) run.pass_gpu_ms[name].push_back(v), run.pass_cpu_ms[name].push_back(cpu[name]);
     }
     const track::StageTimings& st = tracker.stageTimings();
@@ -183,8 +187,11 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
   j["frames"] = run.times.size();
   j["width"] = in.config.camera.width, j["height"] = in.config.camera.height;
   j["time_ms"] = timeJson(run.ours_ms);
-  for (const auto& [name, v] : run.pass_gpu_ms)
-    j["passes"].push_back({{"name", name}, {"gpu_ms_median", bench::median(v)}, {"cpu_ms_median", bench::median(run.pass_cpu_ms.at(name))}});
+  j["passes"] = json::array();
+  for (const std::string& name : run.pass_order)
+    j["passes"].push_back({{"name", name},
+                           {"gpu_ms_median", bench::median(run.pass_gpu_ms.at(name))},
+                           {"cpu_ms_median", bench::median(run.pass_cpu_ms.at(name))}});
   for (const auto& [name, v] : run.stage_ms) j["stages_ms_median"][name] = bench::median(v);
   for (std::size_t k = 0; k < run.ours.size(); ++k) {
     json o;
@@ -236,6 +243,46 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
     j["per_frame"].push_back(frame);
   }
   return j;
+}
+
+// Per frame: the translation error (mm) of `run` against `reference`, NaN where there is none.
+std::vector<double> errorSeries(const std::vector<eval::TrackedPose>& run, const std::vector<std::optional<Eigen::Isometry3d>>& reference) {
+  std::vector<double> mm(run.size(), std::nan(""));
+  for (std::size_t f = 0; f < run.size() && f < reference.size(); ++f)
+    if (reference[f]) mm[f] = 1000 * eval::translationError(run[f].cam_T_obj, *reference[f]);
+  return mm;
+}
+
+// The sequence's two PNGs in `out`: errors (or agreement with ViSP) and confidence over
+// the frames, and the per-pass time breakdown; returns their file names.
+json writePlots(const fs::path& out, const bench::SuiteSequence& s, const SequenceRun& run) {
+  const std::array<int, 3> ours{30, 100, 200}, visp{220, 110, 30};
+  std::vector<PlotPanel> panels;
+  std::vector<std::optional<Eigen::Isometry3d>> visp_poses;
+  for (const auto& p : run.visp) visp_poses.emplace_back(p.cam_T_obj);
+  if (!s.ground_truth.empty()) {
+    const auto truth = eval::loadReferencePoses(s.ground_truth[0], run.times);
+    PlotPanel p{"translation error against the ground truth", "mm", {{"ours", errorSeries(run.ours[0], truth), ours}}, {}};
+    if (!run.visp.empty()) p.series.push_back({"ViSP", errorSeries(run.visp, truth), visp});
+    panels.push_back(p);
+  } else if (!run.visp.empty()) {
+    panels.push_back({"distance between our and ViSP's positions (no ground truth)", "mm", {{"ours - ViSP", errorSeries(run.ours[0], visp_poses), visp}}, {}});
+  }
+  std::vector<bool> lost;
+  for (const auto& p : run.ours[0]) lost.push_back(p.lost);
+  panels.push_back({"our confidence (lost frames shaded)", "", {{"confidence", run.confidence[0], ours}}, lost});
+  const std::string over_time = s.name + "_over_time.png", passes = s.name + "_passes.png";
+  writeLinePlot((out / over_time).string(), s.name + ": " + std::to_string(run.times.size()) + " frames", panels);
+  std::vector<Bar> bars;
+  // In execution order; host passes (no GPU time) by their CPU time.
+  for (const std::string& name : run.pass_order) {
+    const double gpu = bench::median(run.pass_gpu_ms.at(name));
+    bars.push_back(gpu > 0 ? Bar{name + " (GPU)", gpu} : Bar{name + " (host)", bench::median(run.pass_cpu_ms.at(name))});
+  }
+  for (const char* stage : {"predict", "filter"})
+    if (run.stage_ms.count(stage)) bars.push_back({std::string(stage) + " (host)", bench::median(run.stage_ms.at(stage))});
+  writeBarChart((out / passes).string(), s.name + ": median time per frame and pass (GPU from timestamped frames)", "ms", bars);
+  return {{"over_time", over_time}, {"passes", passes}};
 }
 
 std::string number(const json& v, const char* format) {
@@ -330,7 +377,9 @@ int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const
                    report["sequences"].size(), suite.sequences.size(), o.out_dir.c_str());
       return 130;
     }
-    report["sequences"].push_back(sequenceJson(s, run, inputs));
+    json result = sequenceJson(s, run, inputs);
+    result["plots"] = writePlots(out, s, run);
+    report["sequences"].push_back(result);
     report["not_run"].erase(report["not_run"].begin());
     write();
     std::fprintf(stderr, "%s: %zu frames in %.1f s\n", s.name.c_str(), run.times.size(),
