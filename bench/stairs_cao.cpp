@@ -2,11 +2,15 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <vector>
+
+#include "engine/core/error.h"
 
 namespace sensable::bench {
 namespace {
@@ -75,6 +79,18 @@ std::string stairsCao(int steps, double width, double rise, double run) {
   for (const Eigen::Vector3d& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   out << "0\n0\n" << faces.size() << '\n' << face_lines.str() << "0\n0\n";  // no lines, line faces, cylinders or circles
   return out.str();
+}
+
+std::string writeStairsCao(const std::string& scene_path, const std::string& path_prefix) {
+  std::ifstream in(scene_path);
+  if (!in) throw InputError(scene_path, "scene", "cannot be opened");
+  const nlohmann::json scene = nlohmann::json::parse(in);
+  const nlohmann::json& shape = scene.at("objects").at(0).at("shape");
+  if (shape.at("type") != "stairs") throw InputError(scene_path, "objects[0].shape", "is not the stairs");
+  const std::string path = path_prefix + ".stairs.cao";
+  std::ofstream(path) << stairsCao(shape.at("steps").get<int>(), shape.at("width").get<double>(), shape.at("rise").get<double>(),
+                                   shape.at("run").get<double>());
+  return path;
 }
 
 }  // namespace sensable::bench

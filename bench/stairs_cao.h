@@ -9,4 +9,8 @@ namespace sensable::bench {
 
 std::string stairsCao(int steps, double width, double rise, double run);
 
+// Writes the .cao of a scene file's first object, which must be a stairs shape, to
+// path_prefix + ".stairs.cao" and returns that path (InputError otherwise).
+std::string writeStairsCao(const std::string& scene_path, const std::string& path_prefix);
+
 }  // namespace sensable::bench

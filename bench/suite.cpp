@@ -106,14 +106,40 @@ eval::ReferenceSpec referenceOf(const YAML::Node& node, const std::string& where
   return spec;
 }
 
+SuiteSynthetic syntheticOf(const YAML::Node& node, const std::string& where, const fs::path& base) {
+  const Fields g(node, where, {"scene", "trajectory", "width", "height", "fps", "duration", "noise", "motion_blur", "exposure",
+                               "occluder", "seed"});
+  SuiteSynthetic s;
+  s.scene = existing(base, g.get<std::string>("scene"), where, "scene");
+  s.trajectory = g.get<std::string>("trajectory");
+  s.width = g.get<int>("width", s.width), s.height = g.get<int>("height", s.height);
+  s.fps = g.get<double>("fps", s.fps), s.duration = g.get<double>("duration", s.duration);
+  s.noise = g.get<double>("noise", 0), s.motion_blur = g.get<double>("motion_blur", 0), s.exposure = g.get<double>("exposure", 0);
+  s.occluder = g.get<bool>("occluder", false);
+  s.seed = g.get<unsigned>("seed", 1);
+  if (s.width < 16 || s.height < 16) throw InputError(where, "width, height", "must be at least 16 pixels");
+  if (!(s.fps > 0) || !(s.duration >= 0)) throw InputError(where, "fps, duration", "need fps > 0 and duration >= 0");
+  return s;
+}
+
 SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const fs::path& base) {
   const Fields f(node, where, {"name", "images", "first", "video", "raw", "camera", "models", "init", "fps", "timestamps",
-                               "ground_truth", "config"});
+                               "ground_truth", "config", "synthetic"});
   SuiteSequence s;
   s.where = where;
   s.name = f.get<std::string>("name");
   if (s.name.empty() || s.name.find_first_of("/\\ ") != std::string::npos)
     throw InputError(where, "name", "must be a non-empty file name without spaces or slashes");
+  if (f.has("config")) {
+    s.config = YAML::Dump(node["config"]);
+    track::parseTrackerConfig(s.config, where + ".config");  // refuse bad keys now, not after an hour of running
+  }
+  if (f.has("synthetic")) {
+    for (const char* key : {"images", "video", "raw", "camera", "models", "init", "fps", "timestamps", "ground_truth"})
+      if (f.has(key)) throw InputError(where, key, "does not go with synthetic, which makes its own");
+    s.synthetic = syntheticOf(node["synthetic"], where + ".synthetic", base);
+    return s;
+  }
   s.frames = framesOf(f, base);
   s.camera = existing(base, f.get<std::string>("camera"), where, "camera");
   for (const std::string& m : f.strings("models")) s.models.push_back(existing(base, m, where, "models"));
@@ -137,10 +163,6 @@ SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const
     if (s.ground_truth.size() != s.models.size())
       throw InputError(where, "ground_truth", std::to_string(s.ground_truth.size()) + " references for " +
                                                   std::to_string(s.models.size()) + " models");
-  }
-  if (f.has("config")) {
-    s.config = YAML::Dump(node["config"]);
-    track::parseTrackerConfig(s.config, where + ".config");  // refuse bad keys now, not after an hour of running
   }
   return s;
 }

@@ -14,6 +14,16 @@
 //       ground_truth: {format: tum, path: cube_gt.txt}   # or a list, one per model
 //       config: {tracker: {roi_margin: 8}}                 # keys of tools/tracker_defaults.yaml
 //
+// A sequence may instead be rendered by the project's own renderer, with ground truth,
+// on first use into a cache directory:
+//
+//     - name: stairs-semicircle
+//       synthetic: {scene: ../../scenes/stairs_white.json, trajectory: semicircle,
+//                   width: 640, height: 480, duration: 6, noise: 2}
+//
+// (also fps, motion_blur, exposure, occluder, seed; see `sensable render-sequence`).
+// Its models are the scene's tracked objects, started at their true first poses.
+//
 // Paths are relative to the suite file. loadSuite refuses unknown keys, wrong types,
 // missing files and duplicate names with one message naming the suite file and the
 // key, e.g. "suite.yaml: sequences[1].camera: cube.xml does not exist".
@@ -34,8 +44,18 @@ struct SuiteFrames {
   image::PixelFormat format = image::PixelFormat::Gray8;  // raw: the pixel format (size from the camera)
 };
 
+struct SuiteSynthetic {
+  std::string scene, trajectory;
+  int width = 640, height = 480;
+  double fps = 30, duration = 0;  // duration 0: the trajectory's own
+  double noise = 0, motion_blur = 0, exposure = 0;
+  bool occluder = false;
+  unsigned seed = 1;
+};
+
 struct SuiteSequence {
   std::string name;
+  std::optional<SuiteSynthetic> synthetic;  // set: the fields below but config are unused
   SuiteFrames frames;
   std::string camera;
   std::vector<std::string> models;

@@ -175,18 +175,6 @@ std::pair<double, double> errorAgainst(const std::vector<Eigen::Isometry3d>& pos
   return {t / double(poses.size()), r / double(poses.size())};
 }
 
-// ViSP's .cao of the scene's stairs shape, written next to the JSON results.
-std::string writeStairsCao(const std::string& scene_path, const std::string& json_path) {
-  std::ifstream in(scene_path);
-  const nlohmann::json scene = nlohmann::json::parse(in);
-  const nlohmann::json& shape = scene.at("objects").at(0).at("shape");
-  if (shape.at("type") != "stairs") throw InputError(scene_path, "objects[0].shape", "is not the stairs");
-  const std::string path = json_path + ".stairs.cao";
-  std::ofstream(path) << stairsCao(shape.at("steps").get<int>(), shape.at("width").get<double>(), shape.at("rise").get<double>(),
-                                   shape.at("run").get<double>());
-  return path;
-}
-
 nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, int w, int h) {
   const std::string scene_path = std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json";
   const render::Scene scene = render::loadScene(scene_path);

@@ -71,9 +71,17 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   test::writeFile("bench_run/held.poses", truth);
   std::string sequence = "    images: " + kMbt + "cube/image%04d.pgm\n    camera: " + kMbt + "cube.xml\n    models: " + kMbt +
                          "cube.cao\n    init: " + kMbt + "cube.0.pos\n";
+  // A third, rendered into a private cache on first use: a third of a second of a
+  // tripod camera before the stairs at 640x480 (a semicircle that short would sweep
+  // the whole half circle in ten frames).
+  setenv("SENSABLE_CACHE_DIR", (test::tempDir() + "/bench_run/cache").c_str(), 1);
   const std::string suite = test::writeFile("bench_run/suite.yaml", "suite: smoke\nsequences:\n  - name: first\n" + sequence +
                                                                         "    ground_truth: {format: poses, path: held.poses}\n"
-                                                                        "  - name: second\n" + sequence);
+                                                                        "  - name: second\n" + sequence +
+                                                                        "  - name: stairs\n    synthetic: {scene: " +
+                                                                        std::string(SENSABLE_SCENES_DIR) +
+                                                                        "/stairs_white.json, trajectory: tripod, width: 640, "
+                                                                        "height: 480, duration: 0.34}\n");
   tools::BenchRunOptions options;
   options.suite = suite;
   options.max_frames = 10;
@@ -85,7 +93,7 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   checkReport(report);
   CHECK(!report["interrupted"].get<bool>());
   CHECK(report["not_run"].empty());
-  REQUIRE(report["sequences"].size() == 2);
+  REQUIRE(report["sequences"].size() == 3);
   const json& first = report["sequences"][0];
   CHECK(first["frames"] == 10);
   CHECK(!first["passes"].empty());
@@ -95,6 +103,20 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   CHECK(first["objects"][0]["accuracy"]["translation_mm"]["max"].get<double>() < 20);
   CHECK(first["objects"][0]["accuracy"]["success_5cm_5deg"] == 1.0);
   CHECK(report["sequences"][1]["objects"][0]["accuracy"].is_null());  // no ground truth
+  // The rendered stairs come with their ground truth, and ViSP gets a .cao of them.
+  const json& stairs = report["sequences"][2];
+  CHECK(stairs["frames"] == 10);
+  CHECK(stairs["width"] == 640);
+  REQUIRE(!stairs["objects"][0]["accuracy"].is_null());
+  CHECK(stairs["objects"][0]["accuracy"]["frames"] == 10);
+  CHECK(stairs["objects"][0]["accuracy"]["translation_mm"]["max"].get<double>() < 10);
+  CHECK(stairs["objects"][0]["lost_frames"] == 0);
+  std::size_t cached = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::tempDir() + "/bench_run/cache/sequences")) {
+    ++cached;
+    CHECK(std::filesystem::exists(entry.path() / "ground_truth.csv"));
+  }
+  CHECK(cached == 1);
   if (!bench::VispTracker::version().empty()) {
     CHECK(first["baseline"]["time_ms"]["median"].get<double>() > 0);
     CHECK(first["baseline"]["agreement"]["translation_mm"]["median"].get<double>() < 20);  // both locked on the cube
@@ -121,9 +143,9 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   CHECK(partial["interrupted"].get<bool>());
   REQUIRE(partial["sequences"].size() == 1);
   CHECK(partial["sequences"][0]["name"] == "first");
-  CHECK(partial["not_run"] == json::array({"second"}));
+  CHECK(partial["not_run"] == json::array({"second", "stairs"}));
   CHECK(!std::filesystem::exists(options.out_dir + "/report.json.partial"));
   std::ifstream partial_summary(options.out_dir + "/summary.md");
   const std::string partial_md((std::istreambuf_iterator<char>(partial_summary)), std::istreambuf_iterator<char>());
-  CHECK_THAT(partial_md, Catch::Contains("Interrupted; not run: second"));
+  CHECK_THAT(partial_md, Catch::Contains("Interrupted; not run: second stairs"));
 }

@@ -143,6 +143,23 @@ TEST_CASE("reference poses load from per-frame matrices, TUM trajectories and --
     spec.path = test::tempDir() + "/gt.txt";
     CHECK_THROWS_WITH(eval::loadReferencePoses(spec, times), Catch::Contains("exactly one integer conversion"));
   }
+  SECTION("render-sequence ground truth, by object name") {
+    const std::string path = test::writeFile("ground_truth.csv",
+                                             "frame,time,object,tx,ty,tz,qx,qy,qz,qw\n"
+                                             "0,0,stairs,0.1,0.2,1.5,0,0,0,1\n"
+                                             "0,0,box,0.3,0.2,1.5,0,0,0,1\n"
+                                             "1,0.0333,stairs,0.1,0.2,1.6,0,0,0,1\n");
+    eval::ReferenceSpec spec{eval::PoseFormat::SequenceCsv, path};
+    spec.object_name = "stairs";
+    const auto stairs = eval::loadReferencePoses(spec, times);
+    REQUIRE(stairs[1]);
+    CHECK(stairs[1]->translation().z() == Approx(1.6));
+    CHECK(!stairs[2]);
+    spec.object_name = "box";
+    CHECK(eval::loadReferencePoses(spec, times)[0]->translation().x() == Approx(0.3));
+    spec.path = test::writeFile("short.csv", "frame,time,object,tx\n0,0,box,1\n");
+    CHECK_THROWS_WITH(eval::loadReferencePoses(spec, times), Catch::Contains("short.csv:2: expected frame,time,object"));
+  }
   CHECK(eval::poseFormatNamed("tum", "suite.yaml") == eval::PoseFormat::Tum);
   CHECK_THROWS_WITH(eval::poseFormatNamed("csv", "suite.yaml"), Catch::Contains("suite.yaml: format: 'csv' is not one of"));
 }

@@ -74,6 +74,27 @@ TEST_CASE("a suite's sequences load with paths relative to the suite file", "[be
   CHECK(two.ground_truth[1].first_index == 3);
 }
 
+TEST_CASE("a synthetic sequence names its scene and renderer options, and nothing it makes itself", "[bench][inputs]") {
+  const std::string scene = std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json";
+  const std::string path = writeSuite("suite_synthetic", "sequences:\n  - name: stairs\n    synthetic: {scene: " + scene +
+                                                             ", trajectory: walking, width: 320, height: 240, duration: 2, noise: 3}\n");
+  const bench::Suite suite = bench::loadSuite(path);
+  REQUIRE(suite.sequences[0].synthetic);
+  const bench::SuiteSynthetic& y = *suite.sequences[0].synthetic;
+  CHECK(y.scene == scene);
+  CHECK(y.trajectory == "walking");
+  CHECK(y.width == 320);
+  CHECK(y.duration == 2);
+  CHECK(y.noise == 3);
+  CHECK(suite.name == "suite");  // no suite: key, the file's stem
+  CHECK_THROWS_WITH(bench::loadSuite(writeSuite("suite_synthetic_mixed", "sequences:\n  - name: stairs\n    camera: cube.xml\n"
+                                                                         "    synthetic: {scene: " + scene + ", trajectory: walking}\n")),
+                    Catch::Contains("sequences[0]: camera: does not go with synthetic"));
+  CHECK_THROWS_WITH(bench::loadSuite(writeSuite("suite_synthetic_key", "sequences:\n  - name: stairs\n"
+                                                                       "    synthetic: {scene: " + scene + ", trajectory: walking, blur: 1}\n")),
+                    Catch::Contains("sequences[0].synthetic: blur: is not a suite key"));
+}
+
 TEST_CASE("suite mistakes are refused naming the file, the sequence and the key", "[bench][inputs]") {
   const std::string good = kGood;
   const auto refused = [&](const std::string& dir, const std::string& from, const std::string& to) {

@@ -14,9 +14,11 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "bench/bench_util.h"
+#include "bench/stairs_cao.h"
 #include "bench/suite.h"
 #include "bench/visp_baseline.h"
 #include "engine/core/error.h"
@@ -24,6 +26,9 @@
 #include "engine/eval/reference_poses.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/render/scene.h"
+#include "engine/render/sequence.h"
+#include "engine/render/trajectory.h"
 #include "engine/track/tracker.h"
 #include "engine/track/tracker_config.h"
 #include "tools/plots.h"
@@ -91,6 +96,76 @@ json machineJson(const gpu::Context& context) {
           {"driver", context.deviceInfo().driver}};
 }
 
+// Where rendered sequences are kept: $SENSABLE_CACHE_DIR, $XDG_CACHE_HOME/sensable or
+// ~/.cache/sensable.
+fs::path cacheRoot() {
+  if (const char* dir = std::getenv("SENSABLE_CACHE_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "sensable";
+  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "sensable";
+  return fs::temp_directory_path() / "sensable-cache";
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A synthetic entry as an ordinary one. It is rendered into the cache on first use,
+// keyed by the scene file's text and every option, and then read from there: its
+// frames and camera, the scene's tracked objects as models ("SCENE.json#OBJECT"),
+// started at their true first poses, and its ground truth.
+bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& context) {
+  if (!s.synthetic) return s;
+  const bench::SuiteSynthetic& y = *s.synthetic;
+  std::ostringstream key;
+  key << fileText(y.scene) << '|' << y.trajectory << '|' << y.width << 'x' << y.height << '|' << y.fps << '|' << y.duration << '|'
+      << y.noise << '|' << y.motion_blur << '|' << y.exposure << '|' << y.occluder << '|' << y.seed;
+  char hash[20];
+  std::snprintf(hash, sizeof hash, "%016zx", std::hash<std::string>{}(key.str()));
+  const fs::path dir = cacheRoot() / "sequences" / (s.name + "-" + hash);
+  const render::Scene scene = render::loadScene(y.scene);
+  if (!fs::exists(dir / "sequence.json")) {
+    fs::create_directories(dir.parent_path());
+    render::SequenceOptions options;
+    const double f = 0.94 * y.width;  // the focal length of bench track's stairs
+    options.camera = {y.width, y.height, f, f, (y.width - 1) / 2.0, (y.height - 1) / 2.0, {}};
+    options.noise_sigma = y.noise, options.motion_blur = y.motion_blur, options.exposure_change = y.exposure;
+    options.occluder = y.occluder, options.seed = y.seed;
+    render::TrajectoryOptions trajectory;
+    trajectory.type = y.trajectory, trajectory.fps = y.fps, trajectory.duration = y.duration, trajectory.seed = y.seed;
+    trajectory.target = render::sceneTarget(scene);
+    const auto t0 = std::chrono::steady_clock::now();
+    const render::SequenceReport report = render::writeSequence(context, scene, render::makeTrajectory(trajectory), options, dir.string());
+    std::fprintf(stderr, "%s: rendered %d frames into %s in %.1f s\n", s.name.c_str(), report.frames, dir.c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  bench::SuiteSequence r = s;
+  r.synthetic.reset();
+  r.frames.path = (dir / "frames" / "%06d.png").string();
+  r.camera = (dir / "camera.yaml").string();
+  r.fps = y.fps;
+  for (const render::SceneObject& o : scene.objects) {
+    if (!o.tracked) continue;
+    eval::ReferenceSpec truth;
+    truth.format = eval::PoseFormat::SequenceCsv;
+    truth.path = (dir / "ground_truth.csv").string();
+    truth.object_name = o.name;
+    const fs::path start = dir / (o.name + ".0.pos");
+    if (!fs::exists(start)) {
+      const Eigen::Matrix4d m = eval::loadReferencePoses(truth, {0.0})[0]->matrix();
+      std::ofstream out(start);
+      for (int i = 0; i < 16; ++i) out << m(i / 4, i % 4) << (i % 4 == 3 ? '\n' : ' ');
+    }
+    r.models.push_back(y.scene + "#" + o.name);
+    r.init.push_back(start.string());
+    r.ground_truth.push_back(truth);
+  }
+  if (r.models.empty()) throw InputError(y.scene, "objects", "has no tracked object");
+  return r;
+}
+
 SequenceSource sourceOf(const bench::SuiteSequence& s) {
   SequenceSource src;
   src.kind = s.frames.kind == bench::SuiteFrames::Kind::Images  ? SequenceSource::Kind::Images
@@ -105,6 +180,15 @@ SequenceSource sourceOf(const bench::SuiteSequence& s) {
 // ViSP beside ours when it can take the sequence, else null with the reason.
 std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const bench::SuiteSequence& s, const TrackingInputs& in,
                                                 std::string& skipped) {
+  std::string model = s.models.empty() ? "" : s.models[0];
+  if (const auto hash = model.rfind(".json#"); hash != std::string::npos && o.baseline != "none") {
+    // A scene's object: ViSP reads .cao, which the stairs shape can be written as.
+    try {
+      model = bench::writeStairsCao(model.substr(0, hash + 5), (fs::path(o.out_dir) / s.name).string());
+    } catch (const InputError& e) {
+      return skipped = std::string("no ViSP model for this scene's object: ") + e.what(), nullptr;
+    }
+  }
   if (o.baseline == "none") return skipped = "not asked for (--baseline none)", nullptr;
   if (s.models.size() != 1) return skipped = "ViSP's baseline here tracks one object", nullptr;
   if (in.config.camera.hasDistortion()) return skipped = "the camera has lens distortion, which ViSP models differently", nullptr;
@@ -114,7 +198,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
   settings.sample_step = std::max(1, int(std::lround(in.config.nodes.spacing)));
   settings.range = in.config.search.cutoff;
   try {
-    return std::make_unique<bench::VispTracker>(s.models[0], in.config.camera, in.objects[0].initial_cam_T_obj, settings);
+    return std::make_unique<bench::VispTracker>(model, in.config.camera, in.objects[0].initial_cam_T_obj, settings);
   } catch (const std::runtime_error& e) {
     skipped = e.what();
     return nullptr;
@@ -366,8 +450,9 @@ int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const
     writeAtomically(out / "summary.md", summaryOf(report));
   };
   write();
-  for (const bench::SuiteSequence& s : suite.sequences) {
+  for (const bench::SuiteSequence& entry : suite.sequences) {
     const auto t0 = std::chrono::steady_clock::now();
+    const bench::SuiteSequence s = materialise(entry, context);
     TrackingInputs inputs = openTrackingInputs(sourceOf(s), track::parseTrackerConfig(s.config, s.where + ".config"));
     const SequenceRun run = runSequence(o, context, s, inputs, stop, progress);
     if (run.interrupted) {

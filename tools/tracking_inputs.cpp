@@ -8,6 +8,7 @@
 #include "engine/geometry/camera.h"
 #include "engine/geometry/pose_io.h"
 #include "engine/render/model_loaders.h"
+#include "engine/render/scene.h"
 
 namespace sensable::tools {
 namespace {
@@ -34,6 +35,17 @@ std::vector<double> frameTimes(const std::string& path) {
     }
   }
   return t;
+}
+
+// A model file, or "SCENE.json#OBJECT"; its name is the file stem or the object's.
+std::pair<std::string, render::Model> modelOf(const std::string& spec) {
+  const auto hash = spec.rfind(".json#");
+  if (hash == std::string::npos) return {std::filesystem::path(spec).stem().string(), render::loadModel(spec)};
+  const std::string scene_path = spec.substr(0, hash + 5), object = spec.substr(hash + 6);
+  render::Scene scene = render::loadScene(scene_path);
+  const int index = scene.findObject(object);
+  if (index < 0) throw InputError(scene_path, "objects", "has no object named '" + object + "'");
+  return {object, std::move(scene.models[std::size_t(scene.objects[std::size_t(index)].model)])};
 }
 
 }  // namespace
@@ -74,9 +86,10 @@ TrackingInputs openTrackingInputs(const SequenceSource& s, track::TrackerConfig 
                                                  " but the frames are " + std::to_string(in.frames->width()) + "x" +
                                                  std::to_string(in.frames->height()));
   in.config = config;
-  for (std::size_t i = 0; i < s.models.size(); ++i)
-    in.objects.push_back({std::filesystem::path(s.models[i]).stem().string(), render::loadModel(s.models[i]),
-                          geometry::loadPose(s.init_poses[i])});
+  for (std::size_t i = 0; i < s.models.size(); ++i) {
+    auto [name, model] = modelOf(s.models[i]);
+    in.objects.push_back({name, std::move(model), geometry::loadPose(s.init_poses[i])});
+  }
   return in;
 }
 

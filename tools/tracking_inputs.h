@@ -22,6 +22,7 @@ struct SequenceSource {
   std::string camera;
   std::string timestamps;  // one time in seconds per frame; empty: 1 / fps apart
   double fps = 30;
+  // Model files, or "SCENE.json#OBJECT": the model of a scene's object.
   std::vector<std::string> models, init_poses;
 };
 

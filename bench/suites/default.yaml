@@ -10,3 +10,8 @@ sequences:
     models: /usr/share/visp-images-data/ViSP-images/mbt/cube.cao
     init: /usr/share/visp-images-data/ViSP-images/mbt/cube.0.pos
     fps: 30
+  # The white stairs, rendered by our own renderer on first use into the cache
+  # ($SENSABLE_CACHE_DIR, else ~/.cache/sensable), with ground truth: six seconds of
+  # the thesis's semicircle at 640x480, with a little sensor noise.
+  - name: stairs-semicircle
+    synthetic: {scene: ../../scenes/stairs_white.json, trajectory: semicircle, width: 640, height: 480, duration: 6, noise: 2}

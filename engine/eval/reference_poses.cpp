@@ -67,7 +67,8 @@ PoseFormat poseFormatNamed(const std::string& name, const std::string& source) {
   if (name == "matrices") return PoseFormat::Matrices;
   if (name == "tum") return PoseFormat::Tum;
   if (name == "poses") return PoseFormat::Poses;
-  throw InputError(source, "format", "'" + name + "' is not one of matrices, tum, poses");
+  if (name == "sequence_csv") return PoseFormat::SequenceCsv;
+  throw InputError(source, "format", "'" + name + "' is not one of matrices, tum, poses, sequence_csv");
 }
 
 std::vector<std::optional<Eigen::Isometry3d>> loadReferencePoses(const ReferenceSpec& spec, const std::vector<double>& frame_times) {
@@ -111,6 +112,26 @@ std::vector<std::optional<Eigen::Isometry3d>> loadReferencePoses(const Reference
         if (frame < 0 || frame != std::floor(frame)) throw ParseError(spec.path, n, "the frame index must be a whole number >= 0");
         if (std::size_t(frame) < frames) out[std::size_t(frame)] = fromTranslationQuaternion(&v[skip + 1], &v[skip + 4], spec.path, n);
       });
+      break;
+    }
+    case PoseFormat::SequenceCsv: {
+      std::ifstream in(spec.path);
+      if (!in) throw InputError(spec.path, "reference poses", "cannot be opened");
+      std::string line;
+      for (int n = 1; std::getline(in, line); ++n) {
+        if (n == 1 || line.find_first_not_of(" \t\r") == std::string::npos) continue;  // the header
+        std::vector<std::string> cells;
+        std::stringstream row(line);
+        for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+        if (cells.size() != 10) throw ParseError(spec.path, n, "expected frame,time,object,tx,ty,tz,qx,qy,qz,qw");
+        if (cells[2] != spec.object_name) continue;
+        cells.erase(cells.begin() + 2);
+        std::string numbers;
+        for (const std::string& c : cells) numbers += c + " ";
+        const std::vector<double> v = numbersOf(numbers, spec.path, n);
+        if (v[0] < 0 || v[0] != std::floor(v[0])) throw ParseError(spec.path, n, "the frame index must be a whole number >= 0");
+        if (std::size_t(v[0]) < frames) out[std::size_t(v[0])] = fromTranslationQuaternion(&v[2], &v[5], spec.path, n);
+      }
       break;
     }
   }

@@ -8,7 +8,9 @@
 //   the tolerance;
 // - "poses": what `sensable track --poses-out` writes, lines
 //   "[object] frame tx ty tz qx qy qz qw confidence" (the object index only when
-//   several objects were tracked).
+//   several objects were tracked);
+// - "sequence_csv": the ground_truth.csv of `sensable render-sequence`, lines
+//   "frame,time,object,tx,ty,tz,qx,qy,qz,qw" after a header, the object by name.
 #include <Eigen/Geometry>
 
 #include <optional>
@@ -17,9 +19,9 @@
 
 namespace sensable::eval {
 
-enum class PoseFormat { Matrices, Tum, Poses };
+enum class PoseFormat { Matrices, Tum, Poses, SequenceCsv };
 
-// "matrices", "tum" or "poses"; InputError naming `source` otherwise.
+// "matrices", "tum", "poses" or "sequence_csv"; InputError naming `source` otherwise.
 PoseFormat poseFormatNamed(const std::string& name, const std::string& source);
 
 struct ReferenceSpec {
@@ -27,6 +29,7 @@ struct ReferenceSpec {
   std::string path;          // file, or the pattern for matrices
   int first_index = 0;       // matrices: the number of frame 0
   int object = 0;            // poses: which object's lines
+  std::string object_name{};  // sequence_csv: which object's lines
   double time_tolerance = 0.005;  // tum: seconds
 };
 
