@@ -100,3 +100,11 @@ sensable_cli_test(track_bench_smoke zero "median ms per frame" bench track --siz
                   --json ${CMAKE_CURRENT_BINARY_DIR}/track_bench_smoke.json)
 sensable_cli_test(bench_smoke zero "ratio GPU wall / OpenCV" bench frontend --sizes 64x48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
+# The cube twice, five frames each, in two child processes; then a suite mistake.
+set(CUBE_SEQUENCE "    images: ${VISP_MBT}/cube/image%04d.pgm\n    camera: ${VISP_MBT}/cube.xml\n    models: ${VISP_MBT}/cube.cao\n    init: ${VISP_MBT}/cube.0.pos\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/two_cubes.yaml
+     "suite: two-cubes\nsequences:\n  - name: cube-a\n${CUBE_SEQUENCE}  - name: cube-b\n${CUBE_SEQUENCE}")
+sensable_cli_test(bench_run_jobs zero "| cube-b | 5 |" bench run ${CMAKE_CURRENT_BINARY_DIR}/two_cubes.yaml --jobs 2 --frames 5
+                  -o ${CMAKE_CURRENT_BINARY_DIR}/bench_run_jobs)
+sensable_cli_test(bench_run_only nonzero "has no sequence named 'cube-c'" bench run ${CMAKE_CURRENT_BINARY_DIR}/two_cubes.yaml
+                  --only cube-c -o ${CMAKE_CURRENT_BINARY_DIR}/never)

@@ -1,8 +1,12 @@
 #include "tools/bench_run.h"
 
 #include <nlohmann/json.hpp>
+#include <fcntl.h>
 #include <sys/utsname.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <chrono>
@@ -32,6 +36,7 @@
 #include "engine/track/tracker.h"
 #include "engine/track/tracker_config.h"
 #include "tools/plots.h"
+#include "tools/track_command.h"
 #include "tools/tracking_inputs.h"
 
 namespace sensable::tools {
@@ -425,12 +430,149 @@ void writeAtomically(const fs::path& path, const std::string& text) {
   fs::rename(partial, path);
 }
 
+// The worst finished sequence: the largest mean translation error where there is
+// ground truth, else the lowest mean confidence. Returns its index, or -1.
+int worstSequence(const json& report) {
+  int worst = -1;
+  double worst_error = -1, worst_confidence = 2;
+  for (std::size_t i = 0; i < report["sequences"].size(); ++i) {
+    const json& o = report["sequences"][i]["objects"][0];
+    if (!o["accuracy"].is_null()) {
+      const double e = o["accuracy"]["translation_mm"]["mean"].get<double>();
+      if (e > worst_error) worst_error = e, worst = int(i);
+    } else if (worst_error < 0 && o["confidence"]["mean"].get<double>() < worst_confidence) {
+      worst_confidence = o["confidence"]["mean"].get<double>(), worst = int(i);
+    }
+  }
+  return worst;
+}
+
+// Tracks `s` again drawing the overlay frames into OUTDIR/overlay_NAME, and encodes
+// them as NAME.mp4 when ffmpeg is on the path. Returns what it wrote.
+json writeOverlay(const BenchRunOptions& o, const bench::SuiteSequence& s) {
+  TrackCommandOptions t;
+  t.models = s.models, t.init_poses = s.init, t.camera = s.camera, t.fps = s.fps, t.timestamps = s.timestamps, t.device = o.device;
+  if (s.frames.kind == bench::SuiteFrames::Kind::Images) t.images = s.frames.path, t.first = s.frames.first;
+  else if (s.frames.kind == bench::SuiteFrames::Kind::Video) t.video = s.frames.path;
+  else return {{"skipped", "overlays are drawn for image and video sequences"}};
+  const fs::path dir = fs::path(o.out_dir) / ("overlay_" + s.name);
+  fs::remove_all(dir);
+  t.overlay_dir = dir.string();
+  runTrack(t);
+  json out = {{"sequence", s.name}, {"frames_dir", dir.filename().string()}};
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    const fs::path mp4 = fs::path(o.out_dir) / (s.name + ".mp4");
+    const std::string command = "ffmpeg -loglevel error -y -framerate " + std::to_string(s.fps) + " -i '" + (dir / "%06d.png").string() +
+                                "' -pix_fmt yuv420p '" + mp4.string() + "'";
+    if (std::system(command.c_str()) == 0) out["video"] = mp4.filename().string();
+  }
+  return out;
+}
+
+json readReport(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return json();
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return json();
+  }
+}
+
+// Runs each sequence in a child process, `jobs` at a time, and merges their reports.
+int runInProcesses(const BenchRunOptions& o, const bench::Suite& suite, const std::atomic<bool>& stop) {
+  const fs::path out(o.out_dir), jobs_dir = out / "jobs";
+  std::map<pid_t, std::size_t> running;
+  std::vector<int> status(suite.sequences.size(), -1);
+  auto spawn = [&](std::size_t i) {
+    const std::string name = suite.sequences[i].name, dir = (jobs_dir / name).string();
+    fs::create_directories(dir);
+    std::vector<std::string> args{"sensable", "bench", "run", suite.path, "--only", name, "-o", dir, "--baseline", o.baseline,
+                                  "--frames", std::to_string(o.max_frames), "--timed-every", std::to_string(o.timed_every),
+                                  "--no-overlay"};
+    if (!o.device.empty()) args.insert(args.end(), {"--device", o.device});
+    const pid_t pid = fork();
+    if (pid < 0) throw Error("bench run: cannot start a job: fork failed");
+    if (pid == 0) {
+      const int log = open((dir + "/stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);  // the child's summary
+      if (log >= 0) dup2(log, STDOUT_FILENO);
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv("/proc/self/exe", argv.data());
+      _exit(127);
+    }
+    running[pid] = i;
+  };
+  std::size_t next = 0;
+  while (next < suite.sequences.size() || !running.empty()) {
+    while (!stop && next < suite.sequences.size() && running.size() < std::size_t(o.jobs)) spawn(next++);
+    if (running.empty()) break;
+    int st = 0;
+    const pid_t pid = waitpid(-1, &st, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw Error("bench run: waiting for the jobs failed");
+    }
+    status[running.at(pid)] = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    running.erase(pid);
+  }
+  json report;
+  report["schema"] = "sensable-bench-report/1";
+  report["suite"] = suite.name;
+  report["suite_file"] = fs::absolute(suite.path).string();
+  report["started"] = utcNow();
+  report["sequences"] = json::array();
+  report["not_run"] = json::array();
+  report["jobs"] = o.jobs;
+  bool failed = false, interrupted = bool(stop);
+  for (std::size_t i = 0; i < suite.sequences.size(); ++i) {
+    const std::string& name = suite.sequences[i].name;
+    const json child = readReport(jobs_dir / name / "report.json");
+    if (!child.is_null() && report.find("machine") == report.end()) report["machine"] = child["machine"];
+    if (!child.is_null() && status[i] == 0 && child["sequences"].size() == 1) {
+      json s = child["sequences"][0];
+      for (auto& [key, file] : s["plots"].items()) {  // the plots move up beside the merged report
+        fs::rename(jobs_dir / name / file.get<std::string>(), out / file.get<std::string>());
+        (void)key;
+      }
+      report["sequences"].push_back(s);
+    } else {
+      report["not_run"].push_back(name);
+      interrupted = interrupted || status[i] == 130;
+      failed = failed || (status[i] != 130 && status[i] != -1);
+      if (status[i] > 0 && status[i] != 130)
+        std::fprintf(stderr, "%s: its job failed (status %d); see %s\n", name.c_str(), status[i], (jobs_dir / name).c_str());
+    }
+  }
+  if (report.find("machine") == report.end()) report["machine"] = {{"host", ""}, {"os", ""}, {"cpus", 0}, {"device", ""}, {"driver", ""}};
+  report["interrupted"] = interrupted;
+  if (const int worst = worstSequence(report); o.overlay && !interrupted && worst >= 0) {
+    gpu::ContextOptions context_options;
+    context_options.device = o.device;
+    gpu::Context context(context_options);  // only to render a synthetic sequence whose cache went missing
+    const auto& name = report["sequences"][std::size_t(worst)]["name"];
+    for (const bench::SuiteSequence& s : suite.sequences)
+      if (s.name == name) report["worst_overlay"] = writeOverlay(o, materialise(s, context));
+  }
+  writeAtomically(out / "report.json", report.dump(1) + "\n");
+  writeAtomically(out / "summary.md", summaryOf(report));
+  std::printf("%s", summaryOf(report).c_str());
+  return interrupted ? 130 : (failed ? 1 : 0);
+}
+
 }  // namespace
 
 int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const FrameProgress& progress) {
   if (o.baseline != "visp" && o.baseline != "none") throw InputError("--baseline", o.baseline, "must be visp or none");
-  const bench::Suite suite = bench::loadSuite(o.suite);
+  if (o.jobs < 1) throw InputError("--jobs", std::to_string(o.jobs), "must be at least 1");
+  bench::Suite suite = bench::loadSuite(o.suite);
+  if (!o.only.empty()) {
+    std::erase_if(suite.sequences, [&](const bench::SuiteSequence& s) { return s.name != o.only; });
+    if (suite.sequences.empty()) throw InputError(o.suite, "--only", "has no sequence named '" + o.only + "'");
+  }
   fs::create_directories(o.out_dir);
+  if (o.jobs > 1 && suite.sequences.size() > 1) return runInProcesses(o, suite, stop);
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
@@ -450,9 +592,11 @@ int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const
     writeAtomically(out / "summary.md", summaryOf(report));
   };
   write();
+  std::vector<bench::SuiteSequence> resolved;  // the finished sequences, synthetic ones as rendered
   for (const bench::SuiteSequence& entry : suite.sequences) {
     const auto t0 = std::chrono::steady_clock::now();
     const bench::SuiteSequence s = materialise(entry, context);
+    resolved.push_back(s);
     TrackingInputs inputs = openTrackingInputs(sourceOf(s), track::parseTrackerConfig(s.config, s.where + ".config"));
     const SequenceRun run = runSequence(o, context, s, inputs, stop, progress);
     if (run.interrupted) {
@@ -469,6 +613,10 @@ int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const
     write();
     std::fprintf(stderr, "%s: %zu frames in %.1f s\n", s.name.c_str(), run.times.size(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  if (const int worst = worstSequence(report); o.overlay && worst >= 0) {
+    report["worst_overlay"] = writeOverlay(o, resolved[std::size_t(worst)]);
+    write();
   }
   std::printf("%s", summaryOf(report).c_str());
   return 0;

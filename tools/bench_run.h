@@ -19,13 +19,19 @@ struct BenchRunOptions {
   std::string device;
   int max_frames = 0;   // per sequence; 0: all of them
   int timed_every = 10;  // one frame in this many runs with per-pass GPU timestamps
+  int jobs = 1;          // sequences run at once, each by a child `sensable` process
+  std::string only;      // run just this sequence of the suite
+  bool overlay = true;   // draw the worst sequence's overlay frames at the end
 };
 
 // Called after each tracked frame with the sequence's name and the frame's index.
 using FrameProgress = std::function<void(const std::string& sequence, std::size_t frame)>;
 
 // Returns 0, or 130 when `stop` became true (SIGINT in the CLI) before the end; the
-// sequence then running is left out and reported as not run.
+// sequence then running is left out and reported as not run. With jobs > 1 the
+// sequences run in child processes of this executable (so only from `sensable`), their
+// reports merged in suite order; a child that fails leaves its sequence not run, and
+// the status is then 1.
 int runBenchSuite(const BenchRunOptions& options, const std::atomic<bool>& stop, const FrameProgress& progress = {});
 
 }  // namespace sensable::tools

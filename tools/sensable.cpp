@@ -110,6 +110,9 @@ int main(int argc, char** argv) {
   run_bench->add_option("--timed-every", run_options.timed_every, "one frame in this many with per-pass GPU timestamps")
       ->capture_default_str();
   run_bench->add_option("--device", run_options.device, "Vulkan device: index or name substring");
+  run_bench->add_option("--jobs", run_options.jobs, "sequences run at once, in child processes")->capture_default_str();
+  run_bench->add_option("--only", run_options.only, "run just this sequence of the suite");
+  run_bench->add_flag("!--no-overlay", run_options.overlay, "do not draw the worst sequence's overlay frames");
   sensable::tools::TrackCommandOptions track_options;
   CLI::App* track = app.add_subcommand("track", "track models through an image sequence");
   sensable::tools::addTrackOptions(*track, track_options);
