@@ -134,10 +134,13 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
 
   // Stopped (as SIGINT does) four frames into the second sequence.
   options.out_dir = test::tempDir() + "/bench_run/interrupted";
-  const auto stop_in_second = [&](const std::string& name, std::size_t frame) {
-    if (name == "second" && frame == 3) stop = true;
+  std::size_t reported_frames = 0;
+  const auto stop_in_second = [&](const tools::Progress& p) {
+    if (p.sequence == "first") reported_frames = p.frames;
+    if (p.sequence == "second" && p.frame == 3) stop = true;
   };
   CHECK(tools::runBenchSuite(options, stop, stop_in_second) == 130);
+  CHECK(reported_frames == 10);  // the cube's 218 images, capped by --frames
   const json partial = readJson(options.out_dir + "/report.json");
   checkReport(partial);
   CHECK(partial["interrupted"].get<bool>());

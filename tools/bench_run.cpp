@@ -171,6 +171,12 @@ bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& co
   return r;
 }
 
+std::string firstImageOf(const std::string& pattern, int index) {
+  std::vector<char> name(pattern.size() + 32);
+  std::snprintf(name.data(), name.size(), pattern.c_str(), index);
+  return name.data();
+}
+
 SequenceSource sourceOf(const bench::SuiteSequence& s) {
   SequenceSource src;
   src.kind = s.frames.kind == bench::SuiteFrames::Kind::Images  ? SequenceSource::Kind::Images
@@ -210,14 +216,23 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
   }
 }
 
+// Frames an image sequence holds (consecutive files from the first index), or 0.
+std::size_t expectedFrames(const bench::SuiteSequence& s, int max_frames) {
+  std::size_t n = 0;
+  if (s.frames.kind == bench::SuiteFrames::Kind::Images)
+    while ((max_frames <= 0 || n < std::size_t(max_frames)) && fs::exists(firstImageOf(s.frames.path, s.frames.first + int(n)))) ++n;
+  return n;
+}
+
 SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const bench::SuiteSequence& s, TrackingInputs& in,
-                        const std::atomic<bool>& stop, const FrameProgress& progress) {
+                        const std::atomic<bool>& stop, const FrameProgress& progress, Progress where) {
   SequenceRun run;
   std::unique_ptr<bench::VispTracker> visp = baselineFor(o, s, in, run.visp_skipped);
   const std::size_t objects = in.objects.size();
   track::Tracker tracker(context, in.config, std::move(in.objects));
   run.ours.resize(objects), run.confidence.resize(objects), run.nodes.resize(objects), run.inliers.resize(objects);
   std::vector<std::uint8_t> frame;
+  const auto started = std::chrono::steady_clock::now();
   for (std::size_t f = 0; (o.max_frames <= 0 || f < std::size_t(o.max_frames)) && in.frames->next(frame); ++f) {
     if (stop) {
       run.interrupted = true;
@@ -264,7 +279,11 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     for (const auto& [name, v] : {std::pair{"predict", st.predict}, {"project", st.project}, {"fit", st.fit}, {"graph", st.graph},
                                   {"filter", st.filter}})
       run.stage_ms[name].push_back(v);
-    if (progress) progress(s.name, f);
+    if (progress) {
+      where.frame = f;
+      where.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      progress(where);
+    }
   }
   if (run.times.empty()) throw InputError(in.frames->where(), "frames", "the sequence is empty");
   return run;
@@ -598,7 +617,8 @@ int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const
     const bench::SuiteSequence s = materialise(entry, context);
     resolved.push_back(s);
     TrackingInputs inputs = openTrackingInputs(sourceOf(s), track::parseTrackerConfig(s.config, s.where + ".config"));
-    const SequenceRun run = runSequence(o, context, s, inputs, stop, progress);
+    const Progress where{s.name, resolved.size() - 1, suite.sequences.size(), 0, expectedFrames(s, o.max_frames), 0};
+    const SequenceRun run = runSequence(o, context, s, inputs, stop, progress, where);
     if (run.interrupted) {
       report["interrupted"] = true;
       write();

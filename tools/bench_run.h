@@ -24,8 +24,15 @@ struct BenchRunOptions {
   bool overlay = true;   // draw the worst sequence's overlay frames at the end
 };
 
-// Called after each tracked frame with the sequence's name and the frame's index.
-using FrameProgress = std::function<void(const std::string& sequence, std::size_t frame)>;
+// Where a run is, after each tracked frame.
+struct Progress {
+  std::string sequence;
+  std::size_t index = 0, count = 0;  // of the sequence in the suite
+  std::size_t frame = 0;             // just tracked
+  std::size_t frames = 0;            // in the sequence; 0 when not known ahead (a video)
+  double seconds = 0;                // since the sequence started
+};
+using FrameProgress = std::function<void(const Progress&)>;
 
 // Returns 0, or 130 when `stop` became true (SIGINT in the CLI) before the end; the
 // sequence then running is left out and reported as not run. With jobs > 1 the

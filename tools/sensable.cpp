@@ -1,6 +1,8 @@
 // The `sensable` command: device listing, tracking, synthetic sequences and benchmarks.
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -126,7 +128,19 @@ int main(int argc, char** argv) {
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
     if (run_bench->parsed()) {
       std::signal(SIGINT, [](int) { g_stop = true; });
-      return sensable::tools::runBenchSuite(run_options, g_stop);
+      // On a terminal, one line rewritten in place with the ETA; otherwise the runner's
+      // one line per sequence is all.
+      sensable::tools::FrameProgress bar;
+      if (isatty(STDERR_FILENO))
+        bar = [](const sensable::tools::Progress& p) {
+          const double fps = p.seconds > 0 ? double(p.frame + 1) / p.seconds : 0;
+          std::string eta = "";
+          if (p.frames > 0 && fps > 0) eta = ", ETA " + std::to_string(int(double(p.frames - p.frame - 1) / fps)) + " s";
+          std::fprintf(stderr, "\r[%zu/%zu] %s: frame %zu%s (%.0f fps%s)   ", p.index + 1, p.count, p.sequence.c_str(), p.frame + 1,
+                       p.frames > 0 ? (" of " + std::to_string(p.frames)).c_str() : "", fps, eta.c_str());
+          if (p.frames > 0 && p.frame + 1 == p.frames) std::fprintf(stderr, "\n");
+        };
+      return sensable::tools::runBenchSuite(run_options, g_stop, bar);
     }
     if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
     if (track->parsed()) return sensable::tools::runTrack(track_options);
