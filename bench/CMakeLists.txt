@@ -13,7 +13,8 @@ find_path(VISP_MBT_INCLUDE_DIR visp3/mbt/vpMbGenericTracker.h PATH_SUFFIXES ${CM
 find_library(VISP_MBT_LIBRARY visp_mbt)
 find_library(VISP_CORE_LIBRARY visp_core)
 find_library(VISP_ME_LIBRARY visp_me)
-if(VISP_MBT_INCLUDE_DIR AND VISP_MBT_LIBRARY AND VISP_CORE_LIBRARY AND VISP_ME_LIBRARY)
+find_library(VISP_KLT_LIBRARY visp_klt)  # the edge+KLT baseline
+if(VISP_MBT_INCLUDE_DIR AND VISP_MBT_LIBRARY AND VISP_CORE_LIBRARY AND VISP_ME_LIBRARY AND VISP_KLT_LIBRARY)
   message(STATUS "ViSP mbt found: bench track compares with vpMbGenericTracker")
   # ViSP 3.5's headers declare constructors as template-ids, which C++20 forbids.
   add_library(sensable_visp_baseline STATIC visp_baseline.cpp)
@@ -21,7 +22,7 @@ if(VISP_MBT_INCLUDE_DIR AND VISP_MBT_LIBRARY AND VISP_CORE_LIBRARY AND VISP_ME_L
   target_include_directories(sensable_visp_baseline PRIVATE ${PROJECT_SOURCE_DIR})
   target_include_directories(sensable_visp_baseline SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})  # ViSP's headers include OpenCV's
   target_link_libraries(sensable_visp_baseline PRIVATE sensable_warnings Eigen3::Eigen ${VISP_MBT_LIBRARY} ${VISP_ME_LIBRARY}
-                        ${VISP_CORE_LIBRARY})
+                        ${VISP_KLT_LIBRARY} ${VISP_CORE_LIBRARY})
   target_link_libraries(sensable_bench PRIVATE sensable_visp_baseline)
 else()
   message(STATUS "ViSP mbt not found: bench track runs without its baseline (apt install libvisp-mbt-dev)")

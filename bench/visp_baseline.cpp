@@ -22,7 +22,9 @@ vpHomogeneousMatrix toVisp(const Eigen::Isometry3d& pose) {
 }  // namespace
 
 struct VispTracker::Impl {
-  vpMbGenericTracker tracker{1, vpMbGenericTracker::EDGE_TRACKER};
+  explicit Impl(bool klt)
+      : tracker(1, klt ? vpMbGenericTracker::EDGE_TRACKER | vpMbGenericTracker::KLT_TRACKER : vpMbGenericTracker::EDGE_TRACKER) {}
+  vpMbGenericTracker tracker;
   vpImage<unsigned char> image;
   vpHomogeneousMatrix initial_pose;
   bool started = false;
@@ -30,7 +32,7 @@ struct VispTracker::Impl {
 
 VispTracker::VispTracker(const std::string& model_path, const geometry::CameraModel& camera,
                          const Eigen::Isometry3d& initial_cam_T_obj, const VispSettings& settings)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>(settings.klt)) {
   impl_->initial_pose = toVisp(initial_cam_T_obj);
   if (camera.hasDistortion()) throw std::runtime_error("the camera has distortion coefficients, which ViSP models differently");
   try {
@@ -43,6 +45,19 @@ VispTracker::VispTracker(const std::string& model_path, const geometry::CameraMo
       if (settings.sample_step > 0) me.setSampleStep(settings.sample_step);
       if (settings.range > 0) me.setRange(static_cast<unsigned>(settings.range));
       t.setMovingEdge(me);
+    }
+    if (settings.klt && settings.config_xml.empty()) {
+      // ViSP's tutorial settings for its model-based KLT tracker.
+      vpKltOpencv klt;
+      klt.setMaxFeatures(300);
+      klt.setWindowSize(5);
+      klt.setQuality(0.015);
+      klt.setMinDistance(8);
+      klt.setHarrisFreeParameter(0.01);
+      klt.setBlockSize(3);
+      klt.setPyramidLevels(3);
+      t.setKltOpencv(klt);
+      t.setKltMaskBorder(5);
     }
     t.setDisplayFeatures(false);
     t.loadModel(model_path);

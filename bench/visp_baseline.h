@@ -17,6 +17,7 @@ struct VispSettings {
   std::string config_xml;  // a ViSP tracker file (<ecm>, <face>; its <camera> is ignored), or empty
   int sample_step = 0;     // moving-edge sample step in pixels (0: keep the file's or ViSP's)
   int range = 0;           // moving-edge search range in pixels (0: keep)
+  bool klt = false;        // edge and KLT point features together, instead of edges only
 };
 
 class VispTracker {

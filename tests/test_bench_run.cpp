@@ -49,6 +49,7 @@ void checkReport(const json& r) {
       CHECK((o.at("accuracy").is_null() || o.at("accuracy").at("translation_mm").at("mean").is_number()));
     }
     CHECK(s.at("baseline").at("name").is_string());
+    CHECK(s.at("baseline_klt").at("name").is_string());
     CHECK(s.at("per_frame").size() == s.at("frames").get<std::size_t>());
     CHECK(s.at("per_frame")[0].at("objects")[0].at("pose").size() == 7);
   }
@@ -120,6 +121,9 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   if (!bench::VispTracker::version().empty()) {
     CHECK(first["baseline"]["time_ms"]["median"].get<double>() > 0);
     CHECK(first["baseline"]["agreement"]["translation_mm"]["median"].get<double>() < 20);  // both locked on the cube
+    CHECK(first["baseline_klt"]["name"].get<std::string>().find("edge+KLT") != std::string::npos);
+    CHECK(first["baseline_klt"]["time_ms"]["median"].get<double>() > 0);
+    CHECK(first["baseline_klt"]["agreement"]["translation_mm"]["median"].get<double>() < 20);
   }
   for (const char* plot : {"over_time", "passes"}) {
     const std::string file = options.out_dir + "/" + first["plots"][plot].get<std::string>();

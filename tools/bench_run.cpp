@@ -45,16 +45,25 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+// A baseline's share of a run: ViSP edge only ("baseline") or edge+KLT ("baseline_klt").
+struct BaselineRun {
+  std::string key;
+  bool klt = false;
+  std::unique_ptr<bench::VispTracker> tracker;  // null when skipped or stopped
+  std::vector<double> ms;
+  std::vector<eval::TrackedPose> poses;  // object 0, while it tracked
+  std::string skipped;  // why it did not run, or where it stopped
+};
+
 // What one sequence's run collected, frame by frame.
 struct SequenceRun {
-  std::vector<double> times, ours_ms, visp_ms;
+  std::vector<double> times, ours_ms;
   std::vector<std::vector<eval::TrackedPose>> ours;  // per object
   std::vector<std::vector<double>> confidence, nodes, inliers;  // per object
-  std::vector<eval::TrackedPose> visp;  // object 0, while ViSP tracked
+  std::vector<BaselineRun> baselines;
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;  // timestamped frames, summed per pass name
   std::vector<std::string> pass_order;  // the names in execution order
   std::map<std::string, std::vector<double>> stage_ms;
-  std::string visp_skipped;  // why ViSP did not run, or stopped
   bool interrupted = false;
 };
 
@@ -190,7 +199,7 @@ SequenceSource sourceOf(const bench::SuiteSequence& s) {
 
 // ViSP beside ours when it can take the sequence, else null with the reason.
 std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const bench::SuiteSequence& s, const TrackingInputs& in,
-                                                std::string& skipped) {
+                                                bool klt, std::string& skipped) {
   std::string model = s.models.empty() ? "" : s.models[0];
   if (const auto hash = model.rfind(".json#"); hash != std::string::npos && o.baseline != "none") {
     // A scene's object: ViSP reads .cao, which the stairs shape can be written as.
@@ -208,6 +217,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
   bench::VispSettings settings;
   settings.sample_step = std::max(1, int(std::lround(in.config.nodes.spacing)));
   settings.range = in.config.search.cutoff;
+  settings.klt = klt;
   try {
     return std::make_unique<bench::VispTracker>(model, in.config.camera, in.objects[0].initial_cam_T_obj, settings);
   } catch (const std::runtime_error& e) {
@@ -227,7 +237,12 @@ std::size_t expectedFrames(const bench::SuiteSequence& s, int max_frames) {
 SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const bench::SuiteSequence& s, TrackingInputs& in,
                         const std::atomic<bool>& stop, const FrameProgress& progress, Progress where) {
   SequenceRun run;
-  std::unique_ptr<bench::VispTracker> visp = baselineFor(o, s, in, run.visp_skipped);
+  for (const bool klt : {false, true}) {
+    BaselineRun b;
+    b.key = klt ? "baseline_klt" : "baseline", b.klt = klt;
+    b.tracker = baselineFor(o, s, in, klt, b.skipped);
+    run.baselines.push_back(std::move(b));
+  }
   const std::size_t objects = in.objects.size();
   track::Tracker tracker(context, in.config, std::move(in.objects));
   run.ours.resize(objects), run.confidence.resize(objects), run.nodes.resize(objects), run.inliers.resize(objects);
@@ -242,14 +257,16 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     const bool timed = o.timed_every > 0 && f % std::size_t(o.timed_every) == 0;
     tracker.setGpuTimestamps(timed);
     auto run_visp = [&] {
-      if (!visp) return;
-      try {
-        const std::vector<std::uint8_t> gray = FrameSource::grayOf(frame, in.frames->format(), in.frames->width(), in.frames->height());
-        run.visp_ms.push_back(visp->track(gray.data()));
-        run.visp.push_back({visp->pose(), false});
-      } catch (const std::runtime_error& e) {
-        run.visp_skipped = std::string("stopped at frame ") + std::to_string(f) + ": " + e.what();
-        visp.reset();
+      for (BaselineRun& b : run.baselines) {
+        if (!b.tracker) continue;
+        try {
+          const std::vector<std::uint8_t> gray = FrameSource::grayOf(frame, in.frames->format(), in.frames->width(), in.frames->height());
+          b.ms.push_back(b.tracker->track(gray.data()));
+          b.poses.push_back({b.tracker->pose(), false});
+        } catch (const std::runtime_error& e) {
+          b.skipped = std::string("stopped at frame ") + std::to_string(f) + ": " + e.what();
+          b.tracker.reset();
+        }
       }
     };
     if (f % 2 == 1) run_visp();  // alternate which goes first, so machine noise falls on both
@@ -289,6 +306,28 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
   return run;
 }
 
+// A baseline's times, its agreement with us, and its accuracy against the ground truth.
+json baselineJson(const bench::SuiteSequence& s, const SequenceRun& run, const BaselineRun& base) {
+  json b;
+  b["name"] = "ViSP " + bench::VispTracker::version() + " vpMbGenericTracker (" + (base.klt ? "edge+KLT" : "edge") + ")";
+  if (!base.ms.empty()) {
+    b["time_ms"] = timeJson(base.ms);
+    b["frames"] = base.poses.size();
+    b["ratio_ours_to_baseline"] = bench::median(run.ours_ms) / bench::median(base.ms);
+    // Agreement: our poses against the baseline's, over the frames it tracked.
+    const std::vector<eval::TrackedPose> ours(run.ours[0].begin(), run.ours[0].begin() + std::ptrdiff_t(base.poses.size()));
+    std::vector<std::optional<Eigen::Isometry3d>> poses;
+    for (const auto& p : base.poses) poses.emplace_back(p.cam_T_obj);
+    b["agreement"] = accuracyJson(eval::compare(ours, poses));
+    if (!s.ground_truth.empty()) {
+      const std::vector<double> times(run.times.begin(), run.times.begin() + std::ptrdiff_t(base.poses.size()));
+      b["accuracy"] = accuracyJson(eval::compare(base.poses, eval::loadReferencePoses(s.ground_truth[0], times)));
+    }
+  }
+  if (!base.skipped.empty()) b["skipped"] = base.skipped;
+  return b;
+}
+
 json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const TrackingInputs& in) {
   json j;
   j["name"] = s.name;
@@ -321,24 +360,7 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
     }
     j["objects"].push_back(o);
   }
-  json b;
-  b["name"] = "ViSP " + bench::VispTracker::version() + " vpMbGenericTracker (edge)";
-  if (!run.visp_ms.empty()) {
-    b["time_ms"] = timeJson(run.visp_ms);
-    b["frames"] = run.visp.size();
-    b["ratio_ours_to_baseline"] = bench::median(run.ours_ms) / bench::median(run.visp_ms);
-    // Agreement: our poses against ViSP's, over the frames it tracked.
-    const std::vector<eval::TrackedPose> ours(run.ours[0].begin(), run.ours[0].begin() + std::ptrdiff_t(run.visp.size()));
-    std::vector<std::optional<Eigen::Isometry3d>> visp_poses;
-    for (const auto& p : run.visp) visp_poses.emplace_back(p.cam_T_obj);
-    b["agreement"] = accuracyJson(eval::compare(ours, visp_poses));
-    if (!s.ground_truth.empty()) {
-      const std::vector<double> times(run.times.begin(), run.times.begin() + std::ptrdiff_t(run.visp.size()));
-      b["accuracy"] = accuracyJson(eval::compare(run.visp, eval::loadReferencePoses(s.ground_truth[0], times)));
-    }
-  }
-  if (!run.visp_skipped.empty()) b["skipped"] = run.visp_skipped;
-  j["baseline"] = b;
+  for (const BaselineRun& base : run.baselines) j[base.key] = baselineJson(s, run, base);
   for (std::size_t f = 0; f < run.times.size(); ++f) {
     json frame = {{"t", run.times[f]}};
     for (std::size_t k = 0; k < run.ours.size(); ++k)
@@ -347,7 +369,7 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
                                   {"lost", run.ours[k][f].lost},
                                   {"nodes", run.nodes[k][f]},
                                   {"inliers", run.inliers[k][f]}});
-    if (f < run.visp.size()) frame["baseline_pose"] = poseJson(run.visp[f].cam_T_obj);
+    if (f < run.baselines[0].poses.size()) frame["baseline_pose"] = poseJson(run.baselines[0].poses[f].cam_T_obj);
     j["per_frame"].push_back(frame);
   }
   return j;
@@ -364,17 +386,20 @@ std::vector<double> errorSeries(const std::vector<eval::TrackedPose>& run, const
 // The sequence's two PNGs in `out`: errors (or agreement with ViSP) and confidence over
 // the frames, and the per-pass time breakdown; returns their file names.
 json writePlots(const fs::path& out, const bench::SuiteSequence& s, const SequenceRun& run) {
-  const std::array<int, 3> ours{30, 100, 200}, visp{220, 110, 30};
+  const std::array<int, 3> ours{30, 100, 200}, edge{220, 110, 30}, klt{60, 160, 60};
   std::vector<PlotPanel> panels;
+  const std::vector<eval::TrackedPose>& visp = run.baselines[0].poses;
   std::vector<std::optional<Eigen::Isometry3d>> visp_poses;
-  for (const auto& p : run.visp) visp_poses.emplace_back(p.cam_T_obj);
+  for (const auto& p : visp) visp_poses.emplace_back(p.cam_T_obj);
   if (!s.ground_truth.empty()) {
     const auto truth = eval::loadReferencePoses(s.ground_truth[0], run.times);
     PlotPanel p{"translation error against the ground truth", "mm", {{"ours", errorSeries(run.ours[0], truth), ours}}, {}};
-    if (!run.visp.empty()) p.series.push_back({"ViSP", errorSeries(run.visp, truth), visp});
+    for (const BaselineRun& b : run.baselines)
+      if (!b.poses.empty()) p.series.push_back({b.klt ? "ViSP edge+KLT" : "ViSP edge", errorSeries(b.poses, truth), b.klt ? klt : edge});
     panels.push_back(p);
-  } else if (!run.visp.empty()) {
-    panels.push_back({"distance between our and ViSP's positions (no ground truth)", "mm", {{"ours - ViSP", errorSeries(run.ours[0], visp_poses), visp}}, {}});
+  } else if (!visp.empty()) {
+    panels.push_back({"distance between our and ViSP's (edge) positions (no ground truth)", "mm",
+                      {{"ours - ViSP", errorSeries(run.ours[0], visp_poses), edge}}, {}});
   }
   std::vector<bool> lost;
   for (const auto& p : run.ours[0]) lost.push_back(p.lost);
@@ -404,30 +429,38 @@ std::string summaryOf(const json& report) {
   std::string md = "# Benchmark suite `" + report["suite"].get<std::string>() + "`\n\n";
   md += report["started"].get<std::string>() + " on " + report["machine"]["device"].get<std::string>() + ", " +
         std::to_string(report["machine"]["cpus"].get<int>()) + " CPUs (" + report["machine"]["host"].get<std::string>() + ")\n\n";
-  md += "| sequence | frames | ours ms | baseline ms | ours / baseline | lost frames | error mm (mean) | error deg (mean) | "
-        "success 5 cm 5 deg | baseline error mm | agreement mm (median) |\n";
-  md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  md += "| sequence | frames | ours ms | ViSP edge ms | ours / edge | ViSP edge+KLT ms | ours / edge+KLT | lost frames | "
+        "error mm (mean) | error deg (mean) | success 5 cm 5 deg | edge error mm | edge+KLT error mm | agreement mm (median) |\n";
+  md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   std::vector<double> ratios;
+  std::string notes;  // after the table, which a line of text would cut in two
   for (const json& s : report["sequences"]) {
     for (const json& o : s["objects"]) {
       const json& b = s["baseline"];
+      const json& k = s["baseline_klt"];
       const json none;
       const json& acc = o["accuracy"];
       md += "| " + s["name"].get<std::string>() + (s["objects"].size() > 1 ? " / " + fs::path(o["model"].get<std::string>()).stem().string() : "") +
             " | " + std::to_string(s["frames"].get<int>()) + " | " + number(s["time_ms"]["median"], "%.2f") + " | " +
             number(b.contains("time_ms") ? b["time_ms"]["median"] : none, "%.2f") + " | " +
             number(b.contains("ratio_ours_to_baseline") ? b["ratio_ours_to_baseline"] : none, "%.2fx") + " | " +
+            number(k.contains("time_ms") ? k["time_ms"]["median"] : none, "%.2f") + " | " +
+            number(k.contains("ratio_ours_to_baseline") ? k["ratio_ours_to_baseline"] : none, "%.2fx") + " | " +
             std::to_string(o["lost_frames"].get<int>()) + " | " +
             number(acc.is_null() ? none : acc["translation_mm"]["mean"], "%.2f") + " | " +
             number(acc.is_null() ? none : acc["rotation_deg"]["mean"], "%.3f") + " | " +
             number(acc.is_null() ? none : json(100 * acc["success_5cm_5deg"].get<double>()), "%.0f %%") + " | " +
             number(b.contains("accuracy") ? b["accuracy"]["translation_mm"]["mean"] : none, "%.2f") + " | " +
+            number(k.contains("accuracy") ? k["accuracy"]["translation_mm"]["mean"] : none, "%.2f") + " | " +
             number(b.contains("agreement") ? b["agreement"]["translation_mm"]["median"] : none, "%.2f") + " |\n";
     }
     if (s["baseline"].contains("ratio_ours_to_baseline")) ratios.push_back(s["baseline"]["ratio_ours_to_baseline"].get<double>());
-    if (s["baseline"].contains("skipped")) md += "\n" + s["name"].get<std::string>() + ": baseline " + s["baseline"]["skipped"].get<std::string>() + "\n";
+    for (const char* key : {"baseline", "baseline_klt"})
+      if (s[key].contains("skipped"))
+        notes += "- " + s["name"].get<std::string>() + ": " + s[key]["name"].get<std::string>() + " " + s[key]["skipped"].get<std::string>() + "\n";
   }
-  if (!ratios.empty()) md += "\nOverall: median ours / baseline time " + number(json(bench::median(ratios)), "%.2fx") + " over " +
+  if (!notes.empty()) md += "\n" + notes;
+  if (!ratios.empty()) md += "\nOverall: median ours / ViSP edge time " + number(json(bench::median(ratios)), "%.2fx") + " over " +
                              std::to_string(ratios.size()) + " sequences.\n";
   if (report["interrupted"].get<bool>()) {
     md += "\nInterrupted; not run:";
