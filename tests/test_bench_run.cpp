@@ -103,6 +103,7 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   CHECK(first["objects"][0]["accuracy"]["frames"] == 10);
   CHECK(first["objects"][0]["accuracy"]["translation_mm"]["max"].get<double>() < 20);
   CHECK(first["objects"][0]["accuracy"]["success_5cm_5deg"] == 1.0);
+  CHECK(first["objects"][0]["accuracy"]["auc_add"].get<double>() > 0.5);  // ADD well under a fifth of the cube's diameter
   CHECK(report["sequences"][1]["objects"][0]["accuracy"].is_null());  // no ground truth
   // The rendered stairs come with their ground truth, and ViSP gets a .cao of them.
   const json& stairs = report["sequences"][2];

@@ -61,6 +61,7 @@ struct SequenceRun {
   std::vector<std::vector<eval::TrackedPose>> ours;  // per object
   std::vector<std::vector<double>> confidence, nodes, inliers;  // per object
   std::vector<BaselineRun> baselines;
+  std::vector<std::vector<Eigen::Vector3d>> model_points;  // per object, for ADD and its AUC
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;  // timestamped frames, summed per pass name
   std::vector<std::string> pass_order;  // the names in execution order
   std::map<std::string, std::vector<double>> stage_ms;
@@ -244,6 +245,11 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     run.baselines.push_back(std::move(b));
   }
   const std::size_t objects = in.objects.size();
+  for (const track::TrackedObject& object : in.objects) {
+    std::vector<Eigen::Vector3d> points;
+    for (const Eigen::Vector3f& p : object.model.trianglePositions()) points.push_back(p.cast<double>());
+    run.model_points.push_back(std::move(points));
+  }
   track::Tracker tracker(context, in.config, std::move(in.objects));
   run.ours.resize(objects), run.confidence.resize(objects), run.nodes.resize(objects), run.inliers.resize(objects);
   std::vector<std::uint8_t> frame;
@@ -321,7 +327,9 @@ json baselineJson(const bench::SuiteSequence& s, const SequenceRun& run, const B
     b["agreement"] = accuracyJson(eval::compare(ours, poses));
     if (!s.ground_truth.empty()) {
       const std::vector<double> times(run.times.begin(), run.times.begin() + std::ptrdiff_t(base.poses.size()));
-      b["accuracy"] = accuracyJson(eval::compare(base.poses, eval::loadReferencePoses(s.ground_truth[0], times)));
+      eval::AccuracyOptions options;
+      options.model_points = run.model_points[0];
+      b["accuracy"] = accuracyJson(eval::compare(base.poses, eval::loadReferencePoses(s.ground_truth[0], times), options));
     }
   }
   if (!base.skipped.empty()) b["skipped"] = base.skipped;
@@ -352,6 +360,7 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
     if (!s.ground_truth.empty()) {
       const auto truth = eval::loadReferencePoses(s.ground_truth[k], run.times);
       eval::AccuracyOptions options;
+      options.model_points = run.model_points[k];
       const eval::Accuracy a = eval::compare(run.ours[k], truth, options);
       o["accuracy"] = accuracyJson(a);
       o["losses"] = a.losses;
@@ -430,8 +439,8 @@ std::string summaryOf(const json& report) {
   md += report["started"].get<std::string>() + " on " + report["machine"]["device"].get<std::string>() + ", " +
         std::to_string(report["machine"]["cpus"].get<int>()) + " CPUs (" + report["machine"]["host"].get<std::string>() + ")\n\n";
   md += "| sequence | frames | ours ms | ViSP edge ms | ours / edge | ViSP edge+KLT ms | ours / edge+KLT | lost frames | "
-        "error mm (mean) | error deg (mean) | success 5 cm 5 deg | edge error mm | edge+KLT error mm | agreement mm (median) |\n";
-  md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        "error mm (mean) | error deg (mean) | success 5 cm 5 deg | AUC (ADD) | edge error mm | edge+KLT error mm | agreement mm (median) |\n";
+  md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   std::vector<double> ratios;
   std::string notes;  // after the table, which a line of text would cut in two
   for (const json& s : report["sequences"]) {
@@ -450,6 +459,7 @@ std::string summaryOf(const json& report) {
             number(acc.is_null() ? none : acc["translation_mm"]["mean"], "%.2f") + " | " +
             number(acc.is_null() ? none : acc["rotation_deg"]["mean"], "%.3f") + " | " +
             number(acc.is_null() ? none : json(100 * acc["success_5cm_5deg"].get<double>()), "%.0f %%") + " | " +
+            number(acc.is_null() ? none : acc["auc_add"], "%.3f") + " | " +
             number(b.contains("accuracy") ? b["accuracy"]["translation_mm"]["mean"] : none, "%.2f") + " | " +
             number(k.contains("accuracy") ? k["accuracy"]["translation_mm"]["mean"] : none, "%.2f") + " | " +
             number(b.contains("agreement") ? b["agreement"]["translation_mm"]["median"] : none, "%.2f") + " |\n";
