@@ -28,6 +28,7 @@ add_library(sensable_engine STATIC
   image/frontend_passes.cpp
   image/pixel_format.cpp
   image/undistort_map.cpp
+  init/posit.cpp
   render/edge_model.cpp
   render/load_cao.cpp
   render/load_gltf.cpp

@@ -21,6 +21,7 @@ add_executable(sensable_tests
   test_frontend_canny.cpp
   test_frontend_convert.cpp
   test_gpu.cpp
+  test_init.cpp
   test_inputs.cpp
   test_models.cpp
   test_plots.cpp
