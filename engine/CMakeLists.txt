@@ -29,6 +29,7 @@ add_library(sensable_engine STATIC
   image/pixel_format.cpp
   image/undistort_map.cpp
   init/posit.cpp
+  init/view_matching.cpp
   render/edge_model.cpp
   render/load_cao.cpp
   render/load_gltf.cpp
@@ -53,5 +54,6 @@ add_library(sensable_engine STATIC
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine
   PUBLIC Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
-  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json yaml-cpp
+          ${LZ4_LIBRARY})
 target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

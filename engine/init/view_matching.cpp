@@ -1,0 +1,96 @@
+#include "engine/init/view_matching.h"
+
+#include <flann/flann.hpp>
+#include <opencv2/calib3d.hpp>
+
+#include <cmath>
+
+#include "engine/core/error.h"
+
+namespace sensable::init {
+
+struct View {
+  Features features;
+  std::unique_ptr<flann::Index<flann::L2<float>>> index;
+};
+
+struct ViewMatcher::Impl {
+  std::vector<View> views;
+  MatchOptions options;
+};
+
+ViewMatcher::ViewMatcher(std::vector<Features> views, const MatchOptions& o) : impl_(std::make_unique<Impl>()) {
+  if (!(o.ratio > 0 && o.ratio < 1)) throw InputError("view matching", "ratio", "must be in (0, 1)");
+  if (o.trees < 1 || o.checks < 1 || o.min_inliers < 4) throw InputError("view matching", "trees, checks, min_inliers", "are too small");
+  impl_->options = o;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    View view;
+    view.features = std::move(views[v]);
+    const auto n = view.features.descriptors.rows();
+    if (std::size_t(n) != view.features.points.size())
+      throw InputError("view matching", "view " + std::to_string(v), "has a different number of points and descriptors");
+    if (n >= 2) {
+      const flann::Matrix<float> data(view.features.descriptors.data(), std::size_t(n), 128);
+      view.index = std::make_unique<flann::Index<flann::L2<float>>>(data, flann::KDTreeIndexParams(o.trees));
+      view.index->buildIndex();
+    }
+    impl_->views.push_back(std::move(view));
+  }
+}
+
+ViewMatcher::~ViewMatcher() = default;
+
+ViewMatch ViewMatcher::match(const Features& image) const {
+  const MatchOptions& o = impl_->options;
+  ViewMatch best;
+  best.inliers_per_view.assign(impl_->views.size(), 0);
+  const auto queries = image.descriptors.rows();
+  if (queries < o.min_inliers) {
+    best.why = "too few image features (" + std::to_string(queries) + ")";
+    return best;
+  }
+  Features query = image;  // FLANN takes a mutable matrix
+  const flann::Matrix<float> q(query.descriptors.data(), std::size_t(queries), 128);
+  std::vector<int> indices(std::size_t(queries) * 2);
+  std::vector<float> distances(std::size_t(queries) * 2);
+  flann::Matrix<int> nn(indices.data(), std::size_t(queries), 2);
+  flann::Matrix<float> dist(distances.data(), std::size_t(queries), 2);
+  int most_matches = 0;
+  for (std::size_t v = 0; v < impl_->views.size(); ++v) {
+    const View& view = impl_->views[v];
+    if (!view.index) continue;
+    view.index->knnSearch(q, nn, dist, 2, flann::SearchParams(o.checks));
+    std::vector<cv::Point2f> from, to;
+    std::vector<std::pair<int, int>> pairs;
+    for (Eigen::Index i = 0; i < queries; ++i) {
+      // Squared L2 distances: the ratio test on distances is on their square roots.
+      const float d1 = distances[std::size_t(2 * i)], d2 = distances[std::size_t(2 * i + 1)];
+      if (!(std::sqrt(d1) < o.ratio * std::sqrt(d2))) continue;
+      const int j = indices[std::size_t(2 * i)];
+      from.emplace_back(view.features.points[std::size_t(j)].x(), view.features.points[std::size_t(j)].y());
+      to.emplace_back(image.points[std::size_t(i)].x(), image.points[std::size_t(i)].y());
+      pairs.emplace_back(int(i), j);
+    }
+    most_matches = std::max(most_matches, int(pairs.size()));
+    if (int(pairs.size()) < o.min_inliers) continue;
+    std::vector<unsigned char> mask;
+    const cv::Mat h = cv::findHomography(from, to, cv::RANSAC, o.ransac_px, mask, 2000, o.confidence);
+    if (h.empty()) continue;
+    std::vector<std::pair<int, int>> inliers;
+    for (std::size_t k = 0; k < mask.size(); ++k)
+      if (mask[k]) inliers.push_back(pairs[k]);
+    best.inliers_per_view[v] = int(inliers.size());
+    if (int(inliers.size()) >= o.min_inliers && inliers.size() > best.inliers.size()) {
+      best.view = int(v);
+      best.inliers = std::move(inliers);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) best.homography(r, c) = h.at<double>(r, c);
+    }
+  }
+  if (best.view < 0)
+    best.why = "no view reached " + std::to_string(o.min_inliers) + " RANSAC inliers (at most " + std::to_string(most_matches) +
+               " matches passed the ratio test)";
+  return best;
+}
+
+}  // namespace sensable::init
