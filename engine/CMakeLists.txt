@@ -28,6 +28,7 @@ add_library(sensable_engine STATIC
   image/frontend_passes.cpp
   image/pixel_format.cpp
   image/undistort_map.cpp
+  init/model_views.cpp
   init/posit.cpp
   init/view_matching.cpp
   render/edge_model.cpp

@@ -23,6 +23,7 @@ add_executable(sensable_tests
   test_gpu.cpp
   test_init.cpp
   test_inputs.cpp
+  test_model_views.cpp
   test_models.cpp
   test_plots.cpp
   test_projection.cpp

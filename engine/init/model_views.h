@@ -1,0 +1,45 @@
+#pragma once
+// Rendered views of a model for initialisation (thesis §6.8 step A): cameras spread
+// over a band of the view sphere around the model, looking at its centre, each view
+// keeping its pose, its gray image and its depth, so that matched keypoints can be
+// lifted back onto the model (the thesis's gluUnproject).
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/geometry/camera.h"
+#include "engine/render/model.h"
+
+namespace sensable::gpu {
+class Context;
+}
+
+namespace sensable::init {
+
+struct ViewSphere {
+  int views = 12;
+  double min_elevation_deg = 10, max_elevation_deg = 60;  // above the model frame's x-y plane (z up)
+  double min_azimuth_deg = 0, max_azimuth_deg = 360;
+  double fill = 0.6;  // fraction of the smaller image side the model's bounding sphere spans
+};
+
+// The views' cam_T_obj: a golden-angle spiral over the band, each camera at the
+// distance where the bounding sphere fills `fill` of the image. InputError for an
+// empty band, no views or an empty model.
+std::vector<Eigen::Isometry3d> viewPoses(const render::Bounds& bounds, const geometry::CameraModel& camera, const ViewSphere& sphere);
+
+struct ModelView {
+  Eigen::Isometry3d cam_T_obj = Eigen::Isometry3d::Identity();
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> gray;  // the textured render
+  std::vector<float> depth;        // camera-frame z, +infinity off the model
+};
+
+std::vector<ModelView> renderModelViews(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera,
+                                        const ViewSphere& sphere);
+
+// The model-frame point under `pixel` of a view (nearest pixel), NaN off the model.
+Eigen::Vector3d liftToModel(const ModelView& view, const geometry::CameraModel& camera, const Eigen::Vector2f& pixel);
+
+}  // namespace sensable::init
