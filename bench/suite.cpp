@@ -2,12 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <set>
 
 #include "engine/core/error.h"
+#include "engine/core/file_pattern.h"
 #include "engine/track/tracker_config.h"
 
 namespace sensable::bench {
@@ -60,12 +59,6 @@ std::string existing(const fs::path& base, const std::string& path, const std::s
   return full.lexically_normal().string();
 }
 
-std::string firstImage(const std::string& pattern, int first) {
-  std::vector<char> name(pattern.size() + 32);
-  std::snprintf(name.data(), name.size(), pattern.c_str(), first);
-  return name.data();
-}
-
 SuiteFrames framesOf(const Fields& f, const fs::path& base) {
   const int kinds = int(f.has("images")) + int(f.has("video")) + int(f.has("raw"));
   if (kinds != 1) throw InputError(f.where(), "frames", "give exactly one of images, video or raw");
@@ -75,9 +68,8 @@ SuiteFrames framesOf(const Fields& f, const fs::path& base) {
     frames.first = f.get<int>("first", 0);
     const fs::path full = fs::path(pattern).is_absolute() ? fs::path(pattern) : base / pattern;
     frames.path = full.lexically_normal().string();
-    if (std::count(pattern.begin(), pattern.end(), '%') != 1)
-      throw InputError(f.where(), "images", "needs one integer conversion such as %04d");
-    if (!fs::exists(firstImage(frames.path, frames.first)))
+    if (!isIndexPattern(pattern)) throw InputError(f.where(), "images", "needs one integer conversion such as %04d");
+    if (!fs::exists(patternFile(frames.path, frames.first)))
       throw InputError(f.where(), "images", "no frame " + std::to_string(frames.first) + " at " + pattern);
   } else if (f.has("video")) {
     frames.kind = SuiteFrames::Kind::Video;

@@ -16,6 +16,7 @@
 
 #include "bench/bench_util.h"
 #include "bench/stairs_cao.h"
+#include "engine/eval/pose_metrics.h"
 #include "bench/visp_baseline.h"
 #include "engine/core/error.h"
 #include "engine/geometry/pose_io.h"
@@ -161,16 +162,12 @@ nlohmann::json printBreakdown(const Timed& plain, const Timed& profiled) {
   return rows;
 }
 
-double rotationDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
-}
-
 // Mean translation error as a fraction of the distance, and mean rotation error.
 std::pair<double, double> errorAgainst(const std::vector<Eigen::Isometry3d>& poses, const std::vector<Eigen::Isometry3d>& truth) {
   double t = 0, r = 0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     t += (poses[i].translation() - truth[i].translation()).norm() / truth[i].translation().norm();
-    r += rotationDeg(poses[i], truth[i]);
+    r += eval::rotationErrorDeg(poses[i], truth[i]);
   }
   return {t / double(poses.size()), r / double(poses.size())};
 }
@@ -311,7 +308,7 @@ nlohmann::json benchCube(gpu::Context& context) {
   std::vector<double> dt, dr;
   for (std::size_t i = 0; i < ours.visp_poses.size(); ++i) {
     dt.push_back(1000 * (ours.poses[i].translation() - ours.visp_poses[i].translation()).norm());
-    dr.push_back(rotationDeg(ours.poses[i], ours.visp_poses[i]));
+    dr.push_back(eval::rotationErrorDeg(ours.poses[i], ours.visp_poses[i]));
   }
   const double ratio = ratioToVisp(ours);
   std::printf("  %-36s %10.3f %10.3f   ours / ViSP %.2fx\n", "median ms per frame", median(ours.wall), median(ours.visp_ms), ratio);

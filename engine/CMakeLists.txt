@@ -2,6 +2,7 @@
 # image (front end), render (models, edge models, raster passes).
 add_library(sensable_engine STATIC
   core/error.cpp
+  core/file_pattern.cpp
   gpu/context.cpp
   gpu/descriptors.cpp
   gpu/device_selection.cpp

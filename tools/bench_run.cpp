@@ -26,6 +26,7 @@
 #include "bench/suite.h"
 #include "bench/visp_baseline.h"
 #include "engine/core/error.h"
+#include "engine/core/file_pattern.h"
 #include "engine/eval/pose_metrics.h"
 #include "engine/eval/reference_poses.h"
 #include "engine/gpu/context.h"
@@ -181,12 +182,6 @@ bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& co
   return r;
 }
 
-std::string firstImageOf(const std::string& pattern, int index) {
-  std::vector<char> name(pattern.size() + 32);
-  std::snprintf(name.data(), name.size(), pattern.c_str(), index);
-  return name.data();
-}
-
 SequenceSource sourceOf(const bench::SuiteSequence& s) {
   SequenceSource src;
   src.kind = s.frames.kind == bench::SuiteFrames::Kind::Images  ? SequenceSource::Kind::Images
@@ -231,7 +226,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
 std::size_t expectedFrames(const bench::SuiteSequence& s, int max_frames) {
   std::size_t n = 0;
   if (s.frames.kind == bench::SuiteFrames::Kind::Images)
-    while ((max_frames <= 0 || n < std::size_t(max_frames)) && fs::exists(firstImageOf(s.frames.path, s.frames.first + int(n)))) ++n;
+    while ((max_frames <= 0 || n < std::size_t(max_frames)) && fs::exists(patternFile(s.frames.path, s.frames.first + int(n)))) ++n;
   return n;
 }
 

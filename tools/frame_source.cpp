@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "engine/core/error.h"
+#include "engine/core/file_pattern.h"
 
 namespace sensable::tools {
 namespace {
@@ -23,11 +24,9 @@ class ImageFiles : public FrameSource {
   ImageFiles(const std::string& pattern, int first) {
     if (pattern.find('%') != std::string::npos) {
       for (int i = first;; ++i) {
-        char name[4096];
-        if (std::snprintf(name, sizeof name, pattern.c_str(), i) >= int(sizeof name))
-          throw InputError("--images", pattern, "expands to a path that is too long");
+        std::string name = patternFile(pattern, i);
         if (!fs::exists(name)) break;
-        files_.emplace_back(name);
+        files_.push_back(std::move(name));
       }
     } else {
       glob_t g{};

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/core/file_pattern.h"
 #include "engine/geometry/pose_io.h"
 
 namespace sensable::eval {
@@ -55,12 +55,6 @@ void forEachLine(const std::string& path, Each&& each) {
   }
 }
 
-std::string frameFile(const std::string& pattern, int index) {
-  std::vector<char> name(pattern.size() + 32);
-  std::snprintf(name.data(), name.size(), pattern.c_str(), index);
-  return name.data();
-}
-
 }  // namespace
 
 PoseFormat poseFormatNamed(const std::string& name, const std::string& source) {
@@ -76,11 +70,10 @@ std::vector<std::optional<Eigen::Isometry3d>> loadReferencePoses(const Reference
   std::vector<std::optional<Eigen::Isometry3d>> out(frames);
   switch (spec.format) {
     case PoseFormat::Matrices: {
-      const auto conversions = std::count(spec.path.begin(), spec.path.end(), '%');
-      if (conversions != 1 || spec.path.find("%%") != std::string::npos)
+      if (!isIndexPattern(spec.path))
         throw InputError(spec.path, "reference poses", "a matrices pattern needs exactly one integer conversion such as %04d");
       for (std::size_t f = 0; f < frames; ++f) {
-        const std::string file = frameFile(spec.path, spec.first_index + int(f));
+        const std::string file = patternFile(spec.path, spec.first_index + int(f));
         if (std::filesystem::exists(file)) out[f] = geometry::loadPose(file);
       }
       break;
