@@ -526,6 +526,24 @@ json writeOverlay(const BenchRunOptions& o, const bench::SuiteSequence& s) {
   return out;
 }
 
+// A report before any sequence has run.
+json emptyReport(const bench::Suite& suite) {
+  json report;
+  report["schema"] = "sensable-bench-report/1";
+  report["suite"] = suite.name;
+  report["suite_file"] = fs::absolute(suite.path).string();
+  report["started"] = utcNow();
+  report["interrupted"] = false;
+  report["sequences"] = json::array();
+  report["not_run"] = json::array();
+  return report;
+}
+
+void writeReport(const fs::path& out, const json& report) {
+  writeAtomically(out / "report.json", report.dump(1) + "\n");
+  writeAtomically(out / "summary.md", summaryOf(report));
+}
+
 json readReport(const fs::path& path) {
   std::ifstream in(path);
   if (!in) return json();
@@ -539,6 +557,8 @@ json readReport(const fs::path& path) {
 // Runs each sequence in a child process, `jobs` at a time, and merges their reports.
 int runInProcesses(const BenchRunOptions& o, const bench::Suite& suite, const std::atomic<bool>& stop) {
   const fs::path out(o.out_dir), jobs_dir = out / "jobs";
+  json report = emptyReport(suite);
+  report["jobs"] = o.jobs;
   std::map<pid_t, std::size_t> running;
   std::vector<int> status(suite.sequences.size(), -1);
   auto spawn = [&](std::size_t i) {
@@ -574,14 +594,6 @@ int runInProcesses(const BenchRunOptions& o, const bench::Suite& suite, const st
     status[running.at(pid)] = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     running.erase(pid);
   }
-  json report;
-  report["schema"] = "sensable-bench-report/1";
-  report["suite"] = suite.name;
-  report["suite_file"] = fs::absolute(suite.path).string();
-  report["started"] = utcNow();
-  report["sequences"] = json::array();
-  report["not_run"] = json::array();
-  report["jobs"] = o.jobs;
   bool failed = false, interrupted = bool(stop);
   for (std::size_t i = 0; i < suite.sequences.size(); ++i) {
     const std::string& name = suite.sequences[i].name;
@@ -612,8 +624,7 @@ int runInProcesses(const BenchRunOptions& o, const bench::Suite& suite, const st
     for (const bench::SuiteSequence& s : suite.sequences)
       if (s.name == name) report["worst_overlay"] = writeOverlay(o, materialise(s, context));
   }
-  writeAtomically(out / "report.json", report.dump(1) + "\n");
-  writeAtomically(out / "summary.md", summaryOf(report));
+  writeReport(out, report);
   std::printf("%s", summaryOf(report).c_str());
   return interrupted ? 130 : (failed ? 1 : 0);
 }
@@ -633,21 +644,11 @@ int runBenchSuite(const BenchRunOptions& o, const std::atomic<bool>& stop, const
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
-  json report;
-  report["schema"] = "sensable-bench-report/1";
-  report["suite"] = suite.name;
-  report["suite_file"] = fs::absolute(suite.path).string();
-  report["started"] = utcNow();
+  json report = emptyReport(suite);
   report["machine"] = machineJson(context);
-  report["interrupted"] = false;
-  report["sequences"] = json::array();
-  report["not_run"] = json::array();
   for (const auto& s : suite.sequences) report["not_run"].push_back(s.name);
   const fs::path out(o.out_dir);
-  auto write = [&] {
-    writeAtomically(out / "report.json", report.dump(1) + "\n");
-    writeAtomically(out / "summary.md", summaryOf(report));
-  };
+  auto write = [&] { writeReport(out, report); };
   write();
   std::vector<bench::SuiteSequence> resolved;  // the finished sequences, synthetic ones as rendered
   for (const bench::SuiteSequence& entry : suite.sequences) {
