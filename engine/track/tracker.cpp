@@ -63,7 +63,7 @@ struct Tracker::Impl {
   geometry::CameraModel pinhole;  // the undistorted images' camera
   std::vector<render::EdgeModel> edge_models;
   std::vector<render::Bounds> bounds;  // per object, model frame
-  render::Renderer renderer;
+  std::unique_ptr<render::Renderer> renderer;  // the hidden-line depth pass's; none when it casts rays
   std::vector<int> render_ids;
   std::vector<std::unique_ptr<EdgeSearch>> searches;  // one per outer iteration
   std::unique_ptr<image::Frontend> frontend;
@@ -96,8 +96,7 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
         geometry::CameraModel p = cfg.camera;
         p.distortion.clear();
         return p;
-      }()),
-      renderer(ctx, {cfg.camera.width, cfg.camera.height, render::kRenderDepth}) {
+      }()) {
   if (objects.empty()) throw InputError("tracker", "objects", "nothing to track");
   if (config.outer_iterations < 1 || config.outer_iterations > 8) throw InputError("tracker", "outer_iterations", "must be in [1, 8]");
   if (!(config.lost_below >= 0 && config.degraded_below >= config.lost_below && config.degraded_below <= 1))
@@ -109,7 +108,6 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
     if (!(centre.z() > 0)) throw InputError(o.name, "initial pose", "puts the model behind the camera");
     edge_models.push_back(render::EdgeModel::build(o.model, config.edges));
     bounds.push_back(o.model.bounds());
-    render_ids.push_back(renderer.addModel(o.model));
     poses.push_back(o.initial_cam_T_obj);
     filters.emplace_back(config.filter);
     ObjectResult r;
@@ -122,6 +120,10 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
   if (triangle_total <= std::size_t(config.nodes.raycast_triangles))
     for (const TrackedObject& o : objects) triangles.push_back(o.model.trianglePositions());
   const int max_occluders = triangles.empty() ? 0 : std::max(1, int(triangle_total));
+  if (triangles.empty()) {
+    renderer = std::make_unique<render::Renderer>(ctx, render::RendererConfig{cfg.camera.width, cfg.camera.height, render::kRenderDepth});
+    for (const TrackedObject& o : objects) render_ids.push_back(renderer->addModel(o.model));
+  }
   fits.resize(objects.size());
   camera_information.assign(objects.size(), geometry::Matrix6d::Zero());
   for (int i = 0; i < config.outer_iterations; ++i)
@@ -151,7 +153,7 @@ void Tracker::Impl::extendGraph(graph::FrameGraph& g) {
   // the nodes it passed instead of placing new ones. Its depth render, unless it casts
   // rays.
   if (triangles.empty())
-    inputs.depth = renderer.addDepthPass(g, "hidden_line_depth", [this]() -> const render::DepthPassFrame& { return depth_frame; });
+    inputs.depth = renderer->addDepthPass(g, "hidden_line_depth", [this]() -> const render::DepthPassFrame& { return depth_frame; });
   graph::BufferHandle node_buffer = searches[0]->importNodes(g);
   for (int it = 0; it < config.outer_iterations; ++it) {
     const graph::BufferHandle found = searches[std::size_t(it)]->addTo(g, node_buffer, inputs);
