@@ -31,6 +31,7 @@ add_library(sensable_engine STATIC
   image/undistort_map.cpp
   init/model_views.cpp
   init/posit.cpp
+  init/sift.cpp
   init/view_matching.cpp
   render/edge_model.cpp
   render/load_cao.cpp

@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
+#include "bench/init_bench.h"
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
 #include "tools/bench_run.h"
@@ -56,6 +57,25 @@ int listDevices(const std::string& request) {
   return 0;
 }
 
+// --sizes WIDTHxHEIGHT,... for the benchmarks that run at several frame sizes.
+void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes) {
+  command
+      ->add_option_function<std::vector<std::string>>(
+          "--sizes",
+          [&sizes](const std::vector<std::string>& texts) {
+            sizes.clear();
+            for (const auto& text : texts) {
+              int w = 0, h = 0;
+              char x = 0;
+              if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0)
+                throw sensable::InputError("--sizes", text, "expected WIDTHxHEIGHT");
+              sizes.emplace_back(w, h);
+            }
+          },
+          "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
+      ->delimiter(',');
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,20 +109,15 @@ int main(int argc, char** argv) {
   track_bench->add_option("--device", track_bench_options.device, "Vulkan device: index or name substring");
   track_bench->add_flag("!--no-cube", track_bench_options.visp_cube, "skip the real ViSP cube sequence and its ViSP baseline");
   track_bench->add_option("--json", track_bench_options.json_path, "where to write the JSON results")->capture_default_str();
-  track_bench->add_option_function<std::vector<std::string>>(
-                 "--sizes",
-                 [&track_bench_options](const std::vector<std::string>& sizes) {
-                   track_bench_options.sizes.clear();
-                   for (const auto& text : sizes) {
-                     int w = 0, h = 0;
-                     char x = 0;
-                     if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0)
-                       throw sensable::InputError("--sizes", text, "expected WIDTHxHEIGHT");
-                     track_bench_options.sizes.emplace_back(w, h);
-                   }
-                 },
-                 "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
-      ->delimiter(',');
+  addSizesOption(track_bench, track_bench_options.sizes);
+  sensable::bench::InitBenchOptions init_bench_options;
+  CLI::App* init_bench = bench->add_subcommand("init", "GPU SIFT per subtask (thesis Table 6.2) beside cv::SIFT on the same cores");
+  init_bench->add_option("--runs", init_bench_options.runs, "timed runs per size, alternating with OpenCV")->capture_default_str();
+  init_bench->add_flag("!--no-upsample", init_bench_options.upsample, "start both at the image's own size, not doubled");
+  init_bench->add_option("--image", init_bench_options.image, "gray input image (default: the ViSP cube's first frame)");
+  init_bench->add_option("--device", init_bench_options.device, "Vulkan device: index or name substring");
+  init_bench->add_option("--json", init_bench_options.json_path, "where to write the JSON results")->capture_default_str();
+  addSizesOption(init_bench, init_bench_options.sizes);
   sensable::tools::BenchRunOptions run_options;
   CLI::App* run_bench = bench->add_subcommand("run", "a benchmark suite of recorded sequences, ours beside ViSP; report in OUTDIR");
   run_bench->add_option("suite", run_options.suite, "the suite file (YAML, see bench/suite.h)")->required();
@@ -126,6 +141,7 @@ int main(int argc, char** argv) {
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
+    if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
     if (run_bench->parsed()) {
       std::signal(SIGINT, [](int) { g_stop = true; });
       // On a terminal, one line rewritten in place with the ETA; otherwise the runner's

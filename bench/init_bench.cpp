@@ -1,0 +1,129 @@
+#include "bench/init_bench.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <malloc.h>
+
+#include <cstdio>
+#include <map>
+
+#include "bench/bench_util.h"
+#include "engine/core/error.h"
+#include "engine/gpu/context.h"
+#include "engine/graph/frame_graph.h"
+#include "engine/init/sift.h"
+
+namespace sensable::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+constexpr const char* kCubeFrame = "/usr/share/visp-images-data/ViSP-images/mbt/cube/image0000.pgm";
+
+nlohmann::json benchSift(gpu::Context& context, const InitBenchOptions& o, const cv::Mat& source, int w, int h) {
+  cv::Mat gray;
+  cv::resize(source, gray, {w, h}, 0, 0, cv::INTER_AREA);
+  init::SiftOptions options;
+  options.upsample = o.upsample;
+  init::Sift sift(context, w, h, options);
+  // The same parameters; cv::SIFT always doubles the image first, so ours does too
+  // unless --no-upsample (then OpenCV still doubles: the comparison is marked).
+  const cv::Ptr<cv::SIFT> reference = cv::SIFT::create(0, 3, 0.04, 10, 1.6);
+  const std::span<const std::uint8_t> bytes(gray.data, gray.total());
+  std::size_t ours_count = 0, cv_count = 0;
+  auto runOpenCV = [&] {
+    std::vector<cv::KeyPoint> keys;
+    cv::Mat desc;
+    reference->detectAndCompute(gray, cv::noArray(), keys, desc);
+    cv_count = keys.size();
+  };
+  sift.setGpuTimestamps(false);
+  for (int i = 0; i < 2; ++i) sift.detect(bytes), runOpenCV();  // warm-up: pipelines, caches
+  std::vector<double> ours, theirs, ratios;
+  for (int i = 0; i < o.runs; ++i) {
+    const auto t0 = Clock::now();
+    ours_count = sift.detect(bytes).keypoints.size();
+    ours.push_back(msSince(t0));
+    const auto t1 = Clock::now();
+    runOpenCV();
+    theirs.push_back(msSince(t1));
+    ratios.push_back(ours.back() / theirs.back());
+  }
+  // The per-pass breakdown from separate runs with timestamps (which cost time on lavapipe).
+  sift.setGpuTimestamps(true);
+  std::map<std::string, std::vector<double>> pass_ms;
+  std::vector<double> host_ms;
+  for (int i = 0; i < std::max(5, o.runs / 2); ++i) {
+    const auto t0 = Clock::now();
+    sift.detect(bytes);
+    const double wall = msSince(t0);
+    const graph::FrameTimings& t = sift.timings();
+    for (const graph::PassTiming& p : t.passes) pass_ms[p.name].push_back(p.gpu_ms);
+    host_ms.push_back(wall - t.gpu_total_ms);
+  }
+  nlohmann::json c;
+  c["width"] = w, c["height"] = h, c["octaves"] = sift.octaves();
+  c["keypoints"] = ours_count, c["opencv_keypoints"] = cv_count;
+  c["ours_ms"] = median(ours), c["opencv_ms"] = median(theirs), c["ratio"] = median(ratios);
+  std::printf("== %dx%d, %d octaves%s: %zu keypoints (OpenCV %zu) ==\n", w, h, sift.octaves(),
+              o.upsample ? " from a doubled image" : " from the image itself (OpenCV still doubles it)", ours_count, cv_count);
+  c["upsampled"] = o.upsample;
+  std::printf("  %-34s %10s\n", "subtask (GPU timestamps)", "median ms");
+  const std::pair<const char*, const char*> rows[] = {{"sift_reset_counters", "reset counters"},
+                                                      {"sift_pyramid", "build Gaussian and DoG pyramids"},
+                                                      {"sift_extrema", "keypoint detection and refinement"},
+                                                      {"sift_orientation", "feature orientations"},
+                                                      {"sift_descriptors", "feature descriptors"}};
+  for (const auto& [pass, label] : rows) {
+    const double ms = median(pass_ms[pass]);
+    std::printf("  %-34s %10.2f\n", label, ms);
+    c["passes_ms"][pass] = ms;
+  }
+  std::printf("  %-34s %10.2f\n", "upload, submit, read back, sort", median(host_ms));
+  c["host_ms"] = median(host_ms);
+  std::printf("  %-34s %10.2f   (no timestamps)\n", "total, ours", median(ours));
+  std::printf("  %-34s %10.2f   (%d threads)\n", "total, cv::SIFT", median(theirs), cv::getNumThreads());
+  std::printf("  ours / OpenCV: %.2f (median of per-run ratios over %d alternating runs)\n\n", median(ratios), o.runs);
+  return c;
+}
+
+}  // namespace
+
+int runInitBench(const InitBenchOptions& o) {
+  // cv::SIFT allocates its pyramids afresh on every call. Whether glibc hands back
+  // pages it already has or maps new ones (each a page fault, slow on this VM) depends
+  // on the process's allocation history, which made OpenCV's time swing fourfold once
+  // the GPU driver had run. Fixed thresholds keep freed memory for reuse: OpenCV's best case.
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  if (o.runs < 3) throw InputError("bench init", "--runs", "must be at least 3");
+  const std::string path = o.image.empty() ? kCubeFrame : o.image;
+  const cv::Mat source = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (source.empty()) throw InputError(path, "--image", "cannot be read as an image" + std::string(o.image.empty() ? " (apt install visp-images-data)" : ""));
+  gpu::ContextOptions context_options;
+  context_options.device = o.device;
+  gpu::Context context(context_options);
+  std::printf("device: %s (%s); OpenCV %s, %d threads; image %s\n\n", context.deviceInfo().name.c_str(),
+              context.deviceInfo().driver.c_str(), CV_VERSION, cv::getNumThreads(), path.c_str());
+  nlohmann::json json;
+  json["device"] = context.deviceInfo().name;
+  json["driver"] = context.deviceInfo().driver;
+  json["opencv_version"] = CV_VERSION;
+  json["opencv_threads"] = cv::getNumThreads();
+  json["image"] = path;
+  for (const auto& [w, h] : o.sizes) json["sift"].push_back(benchSift(context, o, source, w, h));
+  std::printf("thesis Table 6.2 (SiftGPU, 8800GTX, 508 features): DoG pyramid 14 ms, detection 6, feature list 22, orientations 8,\n"
+              "  download keypoints 1, download descriptors 21, misc 9: total 81 ms\n");
+  json["thesis_table_6_2_ms"] = {{"dog_pyramid", 14}, {"keypoint_detection", 6}, {"feature_list", 22}, {"orientations", 8},
+                                 {"download_keypoints", 1}, {"download_descriptors", 21}, {"misc", 9}, {"total", 81}};
+  writeJson(json, o.json_path);
+  return 0;
+}
+
+}  // namespace sensable::bench

@@ -1,0 +1,109 @@
+// GPU SIFT against cv::SIFT (OpenCV 4.6), pass by pass: the Gaussian pyramid against
+// the same chain of cv::resize and cv::GaussianBlur, then keypoints and descriptors
+// on the real cube frame, then the refusals.
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/init/sift.h"
+#include "tests/support/gpu_test.h"
+#include "tests/support/images.h"
+
+using namespace sensable;
+
+namespace {
+
+std::span<const std::uint8_t> bytesOf(const cv::Mat& gray) { return {gray.data, gray.total()}; }
+
+// cv::SIFT's Gaussian pyramid (createInitialImage and buildGaussianPyramid), rebuilt
+// from OpenCV calls.
+std::vector<std::vector<cv::Mat>> opencvPyramid(const cv::Mat& gray, int octaves, bool upsample) {
+  cv::Mat f, base;
+  gray.convertTo(f, CV_32F);
+  double given = 0.5;
+  if (upsample) {
+    cv::resize(f, f, {f.cols * 2, f.rows * 2}, 0, 0, cv::INTER_LINEAR);
+    given = 1.0;
+  }
+  cv::GaussianBlur(f, base, {}, std::sqrt(std::max(1.6 * 1.6 - given * given, 0.01)));
+  const double k = std::pow(2.0, 1.0 / 3);
+  std::vector<std::vector<cv::Mat>> pyr(static_cast<std::size_t>(octaves));
+  for (int o = 0; o < octaves; ++o)
+    for (int i = 0; i < 6; ++i) {
+      cv::Mat layer;
+      if (i == 0) {
+        if (o == 0) layer = base;
+        else {
+          const cv::Mat& below = pyr[std::size_t(o - 1)][3];
+          cv::resize(below, layer, {below.cols / 2, below.rows / 2}, 0, 0, cv::INTER_NEAREST);
+        }
+      } else {
+        const double previous = std::pow(k, i - 1) * 1.6, total = previous * k;
+        cv::GaussianBlur(pyr[std::size_t(o)][std::size_t(i - 1)], layer, {}, std::sqrt(total * total - previous * previous));
+      }
+      pyr[std::size_t(o)].push_back(layer);
+    }
+  return pyr;
+}
+
+}  // namespace
+
+GPU_TEST_CASE("the GPU SIFT pyramid equals cv::SIFT's chain of resize and GaussianBlur", "[sift][gpu]") {
+  const cv::Mat gray = test::cubeFrame(0)(cv::Rect(100, 80, 320, 240)).clone();
+  for (bool upsample : {false, true}) {
+    init::SiftOptions options;
+    options.upsample = upsample;
+    options.read_pyramid = true;
+    init::Sift sift(test::context(), gray.cols, gray.rows, options);
+    sift.detect(bytesOf(gray));
+    const auto reference = opencvPyramid(gray, sift.octaves(), upsample);
+    for (int o = 0; o < sift.octaves(); ++o)
+      for (int l = 0; l < 6; ++l) {
+        int w = 0, h = 0;
+        const std::vector<float> ours = sift.gaussianLayer(o, l, &w, &h);
+        const cv::Mat& ref = reference[std::size_t(o)][std::size_t(l)];
+        REQUIRE(w == ref.cols);
+        REQUIRE(h == ref.rows);
+        const double diff = cv::norm(cv::Mat(h, w, CV_32F, const_cast<float*>(ours.data())), ref, cv::NORM_INF);
+        INFO("upsample " << upsample << ", octave " << o << ", layer " << l);
+        CHECK(diff < 1e-3);
+      }
+  }
+}
+
+GPU_TEST_CASE("GPU SIFT finds cv::SIFT's keypoints with the same descriptors on the real cube frame", "[sift][gpu]") {
+  const cv::Mat gray = test::cubeFrame(0);
+  init::Sift sift(test::context(), gray.cols, gray.rows);
+  const init::SiftFeatures ours = sift.detect(bytesOf(gray));
+  std::vector<cv::KeyPoint> keys;
+  cv::Mat desc;
+  cv::SIFT::create()->detectAndCompute(gray, cv::noArray(), keys, desc);
+  INFO("ours " << ours.keypoints.size() << ", OpenCV " << keys.size());
+  REQUIRE(keys.size() > 100);
+  int matched = 0;
+  std::vector<double> distances;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const cv::KeyPoint& k = keys[i];
+    for (std::size_t j = 0; j < ours.keypoints.size(); ++j) {
+      const init::SiftKeypoint& q = ours.keypoints[j];
+      const double turn = std::abs(std::remainder(q.angle - k.angle, 360.0));
+      if (std::hypot(q.x - k.pt.x, q.y - k.pt.y) < 0.05 && std::abs(q.size / k.size - 1) < 0.01 && turn < 0.5) {
+        ++matched;
+        double d2 = 0;
+        for (int b = 0; b < 128; ++b) d2 += std::pow(double(ours.descriptors(Eigen::Index(j), b)) - desc.at<float>(int(i), b), 2);
+        distances.push_back(std::sqrt(d2));
+        break;
+      }
+    }
+  }
+  std::sort(distances.begin(), distances.end());
+  INFO("matched " << matched << "; descriptor distance median " << distances[distances.size() / 2] << ", 95th percentile "
+                  << distances[distances.size() * 95 / 100] << ", max " << distances.back());
+  CHECK(matched >= int(keys.size() * 95 / 100));
+  CHECK(std::abs(int(ours.keypoints.size()) - int(keys.size())) <= int(keys.size() / 20));
+  CHECK(distances[distances.size() / 2] < 5);
+  CHECK(distances[distances.size() * 95 / 100] < 20);
+}
