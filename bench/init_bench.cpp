@@ -77,7 +77,8 @@ nlohmann::json benchSift(gpu::Context& context, const InitBenchOptions& o, const
   std::printf("  %-34s %10s\n", "subtask (GPU timestamps)", "median ms");
   const std::pair<const char*, const char*> rows[] = {{"sift_reset_counters", "reset counters"},
                                                       {"sift_pyramid", "build Gaussian and DoG pyramids"},
-                                                      {"sift_extrema", "keypoint detection and refinement"},
+                                                      {"sift_extrema", "extrema (26-neighbour test)"},
+                                                      {"sift_refine", "refinement, contrast and edge tests"},
                                                       {"sift_orientation", "feature orientations"},
                                                       {"sift_descriptors", "feature descriptors"}};
   for (const auto& [pass, label] : rows) {

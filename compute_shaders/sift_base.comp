@@ -9,7 +9,7 @@ layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 
 layout(push_constant) uniform Params {
   int src_width, src_height;
-  int width, height;  // output
+  int width, height, stride;  // output
   int dst_offset;
   int upsample;
 } pc;
@@ -36,5 +36,5 @@ void main() {
     const float bottom = at(x0, y1) * (1 - ax) + at(x1, y1) * ax;
     v = top * (1 - ay) + bottom * ay;
   }
-  dst[pc.dst_offset + y * pc.width + x] = v;
+  dst[pc.dst_offset + y * pc.stride + x] = v;
 }

@@ -1,35 +1,49 @@
 #version 460
 // Horizontal half of a float Gaussian (cv::GaussianBlur on CV_32F: BORDER_REFLECT_101,
-// radius fixed per pipeline). Four neighbouring outputs per invocation share the
-// loaded window.
+// radius fixed per pipeline). Eight neighbouring outputs per invocation share one
+// window, loaded four floats at a time away from the borders; rows are padded to a
+// multiple of eight floats so those loads stay aligned.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #include "sift_common.glsl"
 layout(local_size_x = 16, local_size_y = 4) in;
 
 const int MAX_RADIUS = 24;
-const int OUTPUTS = 4;
+const int OUTPUTS = 8;
 layout(constant_id = 0) const int RADIUS = 4;
+const int LEAD = (RADIUS + 3) / 4 * 4;               // window start: x0 - LEAD, aligned
+const int VECTORS = (LEAD + OUTPUTS + RADIUS + 3) / 4;
 
-layout(binding = 0) uniform samplerBuffer src;
-layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
+layout(binding = 0) uniform samplerBuffer src;   // R32F view (border path)
+layout(binding = 1) uniform samplerBuffer src4;  // RGBA32F view of the same buffer
+layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
 
 layout(push_constant) uniform Params {
-  int src_offset, dst_offset;
-  int width, height;
+  int src_offset, dst_offset;  // floats, multiples of 8
+  int width, height, stride;
   float weights[MAX_RADIUS + 1];  // centre first
 } pc;
 
 void main() {
   const int x0 = int(gl_GlobalInvocationID.x) * OUTPUTS, y = int(gl_GlobalInvocationID.y);
   if (x0 >= pc.width || y >= pc.height) return;
-  const int row = pc.src_offset + y * pc.width;
-  float window[2 * RADIUS + OUTPUTS];
-  [[unroll]] for (int k = 0; k < 2 * RADIUS + OUTPUTS; ++k)
-    window[k] = texelFetch(src, row + reflect101(x0 - RADIUS + k, pc.width)).r;
-  [[unroll]] for (int o = 0; o < OUTPUTS; ++o) {
-    float sum = window[o + RADIUS] * pc.weights[0];
-    [[unroll]] for (int k = 1; k <= RADIUS; ++k) sum += (window[o + RADIUS - k] + window[o + RADIUS + k]) * pc.weights[k];
-    if (x0 + o < pc.width) dst[pc.dst_offset + y * pc.width + x0 + o] = sum;
+  const int row = pc.src_offset + y * pc.stride;
+  float window[4 * VECTORS];
+  if (x0 >= LEAD && x0 - LEAD + 4 * VECTORS <= pc.width) {
+    [[unroll]] for (int v = 0; v < VECTORS; ++v) {
+      const vec4 t = texelFetch(src4, (row + x0 - LEAD) / 4 + v);
+      window[4 * v] = t.x, window[4 * v + 1] = t.y, window[4 * v + 2] = t.z, window[4 * v + 3] = t.w;
+    }
+  } else {
+    [[unroll]] for (int k = 0; k < 4 * VECTORS; ++k) window[k] = texelFetch(src, row + reflect101(x0 - LEAD + k, pc.width)).r;
   }
+  float out_values[OUTPUTS];
+  [[unroll]] for (int o = 0; o < OUTPUTS; ++o) {
+    float sum = window[LEAD + o] * pc.weights[0];
+    [[unroll]] for (int k = 1; k <= RADIUS; ++k) sum += (window[LEAD + o - k] + window[LEAD + o + k]) * pc.weights[k];
+    out_values[o] = sum;
+  }
+  const int at = (pc.dst_offset + y * pc.stride + x0) / 4;
+  dst[at] = vec4(out_values[0], out_values[1], out_values[2], out_values[3]);
+  dst[at + 1] = vec4(out_values[4], out_values[5], out_values[6], out_values[7]);
 }

@@ -33,7 +33,7 @@ void main() {
   if (index >= min(oriented_count, pc.capacity)) return;
   const SiftOriented k = oriented[index];
   const SiftOctave o = octaves[int(k.extra.y)];
-  const int base = o.offset + int(k.extra.z) * o.width * o.height;
+  const int base = o.offset + int(k.extra.z) * o.stride * o.height;
   const ivec2 centre = ivec2(roundEven(k.where.xy));
   const float angle = radians(k.extra.x);
   const float cell_width = CELL_SIGMAS * k.where.z;
@@ -53,9 +53,9 @@ void main() {
       float rbin = r_rot + D / 2 - 0.5, cbin = c_rot + D / 2 - 0.5;
       const int x = centre.x + j;
       if (!(rbin > -1 && rbin < D && cbin > -1 && cbin < D && x > 0 && x < o.width - 1)) continue;
-      const int p = base + y * o.width + x;
+      const int p = base + y * o.stride + x;
       const float dx = texelFetch(pyramid, p + 1).r - texelFetch(pyramid, p - 1).r;
-      const float dy = texelFetch(pyramid, p - o.width).r - texelFetch(pyramid, p + o.width).r;
+      const float dy = texelFetch(pyramid, p - o.stride).r - texelFetch(pyramid, p + o.stride).r;
       const float mag = sqrt(dx * dx + dy * dy) * exp((c_rot * c_rot + r_rot * r_rot) * weight_scale);
       float obin = (fastAtan2Deg(dy, dx) - k.extra.x) * bins_per_degree;
       const int r0 = int(floor(rbin)), c0 = int(floor(cbin));

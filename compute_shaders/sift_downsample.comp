@@ -7,12 +7,12 @@ layout(binding = 0) uniform samplerBuffer src;  // the pyramid, R32F
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 
 layout(push_constant) uniform Params {
-  int src_offset, src_width;
-  int dst_offset, width, height;
+  int src_offset, src_stride;
+  int dst_offset, width, height, stride;
 } pc;
 
 void main() {
   const int x = int(gl_GlobalInvocationID.x), y = int(gl_GlobalInvocationID.y);
   if (x >= pc.width || y >= pc.height) return;
-  dst[pc.dst_offset + y * pc.width + x] = texelFetch(src, pc.src_offset + 2 * y * pc.src_width + 2 * x).r;
+  dst[pc.dst_offset + y * pc.stride + x] = texelFetch(src, pc.src_offset + 2 * y * pc.src_stride + 2 * x).r;
 }

@@ -36,7 +36,7 @@ void main() {
   if (index >= min(candidate_count, pc.candidate_capacity)) return;
   const SiftCandidate k = candidates[index];
   const SiftOctave o = octaves[k.cell.x];
-  const int base = o.offset + k.cell.y * o.width * o.height;
+  const int base = o.offset + k.cell.y * o.stride * o.height;
   const float scale = k.where.z;
   const int radius = int(roundEven(4.5 * scale));
   const float weight_scale = -1.0 / (2.0 * (1.5 * scale) * (1.5 * scale));
@@ -50,9 +50,9 @@ void main() {
     for (int j = -radius; j <= radius; ++j) {
       const int x = cx + j;
       if (x <= 0 || x >= o.width - 1) continue;
-      const int p = base + y * o.width + x;
+      const int p = base + y * o.stride + x;
       const float dx = texelFetch(pyramid, p + 1).r - texelFetch(pyramid, p - 1).r;
-      const float dy = texelFetch(pyramid, p - o.width).r - texelFetch(pyramid, p + o.width).r;
+      const float dy = texelFetch(pyramid, p - o.stride).r - texelFetch(pyramid, p + o.stride).r;
       const float w = exp(float(i * i + j * j) * weight_scale);
       int bin = int(roundEven(fastAtan2Deg(dy, dx) * (BINS / 360.0)));
       bin = bin >= BINS ? bin - BINS : bin < 0 ? bin + BINS : bin;

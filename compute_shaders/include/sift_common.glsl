@@ -18,7 +18,9 @@ struct SiftOctave {
   int offset;  // first float of layer 0 in the pyramid buffer
   int width;
   int height;
-  int pad;
+  int stride;  // floats per row: the width padded to a multiple of 8
+  int dog_offset;  // first float of DoG layer 0 in the DoG buffer
+  int pad0, pad1, pad2;
 };
 
 // cv::borderInterpolate(BORDER_REFLECT_101), reflecting as often as a kernel wider

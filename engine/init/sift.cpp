@@ -27,32 +27,39 @@ constexpr int kMaxRadius = 24;  // the blur shaders' MAX_RADIUS
 constexpr int kBorder = 5;      // SIFT_IMG_BORDER: no extrema closer to an octave's edge
 constexpr double kInitialSigma = 0.5;  // assumed blur of the camera image (SIFT_INIT_SIGMA)
 constexpr std::uint32_t kRecordHeader = 16;  // bytes before the records: the count, padded
+constexpr VkFormat kFloats = VK_FORMAT_R32_SFLOAT;          // texel views: one float
+constexpr VkFormat kVectors = VK_FORMAT_R32G32B32A32_SFLOAT;  // or four
 
 struct BasePush {
-  std::int32_t src_width, src_height, width, height, dst_offset, upsample;
+  std::int32_t src_width, src_height, width, height, stride, dst_offset, upsample;
 };
 struct DownsamplePush {
-  std::int32_t src_offset, src_width, dst_offset, width, height;
+  std::int32_t src_offset, src_stride, dst_offset, width, height, stride;
 };
 struct RowsPush {
-  std::int32_t src_offset, dst_offset, width, height;
+  std::int32_t src_offset, dst_offset, width, height, stride;
   float weights[kMaxRadius + 1];
 };
 struct ColumnsPush {
-  std::int32_t dst_offset, below_offset, dog_offset, width, height;
+  std::int32_t dst_offset, below_offset, dog_offset, height, stride;
   float weights[kMaxRadius + 1];
 };
 struct ExtremaPush {
-  std::int32_t dog_offset, width, height, octave, layers;
-  float threshold, contrast, edge, sigma;
+  std::int32_t dog_offset, width, height, stride, octave;
+  float threshold;
   std::uint32_t capacity;
+};
+struct RefinePush {
+  std::int32_t layers;
+  float contrast, edge, sigma;
+  std::uint32_t capacity, found_capacity;
 };
 struct OrientationPush {
   std::uint32_t capacity, candidate_capacity;
   std::int32_t layers_per_octave;
 };
 struct GpuOctave {
-  std::int32_t offset, width, height, pad;
+  std::int32_t offset, width, height, stride, dog_offset, pad[3];
 };
 struct GpuOriented {
   float where[4];  // x, y, sigma (octave pixels), response
@@ -62,6 +69,8 @@ static_assert(sizeof(RowsPush) <= 128 && sizeof(ColumnsPush) <= 128 && sizeof(Gp
 
 struct Octave {
   int width = 0, height = 0;
+  int stride = 0;               // floats per row: the width padded to 8, for aligned vector loads
+  std::int32_t layerFloats() const { return stride * height; }
   std::int32_t offset = 0;      // first float of Gaussian layer 0
   std::int32_t dog_offset = 0;  // first float of DoG layer 0
 };
@@ -104,9 +113,9 @@ struct Sift::Impl {
   std::vector<std::vector<float>> layer_kernels;  // [i]: from layer i - 1 to layer i (index 0 unused)
   std::size_t pyramid_floats = 0, dog_floats = 0, tmp_floats = 0;
 
-  std::unique_ptr<gpu::ComputePipeline> base, downsample, extrema, orientation, descriptor;
+  std::unique_ptr<gpu::ComputePipeline> base, downsample, extrema, refine, orientation, descriptor;
   std::map<std::pair<bool, int>, std::unique_ptr<gpu::ComputePipeline>> blurs;
-  gpu::Buffer input, octave_table, pyramid, dog, tmp, candidates, orient_args, oriented, descriptor_args, descriptors;
+  gpu::Buffer input, octave_table, pyramid, dog, tmp, found, refine_args, candidates, orient_args, oriented, descriptor_args, descriptors;
   std::unique_ptr<graph::FrameGraph> graph;
 };
 
@@ -128,12 +137,13 @@ Sift::Impl::Impl(gpu::Context& ctx, int w, int h, const SiftOptions& opt) : cont
   const int count = int(std::lround(std::log2(double(std::min(base_w, base_h))) - 2)) + (opt.upsample ? 1 : 0);
   std::int32_t offset = 0, dog_offset = 0;
   for (int o = 0, ow = base_w, oh = base_h; o < count && ow > 0 && oh > 0; ++o, ow /= 2, oh /= 2) {
-    octaves.push_back({ow, oh, offset, dog_offset});
-    offset += ow * oh * layers;
-    dog_offset += ow * oh * (layers - 1);
+    const Octave octave{ow, oh, (ow + 7) / 8 * 8, offset, dog_offset};
+    octaves.push_back(octave);
+    offset += octave.layerFloats() * layers;
+    dog_offset += octave.layerFloats() * (layers - 1);
   }
   pyramid_floats = std::size_t(offset), dog_floats = std::size_t(dog_offset);
-  tmp_floats = std::size_t(base_w) * std::size_t(base_h);
+  tmp_floats = std::size_t(octaves[0].layerFloats());
 
   const double s0 = opt.sigma;
   const double given = opt.upsample ? 2 * kInitialSigma : kInitialSigma;
@@ -154,7 +164,8 @@ Sift::Impl::Impl(gpu::Context& ctx, int w, int h, const SiftOptions& opt) : cont
   constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   base = make("sift_base_comp", {kTexel, kStorage}, sizeof(BasePush));
   downsample = make("sift_downsample_comp", {kTexel, kStorage}, sizeof(DownsamplePush));
-  extrema = make("sift_extrema_comp", {kStorage, kStorage, kStorage}, sizeof(ExtremaPush));
+  extrema = make("sift_extrema_comp", {kTexel, kStorage, kStorage}, sizeof(ExtremaPush));
+  refine = make("sift_refine_comp", {kTexel, kStorage, kStorage, kStorage, kStorage}, sizeof(RefinePush));
   orientation = make("sift_orientation_comp", {kTexel, kStorage, kStorage, kStorage, kStorage}, sizeof(OrientationPush));
   descriptor = make("sift_descriptor_comp", {kTexel, kStorage, kStorage, kStorage}, sizeof(std::uint32_t));
 
@@ -162,15 +173,18 @@ Sift::Impl::Impl(gpu::Context& ctx, int w, int h, const SiftOptions& opt) : cont
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   input = gpu::Buffer(ctx, VkDeviceSize(w) * h, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
   std::vector<GpuOctave> table;
-  for (const Octave& o : octaves) table.push_back({o.offset, o.width, o.height, 0});
+  for (const Octave& o : octaves) table.push_back({o.offset, o.width, o.height, o.stride, o.dog_offset, {}});
   octave_table = gpu::Buffer(ctx, table.size() * sizeof(GpuOctave), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
   std::memcpy(octave_table.mapped(), table.data(), table.size() * sizeof(GpuOctave));
   pyramid = gpu::Buffer(ctx, pyramid_floats * 4, texel | storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                         opt.read_pyramid ? gpu::MemoryUsage::HostReadback : gpu::MemoryUsage::DeviceLocal);
-  dog = gpu::Buffer(ctx, dog_floats * 4, storage, gpu::MemoryUsage::DeviceLocal);
+  dog = gpu::Buffer(ctx, dog_floats * 4, texel | storage, gpu::MemoryUsage::DeviceLocal);
   tmp = gpu::Buffer(ctx, tmp_floats * 4, texel | storage, gpu::MemoryUsage::DeviceLocal);
   const auto cap = VkDeviceSize(opt.capacity);
   // Several orientations per extremum: room for half as many again.
+  // Extrema before refinement: refinement and the contrast test reject most.
+  found = gpu::Buffer(ctx, kRecordHeader + cap * 4 * 8, storage, gpu::MemoryUsage::DeviceLocal);
+  refine_args = gpu::Buffer(ctx, 16, storage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT, gpu::MemoryUsage::DeviceLocal);
   candidates = gpu::Buffer(ctx, kRecordHeader + cap * 32, storage, gpu::MemoryUsage::HostReadback);
   oriented = gpu::Buffer(ctx, kRecordHeader + cap * 2 * 32, storage, gpu::MemoryUsage::HostReadback);
   descriptors = gpu::Buffer(ctx, cap * 2 * 128, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostReadback);
@@ -184,9 +198,9 @@ const gpu::ComputePipeline& Sift::Impl::blurPipeline(bool columns, int radius) {
   if (!slot) {
     const char* shader = columns ? "sift_blur_columns_comp" : "sift_blur_rows_comp";
     gpu::PipelineLayoutDesc layout;
-    layout.bindings = columns ? std::vector<VkDescriptorType>{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                                              VK_DESCRIPTOR_TYPE_STORAGE_BUFFER}
-                              : std::vector<VkDescriptorType>{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    layout.bindings = columns ? std::vector<VkDescriptorType>{kTexel, kTexel, kStorage, kStorage}
+                              : std::vector<VkDescriptorType>{kTexel, kTexel, kStorage};
     layout.push_constant_bytes = columns ? sizeof(ColumnsPush) : sizeof(RowsPush);
     const gpu::SpecializationConstant constant{0, std::uint32_t(radius)};
     slot = std::make_unique<gpu::ComputePipeline>(context, shader, gpu::engineShader(shader), layout,
@@ -204,10 +218,14 @@ void Sift::Impl::recordPyramid(graph::PassContext& ctx, BufferHandle in, BufferH
     auto [it, fresh] = sets.try_emplace(&pipe, VK_NULL_HANDLE);
     if (fresh) {
       it->second = ctx.descriptors().allocate(pipe.setLayout());
+      constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       gpu::DescriptorWriter writer;
-      writer.texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(columns ? scratch : pyr, VK_FORMAT_R32_SFLOAT))
-          .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(columns ? pyr : scratch));
-      if (columns) writer.buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(dogs));
+      if (columns)
+        writer.texelBuffer(0, kTexel, ctx.texelView(scratch, kVectors)).texelBuffer(1, kTexel, ctx.texelView(pyr, kVectors))
+            .buffer(2, kStorage, ctx.buffer(pyr)).buffer(3, kStorage, ctx.buffer(dogs));
+      else
+        writer.texelBuffer(0, kTexel, ctx.texelView(pyr, kFloats)).texelBuffer(1, kTexel, ctx.texelView(pyr, kVectors))
+            .buffer(2, kStorage, ctx.buffer(scratch));
       writer.update(ctx.device(), it->second);
     }
     pipe.bind(cmd);
@@ -217,19 +235,19 @@ void Sift::Impl::recordPyramid(graph::PassContext& ctx, BufferHandle in, BufferH
   // the DoG `to - 1` when `dog_offset` is not negative.
   auto blur = [&](const Octave& o, std::int32_t from, std::int32_t to, const std::vector<float>& kernel, std::int32_t dog_offset) {
     const int radius = int(kernel.size()) - 1;
-    RowsPush rows{from, 0, o.width, o.height, {}};
+    RowsPush rows{from, 0, o.width, o.height, o.stride, {}};
     copyWeights(kernel, rows.weights);
     const gpu::ComputePipeline& rp = blurPipeline(false, radius);
     bindBlur(rp, false);
     rp.pushConstants(cmd, rows);
-    vkCmdDispatch(cmd, groups(groups(o.width, 4), 16), groups(o.height, 4), 1);
+    vkCmdDispatch(cmd, groups(groups(o.width, 8), 16), groups(o.height, 4), 1);
     ctx.barrierBetweenCommands();
-    ColumnsPush cols{to, dog_offset >= 0 ? from : -1, std::max(dog_offset, 0), o.width, o.height, {}};
+    ColumnsPush cols{to, dog_offset >= 0 ? from : -1, std::max(dog_offset, 0), o.height, o.stride, {}};
     copyWeights(kernel, cols.weights);
     const gpu::ComputePipeline& cp = blurPipeline(true, radius);
     bindBlur(cp, true);
     cp.pushConstants(cmd, cols);
-    vkCmdDispatch(cmd, groups(o.width, 16), groups(groups(o.height, 4), 4), 1);
+    vkCmdDispatch(cmd, groups(o.stride / 4, 16), groups(groups(o.height, 8), 4), 1);
     ctx.barrierBetweenCommands();
   };
   auto simpleSet = [&](const gpu::ComputePipeline& pipe, VkBufferView src) {
@@ -242,17 +260,18 @@ void Sift::Impl::recordPyramid(graph::PassContext& ctx, BufferHandle in, BufferH
   };
   for (std::size_t i = 0; i < octaves.size(); ++i) {
     const Octave& o = octaves[i];
-    const std::int32_t layer_floats = o.width * o.height;
+    const std::int32_t layer_floats = o.layerFloats();
     if (i == 0) {
       simpleSet(*base, ctx.texelView(in, VK_FORMAT_R8_UINT));
-      base->pushConstants(cmd, BasePush{width, height, o.width, o.height, o.offset, options.upsample ? 1 : 0});
+      base->pushConstants(cmd, BasePush{width, height, o.width, o.height, o.stride, o.offset, options.upsample ? 1 : 0});
       vkCmdDispatch(cmd, groups(o.width, 16), groups(o.height, 4), 1);
       ctx.barrierBetweenCommands();
       blur(o, o.offset, o.offset, base_kernel, -1);
     } else {
       const Octave& p = octaves[i - 1];
-      simpleSet(*downsample, ctx.texelView(pyr, VK_FORMAT_R32_SFLOAT));
-      downsample->pushConstants(cmd, DownsamplePush{p.offset + options.octave_layers * p.width * p.height, p.width, o.offset, o.width, o.height});
+      simpleSet(*downsample, ctx.texelView(pyr, kFloats));
+      downsample->pushConstants(
+          cmd, DownsamplePush{p.offset + options.octave_layers * p.layerFloats(), p.stride, o.offset, o.width, o.height, o.stride});
       vkCmdDispatch(cmd, groups(o.width, 16), groups(o.height, 4), 1);
       ctx.barrierBetweenCommands();
     }
@@ -278,12 +297,17 @@ void Sift::Impl::buildGraph() {
   BufferHandle desc_args = g.importBuffer("sift_descriptor_args", {&descriptor_args});
   BufferHandle desc = g.importBuffer("sift_descriptors", {&descriptors}, host_read);
 
+  BufferHandle found_list = g.importBuffer("sift_extrema_found", {&found});
+  BufferHandle found_args = g.importBuffer("sift_refine_args", {&refine_args});
+
   struct Reset {
-    BufferHandle cand, cand_args, orient, desc_args;
+    BufferHandle found, found_args, cand, cand_args, orient, desc_args;
   };
   const Reset& reset = g.addPass<Reset>(
       "sift_reset_counters", graph::PassKind::Transfer,
       [&](graph::PassBuilder& b, Reset& d) {
+        d.found = b.write(found_list, Access::TransferWrite);
+        d.found_args = b.write(found_args, Access::TransferWrite);
         d.cand = b.write(cand, Access::TransferWrite);
         d.cand_args = b.write(cand_args, Access::TransferWrite);
         d.orient = b.write(orient, Access::TransferWrite);
@@ -291,10 +315,9 @@ void Sift::Impl::buildGraph() {
       },
       [](const Reset& d, graph::PassContext& ctx) {
         const std::uint32_t zero[4] = {0, 0, 0, 0}, args[4] = {0, 1, 1, 0};
-        vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(d.cand), 0, sizeof zero, zero);
-        vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(d.orient), 0, sizeof zero, zero);
-        vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(d.cand_args), 0, sizeof args, args);
-        vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(d.desc_args), 0, sizeof args, args);
+        for (BufferHandle list : {d.found, d.cand, d.orient}) vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(list), 0, sizeof zero, zero);
+        for (BufferHandle dispatch : {d.found_args, d.cand_args, d.desc_args})
+          vkCmdUpdateBuffer(ctx.cmd(), ctx.buffer(dispatch), 0, sizeof args, args);
       });
 
   struct Pyramid {
@@ -315,18 +338,22 @@ void Sift::Impl::buildGraph() {
       [this, in](const Pyramid& d, graph::PassContext& ctx) { recordPyramid(ctx, in, d.pyr, d.scratch, d.dog); });
 
   struct Extrema {
-    BufferHandle cand, cand_args;
+    BufferHandle found, found_args;
   };
-  const Extrema& found = g.addPass<Extrema>(
+  const Extrema& extremes = g.addPass<Extrema>(
       "sift_extrema", graph::PassKind::Compute,
       [&](graph::PassBuilder& b, Extrema& d) {
-        b.read(built.dog, Access::StorageRead);
-        d.cand = b.write(reset.cand, Access::StorageReadWrite);
-        d.cand_args = b.write(reset.cand_args, Access::StorageReadWrite);
+        b.read(built.dog, Access::SampledRead);
+        d.found = b.write(reset.found, Access::StorageReadWrite);
+        d.found_args = b.write(reset.found_args, Access::StorageReadWrite);
       },
       [this, dogs = built.dog](const Extrema& d, graph::PassContext& ctx) {
-        const VkDescriptorSet set = gpu::storageBufferSet(ctx.device(), ctx.descriptors(), extrema->setLayout(),
-                                                          {ctx.buffer(dogs), ctx.buffer(d.cand), ctx.buffer(d.cand_args)});
+        const VkDescriptorSet set = ctx.descriptors().allocate(extrema->setLayout());
+        gpu::DescriptorWriter()
+            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(dogs, kVectors))
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.found))
+            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.found_args))
+            .update(ctx.device(), set);
         extrema->bind(ctx.cmd());
         extrema->bindSet(ctx.cmd(), set);
         // cv::SIFT's pre-test threshold: half the contrast threshold, in 0..255 units, floored.
@@ -334,11 +361,41 @@ void Sift::Impl::buildGraph() {
         for (std::size_t i = 0; i < octaves.size(); ++i) {
           const Octave& o = octaves[i];
           if (o.width <= 2 * kBorder || o.height <= 2 * kBorder) continue;
-          extrema->pushConstants(ctx.cmd(), ExtremaPush{o.dog_offset, o.width, o.height, int(i), options.octave_layers, threshold,
-                                                        float(options.contrast_threshold), float(options.edge_threshold),
-                                                        float(options.sigma), std::uint32_t(options.capacity)});
-          vkCmdDispatch(ctx.cmd(), groups(o.width - 2 * kBorder, 16), groups(o.height - 2 * kBorder, 4), std::uint32_t(options.octave_layers));
+          extrema->pushConstants(ctx.cmd(), ExtremaPush{o.dog_offset, o.width, o.height, o.stride, int(i), threshold,
+                                                        std::uint32_t(options.capacity) * 4});
+          vkCmdDispatch(ctx.cmd(), groups(groups(o.width - kBorder, 4), 16), groups(o.height - 2 * kBorder, 4),
+                        std::uint32_t(options.octave_layers));
         }
+      });
+
+  struct Refine {
+    BufferHandle cand, cand_args;
+  };
+  const Refine& refined = g.addPass<Refine>(
+      "sift_refine", graph::PassKind::Compute,
+      [&](graph::PassBuilder& b, Refine& d) {
+        b.read(built.dog, Access::SampledRead);
+        b.read(extremes.found, Access::StorageRead);
+        b.read(extremes.found_args, Access::IndirectRead);
+        b.read(table, Access::StorageRead);
+        d.cand = b.write(reset.cand, Access::StorageReadWrite);
+        d.cand_args = b.write(reset.cand_args, Access::StorageReadWrite);
+      },
+      [this, dogs = built.dog, list = extremes.found, args = extremes.found_args, table](const Refine& d, graph::PassContext& ctx) {
+        const VkDescriptorSet set = ctx.descriptors().allocate(refine->setLayout());
+        gpu::DescriptorWriter()
+            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(dogs, kFloats))
+            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.cand))
+            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.cand_args))
+            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(list))
+            .buffer(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
+            .update(ctx.device(), set);
+        refine->bind(ctx.cmd());
+        refine->bindSet(ctx.cmd(), set);
+        refine->pushConstants(ctx.cmd(), RefinePush{options.octave_layers, float(options.contrast_threshold), float(options.edge_threshold),
+                                                    float(options.sigma), std::uint32_t(options.capacity),
+                                                    std::uint32_t(options.capacity) * 4});
+        vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
       });
 
   struct Orientation {
@@ -348,16 +405,16 @@ void Sift::Impl::buildGraph() {
       "sift_orientation", graph::PassKind::Compute,
       [&](graph::PassBuilder& b, Orientation& d) {
         b.read(built.pyr, Access::SampledRead);
-        b.read(found.cand, Access::StorageRead);
+        b.read(refined.cand, Access::StorageRead);
         b.read(table, Access::StorageRead);
-        b.read(found.cand_args, Access::IndirectRead);
+        b.read(refined.cand_args, Access::IndirectRead);
         d.orient = b.write(reset.orient, Access::StorageReadWrite);
         d.desc_args = b.write(reset.desc_args, Access::StorageReadWrite);
       },
-      [this, pyr = built.pyr, c = found.cand, table, args = found.cand_args](const Orientation& d, graph::PassContext& ctx) {
+      [this, pyr = built.pyr, c = refined.cand, table, args = refined.cand_args](const Orientation& d, graph::PassContext& ctx) {
         const VkDescriptorSet set = ctx.descriptors().allocate(orientation->setLayout());
         gpu::DescriptorWriter()
-            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(pyr, VK_FORMAT_R32_SFLOAT))
+            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(pyr, kFloats))
             .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(c))
             .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
             .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.orient))
@@ -384,7 +441,7 @@ void Sift::Impl::buildGraph() {
       [this, pyr = built.pyr, k = turned.orient, table, args = turned.desc_args](const Describe& d, graph::PassContext& ctx) {
         const VkDescriptorSet set = ctx.descriptors().allocate(descriptor->setLayout());
         gpu::DescriptorWriter()
-            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(pyr, VK_FORMAT_R32_SFLOAT))
+            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(pyr, kFloats))
             .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(k))
             .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
             .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.desc))
@@ -465,8 +522,10 @@ std::vector<float> Sift::gaussianLayer(int octave, int layer, int* width, int* h
   const Octave& o = m.octaves[std::size_t(octave)];
   if (width) *width = o.width;
   if (height) *height = o.height;
-  const auto* first = reinterpret_cast<const float*>(m.pyramid.mapped()) + o.offset + std::size_t(layer) * o.width * o.height;
-  return {first, first + std::size_t(o.width) * std::size_t(o.height)};
+  const auto* first = reinterpret_cast<const float*>(m.pyramid.mapped()) + o.offset + std::size_t(layer) * std::size_t(o.layerFloats());
+  std::vector<float> out;
+  for (int y = 0; y < o.height; ++y) out.insert(out.end(), first + std::size_t(y) * o.stride, first + std::size_t(y) * o.stride + o.width);
+  return out;
 }
 
 Features SiftFeatures::toFeatures() const {
