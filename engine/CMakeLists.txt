@@ -1,6 +1,7 @@
 # The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
 # image (front end), render (models, edge models, raster passes).
 add_library(sensable_engine STATIC
+  core/cache_dir.cpp
   core/error.cpp
   core/file_pattern.cpp
   gpu/context.cpp

@@ -25,6 +25,7 @@
 #include "bench/stairs_cao.h"
 #include "bench/suite.h"
 #include "bench/visp_baseline.h"
+#include "engine/core/cache_dir.h"
 #include "engine/core/error.h"
 #include "engine/core/file_pattern.h"
 #include "engine/eval/pose_metrics.h"
@@ -110,15 +111,6 @@ json machineJson(const gpu::Context& context) {
           {"cpus", std::thread::hardware_concurrency()},
           {"device", context.deviceInfo().name},
           {"driver", context.deviceInfo().driver}};
-}
-
-// Where rendered sequences are kept: $SENSABLE_CACHE_DIR, $XDG_CACHE_HOME/sensable or
-// ~/.cache/sensable.
-fs::path cacheRoot() {
-  if (const char* dir = std::getenv("SENSABLE_CACHE_DIR"); dir && *dir) return dir;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "sensable";
-  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "sensable";
-  return fs::temp_directory_path() / "sensable-cache";
 }
 
 std::string fileText(const std::string& path) {

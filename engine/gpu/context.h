@@ -23,8 +23,9 @@ struct ContextOptions {
   // Device override: index or name substring; empty falls back to SENSABLE_DEVICE, then
   // to automatic choice.
   std::string device;
-  // Where the pipeline cache is kept; empty picks $XDG_CACHE_HOME/sensable (or
-  // ~/.cache/sensable); "off" disables the on-disk cache.
+  // Where the pipeline cache is kept; empty picks sensable::cacheRoot()
+  // ($SENSABLE_CACHE_DIR, $XDG_CACHE_HOME/sensable or ~/.cache/sensable); "off"
+  // disables the on-disk cache.
   std::string pipeline_cache_dir;
 };
 

@@ -10,17 +10,12 @@
 
 #include <unistd.h>
 
+#include "engine/core/cache_dir.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/vk_check.h"
 
 namespace sensable::gpu {
 namespace {
-
-std::filesystem::path defaultDir() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "sensable";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "sensable";
-  return {};
-}
 
 // The data is only reused if its header names this exact device and driver build.
 bool headerMatches(const std::vector<char>& data, const VkPhysicalDeviceProperties& props) {
@@ -38,7 +33,7 @@ PipelineCache::PipelineCache(const Context& context, const std::string& dir) : d
   VkPhysicalDeviceProperties props{};
   vkGetPhysicalDeviceProperties(context.physicalDevice(), &props);
   if (dir != "off") {
-    const std::filesystem::path base = dir.empty() ? defaultDir() : std::filesystem::path(dir);
+    const std::filesystem::path base = dir.empty() ? cacheRoot() : std::filesystem::path(dir);
     if (!base.empty()) path_ = base / (std::string("pipelines-") + std::to_string(props.vendorID) + "-" +
                                        std::to_string(props.deviceID) + ".bin");
   }
