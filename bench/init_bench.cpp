@@ -16,6 +16,7 @@
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
+#include "bench/init_trials.h"
 #include "engine/init/sift.h"
 
 namespace sensable::bench {
@@ -94,6 +95,42 @@ nlohmann::json benchSift(gpu::Context& context, const InitBenchOptions& o, const
   return c;
 }
 
+// Random-pose initialisation of one scene object (see init_trials.h): success rate,
+// errors and the time of a whole initialisation.
+nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, const char* label, InitTrialOptions t) {
+  t.trials = o.trials;
+  t.init.views.views = o.views;
+  t.init.cache_dir = "off";  // every run pays for its views: their time is reported apart
+  const auto t0 = Clock::now();
+  const InitTrials r = runInitTrials(context, t);
+  const double total_s = msSince(t0) / 1000;
+  std::vector<double> ms, sift, match, pose, t_mm, r_deg;
+  std::map<std::string, int> reasons;
+  for (const InitTrial& x : r.trials) {
+    ms.push_back(x.ms), sift.push_back(x.result.sift_ms), match.push_back(x.result.match_ms), pose.push_back(x.result.pose_ms);
+    if (x.ok) t_mm.push_back(x.translation_error_mm / x.distance_m), r_deg.push_back(x.rotation_error_deg);
+    else reasons[x.result.why.substr(0, x.result.why.find_first_of("0123456789"))]++;
+  }
+  const double rate = 100.0 * r.correct() / double(r.trials.size());
+  std::printf("== initialisation: %s, %d random cameras, %d views, ratio test %.2f ==\n", label, int(r.trials.size()), o.views,
+              t.init.match.ratio);
+  std::printf("  correct (within %.0f cm per m and %.0f deg): %d (%.0f %%); reported wrong: %d; refused: %d\n", t.success_cm_per_m,
+              t.success_deg, r.correct(), rate, r.reported() - r.correct(), int(r.trials.size()) - r.reported());
+  std::printf("  error of reported poses: median %.2f mm per m, %.3f deg; max %.2f mm per m, %.3f deg\n", median(t_mm), median(r_deg),
+              t_mm.empty() ? 0 : *std::max_element(t_mm.begin(), t_mm.end()), r_deg.empty() ? 0 : *std::max_element(r_deg.begin(), r_deg.end()));
+  std::printf("  per initialisation, median ms: SIFT %.1f, matching %.1f, pose and verification %.1f, total %.1f (%.2f Hz)\n",
+              median(sift), median(match), median(pose), median(ms), 1000 / median(ms));
+  for (const auto& [why, n] : reasons) std::printf("  refused %d x: %s...\n", n, why.c_str());
+  std::printf("  (%.1f s with the %d views' rendering and SIFT)\n\n", total_s, o.views);
+  nlohmann::json c;
+  c["object"] = label, c["trials"] = r.trials.size(), c["views"] = o.views, c["ratio"] = t.init.match.ratio;
+  c["correct"] = r.correct(), c["reported_wrong"] = r.reported() - r.correct(), c["success_percent"] = rate;
+  c["median_error_mm_per_m"] = median(t_mm), c["median_error_deg"] = median(r_deg);
+  c["median_ms"] = {{"sift", median(sift)}, {"match", median(match)}, {"pose_and_verify", median(pose)}, {"total", median(ms)}};
+  c["hz"] = 1000 / median(ms);
+  return c;
+}
+
 }  // namespace
 
 int runInitBench(const InitBenchOptions& o) {
@@ -119,6 +156,10 @@ int runInitBench(const InitBenchOptions& o) {
   json["opencv_threads"] = cv::getNumThreads();
   json["image"] = path;
   for (const auto& [w, h] : o.sizes) json["sift"].push_back(benchSift(context, o, source, w, h));
+  if (o.trials > 0) {
+    json["initialisation"].push_back(benchTrials(context, o, "brick stairs", stairsTrials()));
+    json["initialisation"].push_back(benchTrials(context, o, "printed box in clutter", boxTrials()));
+  }
   std::printf("thesis Table 6.2 (SiftGPU, 8800GTX, 508 features): DoG pyramid 14 ms, detection 6, feature list 22, orientations 8,\n"
               "  download keypoints 1, download descriptors 21, misc 9: total 81 ms\n");
   json["thesis_table_6_2_ms"] = {{"dog_pyramid", 14}, {"keypoint_detection", 6}, {"feature_list", 22}, {"orientations", 8},

@@ -12,6 +12,8 @@ struct InitBenchOptions {
   int runs = 15;              // timed runs per case, ours and OpenCV's alternating (medians reported)
   bool upsample = true;       // cv::SIFT's default doubled first octave, for both
   std::string image;          // gray input resized to each size; empty: the ViSP cube's first frame
+  int trials = 100;           // random-pose initialisations per scene (0: SIFT tables only)
+  int views = 8;              // model views per object
   std::string device;
   std::string json_path = "init_bench.json";
 };

@@ -30,9 +30,11 @@ add_library(sensable_engine STATIC
   image/frontend_passes.cpp
   image/pixel_format.cpp
   image/undistort_map.cpp
+  init/initializer.cpp
   init/model_views.cpp
   init/posit.cpp
   init/sift.cpp
+  init/view_cache.cpp
   init/view_matching.cpp
   render/edge_model.cpp
   render/load_cao.cpp

@@ -22,6 +22,7 @@ add_executable(sensable_tests
   test_frontend_convert.cpp
   test_gpu.cpp
   test_init.cpp
+  test_initializer.cpp
   test_inputs.cpp
   test_model_views.cpp
   test_models.cpp

@@ -37,21 +37,30 @@ std::vector<Eigen::Isometry3d> viewPoses(const render::Bounds& bounds, const geo
   return out;
 }
 
+ModelViewRenderer::ModelViewRenderer(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera)
+    : camera_(camera),
+      renderer_(std::make_unique<render::Renderer>(context, render::RendererConfig{camera.width, camera.height,
+                                                                                    render::kRenderColour | render::kRenderDepth})),
+      model_(renderer_->addModel(model)) {}
+
+ModelViewRenderer::~ModelViewRenderer() = default;
+
+ModelView ModelViewRenderer::render(const Eigen::Isometry3d& cam_T_obj) {
+  const render::PerspectiveView view{camera_, cam_T_obj, 0.01, 100};
+  const render::RenderResult r = renderer_->render(view, {{model_, Eigen::Isometry3d::Identity(), 1}});
+  ModelView v;
+  v.cam_T_obj = cam_T_obj, v.width = r.width, v.height = r.height, v.depth = r.depth;
+  v.gray.resize(std::size_t(r.width) * std::size_t(r.height));
+  for (std::size_t i = 0; i < v.gray.size(); ++i)  // BT.601 luma, as the front end
+    v.gray[i] = std::uint8_t(std::lround(0.299 * r.rgba[4 * i] + 0.587 * r.rgba[4 * i + 1] + 0.114 * r.rgba[4 * i + 2]));
+  return v;
+}
+
 std::vector<ModelView> renderModelViews(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera,
                                         const ViewSphere& sphere) {
-  render::Renderer renderer(context, {camera.width, camera.height, render::kRenderColour | render::kRenderDepth});
-  const int id = renderer.addModel(model);
+  ModelViewRenderer renderer(context, model, camera);
   std::vector<ModelView> views;
-  for (const Eigen::Isometry3d& pose : viewPoses(model.bounds(), camera, sphere)) {
-    const render::PerspectiveView view{camera, pose, 0.01, 100};
-    const render::RenderResult r = renderer.render(view, {{id, Eigen::Isometry3d::Identity(), 1}});
-    ModelView v;
-    v.cam_T_obj = pose, v.width = r.width, v.height = r.height, v.depth = r.depth;
-    v.gray.resize(std::size_t(r.width) * std::size_t(r.height));
-    for (std::size_t i = 0; i < v.gray.size(); ++i)  // BT.601 luma, as the front end
-      v.gray[i] = std::uint8_t(std::lround(0.299 * r.rgba[4 * i] + 0.587 * r.rgba[4 * i + 1] + 0.114 * r.rgba[4 * i + 2]));
-    views.push_back(std::move(v));
-  }
+  for (const Eigen::Isometry3d& pose : viewPoses(model.bounds(), camera, sphere)) views.push_back(renderer.render(pose));
   return views;
 }
 

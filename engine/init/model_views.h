@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/geometry/camera.h"
@@ -13,6 +14,9 @@
 
 namespace sensable::gpu {
 class Context;
+}
+namespace sensable::render {
+class Renderer;
 }
 
 namespace sensable::init {
@@ -34,6 +38,21 @@ struct ModelView {
   int width = 0, height = 0;
   std::vector<std::uint8_t> gray;  // the textured render
   std::vector<float> depth;        // camera-frame z, +infinity off the model
+};
+
+// Renders one model alone, textured, on a black background, from any pose.
+class ModelViewRenderer {
+ public:
+  ModelViewRenderer(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera);
+  ~ModelViewRenderer();
+  ModelViewRenderer(const ModelViewRenderer&) = delete;
+  ModelViewRenderer& operator=(const ModelViewRenderer&) = delete;
+  ModelView render(const Eigen::Isometry3d& cam_T_obj);
+
+ private:
+  geometry::CameraModel camera_;
+  std::unique_ptr<render::Renderer> renderer_;
+  int model_ = 0;
 };
 
 std::vector<ModelView> renderModelViews(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera,

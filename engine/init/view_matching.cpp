@@ -40,14 +40,18 @@ ViewMatcher::ViewMatcher(std::vector<Features> views, const MatchOptions& o) : i
 
 ViewMatcher::~ViewMatcher() = default;
 
-ViewMatch ViewMatcher::match(const Features& image) const {
+ViewMatch ViewMatcher::match(const Features& image) const { return rank(image).front(); }
+
+std::vector<ViewMatch> ViewMatcher::rank(const Features& image) const {
   const MatchOptions& o = impl_->options;
-  ViewMatch best;
-  best.inliers_per_view.assign(impl_->views.size(), 0);
+  std::vector<ViewMatch> passed;
+  std::vector<int> inliers_per_view(impl_->views.size(), 0);
   const auto queries = image.descriptors.rows();
   if (queries < o.min_inliers) {
-    best.why = "too few image features (" + std::to_string(queries) + ")";
-    return best;
+    ViewMatch none;
+    none.inliers_per_view = inliers_per_view;
+    none.why = "too few image features (" + std::to_string(queries) + ")";
+    return {none};
   }
   Features query = image;  // FLANN takes a mutable matrix
   const flann::Matrix<float> q(query.descriptors.data(), std::size_t(queries), 128);
@@ -79,18 +83,24 @@ ViewMatch ViewMatcher::match(const Features& image) const {
     std::vector<std::pair<int, int>> inliers;
     for (std::size_t k = 0; k < mask.size(); ++k)
       if (mask[k]) inliers.push_back(pairs[k]);
-    best.inliers_per_view[v] = int(inliers.size());
-    if (int(inliers.size()) >= o.min_inliers && inliers.size() > best.inliers.size()) {
-      best.view = int(v);
-      best.inliers = std::move(inliers);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) best.homography(r, c) = h.at<double>(r, c);
-    }
+    inliers_per_view[v] = int(inliers.size());
+    if (int(inliers.size()) < o.min_inliers) continue;
+    ViewMatch m;
+    m.view = int(v);
+    m.inliers = std::move(inliers);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m.homography(r, c) = h.at<double>(r, c);
+    passed.push_back(std::move(m));
   }
-  if (best.view < 0)
-    best.why = "no view reached " + std::to_string(o.min_inliers) + " RANSAC inliers (at most " + std::to_string(most_matches) +
+  std::stable_sort(passed.begin(), passed.end(), [](const ViewMatch& a, const ViewMatch& b) { return a.inliers.size() > b.inliers.size(); });
+  if (passed.empty()) {
+    ViewMatch none;
+    none.why = "no view reached " + std::to_string(o.min_inliers) + " RANSAC inliers (at most " + std::to_string(most_matches) +
                " matches passed the ratio test)";
-  return best;
+    passed.push_back(std::move(none));
+  }
+  for (ViewMatch& m : passed) m.inliers_per_view = inliers_per_view;
+  return passed;
 }
 
 }  // namespace sensable::init

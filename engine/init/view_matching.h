@@ -24,7 +24,7 @@ struct MatchOptions {
   double ratio = 0.6;       // Lowe's test: nearest over second-nearest distance below this
   double ransac_px = 5;     // RANSAC inlier threshold
   double confidence = 0.99;
-  int min_inliers = 8;      // fewer: no view is chosen
+  int min_inliers = 6;      // fewer: no view is chosen (the initialiser verifies what passes)
 };
 
 struct ViewMatch {
@@ -44,6 +44,8 @@ class ViewMatcher {
   ViewMatcher& operator=(const ViewMatcher&) = delete;
 
   ViewMatch match(const Features& image) const;
+  // Every view that passed, most inliers first; or one entry with view -1 and why.
+  std::vector<ViewMatch> rank(const Features& image) const;
 
   struct Impl;
 

@@ -123,6 +123,10 @@ Mesh stairs(int steps, float width, float rise, float run) {
 
 void planarUvs(Mesh& mesh, float metres_per_tile) {
   if (!(metres_per_tile > 0)) throw Error("texture scale must be positive");
+  // Faces across different axes start at different places in the tile, so that a
+  // box's sides show different texture, as a printed carton's do (and initialisation
+  // cannot mistake one side for another).
+  const Eigen::Vector2f axis_offset[3] = {{0.0f, 0.0f}, {0.37f, 0.61f}, {0.71f, 0.23f}};
   mesh.uvs.resize(mesh.positions.size());
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
     const Eigen::Vector3f n = i < mesh.normals.size() ? mesh.normals[i] : Eigen::Vector3f::UnitZ();
@@ -130,7 +134,7 @@ void planarUvs(Mesh& mesh, float metres_per_tile) {
     n.cwiseAbs().maxCoeff(&axis);
     const Eigen::Vector3f& p = mesh.positions[i];
     const int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;
-    mesh.uvs[i] = Eigen::Vector2f(p[a], -p[b]) / metres_per_tile;  // v grows downwards in the image
+    mesh.uvs[i] = Eigen::Vector2f(p[a], -p[b]) / metres_per_tile + axis_offset[axis];  // v grows downwards in the image
   }
 }
 
