@@ -1,6 +1,7 @@
 # The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
 # image (front end), render (models, edge models, raster passes).
 add_library(sensable_engine STATIC
+  core/base64.cpp
   core/cache_dir.cpp
   core/error.cpp
   core/file_pattern.cpp
@@ -32,6 +33,7 @@ add_library(sensable_engine STATIC
   image/undistort_map.cpp
   init/initializer.cpp
   init/model_views.cpp
+  init/photo_texture.cpp
   init/posit.cpp
   init/sift.cpp
   init/view_cache.cpp
@@ -43,6 +45,7 @@ add_library(sensable_engine STATIC
   render/load_wrl.cpp
   render/model.cpp
   render/procedural.cpp
+  render/save_gltf.cpp
   render/renderer.cpp
   render/scene.cpp
   render/sequence.cpp

@@ -1,13 +1,20 @@
 // Automatic initialisation from rendered model views: random poses of textured
 // objects in cluttered, noisy renders, the feature cache, and the refusals.
 #include <catch2/catch.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 
 #include "bench/init_trials.h"
 #include "engine/core/error.h"
+#include "engine/eval/pose_metrics.h"
+#include "engine/geometry/pose_io.h"
 #include "engine/init/initializer.h"
+#include "engine/init/photo_texture.h"
+#include "engine/render/model_loaders.h"
+#include "engine/render/save_gltf.h"
 #include "engine/render/scene.h"
+#include "engine/track/tracker.h"
 #include "tests/support/files.h"
 #include "tests/support/gpu_test.h"
 
@@ -99,4 +106,47 @@ GPU_TEST_CASE("model-view features are cached on disk and rebuilt when the file 
   init::Initializer third(test::context(), model, camera, options);
   CHECK_FALSE(third.loadedFromCache());
   CHECK(third.views()[0].points.size() == first.views()[0].points.size());
+}
+
+GPU_TEST_CASE("the real cube: photo texture from frame 0, initialisation within 1 cm and 5 deg, tracking to the end", "[init][gpu][real]") {
+  const std::string dir = "/usr/share/visp-images-data/ViSP-images/mbt/";
+  const geometry::CameraModel camera = geometry::loadCamera(dir + "cube.xml", 640, 480);
+  const Eigen::Isometry3d truth = geometry::loadPose(dir + "cube.0.pos");
+  const cv::Mat frame0 = cv::imread(dir + "cube/image0000.pgm", cv::IMREAD_GRAYSCALE);
+  REQUIRE(frame0.cols == 640);
+  const std::vector<std::uint8_t> photo(frame0.data, frame0.data + frame0.total());
+  const init::PhotoTextured textured = init::photoTexture(test::context(), render::loadModel(dir + "cube.cao"), camera, photo, 1, truth);
+  CHECK(textured.seen_triangles == 6);  // three faces, two triangles each
+  CHECK(textured.unseen_triangles == 6);
+  // Through a glTF file and back, as the tool ships it.
+  const std::string path = test::tempDir() + "/cube_textured.gltf";
+  render::saveGltf(textured.model, path);
+  const render::Model model = render::loadModel(path);
+  REQUIRE(model.textures.size() == 1);
+
+  init::InitOptions options;
+  options.cache_dir = "off";
+  options.views.views = 16;
+  options.views.min_elevation_deg = -80, options.views.max_elevation_deg = 80;
+  options.views.fill = 0.3;  // the cube spans about a third of the frame
+  init::Initializer initializer(test::context(), model, camera, options);
+  const init::InitResult r = initializer.initialise(photo);
+  INFO(r.why << " view " << r.view << ", " << r.matches << " matches, " << r.verified << " verified, " << r.rms_px << " px");
+  REQUIRE(r.ok);
+  CHECK(eval::translationError(r.cam_T_obj, truth) < 0.01);
+  CHECK(eval::rotationErrorDeg(r.cam_T_obj, truth) < 5);
+
+  track::TrackerConfig config;
+  config.camera = camera;
+  track::Tracker tracker(test::context(), config, {{"cube", render::loadModel(dir + "cube.cao"), r.cam_T_obj}});
+  int lost = 0, frames = 0;
+  for (;; ++frames) {
+    char name[32];
+    std::snprintf(name, sizeof name, "cube/image%04d.pgm", frames);
+    const cv::Mat gray = cv::imread(dir + name, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) break;
+    lost += tracker.track({gray.data, gray.total()}, frames / 30.0)[0].state == track::TrackState::Lost;
+  }
+  CHECK(frames == 218);
+  CHECK(lost == 0);
 }

@@ -120,7 +120,8 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
       object.emplace_back(p.x(), p.y(), p.z());
       pixels.emplace_back(query.points[q].x(), query.points[q].y());
     }
-    // Two robust passes of Levenberg-Marquardt: on the matches within the window, then on those within inlier_px.
+    // Robust Levenberg-Marquardt: on the matches within the window, then within half
+    // of it, then within inlier_px; the last pass only counts.
     cv::Mat rvec, tvec, rotation;
     cv::eigen2cv(Eigen::Matrix3d(r.cam_T_obj.linear()), rotation);
     cv::Rodrigues(rotation, rvec);
@@ -128,8 +129,8 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
     std::vector<cv::Point3f> kept_object;
     std::vector<cv::Point2f> kept_pixels;
     double sum = 0;
-    const double limits[3] = {options.verify_window_px, options.inlier_px, options.inlier_px};  // the last only counts
-    for (int pass = 0; pass < 3; ++pass) {
+    const double limits[4] = {options.verify_window_px, options.verify_window_px / 2, options.inlier_px, options.inlier_px};
+    for (int pass = 0; pass < 4; ++pass) {
       const double limit = limits[pass];
       kept_object.clear(), kept_pixels.clear(), sum = 0;
       std::vector<cv::Point2f> projected;
@@ -140,17 +141,17 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
         kept_object.push_back(object[i]), kept_pixels.push_back(pixels[i]);
         sum += e2;
       }
-      if (int(kept_object.size()) < std::max(options.min_verified, 6)) {
+      if (kept_object.size() < 6) {  // too few to refine on
         r.verified = int(kept_object.size());
         return false;
       }
-      if (pass < 2) cv::solvePnPRefineLM(kept_object, kept_pixels, k, dist, rvec, tvec);
+      if (pass < 3) cv::solvePnPRefineLM(kept_object, kept_pixels, k, dist, rvec, tvec);
     }
     r.cam_T_obj = toIsometry(rvec, tvec);
     r.verified = int(kept_object.size());
     r.rms_px = std::sqrt(sum / double(kept_object.size()));
   }
-  return true;
+  return r.verified >= options.min_verified;
 }
 
 Initializer::Initializer(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera, const InitOptions& options)
@@ -312,10 +313,11 @@ InitResult Initializer::Impl::poseFromView(InitResult r, const ViewMatch& match,
   r.inliers = int(points.size());
   r.cam_T_obj = candidates.front();
   r.rms_px = rmsOf(candidates.front());
-  if (!(r.rms_px <= m.options.pnp_ransac_px))
+  // A loose gate: the verification that follows decides.
+  if (!(r.rms_px <= 2 * m.options.pnp_ransac_px))
     return fail(std::isinf(r.rms_px) ? std::string("the pose puts matched points behind the camera")
                                      : "the pose leaves " + std::to_string(r.rms_px) + " px RMS reprojection error (at most " +
-                                           std::to_string(m.options.pnp_ransac_px) + ")");
+                                           std::to_string(2 * m.options.pnp_ransac_px) + ")");
   if (m.options.verify_rounds > 0) {
     // Each candidate that explains the matches nearly as well is verified; the one a
     // render confirms best wins.

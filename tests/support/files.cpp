@@ -1,5 +1,7 @@
 #include "tests/support/files.h"
 
+#include "engine/core/base64.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -32,19 +34,7 @@ std::string readFile(const std::string& path) {
   return s.str();
 }
 
-std::string base64(const std::vector<std::uint8_t>& bytes) {
-  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::uint32_t n = (std::uint32_t(bytes[i]) << 16) | (i + 1 < bytes.size() ? std::uint32_t(bytes[i + 1]) << 8 : 0u) |
-                            (i + 2 < bytes.size() ? std::uint32_t(bytes[i + 2]) : 0u);
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? kAlphabet[n & 63] : '=';
-  }
-  return out;
-}
+std::string base64(const std::vector<std::uint8_t>& bytes) { return sensable::base64(bytes.data(), bytes.size()); }
 
 std::string vispModel(const std::string& name) {
   const std::string path = "/usr/share/visp-images-data/ViSP-images/mbt/" + name;
