@@ -31,6 +31,7 @@ add_library(sensable_engine STATIC
   image/frontend_passes.cpp
   image/pixel_format.cpp
   image/undistort_map.cpp
+  init/acquisition.cpp
   init/initializer.cpp
   init/model_views.cpp
   init/photo_texture.cpp

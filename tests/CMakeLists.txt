@@ -13,6 +13,7 @@ add_executable(sensable_tests
   support/files.cpp
   support/gpu_test.cpp
   support/images.cpp
+  test_acquisition.cpp
   test_bench_run.cpp
   test_edge_model.cpp
   test_edge_search.cpp

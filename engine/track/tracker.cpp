@@ -69,6 +69,7 @@ struct Tracker::Impl {
   std::unique_ptr<image::Frontend> frontend;
 
   std::vector<Eigen::Isometry3d> poses;  // being refined this frame
+  std::vector<bool> active;              // inactive objects are neither searched nor drawn as occluders
   std::vector<PoseFilter> filters;
   std::vector<ObjectResult> results;
   std::vector<ControlNode> nodes;  // of the current iteration, hidden or not
@@ -109,6 +110,7 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
     edge_models.push_back(render::EdgeModel::build(o.model, config.edges));
     bounds.push_back(o.model.bounds());
     poses.push_back(o.initial_cam_T_obj);
+    active.push_back(true);
     filters.emplace_back(config.filter);
     ObjectResult r;
     r.cam_T_obj = o.initial_cam_T_obj;
@@ -208,12 +210,13 @@ void Tracker::Impl::placeAllNodes() {
   if (triangles.empty()) {
     depth_frame.instances.clear();
     for (std::size_t o = 0; o < objects.size(); ++o)
-      depth_frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
+      if (active[o]) depth_frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
     depth_frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
     depth_frame.view.window = test.window = modelWindow();
   } else {
     occluders.clear();
     for (std::size_t o = 0; o < objects.size(); ++o) {
+      if (!active[o]) continue;
       const Eigen::Affine3f pose = poses[o].cast<float>();
       for (std::size_t k = 0; k + 2 < triangles[o].size(); k += 3) {
         OccluderTriangle t;
@@ -228,7 +231,7 @@ void Tracker::Impl::placeAllNodes() {
   }
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
-    placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), config.nodes, nodes);
+    if (active[o]) placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), config.nodes, nodes);
   if (nodes.size() > std::size_t(config.max_nodes)) {
     spdlog::warn("tracker: {} control nodes, keeping the first {} (raise max_nodes or the spacing)", nodes.size(), config.max_nodes);
     nodes.resize(std::size_t(config.max_nodes));
@@ -316,6 +319,16 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
     m.poses[o] = predicted[o];
   }
   m.placeAllNodes();
+  if (m.nodes.empty()) {  // nothing active in view: no image work this frame
+    for (std::size_t o = 0; o < m.objects.size(); ++o) {
+      ObjectResult& r = m.results[o];
+      r.confidence = 0, r.nodes = 0, r.state = TrackState::Lost;
+      if (m.active[o] && m.config.use_filter && m.filters[o].initialised()) r.cam_T_obj = m.filters[o].pose();
+    }
+    m.last_time = timestamp;
+    m.started = true;
+    return m.results;
+  }
   // Region of interest: where the nodes can look, with room for the later iterations.
   const int w = m.config.camera.width, h = m.config.camera.height;
   int x0 = 0, y0 = 0, x1 = w, y1 = h;
@@ -339,6 +352,10 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
   for (std::size_t o = 0; o < m.objects.size(); ++o) {
     const StageClock clock(m.stage_times.filter);
     ObjectResult& r = m.results[o];
+    if (!m.active[o]) {  // keeps its last pose; the filter waits for resetPose()
+      r.confidence = 0, r.nodes = 0, r.state = TrackState::Lost;
+      continue;
+    }
     const IrlsResult& fit = m.fits[o];
     r.nodes = int(fit.weights.size());
     r.confidence = fit.solved ? fitConfidence(fit) : 0.0;
@@ -363,6 +380,23 @@ std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, do
   m.last_time = timestamp;
   m.started = true;
   return m.results;
+}
+
+void Tracker::setActive(std::size_t object, bool active) {
+  if (object >= impl_->objects.size()) throw InputError("tracker", "object", "no object " + std::to_string(object));
+  impl_->active[object] = active;
+}
+
+bool Tracker::active(std::size_t object) const { return object < impl_->active.size() && impl_->active[object]; }
+
+void Tracker::resetPose(std::size_t object, const Eigen::Isometry3d& cam_T_obj) {
+  Impl& m = *impl_;
+  if (object >= m.objects.size()) throw InputError("tracker", "object", "no object " + std::to_string(object));
+  if (!cam_T_obj.matrix().allFinite()) throw InputError(m.objects[object].name, "pose", "is not finite");
+  m.results[object].cam_T_obj = cam_T_obj;
+  m.poses[object] = cam_T_obj;
+  m.filters[object] = PoseFilter(m.config.filter);  // starts again from the next measurement
+  m.active[object] = true;
 }
 
 const TrackerConfig& Tracker::config() const { return impl_->config; }

@@ -98,6 +98,14 @@ class Tracker {
   // One frame in the configured pixel format; timestamps in seconds, increasing.
   std::vector<ObjectResult> track(std::span<const std::uint8_t> frame, double timestamp);
 
+  // An inactive object is not searched for (no nodes, no occlusion) and is reported
+  // lost, keeping its last pose: for an object that is being re-acquired.
+  void setActive(std::size_t object, bool active);
+  bool active(std::size_t object) const;
+  // Restarts an object from a pose found elsewhere (initialisation), forgetting its
+  // filter's motion, and makes it active.
+  void resetPose(std::size_t object, const Eigen::Isometry3d& cam_T_obj);
+
   const TrackerConfig& config() const;
   // Per-pass times of the last frame (front end, searches, fits).
   const graph::FrameTimings& timings() const;
