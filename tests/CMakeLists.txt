@@ -81,6 +81,24 @@ sensable_cli_test(track_camera_size nonzero "is 800x600 but the frames are 640x4
                   --images ${VISP_MBT}/cube/image%04d.pgm)
 sensable_cli_test(track_behind nonzero "puts the model behind the camera" track --model ${VISP_MBT}/cube.cao
                   --init-pose ${CMAKE_CURRENT_BINARY_DIR}/behind.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm)
+# Automatic initialisation: the cube textured from frame 0, found again in frame 0, and
+# tracked from a pose found in the sequence.
+set(CUBE_VIEWS --views 16 --min-elevation -80 --max-elevation 80 --fill 0.3)
+sensable_cli_test(photo_texture zero "6 triangles textured from the photo" photo-texture --model ${VISP_MBT}/cube.cao
+                  --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --pose ${VISP_MBT}/cube.0.pos
+                  -o ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf)
+set_tests_properties(cli.photo_texture PROPERTIES FIXTURES_SETUP cube_texture)
+sensable_cli_test(init_cube zero "ViSP .pos: 0.02" init --model ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf
+                  --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm ${CUBE_VIEWS} --cache-dir off)
+sensable_cli_test(init_untextured nonzero "could not initialise: the model has no texture" init --model ${VISP_MBT}/cube.cao
+                  --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --views 2 --cache-dir off)
+sensable_cli_test(track_init_auto zero "cube.cao resumed" track --model ${VISP_MBT}/cube.cao --init-pose auto
+                  --init-model ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf ${CUBE_VIEWS} --camera ${VISP_MBT}/cube.xml
+                  --images ${VISP_MBT}/cube/image%04d.pgm)
+set_tests_properties(cli.init_cube cli.track_init_auto PROPERTIES FIXTURES_REQUIRED cube_texture)
+sensable_cli_test(photo_texture_format nonzero "must end in .gltf" photo-texture --model ${VISP_MBT}/cube.cao
+                  --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --pose ${VISP_MBT}/cube.0.pos
+                  -o ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.obj)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/times_backwards.txt "0.0\n0.033\n0.02\n")
 sensable_cli_test(track_bad_timestamps nonzero "times_backwards.txt:3: timestamp: must increase" track --model ${VISP_MBT}/cube.cao
                   --init-pose ${VISP_MBT}/cube.0.pos --camera ${VISP_MBT}/cube.xml --images ${VISP_MBT}/cube/image%04d.pgm

@@ -14,6 +14,7 @@
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
 #include "tools/bench_run.h"
+#include "tools/init_command.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
 #include "tools/track_command.h"
@@ -135,6 +136,12 @@ int main(int argc, char** argv) {
   sensable::tools::TrackCommandOptions track_options;
   CLI::App* track = app.add_subcommand("track", "track models through an image sequence");
   sensable::tools::addTrackOptions(*track, track_options);
+  sensable::tools::InitCommandOptions init_options;
+  CLI::App* init = app.add_subcommand("init", "find a textured model's pose in one image (SIFT against rendered views, POSIT)");
+  sensable::tools::addInitOptions(*init, init_options);
+  sensable::tools::PhotoTextureOptions photo_options;
+  CLI::App* photo = app.add_subcommand("photo-texture", "texture a model from a photo at a known pose (the thesis's photo matching)");
+  sensable::tools::addPhotoTextureOptions(*photo, photo_options);
   CLI11_PARSE(app, argc, argv);
 
   return sensable::tools::runGuarded("sensable", [&]() -> int {
@@ -162,6 +169,8 @@ int main(int argc, char** argv) {
     }
     if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
     if (track->parsed()) return sensable::tools::runTrack(track_options);
+    if (init->parsed()) return sensable::tools::runInit(init_options);
+    if (photo->parsed()) return sensable::tools::runPhotoTexture(photo_options);
     return 1;
   });
 }

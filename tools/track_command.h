@@ -6,10 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "tools/init_command.h"
+
 namespace sensable::tools {
 
 struct TrackCommandOptions {
   std::vector<std::string> models, init_poses;
+  std::vector<std::string> init_models;  // textured models for initialisation, per --model ("-": the model itself)
+  ViewOptions views;                     // their rendered views
+  bool reacquire = false;                // re-initialise objects lost for lost_frames frames
+  int lost_frames = 5;
   std::string camera, images, video, yuv, yuv_format, size, timestamps, poses_out, overlay_dir, report, device, config;
   // Overrides of the configuration file (unset: keep).
   std::optional<double> node_spacing, process_noise;

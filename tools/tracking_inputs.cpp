@@ -88,7 +88,9 @@ TrackingInputs openTrackingInputs(const SequenceSource& s, track::TrackerConfig 
   in.config = config;
   for (std::size_t i = 0; i < s.models.size(); ++i) {
     auto [name, model] = modelOf(s.models[i]);
-    in.objects.push_back({name, std::move(model), geometry::loadPose(s.init_poses[i])});
+    const bool automatic = s.init_poses[i] == "auto";
+    in.objects.push_back({name, std::move(model), automatic ? Eigen::Isometry3d::Identity() : geometry::loadPose(s.init_poses[i])});
+    in.auto_init.push_back(automatic);
   }
   return in;
 }

@@ -22,7 +22,8 @@ struct SequenceSource {
   std::string camera;
   std::string timestamps;  // one time in seconds per frame; empty: 1 / fps apart
   double fps = 30;
-  // Model files, or "SCENE.json#OBJECT": the model of a scene's object.
+  // Model files, or "SCENE.json#OBJECT": the model of a scene's object. An initial
+  // pose "auto" leaves the object to automatic initialisation.
   std::vector<std::string> models, init_poses;
 };
 
@@ -33,6 +34,7 @@ struct TrackingInputs {
   std::string timestamps_path;
   track::TrackerConfig config;  // the given one with the camera and the frame format set
   std::vector<track::TrackedObject> objects;
+  std::vector<bool> auto_init;  // per object: its initial pose is "auto" (objects[i]'s pose is a placeholder)
   // The time of frame f; InputError once a timestamps file runs out.
   double timeOf(std::size_t f) const;
 };

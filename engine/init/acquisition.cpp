@@ -152,7 +152,9 @@ std::vector<AcquiredResult> AcquiringTracker::track(std::span<const std::uint8_t
       s.found.clear();
     s.found.push_back(r.init.cam_T_obj);
     if (int(s.found.size()) < m.options.agree) continue;
-    m.tracker->resetPose(o, s.found.size() == 1 ? s.found.front() : averagePoses(s.found));
+    const Eigen::Isometry3d pose = s.found.size() == 1 ? s.found.front() : averagePoses(s.found);
+    m.tracker->resetPose(o, pose);
+    r.track.cam_T_obj = pose;  // this frame's result is the pose found in it
     s.found.clear();
     s.searching = false;
     s.probation = true;
