@@ -17,6 +17,7 @@
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
 #include "bench/init_trials.h"
+#include "bench/sift_quality.h"
 #include "engine/init/sift.h"
 
 namespace sensable::bench {
@@ -26,6 +27,7 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 constexpr const char* kCubeFrame = "/usr/share/visp-images-data/ViSP-images/mbt/cube/image0000.pgm";
+constexpr const char* kKlimt = "/usr/share/visp-images-data/ViSP-images/Klimt/Klimt.pgm";
 
 nlohmann::json benchSift(gpu::Context& context, const InitBenchOptions& o, const cv::Mat& source, int w, int h) {
   cv::Mat gray;
@@ -156,6 +158,20 @@ int runInitBench(const InitBenchOptions& o) {
   json["opencv_threads"] = cv::getNumThreads();
   json["image"] = path;
   for (const auto& [w, h] : o.sizes) json["sift"].push_back(benchSift(context, o, source, w, h));
+  // Detector and descriptor quality on Oxford-style pairs made from a real painting.
+  const cv::Mat klimt = cv::imread(kKlimt, cv::IMREAD_GRAYSCALE);
+  if (!klimt.empty()) {
+    std::printf("== SIFT quality on homography pairs of %s (%dx%d) ==\n", kKlimt, klimt.cols, klimt.rows);
+    std::printf("  %-18s %22s %22s\n", "pair", "repeatability ours/cv", "matching score ours/cv");
+    for (const PairScores& p : scoreSiftPairs(context, oxfordPairs(klimt))) {
+      std::printf("  %-18s %10.3f / %-10.3f %10.3f / %-10.3f\n", p.name.c_str(), p.ours.repeatability, p.opencv.repeatability,
+                  p.ours.matching_score, p.opencv.matching_score);
+      json["sift_quality"].push_back({{"pair", p.name}, {"repeatability", p.ours.repeatability},
+                                      {"opencv_repeatability", p.opencv.repeatability}, {"matching_score", p.ours.matching_score},
+                                      {"opencv_matching_score", p.opencv.matching_score}});
+    }
+    std::printf("\n");
+  }
   if (o.trials > 0) {
     json["initialisation"].push_back(benchTrials(context, o, "brick stairs", stairsTrials()));
     json["initialisation"].push_back(benchTrials(context, o, "printed box in clutter", boxTrials()));

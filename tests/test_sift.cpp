@@ -2,11 +2,13 @@
 // the same chain of cv::resize and cv::GaussianBlur, then keypoints and descriptors
 // on the real cube frame, then the refusals.
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 
+#include "bench/sift_quality.h"
 #include "engine/core/error.h"
 #include "engine/init/sift.h"
 #include "tests/support/gpu_test.h"
@@ -106,4 +108,16 @@ GPU_TEST_CASE("GPU SIFT finds cv::SIFT's keypoints with the same descriptors on 
   CHECK(std::abs(int(ours.keypoints.size()) - int(keys.size())) <= int(keys.size() / 20));
   CHECK(distances[distances.size() / 2] < 5);
   CHECK(distances[distances.size() * 95 / 100] < 20);
+}
+
+GPU_TEST_CASE("GPU SIFT repeats and matches at least 0.9 times as well as cv::SIFT on Oxford-style homography pairs", "[sift][gpu]") {
+  const cv::Mat klimt = cv::imread("/usr/share/visp-images-data/ViSP-images/Klimt/Klimt.pgm", cv::IMREAD_GRAYSCALE);
+  REQUIRE(!klimt.empty());
+  for (const bench::PairScores& s : bench::scoreSiftPairs(test::context(), bench::oxfordPairs(klimt))) {
+    INFO(s.name << ": repeatability " << s.ours.repeatability << " (OpenCV " << s.opencv.repeatability << "), matching score "
+                << s.ours.matching_score << " (OpenCV " << s.opencv.matching_score << "); keypoints " << s.ours_a << " (" << s.opencv_a << ")");
+    CHECK(s.opencv.repeatability > 0.2);  // the pairs are hard but not hopeless
+    CHECK(s.ours.repeatability >= 0.9 * s.opencv.repeatability);
+    CHECK(s.ours.matching_score >= 0.9 * s.opencv.matching_score);
+  }
 }
