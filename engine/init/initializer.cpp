@@ -100,15 +100,28 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
   if (!renderer) renderer = std::make_unique<ModelViewRenderer>(*context, *model, camera);
   const cv::Mat k = cameraMatrix(camera), dist(camera.distortion, true);
   const double window2 = options.verify_window_px * options.verify_window_px;
+  // One render: its features' model points are where they are whatever the pose, so
+  // later rounds only project them again from the refined pose.
+  const ViewFeatures rendered = describe(renderer->render(r.cam_T_obj));
+  std::vector<cv::Point3f> model_points;
+  for (const Eigen::Vector3f& p : rendered.points) model_points.emplace_back(p.x(), p.y(), p.z());
   for (int round = 0; round < options.verify_rounds; ++round) {
-    const ViewFeatures rendered = describe(renderer->render(r.cam_T_obj));
+    std::vector<cv::Point2f> predicted;
+    if (!model_points.empty()) {
+      cv::Mat rv, rot;
+      cv::eigen2cv(Eigen::Matrix3d(r.cam_T_obj.linear()), rot);
+      cv::Rodrigues(rot, rv);
+      const cv::Mat tv = (cv::Mat_<double>(3, 1) << r.cam_T_obj.translation().x(), r.cam_T_obj.translation().y(), r.cam_T_obj.translation().z());
+      cv::projectPoints(model_points, rv, tv, k, dist, predicted);
+    }
     std::vector<cv::Point3f> object;
     std::vector<cv::Point2f> pixels;
     for (std::size_t q = 0; q < query.points.size(); ++q) {
       float best = 1e30f, second = 1e30f;
       int best_index = -1;
-      for (std::size_t v = 0; v < rendered.points.size(); ++v) {
-        if ((rendered.features.points[v] - query.points[q]).squaredNorm() > window2) continue;
+      for (std::size_t v = 0; v < predicted.size(); ++v) {
+        const double dx = predicted[v].x - query.points[q].x(), dy = predicted[v].y - query.points[q].y();
+        if (dx * dx + dy * dy > window2) continue;
         const float d = (rendered.features.descriptors.row(Eigen::Index(v)) - query.descriptors.row(Eigen::Index(q))).squaredNorm();
         if (d < best) second = best, best = d, best_index = int(v);
         else second = std::min(second, d);
@@ -116,8 +129,7 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
       // A lone candidate must still look alike: a quarter of the descriptors' norm of 512.
       const bool accepted = best_index >= 0 && (second < 1e30f ? best < options.verify_ratio * options.verify_ratio * second : best < 128.0f * 128.0f);
       if (!accepted) continue;
-      const Eigen::Vector3f& p = rendered.points[std::size_t(best_index)];
-      object.emplace_back(p.x(), p.y(), p.z());
+      object.push_back(model_points[std::size_t(best_index)]);
       pixels.emplace_back(query.points[q].x(), query.points[q].y());
     }
     // Robust Levenberg-Marquardt: on the matches within the window, then within half
@@ -330,6 +342,7 @@ InitResult Initializer::Impl::poseFromView(InitResult r, const ViewMatch& match,
       const bool ok = m.verify(trial, query);
       if (ok && trial.verified > best.verified) best = trial;
       else if (best.verified < 0 && trial.verified > r.verified) r.verified = trial.verified;
+      if (best.verified >= 3 * m.options.min_verified) break;  // confirmed beyond doubt: spare the other renders
     }
     if (best.verified < 0)
       return fail("the pose did not verify: a render at it matches " + std::to_string(r.verified) + " image features within " +

@@ -77,6 +77,20 @@ struct Octave {
 
 std::uint32_t groups(int n, int per) { return std::uint32_t((n + per - 1) / per); }
 
+// Binds `pipe` with a texel view of `texel` at binding 0 and `storage` at 1, 2, ...:
+// the layout of every pass after the pyramid.
+void bindTexelAndStorage(graph::PassContext& ctx, const gpu::ComputePipeline& pipe, BufferHandle texel, VkFormat format,
+                         std::initializer_list<BufferHandle> storage) {
+  const VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
+  gpu::DescriptorWriter writer;
+  writer.texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(texel, format));
+  std::uint32_t binding = 1;
+  for (BufferHandle b : storage) writer.buffer(binding++, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(b));
+  writer.update(ctx.device(), set);
+  pipe.bind(ctx.cmd());
+  pipe.bindSet(ctx.cmd(), set);
+}
+
 void copyWeights(const std::vector<float>& kernel, float* out) {
   std::fill(out, out + kMaxRadius + 1, 0.0f);
   std::copy(kernel.begin(), kernel.end(), out);
@@ -348,14 +362,7 @@ void Sift::Impl::buildGraph() {
         d.found_args = b.write(reset.found_args, Access::StorageReadWrite);
       },
       [this, dogs = built.dog](const Extrema& d, graph::PassContext& ctx) {
-        const VkDescriptorSet set = ctx.descriptors().allocate(extrema->setLayout());
-        gpu::DescriptorWriter()
-            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(dogs, kVectors))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.found))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.found_args))
-            .update(ctx.device(), set);
-        extrema->bind(ctx.cmd());
-        extrema->bindSet(ctx.cmd(), set);
+        bindTexelAndStorage(ctx, *extrema, dogs, kVectors, {d.found, d.found_args});
         // cv::SIFT's pre-test threshold: half the contrast threshold, in 0..255 units, floored.
         const float threshold = std::floor(0.5 * options.contrast_threshold / options.octave_layers * 255);
         for (std::size_t i = 0; i < octaves.size(); ++i) {
@@ -382,16 +389,7 @@ void Sift::Impl::buildGraph() {
         d.cand_args = b.write(reset.cand_args, Access::StorageReadWrite);
       },
       [this, dogs = built.dog, list = extremes.found, args = extremes.found_args, table](const Refine& d, graph::PassContext& ctx) {
-        const VkDescriptorSet set = ctx.descriptors().allocate(refine->setLayout());
-        gpu::DescriptorWriter()
-            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(dogs, kFloats))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.cand))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.cand_args))
-            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(list))
-            .buffer(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
-            .update(ctx.device(), set);
-        refine->bind(ctx.cmd());
-        refine->bindSet(ctx.cmd(), set);
+        bindTexelAndStorage(ctx, *refine, dogs, kFloats, {d.cand, d.cand_args, list, table});
         refine->pushConstants(ctx.cmd(), RefinePush{options.octave_layers, float(options.contrast_threshold), float(options.edge_threshold),
                                                     float(options.sigma), std::uint32_t(options.capacity),
                                                     std::uint32_t(options.capacity) * 4});
@@ -412,16 +410,7 @@ void Sift::Impl::buildGraph() {
         d.desc_args = b.write(reset.desc_args, Access::StorageReadWrite);
       },
       [this, pyr = built.pyr, c = refined.cand, table, args = refined.cand_args](const Orientation& d, graph::PassContext& ctx) {
-        const VkDescriptorSet set = ctx.descriptors().allocate(orientation->setLayout());
-        gpu::DescriptorWriter()
-            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(pyr, kFloats))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(c))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
-            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.orient))
-            .buffer(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.desc_args))
-            .update(ctx.device(), set);
-        orientation->bind(ctx.cmd());
-        orientation->bindSet(ctx.cmd(), set);
+        bindTexelAndStorage(ctx, *orientation, pyr, kFloats, {c, table, d.orient, d.desc_args});
         orientation->pushConstants(ctx.cmd(), OrientationPush{std::uint32_t(options.capacity) * 2, std::uint32_t(options.capacity), layers});
         vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
       });
@@ -439,15 +428,7 @@ void Sift::Impl::buildGraph() {
         d.desc = b.write(desc, Access::StorageWrite);
       },
       [this, pyr = built.pyr, k = turned.orient, table, args = turned.desc_args](const Describe& d, graph::PassContext& ctx) {
-        const VkDescriptorSet set = ctx.descriptors().allocate(descriptor->setLayout());
-        gpu::DescriptorWriter()
-            .texelBuffer(0, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, ctx.texelView(pyr, kFloats))
-            .buffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(k))
-            .buffer(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(table))
-            .buffer(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, ctx.buffer(d.desc))
-            .update(ctx.device(), set);
-        descriptor->bind(ctx.cmd());
-        descriptor->bindSet(ctx.cmd(), set);
+        bindTexelAndStorage(ctx, *descriptor, pyr, kFloats, {k, table, d.desc});
         descriptor->pushConstants(ctx.cmd(), std::uint32_t(options.capacity) * 2);
         vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
       });
