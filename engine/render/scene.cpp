@@ -52,6 +52,11 @@ class Fields {
     }
     return out;
   }
+  bool flag(const json& j, const std::string& field, const char* key, bool fallback) const {
+    if (!j.contains(key)) return fallback;
+    if (!j.at(key).is_boolean()) fail(field + "." + key, "must be true or false");
+    return j.at(key).get<bool>();
+  }
   std::string text(const json& j, const std::string& field, const char* key, const std::string& fallback) const {
     if (!j.contains(key)) return fallback;
     if (!j.at(key).is_string()) fail(field + "." + key, "must be a string");
@@ -153,10 +158,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
     if (scene.findObject(obj.name) >= 0) f.fail(field + ".name", "'" + obj.name + "' is used twice");
     obj.id = std::uint32_t(i + 1);
     obj.world_T_object = poseOf(f, o, field);
-    if (o.contains("tracked")) {
-      if (!o.at("tracked").is_boolean()) f.fail(field + ".tracked", "must be true or false");
-      obj.tracked = o.at("tracked").get<bool>();
-    }
+    obj.tracked = f.flag(o, field, "tracked", true);
     Model model;
     if (int(o.contains("model")) + int(o.contains("shape")) + int(o.contains("parts")) != 1)
       f.fail(field, "needs exactly one of 'model', 'shape' and 'parts'");
@@ -206,6 +208,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
       if (!(colour.minCoeff() >= 0 && colour.maxCoeff() <= 1)) f.fail(mfield + ".colour", "components must be in [0, 1]");
       mat.base_color = Eigen::Vector4f(float(colour.x()), float(colour.y()), float(colour.z()), 1);
       float metres_per_tile = 1;
+      bool distinct_axes = false;
       if (m.contains("texture")) {
         const json& t = m.at("texture");
         const std::string tfield = mfield + ".texture";
@@ -218,13 +221,14 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
         spec.colour = f.vector(t, tfield, "colour", 3, spec.colour.cast<double>()).cast<float>();
         spec.colour2 = f.vector(t, tfield, "colour2", 3, spec.colour2.cast<double>()).cast<float>();
         metres_per_tile = float(f.positive(t, tfield, "metres_per_tile", 1));
+        distinct_axes = f.flag(t, tfield, "distinct_faces", false);
         model.textures.push_back(proceduralTexture(spec, source + ": " + tfield));
         mat.texture = int(model.textures.size() - 1);
       }
       model.materials.push_back(mat);
       for (Mesh& mesh : model.meshes) {
         mesh.material = int(model.materials.size() - 1);
-        if (mat.texture >= 0) planarUvs(mesh, metres_per_tile);
+        if (mat.texture >= 0) planarUvs(mesh, metres_per_tile, distinct_axes);
       }
     }
     obj.model = int(scene.models.size());

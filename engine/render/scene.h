@@ -18,6 +18,8 @@
 // centred in x and y; stairs climb along +x from x = 0. Model paths are relative to
 // the scene file. rotation_deg is roll, pitch, yaw about x, y, z (applied z, y, x).
 // "tracked": false leaves an object out of the ground truth (clutter, occluders).
+// A texture's "distinct_faces": true starts faces along different axes at different
+// places in the tile (a printed carton), instead of all at the tile's origin.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 

@@ -121,12 +121,12 @@ Mesh stairs(int steps, float width, float rise, float run) {
   return m;
 }
 
-void planarUvs(Mesh& mesh, float metres_per_tile) {
+void planarUvs(Mesh& mesh, float metres_per_tile, bool distinct_axes) {
   if (!(metres_per_tile > 0)) throw Error("texture scale must be positive");
-  // Faces across different axes start at different places in the tile, so that a
-  // box's sides show different texture, as a printed carton's do (and initialisation
-  // cannot mistake one side for another).
-  const Eigen::Vector2f axis_offset[3] = {{0.0f, 0.0f}, {0.37f, 0.61f}, {0.71f, 0.23f}};
+  // Offsets in tiles, far from each other and from simple fractions.
+  const Eigen::Vector2f axis_offset[3] = {
+      {0.0f, 0.0f}, distinct_axes ? Eigen::Vector2f(0.37f, 0.61f) : Eigen::Vector2f::Zero(),
+      distinct_axes ? Eigen::Vector2f(0.71f, 0.23f) : Eigen::Vector2f::Zero()};
   mesh.uvs.resize(mesh.positions.size());
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
     const Eigen::Vector3f n = i < mesh.normals.size() ? mesh.normals[i] : Eigen::Vector3f::UnitZ();

@@ -26,6 +26,8 @@ Mesh stairs(int steps, float width, float rise, float run);
 
 // Texture coordinates by planar projection along each vertex normal's dominant axis,
 // one texture tile per `metres_per_tile`, so textures keep their scale on every face.
-void planarUvs(Mesh& mesh, float metres_per_tile);
+// With `distinct_axes`, faces across different axes start at different places in the
+// tile, so that a box's sides show different texture, as a printed carton's do.
+void planarUvs(Mesh& mesh, float metres_per_tile, bool distinct_axes = false);
 
 }  // namespace sensable::render
