@@ -101,7 +101,7 @@ nlohmann::json benchSift(gpu::Context& context, const InitBenchOptions& o, const
 // errors and the time of a whole initialisation.
 nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, const char* label, InitTrialOptions t) {
   t.trials = o.trials;
-  t.init.views.views = o.views;
+  if (o.views > 0) t.init.views.views = o.views;
   t.init.cache_dir = "off";  // every run pays for its views: their time is reported apart
   const auto t0 = Clock::now();
   const InitTrials r = runInitTrials(context, t);
@@ -114,7 +114,7 @@ nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, con
     else reasons[x.result.why.substr(0, x.result.why.find_first_of("0123456789"))]++;
   }
   const double rate = 100.0 * r.correct() / double(r.trials.size());
-  std::printf("== initialisation: %s, %d random cameras, %d views, ratio test %.2f ==\n", label, int(r.trials.size()), o.views,
+  std::printf("== initialisation: %s, %d random cameras, %d views, ratio test %.2f ==\n", label, int(r.trials.size()), t.init.views.views,
               t.init.match.ratio);
   std::printf("  correct (within %.0f cm per m and %.0f deg): %d (%.0f %%); reported wrong: %d; refused: %d\n", t.success_cm_per_m,
               t.success_deg, r.correct(), rate, r.reported() - r.correct(), int(r.trials.size()) - r.reported());
@@ -123,9 +123,9 @@ nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, con
   std::printf("  per initialisation, median ms: SIFT %.1f, matching %.1f, pose and verification %.1f, total %.1f (%.2f Hz)\n",
               median(sift), median(match), median(pose), median(ms), 1000 / median(ms));
   for (const auto& [why, n] : reasons) std::printf("  refused %d x: %s...\n", n, why.c_str());
-  std::printf("  (%.1f s with the %d views' rendering and SIFT)\n\n", total_s, o.views);
+  std::printf("  (%.1f s with the %d views' rendering and SIFT)\n\n", total_s, t.init.views.views);
   nlohmann::json c;
-  c["object"] = label, c["trials"] = r.trials.size(), c["views"] = o.views, c["ratio"] = t.init.match.ratio;
+  c["object"] = label, c["trials"] = r.trials.size(), c["views"] = t.init.views.views, c["ratio"] = t.init.match.ratio;
   c["correct"] = r.correct(), c["reported_wrong"] = r.reported() - r.correct(), c["success_percent"] = rate;
   c["median_error_mm_per_m"] = median(t_mm), c["median_error_deg"] = median(r_deg);
   c["median_ms"] = {{"sift", median(sift)}, {"match", median(match)}, {"pose_and_verify", median(pose)}, {"total", median(ms)}};

@@ -13,7 +13,7 @@ struct InitBenchOptions {
   bool upsample = true;       // cv::SIFT's default doubled first octave, for both
   std::string image;          // gray input resized to each size; empty: the ViSP cube's first frame
   int trials = 100;           // random-pose initialisations per scene (0: SIFT tables only)
-  int views = 8;              // model views per object
+  int views = 0;              // model views per object; 0: each case's own (stairs 16, box 12)
   std::string device;
   std::string json_path = "init_bench.json";
 };

@@ -29,6 +29,7 @@ InitTrialOptions stairsTrials() {
   o.init.views.min_azimuth_deg = 120, o.init.views.max_azimuth_deg = 240;
   o.init.views.min_elevation_deg = 5, o.init.views.max_elevation_deg = 45;
   o.init.match.ratio = 0.8;
+  o.init.views.views = 16;  // the brick repeats: views closer together keep more matches
   return o;
 }
 

@@ -261,8 +261,18 @@ InitResult Initializer::Impl::poseFromView(InitResult r, const ViewMatch& match,
   const cv::Mat k = cameraMatrix(m.camera), dist(m.camera.distortion, true);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  const bool found = object.size() >= 4 && cv::solvePnPRansac(object, pixels, k, dist, rvec, tvec, false, 500, float(m.options.pnp_ransac_px),
-                                                               0.99, inliers, cv::SOLVEPNP_SQPNP);
+  // SQPnP asserts on some degenerate minimal sets (OpenCV 4.6): AP3P then takes over.
+  bool found = false;
+  for (const int method : {cv::SOLVEPNP_SQPNP, cv::SOLVEPNP_AP3P}) {
+    if (object.size() < 4) break;
+    try {
+      inliers.clear();
+      found = cv::solvePnPRansac(object, pixels, k, dist, rvec, tvec, false, 500, float(m.options.pnp_ransac_px), 0.99, inliers, method);
+      break;
+    } catch (const cv::Exception& e) {
+      spdlog::debug("initialisation: PnP RANSAC ({}) failed: {}", method, e.what());
+    }
+  }
   if (!found || int(inliers.size()) < m.options.min_inliers) {
     return fail(std::to_string(found ? inliers.size() : 0) + " of " + std::to_string(object.size()) +
                          " matches agree on a pose (PnP RANSAC at " + std::to_string(m.options.pnp_ransac_px) + " px); " +
