@@ -137,7 +137,7 @@ SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const
   for (const std::string& m : f.strings("models")) s.models.push_back(existing(base, m, where, "models"));
   const std::vector<std::string> init = f.strings("init");
   if (init.size() == 1 && init[0] == "auto")
-    throw InputError(where, "init", "auto-initialisation is not available yet; give a pose file per model");
+    throw InputError(where, "init", "auto-initialisation is not available yet in suites (sensable track --init-pose auto has it); give a pose file per model");
   if (init.size() != s.models.size())
     throw InputError(where, "init", std::to_string(init.size()) + " poses for " + std::to_string(s.models.size()) + " models");
   for (const std::string& p : init) s.init.push_back(existing(base, p, where, "init"));

@@ -375,45 +375,39 @@ void Sift::Impl::buildGraph() {
         }
       });
 
-  struct Refine {
-    BufferHandle cand, cand_args;
+  // Refinement and orientation both run over a compacted list by indirect dispatch
+  // and append to the next list, sizing the dispatch after them.
+  struct Appended {
+    BufferHandle list, args;
   };
-  const Refine& refined = g.addPass<Refine>(
-      "sift_refine", graph::PassKind::Compute,
-      [&](graph::PassBuilder& b, Refine& d) {
-        b.read(built.dog, Access::SampledRead);
-        b.read(extremes.found, Access::StorageRead);
-        b.read(extremes.found_args, Access::IndirectRead);
-        b.read(table, Access::StorageRead);
-        d.cand = b.write(reset.cand, Access::StorageReadWrite);
-        d.cand_args = b.write(reset.cand_args, Access::StorageReadWrite);
-      },
-      [this, dogs = built.dog, list = extremes.found, args = extremes.found_args, table](const Refine& d, graph::PassContext& ctx) {
-        bindTexelAndStorage(ctx, *refine, dogs, kFloats, {d.cand, d.cand_args, list, table});
-        refine->pushConstants(ctx.cmd(), RefinePush{options.octave_layers, float(options.contrast_threshold), float(options.edge_threshold),
-                                                    float(options.sigma), std::uint32_t(options.capacity),
-                                                    std::uint32_t(options.capacity) * 4});
-        vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
-      });
-
-  struct Orientation {
-    BufferHandle orient, desc_args;
+  auto appendPass = [&](const char* name, const gpu::ComputePipeline& pipe, BufferHandle texel, BufferHandle list, BufferHandle args,
+                        BufferHandle out_list, BufferHandle out_args, auto push, bool list_after_table) -> const Appended& {
+    return g.addPass<Appended>(
+        name, graph::PassKind::Compute,
+        [&](graph::PassBuilder& b, Appended& d) {
+          b.read(texel, Access::SampledRead);
+          b.read(list, Access::StorageRead);
+          b.read(args, Access::IndirectRead);
+          b.read(table, Access::StorageRead);
+          d.list = b.write(out_list, Access::StorageReadWrite);
+          d.args = b.write(out_args, Access::StorageReadWrite);
+        },
+        [&pipe, texel, list, args, table, push, list_after_table](const Appended& d, graph::PassContext& ctx) {
+          // The two shaders order their bindings differently (see sift_refine.comp, sift_orientation.comp).
+          if (list_after_table) bindTexelAndStorage(ctx, pipe, texel, kFloats, {d.list, d.args, list, table});
+          else bindTexelAndStorage(ctx, pipe, texel, kFloats, {list, table, d.list, d.args});
+          pipe.pushConstants(ctx.cmd(), push);
+          vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
+        });
   };
-  const Orientation& turned = g.addPass<Orientation>(
-      "sift_orientation", graph::PassKind::Compute,
-      [&](graph::PassBuilder& b, Orientation& d) {
-        b.read(built.pyr, Access::SampledRead);
-        b.read(refined.cand, Access::StorageRead);
-        b.read(table, Access::StorageRead);
-        b.read(refined.cand_args, Access::IndirectRead);
-        d.orient = b.write(reset.orient, Access::StorageReadWrite);
-        d.desc_args = b.write(reset.desc_args, Access::StorageReadWrite);
-      },
-      [this, pyr = built.pyr, c = refined.cand, table, args = refined.cand_args](const Orientation& d, graph::PassContext& ctx) {
-        bindTexelAndStorage(ctx, *orientation, pyr, kFloats, {c, table, d.orient, d.desc_args});
-        orientation->pushConstants(ctx.cmd(), OrientationPush{std::uint32_t(options.capacity) * 2, std::uint32_t(options.capacity), layers});
-        vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
-      });
+  const Appended& refined =
+      appendPass("sift_refine", *refine, built.dog, extremes.found, extremes.found_args, reset.cand, reset.cand_args,
+                 RefinePush{options.octave_layers, float(options.contrast_threshold), float(options.edge_threshold), float(options.sigma),
+                            std::uint32_t(options.capacity), std::uint32_t(options.capacity) * 4},
+                 true);
+  const Appended& turned =
+      appendPass("sift_orientation", *orientation, built.pyr, refined.list, refined.args, reset.orient, reset.desc_args,
+                 OrientationPush{std::uint32_t(options.capacity) * 2, std::uint32_t(options.capacity), layers}, false);
 
   struct Describe {
     BufferHandle desc;
@@ -422,12 +416,12 @@ void Sift::Impl::buildGraph() {
       "sift_descriptors", graph::PassKind::Compute,
       [&](graph::PassBuilder& b, Describe& d) {
         b.read(built.pyr, Access::SampledRead);
-        b.read(turned.orient, Access::StorageRead);
+        b.read(turned.list, Access::StorageRead);
         b.read(table, Access::StorageRead);
-        b.read(turned.desc_args, Access::IndirectRead);
+        b.read(turned.args, Access::IndirectRead);
         d.desc = b.write(desc, Access::StorageWrite);
       },
-      [this, pyr = built.pyr, k = turned.orient, table, args = turned.desc_args](const Describe& d, graph::PassContext& ctx) {
+      [this, pyr = built.pyr, k = turned.list, table, args = turned.args](const Describe& d, graph::PassContext& ctx) {
         bindTexelAndStorage(ctx, *descriptor, pyr, kFloats, {k, table, d.desc});
         descriptor->pushConstants(ctx.cmd(), std::uint32_t(options.capacity) * 2);
         vkCmdDispatchIndirect(ctx.cmd(), ctx.buffer(args), 0);
