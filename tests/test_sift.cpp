@@ -121,3 +121,24 @@ GPU_TEST_CASE("GPU SIFT repeats and matches at least 0.9 times as well as cv::SI
     CHECK(s.ours.matching_score >= 0.9 * s.opencv.matching_score);
   }
 }
+
+GPU_TEST_CASE("GPU SIFT refuses bad sizes and options, and counts the features its buffers cannot hold", "[sift][gpu]") {
+  CHECK_THROWS_AS(init::Sift(test::context(), 10, 200), InputError);
+  init::SiftOptions bad;
+  bad.sigma = 0.3;
+  CHECK_THROWS_AS(init::Sift(test::context(), 320, 240, bad), InputError);
+  bad = {};
+  bad.octave_layers = 0;
+  CHECK_THROWS_AS(init::Sift(test::context(), 320, 240, bad), InputError);
+  const cv::Mat gray = test::cubeFrame(0);
+  init::SiftOptions small;
+  small.capacity = 50;
+  init::Sift sift(test::context(), gray.cols, gray.rows, small);
+  CHECK_THROWS_AS(sift.detect(std::vector<std::uint8_t>(100)), InputError);
+  const init::SiftFeatures f = sift.detect(bytesOf(gray));
+  CHECK(f.dropped > 0);
+  CHECK(f.keypoints.size() <= 100);
+  CHECK(f.descriptors.rows() == Eigen::Index(f.keypoints.size()));
+  // A blank image has no features at all.
+  CHECK(sift.detect(std::vector<std::uint8_t>(gray.total(), 128)).keypoints.empty());
+}

@@ -2,6 +2,8 @@
 // passes, and the host side that turns the compacted records into keypoints.
 #include "engine/init/sift.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -454,6 +456,9 @@ SiftFeatures Sift::detect(std::span<const std::uint8_t> gray) {
   const auto capacity = std::uint32_t(m.options.capacity);
   SiftFeatures out;
   out.dropped = int(found > capacity ? found - capacity : 0) + int(kept > 2 * capacity ? kept - 2 * capacity : 0);
+  if (out.dropped > 0)
+    spdlog::warn("SIFT: {} features did not fit the GPU buffers and were dropped (raise SiftOptions::capacity, now {})", out.dropped,
+                 capacity);
   const std::uint32_t n = std::min(kept, 2 * capacity);
   const auto* records = reinterpret_cast<const GpuOriented*>(m.oriented.mapped() + kRecordHeader);
   const int first_octave = m.options.upsample ? -1 : 0;
