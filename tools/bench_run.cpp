@@ -207,7 +207,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
   settings.range = in.config.search.cutoff;
   settings.klt = klt;
   try {
-    return std::make_unique<bench::VispTracker>(model, in.config.camera, in.objects[0].initial_cam_T_obj, settings);
+    return std::make_unique<bench::VispTracker>(model, in.config.camera, in.objects[0].initial_cam_T_obj.value(), settings);  // suites refuse init: auto
   } catch (const std::runtime_error& e) {
     skipped = e.what();
     return nullptr;

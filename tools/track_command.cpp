@@ -116,7 +116,8 @@ int runTrack(const TrackCommandOptions& o) {
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
-  const bool acquiring = o.reacquire || std::find(inputs.auto_init.begin(), inputs.auto_init.end(), true) != inputs.auto_init.end();
+  const bool acquiring = o.reacquire || std::any_of(inputs.objects.begin(), inputs.objects.end(),
+                                                    [](const track::TrackedObject& t) { return !t.initial_cam_T_obj; });
   if (!o.init_models.empty() && o.init_models.size() != o.models.size())
     throw InputError("--init-model", std::to_string(o.init_models.size()) + " given", "need none or one per --model");
   std::unique_ptr<track::Tracker> plain;
@@ -124,8 +125,7 @@ int runTrack(const TrackCommandOptions& o) {
   if (acquiring) {
     std::vector<init::AcquisitionObject> objects;
     for (std::size_t i = 0; i < inputs.objects.size(); ++i) {
-      init::AcquisitionObject a{inputs.objects[i].name, inputs.objects[i].model, std::nullopt, std::nullopt};
-      if (!inputs.auto_init[i]) a.initial_cam_T_obj = inputs.objects[i].initial_cam_T_obj;
+      init::AcquisitionObject a{inputs.objects[i].name, inputs.objects[i].model, std::nullopt, inputs.objects[i].initial_cam_T_obj};
       if (!o.init_models.empty() && o.init_models[i] != "-") a.appearance = render::loadModel(o.init_models[i]);
       objects.push_back(std::move(a));
     }

@@ -88,9 +88,9 @@ TrackingInputs openTrackingInputs(const SequenceSource& s, track::TrackerConfig 
   in.config = config;
   for (std::size_t i = 0; i < s.models.size(); ++i) {
     auto [name, model] = modelOf(s.models[i]);
-    const bool automatic = s.init_poses[i] == "auto";
-    in.objects.push_back({name, std::move(model), automatic ? Eigen::Isometry3d::Identity() : geometry::loadPose(s.init_poses[i])});
-    in.auto_init.push_back(automatic);
+    std::optional<Eigen::Isometry3d> pose;  // none for "auto": found by initialisation
+    if (s.init_poses[i] != "auto") pose = geometry::loadPose(s.init_poses[i]);
+    in.objects.push_back({name, std::move(model), pose});
   }
   return in;
 }

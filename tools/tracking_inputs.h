@@ -34,7 +34,6 @@ struct TrackingInputs {
   std::string timestamps_path;
   track::TrackerConfig config;  // the given one with the camera and the frame format set
   std::vector<track::TrackedObject> objects;
-  std::vector<bool> auto_init;  // per object: its initial pose is "auto" (objects[i]'s pose is a placeholder)
   // The time of frame f; InputError once a timestamps file runs out.
   double timeOf(std::size_t f) const;
 };

@@ -80,21 +80,14 @@ AcquiringTracker::AcquiringTracker(gpu::Context& context, const track::TrackerCo
   if (options.lost_frames < 1 || options.attempt_every < 1 || options.agree < 1)
     throw InputError("acquisition", "lost_frames, attempt_every, agree", "must be at least 1");
   std::vector<track::TrackedObject> tracked;
-  for (const AcquisitionObject& o : m.objects) {
-    // Without a pose the object starts inactive; its placeholder pose is never searched.
-    const Eigen::Isometry3d start = o.initial_cam_T_obj.value_or(Eigen::Isometry3d(Eigen::Translation3d(0, 0, 1)));
-    tracked.push_back({o.name, o.model, start});
-  }
+  for (const AcquisitionObject& o : m.objects) tracked.push_back({o.name, o.model, o.initial_cam_T_obj});  // no pose: inactive
   m.tracker = std::make_unique<track::Tracker>(context, config, std::move(tracked));
   m.initializers.resize(m.objects.size());
   m.states.resize(m.objects.size());
-  for (std::size_t o = 0; o < m.objects.size(); ++o)
-    if (!m.objects[o].initial_cam_T_obj) {
-      m.tracker->setActive(o, false);
-      m.states[o].searching = true;
-    } else {
-      m.states[o].had_pose = true;
-    }
+  for (std::size_t o = 0; o < m.objects.size(); ++o) {
+    m.states[o].searching = !m.objects[o].initial_cam_T_obj;
+    m.states[o].had_pose = m.objects[o].initial_cam_T_obj.has_value();
+  }
 }
 
 AcquiringTracker::~AcquiringTracker() = default;

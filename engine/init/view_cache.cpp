@@ -80,6 +80,7 @@ std::string viewCacheKey(const render::Model& model, const geometry::CameraModel
   h.value(s.views), h.value(s.min_elevation_deg), h.value(s.max_elevation_deg), h.value(s.min_azimuth_deg), h.value(s.max_azimuth_deg),
       h.value(s.fill);
   h.value(o.octave_layers), h.value(o.contrast_threshold), h.value(o.edge_threshold), h.value(o.sigma), h.value(o.upsample);
+  h.value(o.max_features), h.value(o.capacity);  // both can change which features are kept
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h.get()));
   return text;

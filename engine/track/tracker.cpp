@@ -104,16 +104,20 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
     throw InputError("tracker", "confidence thresholds", "need 0 <= lost <= degraded <= 1");
   if (!(config.nodes.spacing >= 1)) throw InputError("tracker", "node spacing", "must be at least 1 pixel");
   for (const TrackedObject& o : objects) {
-    const Eigen::Vector3d centre = o.initial_cam_T_obj * (0.5f * (o.model.bounds().min + o.model.bounds().max)).cast<double>();
-    if (!o.initial_cam_T_obj.matrix().allFinite()) throw InputError(o.name, "initial pose", "is not finite");
-    if (!(centre.z() > 0)) throw InputError(o.name, "initial pose", "puts the model behind the camera");
+    if (o.initial_cam_T_obj) {
+      const Eigen::Vector3d centre = *o.initial_cam_T_obj * (0.5f * (o.model.bounds().min + o.model.bounds().max)).cast<double>();
+      if (!o.initial_cam_T_obj->matrix().allFinite()) throw InputError(o.name, "initial pose", "is not finite");
+      if (!(centre.z() > 0)) throw InputError(o.name, "initial pose", "puts the model behind the camera");
+    }
     edge_models.push_back(render::EdgeModel::build(o.model, config.edges));
     bounds.push_back(o.model.bounds());
-    poses.push_back(o.initial_cam_T_obj);
-    active.push_back(true);
+    const Eigen::Isometry3d start = o.initial_cam_T_obj.value_or(Eigen::Isometry3d::Identity());  // unused while inactive
+    poses.push_back(start);
+    active.push_back(o.initial_cam_T_obj.has_value());
     filters.emplace_back(config.filter);
     ObjectResult r;
-    r.cam_T_obj = o.initial_cam_T_obj;
+    r.cam_T_obj = start;
+    r.state = o.initial_cam_T_obj ? TrackState::Tracking : TrackState::Lost;
     results.push_back(r);
   }
   std::size_t triangle_total = 0;

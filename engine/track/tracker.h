@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,7 +41,9 @@ const char* trackStateName(TrackState state);
 struct TrackedObject {
   std::string name;
   render::Model model;
-  Eigen::Isometry3d initial_cam_T_obj = Eigen::Isometry3d::Identity();
+  // None: the object starts inactive (not searched for, reported lost) until
+  // Tracker::resetPose gives it a pose, as automatic initialisation does.
+  std::optional<Eigen::Isometry3d> initial_cam_T_obj = Eigen::Isometry3d::Identity();
 };
 
 struct TrackerConfig {
