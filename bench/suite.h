@@ -9,7 +9,7 @@
 //       images: cube/image%04d.pgm        # or  video: FILE  or  raw: {path: FILE, format: uyvy}
 //       camera: cube.xml                  # ViSP .xml or the project's camera YAML
 //       models: cube.cao                  # one path, or a list for several objects
-//       init: cube.0.pos                  # one pose file per model (auto: not yet available)
+//       init: cube.0.pos                  # one pose file per model (suites refuse auto; track --init-pose auto takes it)
 //       fps: 30                           # or  timestamps: FILE (one time in seconds per line)
 //       ground_truth: {format: tum, path: cube_gt.txt}   # or a list, one per model
 //       config: {tracker: {roi_margin: 8}}                 # keys of tools/tracker_defaults.yaml
