@@ -122,8 +122,12 @@ std::vector<AcquiredResult> AcquiringTracker::track(std::span<const std::uint8_t
         s.searching = true;
         s.lost_since = timestamp;
         s.found.clear();
-        s.since_attempt = 1 << 20;
+        // The search starts next frame, so that this one reports the loss (or the
+        // rejection) rather than a find over it.
+        s.since_attempt = m.options.attempt_every - 1;
         if (r.event == AcquisitionEvent::None) r.event = AcquisitionEvent::Lost;
+        r.searching = true;
+        continue;
       }
     }
     r.searching = s.searching;
