@@ -76,6 +76,16 @@ TEST_CASE("pose errors, their statistics, success rates, losses and the ADD AUC 
   const std::vector<std::optional<Eigen::Isometry3d>> both{ref, ref};
   CHECK(*eval::compare(perfect, both, options).auc == Approx(1));
   CHECK_THROWS_WITH(eval::compare(perfect, reference, options), Catch::Contains("5 poses for 2 frames"));
+  // A frame without a pose (the object not found yet) is a failure, not an error
+  // measured from a meaningless pose.
+  std::vector<eval::TrackedPose> late{{Eigen::Isometry3d::Identity(), true, false}, {ref, false}};
+  const eval::Accuracy l = eval::compare(late, both, options);
+  CHECK(l.frames == 2);
+  CHECK(l.unposed == 1);
+  CHECK(l.translation_mm.size() == 1);
+  CHECK(l.translation.max == Approx(0).margin(1e-9));
+  CHECK(l.success_5cm_5deg == Approx(0.5));
+  CHECK(*l.auc == Approx(0.5));
   const eval::ErrorStats none = eval::statsOf({});
   CHECK(none.mean == 0);
   CHECK(none.max == 0);

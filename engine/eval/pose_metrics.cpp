@@ -61,6 +61,10 @@ Accuracy compare(std::span<const TrackedPose> run, std::span<const std::optional
     if (run[i].lost && (i == 0 || !run[i - 1].lost)) ++a.losses;
     if (!reference[i]) continue;
     ++a.frames;
+    if (!run[i].posed) {
+      ++a.unposed;
+      continue;
+    }
     const double t = translationError(run[i].cam_T_obj, *reference[i]), r = rotationErrorDeg(run[i].cam_T_obj, *reference[i]);
     a.translation_mm.push_back(1000 * t);
     a.rotation_deg.push_back(r);

@@ -33,6 +33,7 @@ ErrorStats statsOf(std::span<const double> values);  // all zero when empty
 struct TrackedPose {
   Eigen::Isometry3d cam_T_obj = Eigen::Isometry3d::Identity();
   bool lost = false;
+  bool posed = true;  // false: no pose at all, as for an object not yet found by initialisation
 };
 
 struct AccuracyOptions {
@@ -41,14 +42,16 @@ struct AccuracyOptions {
 };
 
 struct Accuracy {
-  std::size_t frames = 0;  // frames with a reference
-  std::vector<double> translation_mm, rotation_deg, add_mm;  // per such frame (add_mm empty without model points)
+  std::size_t frames = 0;    // frames with a reference
+  std::size_t unposed = 0;   // of those, frames the run gave no pose for: failures, left out of the errors
+  std::vector<double> translation_mm, rotation_deg, add_mm;  // per posed frame (add_mm empty without model points)
   ErrorStats translation, rotation;  // mm and degrees
-  double success_5cm_5deg = 0, success_2cm_2deg = 0;  // fractions of the frames
+  double success_5cm_5deg = 0, success_2cm_2deg = 0;  // fractions of the frames with a reference
   int losses = 0;  // times the track went from not lost to lost, over all frames
   // Area under the curve of the fraction of frames whose ADD is below a threshold, as
   // the threshold runs from 0 to auc_max_fraction x diameter, divided by that range:
-  // 1 for perfect poses, 0 when every ADD exceeds the range. Absent without points.
+  // 1 for perfect poses, 0 when every ADD exceeds the range; frames without a pose
+  // count as 0. Absent without points.
   std::optional<double> auc;
 };
 
