@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -114,9 +115,46 @@ SuiteSynthetic syntheticOf(const YAML::Node& node, const std::string& where, con
   return s;
 }
 
+SuiteAutoInit autoInitOf(const YAML::Node& node, const std::string& where, const fs::path& base) {
+  const Fields g(node, where, {"models", "views", "min_elevation", "max_elevation", "min_azimuth", "max_azimuth", "fill", "ratio",
+                               "reacquire", "lost_frames"});
+  SuiteAutoInit a;
+  if (g.has("models"))
+    for (const std::string& m : g.strings("models")) a.models.push_back(m == "-" ? m : existing(base, m, where, "models"));
+  init::ViewSphere& v = a.views;
+  v.views = g.get<int>("views", v.views);
+  v.min_elevation_deg = g.get<double>("min_elevation", v.min_elevation_deg), v.max_elevation_deg = g.get<double>("max_elevation", v.max_elevation_deg);
+  v.min_azimuth_deg = g.get<double>("min_azimuth", v.min_azimuth_deg), v.max_azimuth_deg = g.get<double>("max_azimuth", v.max_azimuth_deg);
+  v.fill = g.get<double>("fill", v.fill);
+  a.ratio = g.get<double>("ratio", a.ratio);
+  a.reacquire = g.get<bool>("reacquire", false);
+  a.lost_frames = g.get<int>("lost_frames", a.lost_frames);
+  // The rest (an empty band, a fill outside (0, 1]) is checked where the views are made.
+  if (v.views < 1) throw InputError(where, "views", "must be at least 1");
+  if (!(a.ratio > 0 && a.ratio <= 1)) throw InputError(where, "ratio", "must be in (0, 1]");
+  if (a.lost_frames < 1) throw InputError(where, "lost_frames", "must be at least 1");
+  return a;
+}
+
+// `init`: a pose file per model, "auto" for all of them, or a list mixing the two.
+std::vector<std::string> initialPosesOf(const Fields& f, const fs::path& base, std::size_t models) {
+  std::vector<std::string> init = f.strings("init");
+  if (init.size() == 1 && init[0] == "auto") init.assign(models, "auto");
+  if (init.size() != models)
+    throw InputError(f.where(), "init", std::to_string(init.size()) + " poses for " + std::to_string(models) + " models");
+  for (std::string& p : init)
+    if (p != "auto") p = existing(base, p, f.where(), "init");
+  return init;
+}
+
+void checkAutoInitUsed(const Fields& f, const SuiteSequence& s) {
+  if (f.has("auto_init") && !s.auto_init.reacquire && std::find(s.init.begin(), s.init.end(), "auto") == s.init.end())
+    throw InputError(f.where(), "auto_init", "is used only with init: auto or reacquire: true");
+}
+
 SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const fs::path& base) {
   const Fields f(node, where, {"name", "images", "first", "video", "raw", "camera", "models", "init", "fps", "timestamps",
-                               "ground_truth", "config", "synthetic"});
+                               "ground_truth", "config", "synthetic", "auto_init"});
   SuiteSequence s;
   s.where = where;
   s.name = f.get<std::string>("name");
@@ -127,20 +165,30 @@ SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const
     track::parseTrackerConfig(s.config, where + ".config");  // refuse bad keys now, not after an hour of running
   }
   if (f.has("synthetic")) {
-    for (const char* key : {"images", "video", "raw", "camera", "models", "init", "fps", "timestamps", "ground_truth"})
+    for (const char* key : {"images", "video", "raw", "camera", "models", "fps", "timestamps", "ground_truth"})
       if (f.has(key)) throw InputError(where, key, "does not go with synthetic, which makes its own");
     s.synthetic = syntheticOf(node["synthetic"], where + ".synthetic", base);
+    if (f.has("init") && f.strings("init") != std::vector<std::string>{"auto"})
+      throw InputError(where, "init", "a synthetic sequence starts at its true poses, or says auto");
+    if (f.has("init")) s.init = {"auto"};  // for each of the scene's tracked objects, once they are known
+  }
+  if (f.has("auto_init")) {
+    s.auto_init = autoInitOf(node["auto_init"], where + ".auto_init", base);
+    if (s.synthetic && !s.auto_init.models.empty())
+      throw InputError(where + ".auto_init", "models", "a synthetic sequence's scene has textured models already");
+  }
+  if (s.synthetic) {
+    checkAutoInitUsed(f, s);
     return s;
   }
   s.frames = framesOf(f, base);
   s.camera = existing(base, f.get<std::string>("camera"), where, "camera");
   for (const std::string& m : f.strings("models")) s.models.push_back(existing(base, m, where, "models"));
-  const std::vector<std::string> init = f.strings("init");
-  if (init.size() == 1 && init[0] == "auto")
-    throw InputError(where, "init", "auto-initialisation is not available yet in suites (sensable track --init-pose auto has it); give a pose file per model");
-  if (init.size() != s.models.size())
-    throw InputError(where, "init", std::to_string(init.size()) + " poses for " + std::to_string(s.models.size()) + " models");
-  for (const std::string& p : init) s.init.push_back(existing(base, p, where, "init"));
+  s.init = initialPosesOf(f, base, s.models.size());
+  checkAutoInitUsed(f, s);
+  if (!s.auto_init.models.empty() && s.auto_init.models.size() != s.models.size())
+    throw InputError(where + ".auto_init", "models", std::to_string(s.auto_init.models.size()) + " for " +
+                                                         std::to_string(s.models.size()) + " models");
   s.fps = f.get<double>("fps", 30);
   if (!(s.fps > 0)) throw InputError(where, "fps", "must be positive");
   if (f.has("timestamps")) s.timestamps = existing(base, f.get<std::string>("timestamps"), where, "timestamps");

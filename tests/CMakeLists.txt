@@ -95,7 +95,15 @@ sensable_cli_test(init_untextured nonzero "could not initialise: the model has n
 sensable_cli_test(track_init_auto zero "cube.cao resumed" track --model ${VISP_MBT}/cube.cao --init-pose auto
                   --init-model ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf ${CUBE_VIEWS} --camera ${VISP_MBT}/cube.xml
                   --images ${VISP_MBT}/cube/image%04d.pgm)
-set_tests_properties(cli.init_cube cli.track_init_auto PROPERTIES FIXTURES_REQUIRED cube_texture)
+# A suite sequence that finds the cube itself; its overlay (the only sequence is the
+# worst) is drawn from an automatically initialised run too.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cube_auto.yaml
+     "sequences:\n  - name: cube-auto\n    images: ${VISP_MBT}/cube/image%04d.pgm\n    camera: ${VISP_MBT}/cube.xml\n"
+     "    models: ${VISP_MBT}/cube.cao\n    init: auto\n"
+     "    auto_init: {models: cube_textured.gltf, views: 16, min_elevation: -80, max_elevation: 80, fill: 0.3}\n")
+sensable_cli_test(bench_run_init_auto zero "cube-auto initialises itself: cube found at frame 0 (view" bench run
+                  ${CMAKE_CURRENT_BINARY_DIR}/cube_auto.yaml --frames 10 --baseline none -o ${CMAKE_CURRENT_BINARY_DIR}/bench_run_init_auto)
+set_tests_properties(cli.init_cube cli.track_init_auto cli.bench_run_init_auto PROPERTIES FIXTURES_REQUIRED cube_texture)
 sensable_cli_test(photo_texture_format nonzero "must end in .gltf" photo-texture --model ${VISP_MBT}/cube.cao
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --pose ${VISP_MBT}/cube.0.pos
                   -o ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.obj)

@@ -52,6 +52,7 @@ void checkReport(const json& r) {
     CHECK(s.at("baseline_klt").at("name").is_string());
     CHECK(s.at("per_frame").size() == s.at("frames").get<std::size_t>());
     CHECK(s.at("per_frame")[0].at("objects")[0].at("pose").size() == 7);
+    CHECK(s.at("per_frame")[0].at("objects")[0].at("posed").is_boolean());
   }
 }
 

@@ -95,6 +95,39 @@ TEST_CASE("a synthetic sequence names its scene and renderer options, and nothin
                     Catch::Contains("sequences[0].synthetic: blur: is not a suite key"));
 }
 
+TEST_CASE("a sequence may find its objects itself: init: auto with auto_init's options", "[bench][inputs]") {
+  std::string yaml = kGood;
+  yaml.replace(yaml.find("init: cube.0.pos"), 16,
+               "init: auto\n    auto_init: {models: cube.cao, views: 16, min_elevation: -80, fill: 0.3, ratio: 0.8, lost_frames: 3}");
+  yaml.replace(yaml.find("init: [cube.0.pos, lid.pos]"), 27, "init: [auto, lid.pos]\n    auto_init: {models: ['-', lid.cao], reacquire: true}");
+  const std::string path = writeSuite("suite_auto", yaml);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const bench::Suite suite = bench::loadSuite(path);
+  const bench::SuiteSequence& cube = suite.sequences[0];
+  CHECK(cube.init == std::vector<std::string>{"auto"});
+  CHECK(cube.auto_init.models == std::vector<std::string>{dir + "/cube.cao"});
+  CHECK(cube.auto_init.views.views == 16);
+  CHECK(cube.auto_init.views.min_elevation_deg == -80);
+  CHECK(cube.auto_init.views.max_elevation_deg == 60);  // the default
+  CHECK(cube.auto_init.views.fill == 0.3);
+  CHECK(cube.auto_init.ratio == 0.8);
+  CHECK(cube.auto_init.lost_frames == 3);
+  CHECK_FALSE(cube.auto_init.reacquire);
+  const bench::SuiteSequence& two = suite.sequences[1];
+  CHECK(two.init == std::vector<std::string>{"auto", dir + "/lid.pos"});
+  CHECK(two.auto_init.models == std::vector<std::string>{"-", dir + "/lid.cao"});
+  CHECK(two.auto_init.reacquire);
+
+  const std::string scene = std::string(SENSABLE_SCENES_DIR) + "/stairs_brick.json";
+  const std::string synthetic = "sequences:\n  - name: stairs\n    synthetic: {scene: " + scene + ", trajectory: walking}\n";
+  CHECK(bench::loadSuite(writeSuite("suite_auto_synthetic", synthetic + "    init: auto\n")).sequences[0].init ==
+        std::vector<std::string>{"auto"});
+  CHECK_THROWS_WITH(bench::loadSuite(writeSuite("suite_auto_synthetic_pose", synthetic + "    init: cube.0.pos\n")),
+                    Catch::Contains("sequences[0]: init: a synthetic sequence starts at its true poses, or says auto"));
+  CHECK_THROWS_WITH(bench::loadSuite(writeSuite("suite_auto_synthetic_models", synthetic + "    init: auto\n    auto_init: {models: cube.cao}\n")),
+                    Catch::Contains("sequences[0].auto_init: models: a synthetic sequence's scene has textured models already"));
+}
+
 TEST_CASE("suite mistakes are refused naming the file, the sequence and the key", "[bench][inputs]") {
   const std::string good = kGood;
   const auto refused = [&](const std::string& dir, const std::string& from, const std::string& to) {
@@ -118,7 +151,16 @@ TEST_CASE("suite mistakes are refused naming the file, the sequence and the key"
   CHECK_THAT(refused("suite_frame", "first: 5", "first: 7"), Catch::Contains("sequences[1]: images: no frame 7"));
   CHECK_THAT(refused("suite_init", "init: [cube.0.pos, lid.pos]", "init: [cube.0.pos]"),
              Catch::Contains("sequences[1]: init: 1 poses for 2 models"));
-  CHECK_THAT(refused("suite_auto", "init: cube.0.pos", "init: auto"), Catch::Contains("auto-initialisation is not available yet"));
+  CHECK_THAT(refused("suite_init_file", "init: [cube.0.pos, lid.pos]", "init: [auto, lid.0.pos]"),
+             Catch::Contains("sequences[1]: init: lid.0.pos does not exist"));
+  CHECK_THAT(refused("suite_auto_unused", "init: cube.0.pos", "init: cube.0.pos\n    auto_init: {views: 8}"),
+             Catch::Contains("sequences[0]: auto_init: is used only with init: auto or reacquire: true"));
+  CHECK_THAT(refused("suite_auto_key", "init: cube.0.pos", "init: auto\n    auto_init: {view: 8}"),
+             Catch::Contains("sequences[0].auto_init: view: is not a suite key"));
+  CHECK_THAT(refused("suite_auto_ratio", "init: cube.0.pos", "init: auto\n    auto_init: {ratio: 1.5}"),
+             Catch::Contains("sequences[0].auto_init: ratio: must be in (0, 1]"));
+  CHECK_THAT(refused("suite_auto_models", "init: [cube.0.pos, lid.pos]", "init: auto\n    auto_init: {models: [cube.cao]}"),
+             Catch::Contains("sequences[1].auto_init: models: 1 for 2 models"));
   CHECK_THAT(refused("suite_config", "roi_margin: 8", "roi_margn: 8"),
              Catch::Contains("sequences[0].config: tracker.roi_margn: is not a tracker setting"));
   CHECK_THAT(refused("suite_gt", "format: tum", "format: csv"), Catch::Contains("sequences[0].ground_truth: format: 'csv' is not one of"));

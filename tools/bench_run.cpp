@@ -38,6 +38,7 @@
 #include "engine/track/tracker.h"
 #include "engine/track/tracker_config.h"
 #include "tools/plots.h"
+#include "tools/run_tracker.h"
 #include "tools/track_command.h"
 #include "tools/tracking_inputs.h"
 
@@ -67,6 +68,8 @@ struct SequenceRun {
   std::map<std::string, std::vector<double>> pass_gpu_ms, pass_cpu_ms;  // timestamped frames, summed per pass name
   std::vector<std::string> pass_order;  // the names in execution order
   std::map<std::string, std::vector<double>> stage_ms;
+  std::vector<TrackingEvent> events;  // losses and finds, where the sequence initialises itself
+  bool acquiring = false;
   bool interrupted = false;
 };
 
@@ -80,6 +83,7 @@ json statsJson(const eval::ErrorStats& s) { return {{"mean", s.mean}, {"median",
 
 json accuracyJson(const eval::Accuracy& a) {
   json j = {{"frames", a.frames},
+            {"frames_without_pose", a.unposed},
             {"translation_mm", statsJson(a.translation)},
             {"rotation_deg", statsJson(a.rotation)},
             {"success_5cm_5deg", a.success_5cm_5deg},
@@ -123,7 +127,7 @@ std::string fileText(const std::string& path) {
 // A synthetic entry as an ordinary one. It is rendered into the cache on first use,
 // keyed by the scene file's text and every option, and then read from there: its
 // frames and camera, the scene's tracked objects as models ("SCENE.json#OBJECT"),
-// started at their true first poses, and its ground truth.
+// started at their true first poses unless it says init: auto, and its ground truth.
 bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& context) {
   if (!s.synthetic) return s;
   const bench::SuiteSynthetic& y = *s.synthetic;
@@ -151,6 +155,8 @@ bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& co
   }
   bench::SuiteSequence r = s;
   r.synthetic.reset();
+  const bool automatic = !s.init.empty();  // init: auto
+  r.init.clear();
   r.frames.path = (dir / "frames" / "%06d.png").string();
   r.camera = (dir / "camera.yaml").string();
   r.fps = y.fps;
@@ -167,11 +173,16 @@ bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& co
       for (int i = 0; i < 16; ++i) out << m(i / 4, i % 4) << (i % 4 == 3 ? '\n' : ' ');
     }
     r.models.push_back(y.scene + "#" + o.name);
-    r.init.push_back(start.string());
+    r.init.push_back(automatic ? "auto" : start.string());
     r.ground_truth.push_back(truth);
   }
   if (r.models.empty()) throw InputError(y.scene, "objects", "has no tracked object");
   return r;
+}
+
+AutoInitSettings autoInitOf(const bench::SuiteSequence& s) {
+  const bench::SuiteAutoInit& a = s.auto_init;
+  return {a.models, {a.views, a.ratio}, a.reacquire, a.lost_frames};
 }
 
 SequenceSource sourceOf(const bench::SuiteSequence& s) {
@@ -200,6 +211,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
   if (o.baseline == "none") return skipped = "not asked for (--baseline none)", nullptr;
   if (s.models.size() != 1) return skipped = "ViSP's baseline here tracks one object", nullptr;
   if (in.config.camera.hasDistortion()) return skipped = "the camera has lens distortion, which ViSP models differently", nullptr;
+  if (!in.objects[0].initial_cam_T_obj) return skipped = "needs a starting pose, and this sequence initialises itself", nullptr;
   // Our settings where ViSP has the same one: it samples moving edges as densely as
   // our node spacing and searches as far as our cutoff.
   bench::VispSettings settings;
@@ -207,7 +219,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
   settings.range = in.config.search.cutoff;
   settings.klt = klt;
   try {
-    return std::make_unique<bench::VispTracker>(model, in.config.camera, in.objects[0].initial_cam_T_obj.value(), settings);  // suites refuse init: auto
+    return std::make_unique<bench::VispTracker>(model, in.config.camera, *in.objects[0].initial_cam_T_obj, settings);
   } catch (const std::runtime_error& e) {
     skipped = e.what();
     return nullptr;
@@ -237,7 +249,9 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     for (const Eigen::Vector3f& p : object.model.trianglePositions()) points.push_back(p.cast<double>());
     run.model_points.push_back(std::move(points));
   }
-  track::Tracker tracker(context, in.config, std::move(in.objects));
+  RunTracker runner(context, in, autoInitOf(s));
+  track::Tracker& tracker = runner.tracker();
+  run.acquiring = runner.acquiring();
   run.ours.resize(objects), run.confidence.resize(objects), run.nodes.resize(objects), run.inliers.resize(objects);
   std::vector<std::uint8_t> frame;
   const auto started = std::chrono::steady_clock::now();
@@ -264,7 +278,7 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     };
     if (f % 2 == 1) run_visp();  // alternate which goes first, so machine noise falls on both
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<track::ObjectResult> results = tracker.track(frame, time);
+    const std::vector<track::ObjectResult> results = runner.track(frame, time, f, run.events);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (f % 2 == 0) run_visp();
     run.times.push_back(time);
@@ -273,7 +287,7 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     for (std::size_t i = 0; i < tracker.lastNodes().size() && i < tracker.lastWeights().size(); ++i)
       inliers[std::size_t(tracker.lastNodes()[i].object)] += tracker.lastWeights()[i] > 0.5;
     for (std::size_t k = 0; k < objects; ++k) {
-      run.ours[k].push_back({results[k].cam_T_obj, results[k].state == track::TrackState::Lost});
+      run.ours[k].push_back({results[k].cam_T_obj, results[k].state == track::TrackState::Lost, !runner.searching(k)});
       run.confidence[k].push_back(results[k].confidence);
       run.nodes[k].push_back(results[k].nodes);
       run.inliers[k].push_back(inliers[k]);
@@ -357,12 +371,14 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
     j["objects"].push_back(o);
   }
   for (const BaselineRun& base : run.baselines) j[base.key] = baselineJson(s, run, base);
+  if (run.acquiring) j["acquisition_events"] = eventsJson(run.events);
   for (std::size_t f = 0; f < run.times.size(); ++f) {
     json frame = {{"t", run.times[f]}};
     for (std::size_t k = 0; k < run.ours.size(); ++k)
       frame["objects"].push_back({{"pose", poseJson(run.ours[k][f].cam_T_obj)},
                                   {"confidence", run.confidence[k][f]},
                                   {"lost", run.ours[k][f].lost},
+                                  {"posed", run.ours[k][f].posed},
                                   {"nodes", run.nodes[k][f]},
                                   {"inliers", run.inliers[k][f]}});
     if (f < run.baselines[0].poses.size()) frame["baseline_pose"] = poseJson(run.baselines[0].poses[f].cam_T_obj);
@@ -421,6 +437,13 @@ std::string number(const json& v, const char* format) {
   return text;
 }
 
+// A model's short name for the summary: a scene object's name, else the file's stem.
+std::string modelLabel(const json& model) {
+  const std::string spec = model.get<std::string>();
+  const auto hash = spec.rfind(".json#");
+  return hash == std::string::npos ? fs::path(spec).stem().string() : spec.substr(hash + 6);
+}
+
 std::string summaryOf(const json& report) {
   std::string md = "# Benchmark suite `" + report["suite"].get<std::string>() + "`\n\n";
   md += report["started"].get<std::string>() + " on " + report["machine"]["device"].get<std::string>() + ", " +
@@ -436,7 +459,7 @@ std::string summaryOf(const json& report) {
       const json& k = s["baseline_klt"];
       const json none;
       const json& acc = o["accuracy"];
-      md += "| " + s["name"].get<std::string>() + (s["objects"].size() > 1 ? " / " + fs::path(o["model"].get<std::string>()).stem().string() : "") +
+      md += "| " + s["name"].get<std::string>() + (s["objects"].size() > 1 ? " / " + modelLabel(o["model"]) : "") +
             " | " + std::to_string(s["frames"].get<int>()) + " | " + number(s["time_ms"]["median"], "%.2f") + " | " +
             number(b.contains("time_ms") ? b["time_ms"]["median"] : none, "%.2f") + " | " +
             number(b.contains("ratio_ours_to_baseline") ? b["ratio_ours_to_baseline"] : none, "%.2fx") + " | " +
@@ -455,6 +478,15 @@ std::string summaryOf(const json& report) {
     for (const char* key : {"baseline", "baseline_klt"})
       if (s[key].contains("skipped"))
         notes += "- " + s["name"].get<std::string>() + ": " + s[key]["name"].get<std::string>() + " " + s[key]["skipped"].get<std::string>() + "\n";
+    if (s.contains("acquisition_events")) {
+      std::string list;
+      for (const json& e : s["acquisition_events"]) {
+        const std::string model = modelLabel(s["objects"][e["object"].get<std::size_t>()]["model"]);
+        list += (list.empty() ? "" : ", ") + model + " " + e["event"].get<std::string>() + " at frame " + std::to_string(e["frame"].get<int>());
+        if (e.contains("view")) list += " (view " + std::to_string(e["view"].get<int>()) + ", " + std::to_string(e["verified"].get<int>()) + " verified)";
+      }
+      notes += "- " + s["name"].get<std::string>() + " initialises itself: " + (list.empty() ? "no losses or finds" : list) + "\n";
+    }
   }
   if (!notes.empty()) md += "\n" + notes;
   if (!ratios.empty()) md += "\nOverall: median ours / ViSP edge time " + number(json(bench::median(ratios)), "%.2fx") + " over " +
@@ -501,6 +533,8 @@ int worstSequence(const json& report) {
 json writeOverlay(const BenchRunOptions& o, const bench::SuiteSequence& s) {
   TrackCommandOptions t;
   t.models = s.models, t.init_poses = s.init, t.camera = s.camera, t.fps = s.fps, t.timestamps = s.timestamps, t.device = o.device;
+  const AutoInitSettings a = autoInitOf(s);
+  t.init_models = a.models, t.views = a.views, t.reacquire = a.reacquire, t.lost_frames = a.lost_frames;
   if (s.frames.kind == bench::SuiteFrames::Kind::Images) t.images = s.frames.path, t.first = s.frames.first;
   else if (s.frames.kind == bench::SuiteFrames::Kind::Video) t.video = s.frames.path;
   else return {{"skipped", "overlays are drawn for image and video sequences"}};

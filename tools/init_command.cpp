@@ -16,6 +16,7 @@
 #include "engine/init/photo_texture.h"
 #include "engine/render/model_loaders.h"
 #include "engine/render/save_gltf.h"
+#include "tools/tracking_inputs.h"
 
 namespace sensable::tools {
 namespace {
@@ -40,25 +41,23 @@ gpu::Context openContext(const std::string& device) {
 }  // namespace
 
 void addViewOptions(CLI::App& app, ViewOptions& v) {
-  app.add_option("--views", v.views, "model views rendered for initialisation")->capture_default_str();
-  app.add_option("--min-elevation", v.min_elevation, "lowest view elevation above the model's x-y plane, degrees")->capture_default_str();
-  app.add_option("--max-elevation", v.max_elevation, "highest view elevation, degrees")->capture_default_str();
-  app.add_option("--min-azimuth", v.min_azimuth, "view azimuth range start, degrees")->capture_default_str();
-  app.add_option("--max-azimuth", v.max_azimuth, "view azimuth range end, degrees")->capture_default_str();
-  app.add_option("--fill", v.fill, "fraction of the image the model's bounding sphere spans in the views")->capture_default_str();
+  init::ViewSphere& s = v.sphere;
+  app.add_option("--views", s.views, "model views rendered for initialisation")->capture_default_str();
+  app.add_option("--min-elevation", s.min_elevation_deg, "lowest view elevation above the model's x-y plane, degrees")->capture_default_str();
+  app.add_option("--max-elevation", s.max_elevation_deg, "highest view elevation, degrees")->capture_default_str();
+  app.add_option("--min-azimuth", s.min_azimuth_deg, "view azimuth range start, degrees")->capture_default_str();
+  app.add_option("--max-azimuth", s.max_azimuth_deg, "view azimuth range end, degrees")->capture_default_str();
+  app.add_option("--fill", s.fill, "fraction of the image the model's bounding sphere spans in the views")->capture_default_str();
   app.add_option("--ratio", v.ratio, "Lowe's ratio test (0.8 for repetitive textures)")->capture_default_str();
 }
 
 void applyViewOptions(const ViewOptions& v, init::InitOptions& options) {
-  options.views.views = v.views;
-  options.views.min_elevation_deg = v.min_elevation, options.views.max_elevation_deg = v.max_elevation;
-  options.views.min_azimuth_deg = v.min_azimuth, options.views.max_azimuth_deg = v.max_azimuth;
-  options.views.fill = v.fill;
+  options.views = v.sphere;
   options.match.ratio = v.ratio;
 }
 
 void addInitOptions(CLI::App& app, InitCommandOptions& o) {
-  app.add_option("--model", o.model, "textured model (.gltf, .glb; see photo-texture for one from a photo)")->required();
+  app.add_option("--model", o.model, "textured model (.gltf, .glb, or SCENE.json#OBJECT; photo-texture makes one from a photo)")->required();
   app.add_option("--camera", o.camera, "calibration: OpenCV YAML/XML, ROS camera_info YAML or ViSP XML")->required();
   app.add_option("--image", o.image, "the image to find the model in")->required();
   addViewOptions(app, o.views);
@@ -70,7 +69,7 @@ void addInitOptions(CLI::App& app, InitCommandOptions& o) {
 
 int runInit(const InitCommandOptions& o) {
   const auto [gray, camera] = readImage(o.image, cv::IMREAD_GRAYSCALE, o.camera);
-  const render::Model model = render::loadModel(o.model);
+  const render::Model model = loadModelSpec(o.model).second;
   gpu::Context context = openContext(o.device);
   init::InitOptions options;
   applyViewOptions(o.views, options);

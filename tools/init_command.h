@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "engine/init/view_sphere.h"
+
 namespace sensable::init {
 struct InitOptions;
 }
@@ -13,9 +15,8 @@ struct InitOptions;
 namespace sensable::tools {
 
 struct ViewOptions {
-  int views = 12;
-  double min_elevation = 10, max_elevation = 60, min_azimuth = 0, max_azimuth = 360, fill = 0.6;
-  double ratio = 0.6;
+  init::ViewSphere sphere;
+  double ratio = 0.6;  // Lowe's ratio test
 };
 
 struct InitCommandOptions {

@@ -13,10 +13,9 @@
 
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
-#include "engine/init/acquisition.h"
-#include "engine/render/model_loaders.h"
 #include "engine/track/tracker_config.h"
 #include "tools/frame_source.h"
+#include "tools/run_tracker.h"
 #include "tools/tracking_inputs.h"
 
 namespace sensable::tools {
@@ -116,28 +115,9 @@ int runTrack(const TrackCommandOptions& o) {
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
-  const bool acquiring = o.reacquire || std::any_of(inputs.objects.begin(), inputs.objects.end(),
-                                                    [](const track::TrackedObject& t) { return !t.initial_cam_T_obj; });
-  if (!o.init_models.empty() && o.init_models.size() != o.models.size())
-    throw InputError("--init-model", std::to_string(o.init_models.size()) + " given", "need none or one per --model");
-  std::unique_ptr<track::Tracker> plain;
-  std::unique_ptr<init::AcquiringTracker> acquirer;
-  if (acquiring) {
-    std::vector<init::AcquisitionObject> objects;
-    for (std::size_t i = 0; i < inputs.objects.size(); ++i) {
-      init::AcquisitionObject a{inputs.objects[i].name, inputs.objects[i].model, std::nullopt, inputs.objects[i].initial_cam_T_obj};
-      if (!o.init_models.empty() && o.init_models[i] != "-") a.appearance = render::loadModel(o.init_models[i]);
-      objects.push_back(std::move(a));
-    }
-    init::AcquisitionOptions options;
-    options.lost_frames = o.lost_frames;
-    applyViewOptions(o.views, options.init);
-    acquirer = std::make_unique<init::AcquiringTracker>(context, inputs.config, std::move(objects), options);
-  } else {
-    plain = std::make_unique<track::Tracker>(context, inputs.config, std::move(inputs.objects));
-  }
-  track::Tracker& tracker = acquirer ? acquirer->tracker() : *plain;
-  nlohmann::json events = nlohmann::json::array();
+  RunTracker run(context, inputs, {o.init_models, o.views, o.reacquire, o.lost_frames});
+  track::Tracker& tracker = run.tracker();
+  std::vector<TrackingEvent> events;
 
   const std::string poses_partial = o.poses_out + ".partial", overlay_partial = o.overlay_dir + ".partial";
   std::ofstream poses;
@@ -156,22 +136,9 @@ int runTrack(const TrackCommandOptions& o) {
       frame_count = f + 1;
       const double time = inputs.timeOf(f);
       const auto t0 = std::chrono::steady_clock::now();
-      std::vector<track::ObjectResult> results;
-      if (acquirer) {
-        // Losses, finds and resumptions, as they happen.
-        for (const init::AcquiredResult& a : acquirer->track(frame, time)) {
-          const std::size_t k = results.size();
-          results.push_back(a.track);
-          if (a.event == init::AcquisitionEvent::None) continue;
-          std::printf("frame %zu: %s %s%s\n", f, o.models[k].c_str(), init::acquisitionEventName(a.event),
-                      a.event == init::AcquisitionEvent::Found
-                          ? (" (view " + std::to_string(a.init.view) + ", " + std::to_string(a.init.verified) + " verified matches)").c_str()
-                          : "");
-          events.push_back({{"frame", f}, {"object", k}, {"event", init::acquisitionEventName(a.event)}});
-        }
-      } else {
-        results = tracker.track(frame, time);
-      }
+      const std::size_t seen = events.size();
+      const std::vector<track::ObjectResult> results = run.track(frame, time, f, events);
+      for (std::size_t e = seen; e < events.size(); ++e) std::printf("%s\n", events[e].describe(o.models[events[e].object]).c_str());
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       for (std::size_t k = 0; k < results.size(); ++k) {
         lost[k] += results[k].state == track::TrackState::Lost;
@@ -216,7 +183,7 @@ int runTrack(const TrackCommandOptions& o) {
   nlohmann::json report;
   report["frames"] = frame_count;
   report["median_ms_per_frame"] = median_ms;
-  if (acquirer) report["acquisition_events"] = events;
+  if (run.acquiring()) report["acquisition_events"] = eventsJson(events);
   for (std::size_t k = 0; k < o.models.size(); ++k) {
     std::printf("  %s: %d frames lost, mean confidence %.3f\n", o.models[k].c_str(), lost[k], confidence[k] / double(frame_count));
     report["objects"].push_back({{"model", o.models[k]}, {"lost_frames", lost[k]}, {"mean_confidence", confidence[k] / double(frame_count)}});

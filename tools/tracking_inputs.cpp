@@ -37,8 +37,9 @@ std::vector<double> frameTimes(const std::string& path) {
   return t;
 }
 
-// A model file, or "SCENE.json#OBJECT"; its name is the file stem or the object's.
-std::pair<std::string, render::Model> modelOf(const std::string& spec) {
+}  // namespace
+
+std::pair<std::string, render::Model> loadModelSpec(const std::string& spec) {
   const auto hash = spec.rfind(".json#");
   if (hash == std::string::npos) return {std::filesystem::path(spec).stem().string(), render::loadModel(spec)};
   const std::string scene_path = spec.substr(0, hash + 5), object = spec.substr(hash + 6);
@@ -47,8 +48,6 @@ std::pair<std::string, render::Model> modelOf(const std::string& spec) {
   if (index < 0) throw InputError(scene_path, "objects", "has no object named '" + object + "'");
   return {object, std::move(scene.models[std::size_t(scene.objects[std::size_t(index)].model)])};
 }
-
-}  // namespace
 
 double TrackingInputs::timeOf(std::size_t f) const {
   if (times.empty()) return double(f) / fps;
@@ -87,7 +86,7 @@ TrackingInputs openTrackingInputs(const SequenceSource& s, track::TrackerConfig 
                                                  std::to_string(in.frames->height()));
   in.config = config;
   for (std::size_t i = 0; i < s.models.size(); ++i) {
-    auto [name, model] = modelOf(s.models[i]);
+    auto [name, model] = loadModelSpec(s.models[i]);
     std::optional<Eigen::Isometry3d> pose;  // none for "auto": found by initialisation
     if (s.init_poses[i] != "auto") pose = geometry::loadPose(s.init_poses[i]);
     in.objects.push_back({name, std::move(model), pose});

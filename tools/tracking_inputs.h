@@ -4,6 +4,7 @@
 // models and their initial poses.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/image/pixel_format.h"
@@ -37,6 +38,10 @@ struct TrackingInputs {
   // The time of frame f; InputError once a timestamps file runs out.
   double timeOf(std::size_t f) const;
 };
+
+// A model file, or "SCENE.json#OBJECT" (a scene's object), with its name: the file's
+// stem or the object's.
+std::pair<std::string, render::Model> loadModelSpec(const std::string& spec);
 
 // Opens everything, refusing (InputError, naming the file) a camera whose size is not
 // the frames', a pose count that does not match the models, or a bad timestamps file.

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "engine/core/cache_dir.h"
@@ -18,6 +19,13 @@
 
 namespace sensable::init {
 namespace {
+
+// A pixel distance for messages: "2.5 px".
+std::string pxText(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f px", v);
+  return text;
+}
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
@@ -275,7 +283,7 @@ InitResult Initializer::Impl::poseFromView(InitResult r, const ViewMatch& match,
   }
   if (!found || int(inliers.size()) < m.options.min_inliers) {
     return fail(std::to_string(found ? inliers.size() : 0) + " of " + std::to_string(object.size()) +
-                         " matches agree on a pose (PnP RANSAC at " + std::to_string(m.options.pnp_ransac_px) + " px); " +
+                         " matches agree on a pose (PnP RANSAC at " + pxText(m.options.pnp_ransac_px) + "); " +
                          std::to_string(m.options.min_inliers) + " are needed");
   }
   // The consistent correspondences, undistorted, for POSIT (a pinhole method).
@@ -338,8 +346,8 @@ InitResult Initializer::Impl::poseFromView(InitResult r, const ViewMatch& match,
   // A loose gate: the verification that follows decides.
   if (!(r.rms_px <= 2 * m.options.pnp_ransac_px))
     return fail(std::isinf(r.rms_px) ? std::string("the pose puts matched points behind the camera")
-                                     : "the pose leaves " + std::to_string(r.rms_px) + " px RMS reprojection error (at most " +
-                                           std::to_string(2 * m.options.pnp_ransac_px) + ")");
+                                     : "the pose leaves " + pxText(r.rms_px) + " RMS reprojection error (at most " +
+                                           pxText(2 * m.options.pnp_ransac_px) + ")");
   if (m.options.verify_rounds > 0) {
     // Each candidate that explains the matches nearly as well is verified; the one a
     // render confirms best wins.
@@ -356,11 +364,11 @@ InitResult Initializer::Impl::poseFromView(InitResult r, const ViewMatch& match,
     }
     if (best.verified < 0)
       return fail("the pose did not verify: a render at it matches " + std::to_string(r.verified) + " image features within " +
-                  std::to_string(m.options.inlier_px) + " px; " + std::to_string(m.options.min_verified) + " are needed");
+                  pxText(m.options.inlier_px) + "; " + std::to_string(m.options.min_verified) + " are needed");
     r = best;
   }
   if (!(r.rms_px <= m.options.max_rms_px))
-    return fail("the pose leaves " + std::to_string(r.rms_px) + " px RMS reprojection error (at most " + std::to_string(m.options.max_rms_px) + ")");
+    return fail("the pose leaves " + pxText(r.rms_px) + " RMS reprojection error (at most " + pxText(m.options.max_rms_px) + ")");
   r.pose_ms = msSince(t1);
   r.ok = true;
   return r;

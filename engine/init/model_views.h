@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/geometry/camera.h"
+#include "engine/init/view_sphere.h"
 #include "engine/render/model.h"
 
 namespace sensable::gpu {
@@ -21,12 +22,6 @@ class Renderer;
 
 namespace sensable::init {
 
-struct ViewSphere {
-  int views = 12;
-  double min_elevation_deg = 10, max_elevation_deg = 60;  // above the model frame's x-y plane (z up)
-  double min_azimuth_deg = 0, max_azimuth_deg = 360;
-  double fill = 0.6;  // fraction of the smaller image side the model's bounding sphere spans
-};
 
 // The views' cam_T_obj: a golden-angle spiral over the band, each camera at the
 // distance where the bounding sphere fills `fill` of the image. InputError for an
