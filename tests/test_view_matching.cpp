@@ -69,3 +69,33 @@ TEST_CASE("view matching picks the view an image shows and recovers the homograp
   CHECK(blank.view == -1);
   CHECK_THAT(blank.why, Catch::Contains("too few image features"));
 }
+
+TEST_CASE("the ratio test compares with the nearest descriptor at another place, not another orientation of the same spot",
+          "[init]") {
+  // A view whose every keypoint comes twice at one place with slightly different
+  // descriptors (as SIFT's extra orientations and neighbouring scales do), and an
+  // image of the same keypoints with their own small differences: the two copies are
+  // about equally near, which Lowe's plain test reads as ambiguity.
+  const init::Features original = siftOf(texture(4));
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0, 6);
+  auto perturbed = [&](const init::Features& f) {
+    init::Features p = f;
+    for (Eigen::Index i = 0; i < p.descriptors.size(); ++i) p.descriptors.data()[i] += noise(rng);
+    return p;
+  };
+  const init::Features copy_a = perturbed(original), copy_b = perturbed(original), image = perturbed(original);
+  init::Features view = copy_a;
+  view.points.insert(view.points.end(), copy_b.points.begin(), copy_b.points.end());
+  view.descriptors.resize(2 * original.descriptors.rows(), 128);
+  view.descriptors.topRows(original.descriptors.rows()) = copy_a.descriptors;
+  view.descriptors.bottomRows(original.descriptors.rows()) = copy_b.descriptors;
+  init::MatchOptions plain;
+  plain.neighbours = 2;  // the second-nearest, wherever it is
+  const init::ViewMatch distinct = init::ViewMatcher({view}).match(image);
+  const init::ViewMatch ambiguous = init::ViewMatcher({view}, plain).match(image);
+  INFO(ambiguous.why);
+  REQUIRE(distinct.view == 0);
+  CHECK(int(distinct.inliers.size()) > int(original.points.size()) * 3 / 4);
+  CHECK((ambiguous.view == -1 || ambiguous.inliers.size() * 4 < distinct.inliers.size()));
+}

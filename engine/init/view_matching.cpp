@@ -55,22 +55,30 @@ std::vector<ViewMatch> ViewMatcher::rank(const Features& image) const {
   }
   Features query = image;  // FLANN takes a mutable matrix
   const flann::Matrix<float> q(query.descriptors.data(), std::size_t(queries), 128);
-  std::vector<int> indices(std::size_t(queries) * 2);
-  std::vector<float> distances(std::size_t(queries) * 2);
-  flann::Matrix<int> nn(indices.data(), std::size_t(queries), 2);
-  flann::Matrix<float> dist(distances.data(), std::size_t(queries), 2);
+  const std::size_t kn = std::size_t(std::max(2, o.neighbours));
+  std::vector<int> indices(std::size_t(queries) * kn);
+  std::vector<float> distances(std::size_t(queries) * kn);
+  flann::Matrix<int> nn(indices.data(), std::size_t(queries), kn);
+  flann::Matrix<float> dist(distances.data(), std::size_t(queries), kn);
   int most_matches = 0;
   for (std::size_t v = 0; v < impl_->views.size(); ++v) {
     const View& view = impl_->views[v];
     if (!view.index) continue;
-    view.index->knnSearch(q, nn, dist, 2, flann::SearchParams(o.checks));
+    view.index->knnSearch(q, nn, dist, kn, flann::SearchParams(o.checks));
     std::vector<cv::Point2f> from, to;
     std::vector<std::pair<int, int>> pairs;
     for (Eigen::Index i = 0; i < queries; ++i) {
-      // Squared L2 distances: the ratio test on distances is on their square roots.
-      const float d1 = distances[std::size_t(2 * i)], d2 = distances[std::size_t(2 * i + 1)];
-      if (!(std::sqrt(d1) < o.ratio * std::sqrt(d2))) continue;
-      const int j = indices[std::size_t(2 * i)];
+      const int* near = &indices[std::size_t(i) * kn];
+      const float* d = &distances[std::size_t(i) * kn];
+      const int j = near[0];
+      // The ratio test's second neighbour is the nearest at another place in the view:
+      // SIFT keeps several orientations and neighbouring scales of one spot, and those
+      // say nothing about ambiguity. Squared L2 distances, so the test takes roots.
+      std::size_t second = 1;
+      while (second + 1 < kn && near[second] >= 0 &&
+             (view.features.points[std::size_t(near[second])] - view.features.points[std::size_t(j)]).norm() < o.same_place_px)
+        ++second;
+      if (j < 0 || near[second] < 0 || !(std::sqrt(d[0]) < o.ratio * std::sqrt(d[second]))) continue;
       from.emplace_back(view.features.points[std::size_t(j)].x(), view.features.points[std::size_t(j)].y());
       to.emplace_back(image.points[std::size_t(i)].x(), image.points[std::size_t(i)].y());
       pairs.emplace_back(int(i), j);

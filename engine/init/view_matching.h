@@ -22,6 +22,10 @@ struct MatchOptions {
   int trees = 4;            // randomised KD-trees per view
   int checks = 64;          // leaves visited per query (best-bin-first bound)
   double ratio = 0.6;       // Lowe's test: nearest over second-nearest distance below this
+  // The second-nearest is the nearest of `neighbours` found that lies at least
+  // same_place_px from the nearest in the view (else the last of them).
+  int neighbours = 4;
+  double same_place_px = 2;
   double ransac_px = 5;     // RANSAC inlier threshold
   double confidence = 0.99;
   int min_inliers = 6;      // fewer: no view is chosen (the initialiser verifies what passes)
