@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <map>
+#include <regex>
 
 #include "bench/bench_util.h"
 #include "engine/core/error.h"
@@ -111,7 +112,7 @@ nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, con
   for (const InitTrial& x : r.trials) {
     ms.push_back(x.ms), sift.push_back(x.result.sift_ms), match.push_back(x.result.match_ms), pose.push_back(x.result.pose_ms);
     if (x.ok) t_mm.push_back(x.translation_error_mm / x.distance_m), r_deg.push_back(x.rotation_error_deg);
-    else reasons[x.result.why.substr(0, x.result.why.find_first_of("0123456789"))]++;
+    else reasons[std::regex_replace(x.result.why, std::regex("[0-9]+(\\.[0-9]+)?"), "N")]++;  // grouped by wording
   }
   const double rate = 100.0 * r.correct() / double(r.trials.size());
   std::printf("== initialisation: %s, %d random cameras, %d views, ratio test %.2f ==\n", label, int(r.trials.size()), t.init.views.views,
@@ -122,7 +123,7 @@ nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, con
               t_mm.empty() ? 0 : *std::max_element(t_mm.begin(), t_mm.end()), r_deg.empty() ? 0 : *std::max_element(r_deg.begin(), r_deg.end()));
   std::printf("  per initialisation, median ms: SIFT %.1f, matching %.1f, pose and verification %.1f, total %.1f (%.2f Hz)\n",
               median(sift), median(match), median(pose), median(ms), 1000 / median(ms));
-  for (const auto& [why, n] : reasons) std::printf("  refused %d x: %s...\n", n, why.c_str());
+  for (const auto& [why, n] : reasons) std::printf("  refused %d x: %s\n", n, why.c_str());
   std::printf("  (%.1f s with the %d views' rendering and SIFT)\n\n", total_s, t.init.views.views);
   nlohmann::json c;
   c["object"] = label, c["trials"] = r.trials.size(), c["views"] = t.init.views.views, c["ratio"] = t.init.match.ratio;
@@ -130,6 +131,9 @@ nlohmann::json benchTrials(gpu::Context& context, const InitBenchOptions& o, con
   c["median_error_mm_per_m"] = median(t_mm), c["median_error_deg"] = median(r_deg);
   c["median_ms"] = {{"sift", median(sift)}, {"match", median(match)}, {"pose_and_verify", median(pose)}, {"total", median(ms)}};
   c["hz"] = 1000 / median(ms);
+  c["refused"] = nlohmann::json::array();  // each refusal's reason as given, in trial order
+  for (const InitTrial& x : r.trials)
+    if (!x.ok) c["refused"].push_back(x.result.why);
   return c;
 }
 
