@@ -29,7 +29,9 @@ InitTrialOptions stairsTrials() {
   o.init.views.min_azimuth_deg = 120, o.init.views.max_azimuth_deg = 240;
   o.init.views.min_elevation_deg = 5, o.init.views.max_elevation_deg = 45;
   o.init.match.ratio = 0.8;
-  o.init.views.views = 16;  // the brick repeats: views closer together keep more matches
+  // The brick repeats: views closer together keep more matches. 16 views found 83 of
+  // 100 cameras, 32 find 98.
+  o.init.views.views = 32;
   return o;
 }
 
@@ -37,6 +39,7 @@ InitTrialOptions boxTrials() {
   InitTrialOptions o;
   o.scene = std::string(SENSABLE_SCENES_DIR) + "/cereal_box.json";
   o.object = "cereal_box";
+  o.init.views.views = 32;  // 12 views found 90-91 of 100 cameras, 32 find all
   return o;
 }
 

@@ -131,7 +131,7 @@ SuiteAutoInit autoInitOf(const YAML::Node& node, const std::string& where, const
   a.lost_frames = g.get<int>("lost_frames", a.lost_frames);
   // The rest (an empty band, a fill outside (0, 1]) is checked where the views are made.
   if (v.views < 1) throw InputError(where, "views", "must be at least 1");
-  if (!(a.ratio > 0 && a.ratio <= 1)) throw InputError(where, "ratio", "must be in (0, 1]");
+  if (!(a.ratio > 0 && a.ratio < 1)) throw InputError(where, "ratio", "must be in (0, 1)");
   if (a.lost_frames < 1) throw InputError(where, "lost_frames", "must be at least 1");
   return a;
 }

@@ -158,7 +158,7 @@ TEST_CASE("suite mistakes are refused naming the file, the sequence and the key"
   CHECK_THAT(refused("suite_auto_key", "init: cube.0.pos", "init: auto\n    auto_init: {view: 8}"),
              Catch::Contains("sequences[0].auto_init: view: is not a suite key"));
   CHECK_THAT(refused("suite_auto_ratio", "init: cube.0.pos", "init: auto\n    auto_init: {ratio: 1.5}"),
-             Catch::Contains("sequences[0].auto_init: ratio: must be in (0, 1]"));
+             Catch::Contains("sequences[0].auto_init: ratio: must be in (0, 1)"));
   CHECK_THAT(refused("suite_auto_models", "init: [cube.0.pos, lid.pos]", "init: auto\n    auto_init: {models: [cube.cao]}"),
              Catch::Contains("sequences[1].auto_init: models: 1 for 2 models"));
   CHECK_THAT(refused("suite_config", "roi_margin: 8", "roi_margn: 8"),

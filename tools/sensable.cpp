@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   init_bench->add_option("--device", init_bench_options.device, "Vulkan device: index or name substring");
   init_bench->add_option("--json", init_bench_options.json_path, "where to write the JSON results")->capture_default_str();
   init_bench->add_option("--trials", init_bench_options.trials, "random-pose initialisations per scene (0: SIFT only)")->capture_default_str();
-  init_bench->add_option("--views", init_bench_options.views, "model views per object (0: stairs 16, box 12)")->capture_default_str();
+  init_bench->add_option("--views", init_bench_options.views, "model views per object (0: the cases' own, 32)")->capture_default_str();
   addSizesOption(init_bench, init_bench_options.sizes);
   sensable::tools::BenchRunOptions run_options;
   CLI::App* run_bench = bench->add_subcommand("run", "a benchmark suite of recorded sequences, ours beside ViSP; report in OUTDIR");
