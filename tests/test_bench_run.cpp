@@ -158,3 +158,39 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   const std::string partial_md((std::istreambuf_iterator<char>(partial_summary)), std::istreambuf_iterator<char>());
   CHECK_THAT(partial_md, Catch::Contains("Interrupted; not run: second stairs"));
 }
+
+GPU_TEST_CASE("a synthetic sequence that says init: auto finds its object in the first frame and tracks from there",
+              "[bench][cli]") {
+  std::filesystem::create_directories(test::tempDir() + "/bench_run_auto");
+  setenv("SENSABLE_CACHE_DIR", (test::tempDir() + "/bench_run_auto/cache").c_str(), 1);
+  const std::string suite = test::writeFile(
+      "bench_run_auto/suite.yaml", "sequences:\n  - name: box\n    synthetic: {scene: " + std::string(SENSABLE_SCENES_DIR) +
+                                       "/cereal_box.json, trajectory: tripod, width: 640, height: 480, duration: 0.34, noise: 2}\n"
+                                       "    init: auto\n");
+  tools::BenchRunOptions options;
+  options.suite = suite;
+  options.max_frames = 10;
+  options.overlay = false;
+  options.out_dir = test::tempDir() + "/bench_run_auto/out";
+  std::atomic<bool> stop{false};
+  REQUIRE(tools::runBenchSuite(options, stop) == 0);
+  const json report = readJson(options.out_dir + "/report.json");
+  checkReport(report);
+  const json& box = report["sequences"][0];
+  const json& events = box.at("acquisition_events");
+  INFO(events.dump());
+  REQUIRE(events.size() >= 2);
+  CHECK(events[0]["event"] == "found");
+  CHECK(events[0]["frame"] == 0);
+  CHECK(events[0]["verified"].get<int>() >= 24);
+  CHECK(events[1]["event"] == "resumed");
+  CHECK(events[1]["frame"] == 1);
+  const json& accuracy = box["objects"][0]["accuracy"];
+  CHECK(accuracy["frames"] == 10);
+  CHECK(accuracy["frames_without_pose"] == 0);  // the pose found in frame 0 is that frame's
+  // The box faces the camera 2 m away, where its depth is the least observed: 30 mm is
+  // 1.5 % of the distance, or a 0.8 px change in the box's 56 px width.
+  CHECK(accuracy["translation_mm"]["max"].get<double>() < 30);
+  CHECK(accuracy["rotation_deg"]["max"].get<double>() < 1);
+  CHECK_THAT(box["baseline"]["skipped"].get<std::string>(), Catch::Contains("needs a starting pose"));
+}

@@ -199,8 +199,11 @@ SequenceSource sourceOf(const bench::SuiteSequence& s) {
 // ViSP beside ours when it can take the sequence, else null with the reason.
 std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const bench::SuiteSequence& s, const TrackingInputs& in,
                                                 bool klt, std::string& skipped) {
+  if (o.baseline == "none") return skipped = "not asked for (--baseline none)", nullptr;
+  if (!in.objects.empty() && !in.objects[0].initial_cam_T_obj)
+    return skipped = "needs a starting pose, and this sequence initialises itself", nullptr;
   std::string model = s.models.empty() ? "" : s.models[0];
-  if (const auto hash = model.rfind(".json#"); hash != std::string::npos && o.baseline != "none") {
+  if (const auto hash = model.rfind(".json#"); hash != std::string::npos) {
     // A scene's object: ViSP reads .cao, which the stairs shape can be written as.
     try {
       model = bench::writeStairsCao(model.substr(0, hash + 5), (fs::path(o.out_dir) / s.name).string());
@@ -208,10 +211,8 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
       return skipped = std::string("no ViSP model for this scene's object: ") + e.what(), nullptr;
     }
   }
-  if (o.baseline == "none") return skipped = "not asked for (--baseline none)", nullptr;
   if (s.models.size() != 1) return skipped = "ViSP's baseline here tracks one object", nullptr;
   if (in.config.camera.hasDistortion()) return skipped = "the camera has lens distortion, which ViSP models differently", nullptr;
-  if (!in.objects[0].initial_cam_T_obj) return skipped = "needs a starting pose, and this sequence initialises itself", nullptr;
   // Our settings where ViSP has the same one: it samples moving edges as densely as
   // our node spacing and searches as far as our cutoff.
   bench::VispSettings settings;
