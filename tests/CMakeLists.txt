@@ -92,7 +92,7 @@ sensable_cli_test(init_cube zero "ViSP .pos: 0.02" init --model ${CMAKE_CURRENT_
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm ${CUBE_VIEWS} --cache-dir off)
 sensable_cli_test(init_untextured nonzero "could not initialise: the model has no texture" init --model ${VISP_MBT}/cube.cao
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --views 2 --cache-dir off)
-sensable_cli_test(track_init_auto zero "cube.cao resumed" track --model ${VISP_MBT}/cube.cao --init-pose auto
+sensable_cli_test(track_init_auto zero "cube.cao resumed" track --model ${VISP_MBT}/cube.cao --init auto
                   --init-model ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf ${CUBE_VIEWS} --camera ${VISP_MBT}/cube.xml
                   --images ${VISP_MBT}/cube/image%04d.pgm)
 # A suite sequence that finds the cube itself; its overlay (the only sequence is the

@@ -50,7 +50,7 @@ void drawOverlay(cv::Mat& bgr, const track::Tracker& tracker, const std::vector<
 
 void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
   app.add_option("--model", o.models, "model file (.cao, .wrl, .gltf, .glb); repeat for several objects")->required();
-  app.add_option("--init-pose", o.init_poses, "initial cam_T_obj per model: 4x4 row-major, ViSP .pos, or auto (found in the frames)")
+  app.add_option("--init-pose,--init", o.init_poses, "initial cam_T_obj per model: 4x4 row-major, ViSP .pos, or auto (found in the frames)")
       ->required();
   app.add_option("--init-model", o.init_models, "textured model per --model for automatic initialisation ('-': the model itself)");
   app.add_flag("--reacquire", o.reacquire, "search again, by automatic initialisation, for objects lost --lost-frames frames");
