@@ -46,7 +46,9 @@ void checkReport(const json& r) {
     for (const json& o : s.at("objects")) {
       CHECK(o.at("lost_frames").is_number_integer());
       CHECK(o.at("confidence").at("mean").is_number());
-      CHECK((o.at("accuracy").is_null() || o.at("accuracy").at("translation_mm").at("mean").is_number()));
+      const json& accuracy = o.at("accuracy");
+      CHECK((accuracy.is_null() || accuracy.at("translation_mm").at("mean").is_number() ||
+             accuracy.at("frames_without_pose") == accuracy.at("frames")));
     }
     CHECK(s.at("baseline").at("name").is_string());
     CHECK(s.at("baseline_klt").at("name").is_string());
@@ -166,6 +168,10 @@ GPU_TEST_CASE("a synthetic sequence that says init: auto finds its object in the
   const std::string suite = test::writeFile(
       "bench_run_auto/suite.yaml", "sequences:\n  - name: box\n    synthetic: {scene: " + std::string(SENSABLE_SCENES_DIR) +
                                        "/cereal_box.json, trajectory: tripod, width: 640, height: 480, duration: 0.34, noise: 2}\n"
+                                       "    init: auto\n"
+                                       // Untextured: never found, so no frame has a pose to measure.
+                                       "  - name: white\n    synthetic: {scene: " + std::string(SENSABLE_SCENES_DIR) +
+                                       "/stairs_white.json, trajectory: tripod, width: 320, height: 240, duration: 0.34}\n"
                                        "    init: auto\n");
   tools::BenchRunOptions options;
   options.suite = suite;
@@ -193,4 +199,16 @@ GPU_TEST_CASE("a synthetic sequence that says init: auto finds its object in the
   CHECK(accuracy["translation_mm"]["max"].get<double>() < 30);
   CHECK(accuracy["rotation_deg"]["max"].get<double>() < 1);
   CHECK_THAT(box["baseline"]["skipped"].get<std::string>(), Catch::Contains("needs a starting pose"));
+
+  const json& white = report["sequences"][1];
+  CHECK(white["acquisition_events"].empty());
+  const json& never = white["objects"][0]["accuracy"];
+  CHECK(never["frames_without_pose"] == 10);
+  CHECK(never["translation_mm"]["mean"].is_null());  // not the zero of no values
+  CHECK(never["success_5cm_5deg"] == 0.0);
+  CHECK(never["auc_add"] == 0.0);
+  std::ifstream summary(options.out_dir + "/summary.md");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("white initialises itself: no losses or finds"));
+  CHECK_THAT(white["objects"][0]["last_init_failure"].get<std::string>(), Catch::Contains("the model has no texture"));
 }

@@ -15,6 +15,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -69,6 +70,7 @@ struct SequenceRun {
   std::vector<std::string> pass_order;  // the names in execution order
   std::map<std::string, std::vector<double>> stage_ms;
   std::vector<TrackingEvent> events;  // losses and finds, where the sequence initialises itself
+  std::vector<std::string> last_init_failure;  // per object: why its latest initialisation failed, if one did
   bool acquiring = false;
   bool interrupted = false;
 };
@@ -81,11 +83,16 @@ json poseJson(const Eigen::Isometry3d& p) {
 
 json statsJson(const eval::ErrorStats& s) { return {{"mean", s.mean}, {"median", s.median}, {"rms", s.rms}, {"max", s.max}}; }
 
+// Error statistics over `n` values; nulls when there are none (no frame had a pose).
+json errorJson(const eval::ErrorStats& s, std::size_t n) {
+  return n > 0 ? statsJson(s) : json{{"mean", nullptr}, {"median", nullptr}, {"rms", nullptr}, {"max", nullptr}};
+}
+
 json accuracyJson(const eval::Accuracy& a) {
   json j = {{"frames", a.frames},
             {"frames_without_pose", a.unposed},
-            {"translation_mm", statsJson(a.translation)},
-            {"rotation_deg", statsJson(a.rotation)},
+            {"translation_mm", errorJson(a.translation, a.translation_mm.size())},
+            {"rotation_deg", errorJson(a.rotation, a.rotation_deg.size())},
             {"success_5cm_5deg", a.success_5cm_5deg},
             {"success_2cm_2deg", a.success_2cm_2deg},
             {"losses", a.losses}};
@@ -311,6 +318,7 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     }
   }
   if (run.times.empty()) throw InputError(in.frames->where(), "frames", "the sequence is empty");
+  for (std::size_t k = 0; k < objects; ++k) run.last_init_failure.push_back(runner.lastFailure(k));
   return run;
 }
 
@@ -359,6 +367,7 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
     o["confidence"] = statsJson(eval::statsOf(run.confidence[k]));
     o["nodes_median"] = bench::median(run.nodes[k]);
     o["inliers_median"] = bench::median(run.inliers[k]);
+    if (run.acquiring && !run.last_init_failure[k].empty()) o["last_init_failure"] = run.last_init_failure[k];
     if (!s.ground_truth.empty()) {
       const auto truth = eval::loadReferencePoses(s.ground_truth[k], run.times);
       eval::AccuracyOptions options;
@@ -487,6 +496,9 @@ std::string summaryOf(const json& report) {
         if (e.contains("view")) list += " (view " + std::to_string(e["view"].get<int>()) + ", " + std::to_string(e["verified"].get<int>()) + " verified)";
       }
       notes += "- " + s["name"].get<std::string>() + " initialises itself: " + (list.empty() ? "no losses or finds" : list) + "\n";
+      for (const json& o : s["objects"])
+        if (o.contains("last_init_failure"))
+          notes += "  - " + modelLabel(o["model"]) + ", last failed attempt: " + o["last_init_failure"].get<std::string>() + "\n";
     }
   }
   if (!notes.empty()) md += "\n" + notes;
@@ -520,7 +532,8 @@ int worstSequence(const json& report) {
   for (std::size_t i = 0; i < report["sequences"].size(); ++i) {
     const json& o = report["sequences"][i]["objects"][0];
     if (!o["accuracy"].is_null()) {
-      const double e = o["accuracy"]["translation_mm"]["mean"].get<double>();
+      const json& mean = o["accuracy"]["translation_mm"]["mean"];
+      const double e = mean.is_number() ? mean.get<double>() : std::numeric_limits<double>::infinity();  // never found: worst
       if (e > worst_error) worst_error = e, worst = int(i);
     } else if (worst_error < 0 && o["confidence"]["mean"].get<double>() < worst_confidence) {
       worst_confidence = o["confidence"]["mean"].get<double>(), worst = int(i);

@@ -53,6 +53,11 @@ RunTracker::RunTracker(gpu::Context& context, TrackingInputs& in, const AutoInit
 
 RunTracker::~RunTracker() = default;
 
+const std::string& RunTracker::lastFailure(std::size_t object) const {
+  static const std::string none;
+  return object < failures_.size() ? failures_[object] : none;
+}
+
 std::vector<track::ObjectResult> RunTracker::track(std::span<const std::uint8_t> frame, double time, std::size_t index,
                                                    std::vector<TrackingEvent>& events) {
   if (!acquirer_) return plain_->track(frame, time);
@@ -60,6 +65,8 @@ std::vector<track::ObjectResult> RunTracker::track(std::span<const std::uint8_t>
   searching_.clear();
   for (const init::AcquiredResult& a : acquirer_->track(frame, time)) {
     searching_.push_back(a.searching);
+    if (failures_.size() <= results.size()) failures_.resize(results.size() + 1);
+    if (a.attempted && !a.init.ok) failures_[results.size()] = a.init.why;
     if (a.event != init::AcquisitionEvent::None)
       events.push_back({index, results.size(), init::acquisitionEventName(a.event), a.init.view, a.init.verified});
     results.push_back(a.track);

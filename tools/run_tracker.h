@@ -53,12 +53,15 @@ class RunTracker {
   track::Tracker& tracker() { return *tracker_; }
   // Whether the last frame left `object` without a pose (not found yet, or lost and searched for).
   bool searching(std::size_t object) const { return object < searching_.size() && searching_[object]; }
+  // Why the latest initialisation attempt for `object` failed; empty if none has.
+  const std::string& lastFailure(std::size_t object) const;
 
  private:
   std::unique_ptr<init::AcquiringTracker> acquirer_;
   std::unique_ptr<track::Tracker> plain_;
   track::Tracker* tracker_ = nullptr;
   std::vector<bool> searching_;
+  std::vector<std::string> failures_;
 };
 
 }  // namespace sensable::tools

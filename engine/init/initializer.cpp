@@ -221,7 +221,7 @@ InitResult Initializer::initialise(std::span<const std::uint8_t> gray) {
 InitResult Initializer::initialise(const SiftFeatures& image) {
   const Impl& m = *impl_;
   InitResult r;
-  if (!m.textured) return failed(r, "the model has no texture, and SIFT needs one (tools/photo_texture makes one from a photo)");
+  if (!m.textured) return failed(r, "the model has no texture, and SIFT needs one (sensable photo-texture makes one from a photo)");
   // The image's features, within the region when one is set.
   const InitOptions::Region& roi = m.options.region;
   Features query;
