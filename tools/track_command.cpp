@@ -186,7 +186,12 @@ int runTrack(const TrackCommandOptions& o) {
   if (run.acquiring()) report["acquisition_events"] = eventsJson(events);
   for (std::size_t k = 0; k < o.models.size(); ++k) {
     std::printf("  %s: %d frames lost, mean confidence %.3f\n", o.models[k].c_str(), lost[k], confidence[k] / double(frame_count));
-    report["objects"].push_back({{"model", o.models[k]}, {"lost_frames", lost[k]}, {"mean_confidence", confidence[k] / double(frame_count)}});
+    nlohmann::json object = {{"model", o.models[k]}, {"lost_frames", lost[k]}, {"mean_confidence", confidence[k] / double(frame_count)}};
+    if (run.searching(k) && !run.lastFailure(k).empty()) {  // still not found at the end: say why
+      std::printf("    not found at the end; last attempt: %s\n", run.lastFailure(k).c_str());
+      object["last_init_failure"] = run.lastFailure(k);
+    }
+    report["objects"].push_back(object);
   }
   if (!o.report.empty()) {
     std::ofstream out(o.report);
