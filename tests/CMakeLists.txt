@@ -106,7 +106,7 @@ sensable_cli_test(bench_run_init_auto zero "cube-auto initialises itself: cube f
 set_tests_properties(cli.init_cube cli.track_init_auto cli.bench_run_init_auto PROPERTIES FIXTURES_REQUIRED cube_texture)
 sensable_cli_test(track_init_untextured zero "not found at the end; last attempt: could not initialise: the model has no texture"
                   track --model ${VISP_MBT}/cube.cao --init auto --camera ${VISP_MBT}/cube.xml
-                  --images ${VISP_MBT}/cube/image%04d.pgm --views 2)
+                  --images "${VISP_MBT}/cube/image000[0-4].pgm" --views 2)
 sensable_cli_test(photo_texture_format nonzero "must end in .gltf" photo-texture --model ${VISP_MBT}/cube.cao
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --pose ${VISP_MBT}/cube.0.pos
                   -o ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.obj)
