@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <string>
+#include <tuple>
 
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
@@ -25,7 +27,7 @@ namespace {
 using graph::Access;
 using graph::BufferHandle;
 
-constexpr int kMaxRadius = 24;  // the blur shaders' MAX_RADIUS
+constexpr int kMaxRadius = 23;  // the blur shaders' MAX_RADIUS (push constants hold 128 bytes)
 constexpr int kBorder = 5;      // SIFT_IMG_BORDER: no extrema closer to an octave's edge
 constexpr double kInitialSigma = 0.5;  // assumed blur of the camera image (SIFT_INIT_SIGMA)
 constexpr std::uint32_t kRecordHeader = 16;  // bytes before the records: the count, padded
@@ -40,12 +42,28 @@ struct DownsamplePush {
 };
 struct RowsPush {
   std::int32_t src_offset, dst_offset, width, height, stride;
+  std::int32_t first, skip_from, skip;  // which blocks of eight outputs this dispatch covers
   float weights[kMaxRadius + 1];
 };
 struct ColumnsPush {
   std::int32_t dst_offset, below_offset, dog_offset, height, stride;
+  std::int32_t first, skip_from, skip;
   float weights[kMaxRadius + 1];
 };
+static_assert(sizeof(RowsPush) <= 128 && sizeof(ColumnsPush) <= 128, "Vulkan guarantees 128 bytes of push constants");
+
+// The blocks of eight outputs along one axis whose windows stay inside the image (lo
+// to hi, inclusive), cut to whole workgroups of `group` blocks: [start, start + count).
+// The blur runs them without a border test and the rest, separately, with reflection.
+struct BlockRange {
+  int start = 0, count = 0;
+};
+BlockRange interiorBlocks(int lo, int hi, int group) {
+  if (hi < lo) return {};
+  return {lo, (hi - lo + 1) / group * group};
+}
+
+int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 struct ExtremaPush {
   std::int32_t dog_offset, width, height, stride, octave;
   float threshold;
@@ -117,7 +135,7 @@ std::vector<float> siftGaussianHalfKernel(double sigma) {
 struct Sift::Impl {
   Impl(gpu::Context& context, int width, int height, const SiftOptions& options);
   void buildGraph();
-  const gpu::ComputePipeline& blurPipeline(bool columns, int radius);
+  const gpu::ComputePipeline& blurPipeline(bool columns, int radius, bool border);
   void recordPyramid(graph::PassContext& ctx, BufferHandle input, BufferHandle pyramid, BufferHandle tmp, BufferHandle dog);
 
   gpu::Context& context;
@@ -130,7 +148,7 @@ struct Sift::Impl {
   std::size_t pyramid_floats = 0, dog_floats = 0, tmp_floats = 0;
 
   std::unique_ptr<gpu::ComputePipeline> base, downsample, extrema, refine, orientation, descriptor;
-  std::map<std::pair<bool, int>, std::unique_ptr<gpu::ComputePipeline>> blurs;
+  std::map<std::tuple<bool, int, bool>, std::unique_ptr<gpu::ComputePipeline>> blurs;  // columns, radius, border
   gpu::Buffer input, octave_table, pyramid, dog, tmp, found, refine_args, candidates, orient_args, oriented, descriptor_args, descriptors;
   std::unique_ptr<graph::FrameGraph> graph;
 };
@@ -171,7 +189,7 @@ Sift::Impl::Impl(gpu::Context& ctx, int w, int h, const SiftOptions& opt) : cont
     layer_kernels[std::size_t(i)] = siftGaussianHalfKernel(std::sqrt(total * total - previous * previous));
   }
   for (const auto& kernel : layer_kernels)
-    if (int(kernel.size()) - 1 > kMaxRadius) throw InputError(src, "sigma, octave_layers", "give a blur wider than the shaders' radius 24");
+    if (int(kernel.size()) - 1 > kMaxRadius) throw InputError(src, "sigma, octave_layers", "give a blur wider than the shaders' radius 23");
 
   auto make = [&](const char* shader, std::vector<VkDescriptorType> bindings, std::uint32_t push_bytes) {
     gpu::PipelineLayoutDesc layout{std::move(bindings), push_bytes};
@@ -209,8 +227,8 @@ Sift::Impl::Impl(gpu::Context& ctx, int w, int h, const SiftOptions& opt) : cont
   buildGraph();
 }
 
-const gpu::ComputePipeline& Sift::Impl::blurPipeline(bool columns, int radius) {
-  auto& slot = blurs[{columns, radius}];
+const gpu::ComputePipeline& Sift::Impl::blurPipeline(bool columns, int radius, bool border) {
+  auto& slot = blurs[{columns, radius, border}];
   if (!slot) {
     const char* shader = columns ? "sift_blur_columns_comp" : "sift_blur_rows_comp";
     gpu::PipelineLayoutDesc layout;
@@ -218,9 +236,9 @@ const gpu::ComputePipeline& Sift::Impl::blurPipeline(bool columns, int radius) {
     layout.bindings = columns ? std::vector<VkDescriptorType>{kTexel, kTexel, kStorage, kStorage}
                               : std::vector<VkDescriptorType>{kTexel, kTexel, kStorage};
     layout.push_constant_bytes = columns ? sizeof(ColumnsPush) : sizeof(RowsPush);
-    const gpu::SpecializationConstant constant{0, std::uint32_t(radius)};
+    const gpu::SpecializationConstant constants[2] = {{0, std::uint32_t(radius)}, {1, border ? 1u : 0u}};
     slot = std::make_unique<gpu::ComputePipeline>(context, shader, gpu::engineShader(shader), layout,
-                                                  std::span<const gpu::SpecializationConstant>(&constant, 1));
+                                                  std::span<const gpu::SpecializationConstant>(constants, 2));
   }
   return *slot;
 }
@@ -249,22 +267,40 @@ void Sift::Impl::recordPyramid(graph::PassContext& ctx, BufferHandle in, BufferH
   };
   // Blurs pyramid layer `from` into layer `to` (the same for the first layer), writing
   // the DoG `to - 1` when `dog_offset` is not negative.
+  // Each half runs as two dispatches, the interior without a border test and then the
+  // edges with reflection (lavapipe would run both sides of a per-pixel branch).
+  auto halves = [&](bool columns, int radius, auto push, int blocks, BlockRange interior, auto dispatch) {
+    if (interior.count > 0) {
+      push.first = interior.start, push.skip_from = std::numeric_limits<std::int32_t>::max(), push.skip = 0;
+      const gpu::ComputePipeline& p = blurPipeline(columns, radius, false);
+      bindBlur(p, columns);
+      p.pushConstants(cmd, push);
+      dispatch(interior.count);
+      ctx.barrierBetweenCommands();
+    }
+    if (blocks > interior.count) {
+      push.first = 0, push.skip_from = interior.start, push.skip = interior.count;
+      const gpu::ComputePipeline& p = blurPipeline(columns, radius, true);
+      bindBlur(p, columns);
+      p.pushConstants(cmd, push);
+      dispatch(blocks - interior.count);
+      ctx.barrierBetweenCommands();
+    }
+  };
+  // Blurs pyramid layer `from` into layer `to` (the same for the first layer), writing
+  // the DoG `to - 1` when `dog_offset` is not negative.
   auto blur = [&](const Octave& o, std::int32_t from, std::int32_t to, const std::vector<float>& kernel, std::int32_t dog_offset) {
     const int radius = int(kernel.size()) - 1;
-    RowsPush rows{from, 0, o.width, o.height, o.stride, {}};
+    // The rows shader's window: LEAD floats before its eight outputs, VECTORS texels.
+    const int lead = (radius + 3) / 4 * 4, vectors = (lead + 8 + radius + 3) / 4;
+    RowsPush rows{from, 0, o.width, o.height, o.stride, 0, 0, 0, {}};
     copyWeights(kernel, rows.weights);
-    const gpu::ComputePipeline& rp = blurPipeline(false, radius);
-    bindBlur(rp, false);
-    rp.pushConstants(cmd, rows);
-    vkCmdDispatch(cmd, groups(groups(o.width, 8), 16), groups(o.height, 4), 1);
-    ctx.barrierBetweenCommands();
-    ColumnsPush cols{to, dog_offset >= 0 ? from : -1, std::max(dog_offset, 0), o.height, o.stride, {}};
+    halves(false, radius, rows, groups(o.width, 8), interiorBlocks((lead + 7) / 8, floorDiv(o.width + lead - 4 * vectors, 8), 16),
+           [&](int blocks) { vkCmdDispatch(cmd, groups(blocks, 16), groups(o.height, 4), 1); });
+    ColumnsPush cols{to, dog_offset >= 0 ? from : -1, std::max(dog_offset, 0), o.height, o.stride, 0, 0, 0, {}};
     copyWeights(kernel, cols.weights);
-    const gpu::ComputePipeline& cp = blurPipeline(true, radius);
-    bindBlur(cp, true);
-    cp.pushConstants(cmd, cols);
-    vkCmdDispatch(cmd, groups(o.stride / 4, 16), groups(groups(o.height, 8), 4), 1);
-    ctx.barrierBetweenCommands();
+    halves(true, radius, cols, groups(o.height, 8), interiorBlocks((radius + 7) / 8, floorDiv(o.height - radius - 8, 8), 4),
+           [&](int blocks) { vkCmdDispatch(cmd, groups(o.stride / 4, 16), groups(blocks, 4), 1); });
   };
   auto simpleSet = [&](const gpu::ComputePipeline& pipe, VkBufferView src) {
     const VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
