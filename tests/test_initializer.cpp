@@ -76,6 +76,8 @@ GPU_TEST_CASE("initialisation refuses, with a reason, a blank image and an untex
   const init::InitResult untextured = plain.initialise(noise);
   CHECK_FALSE(untextured.ok);
   CHECK_THAT(untextured.why, Catch::Contains("no texture"));
+  CHECK(plain.views().empty());  // nothing rendered for a model SIFT cannot see
+  CHECK_THROWS_AS(plain.initialise(std::vector<std::uint8_t>(100, 0)), InputError);
 }
 
 GPU_TEST_CASE("model-view features are cached on disk and rebuilt when the file is damaged", "[init][gpu]") {

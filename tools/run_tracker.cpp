@@ -47,6 +47,8 @@ RunTracker::RunTracker(gpu::Context& context, TrackingInputs& in, const AutoInit
   init::AcquisitionOptions options;
   options.lost_frames = settings.lost_frames;
   applyViewOptions(settings.views, options.init);
+  searching_.assign(objects.size(), false);
+  failures_.assign(objects.size(), std::string());
   acquirer_ = std::make_unique<init::AcquiringTracker>(context, in.config, std::move(objects), options);
   tracker_ = &acquirer_->tracker();
 }
@@ -62,10 +64,8 @@ std::vector<track::ObjectResult> RunTracker::track(std::span<const std::uint8_t>
                                                    std::vector<TrackingEvent>& events) {
   if (!acquirer_) return plain_->track(frame, time);
   std::vector<track::ObjectResult> results;
-  searching_.clear();
   for (const init::AcquiredResult& a : acquirer_->track(frame, time)) {
-    searching_.push_back(a.searching);
-    if (failures_.size() <= results.size()) failures_.resize(results.size() + 1);
+    searching_[results.size()] = a.searching;
     if (a.attempted && !a.init.ok) failures_[results.size()] = a.init.why;
     if (a.event != init::AcquisitionEvent::None)
       events.push_back({index, results.size(), init::acquisitionEventName(a.event), a.init.view, a.init.verified});

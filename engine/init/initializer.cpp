@@ -65,6 +65,14 @@ Eigen::Isometry3d toIsometry(const cv::Mat& rvec, const cv::Mat& tvec) {
   return pose;
 }
 
+// OpenCV's rotation and translation vectors of a pose, the inverse of toIsometry.
+void toRvecTvec(const Eigen::Isometry3d& pose, cv::Mat& rvec, cv::Mat& tvec) {
+  cv::Mat rotation;
+  cv::eigen2cv(Eigen::Matrix3d(pose.linear()), rotation);
+  cv::Rodrigues(rotation, rvec);
+  tvec = (cv::Mat_<double>(3, 1) << pose.translation().x(), pose.translation().y(), pose.translation().z());
+}
+
 }  // namespace
 
 struct Initializer::Impl {
@@ -115,13 +123,9 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
   for (const Eigen::Vector3f& p : rendered.points) model_points.emplace_back(p.x(), p.y(), p.z());
   for (int round = 0; round < options.verify_rounds; ++round) {
     std::vector<cv::Point2f> predicted;
-    if (!model_points.empty()) {
-      cv::Mat rv, rot;
-      cv::eigen2cv(Eigen::Matrix3d(r.cam_T_obj.linear()), rot);
-      cv::Rodrigues(rot, rv);
-      const cv::Mat tv = (cv::Mat_<double>(3, 1) << r.cam_T_obj.translation().x(), r.cam_T_obj.translation().y(), r.cam_T_obj.translation().z());
-      cv::projectPoints(model_points, rv, tv, k, dist, predicted);
-    }
+    cv::Mat rvec, tvec;
+    toRvecTvec(r.cam_T_obj, rvec, tvec);
+    if (!model_points.empty()) cv::projectPoints(model_points, rvec, tvec, k, dist, predicted);
     std::vector<cv::Point3f> object;
     std::vector<cv::Point2f> pixels;
     for (std::size_t q = 0; q < query.points.size(); ++q) {
@@ -142,10 +146,6 @@ bool Initializer::Impl::verify(InitResult& r, const Features& query) {
     }
     // Robust Levenberg-Marquardt: on the matches within the window, then within half
     // of it, then within inlier_px; the last pass only counts.
-    cv::Mat rvec, tvec, rotation;
-    cv::eigen2cv(Eigen::Matrix3d(r.cam_T_obj.linear()), rotation);
-    cv::Rodrigues(rotation, rvec);
-    tvec = (cv::Mat_<double>(3, 1) << r.cam_T_obj.translation().x(), r.cam_T_obj.translation().y(), r.cam_T_obj.translation().z());
     std::vector<cv::Point3f> kept_object;
     std::vector<cv::Point2f> kept_pixels;
     double sum = 0;
@@ -185,6 +185,7 @@ Initializer::Initializer(gpu::Context& context, const render::Model& model, cons
   m.options = options;
   m.textured = !model.textures.empty();
   m.sift = std::make_unique<Sift>(context, camera.width, camera.height, options.sift);
+  if (!m.textured) return;  // nothing SIFT could find: initialise() says so without rendering views
   if (options.cache_dir != "off") {
     const std::filesystem::path dir = options.cache_dir.empty() ? cacheRoot() / "init-views" : std::filesystem::path(options.cache_dir);
     m.cache_path = (dir / (viewCacheKey(model, camera, options.views, options.sift) + ".views")).string();
@@ -210,6 +211,13 @@ const std::string& Initializer::cachePath() const { return impl_->cache_path; }
 void Initializer::setRegion(const InitOptions::Region& region) { impl_->options.region = region; }
 
 InitResult Initializer::initialise(std::span<const std::uint8_t> gray) {
+  const Impl& m = *impl_;
+  if (!m.textured) {  // the reason, without running SIFT on the frame
+    if (gray.size() != std::size_t(m.camera.width) * std::size_t(m.camera.height))
+      throw InputError("initialisation", "image", std::to_string(gray.size()) + " bytes for a " + std::to_string(m.camera.width) + "x" +
+                                                      std::to_string(m.camera.height) + " camera");
+    return initialise(SiftFeatures{});
+  }
   const auto t0 = Clock::now();
   const SiftFeatures features = impl_->sift->detect(gray);
   const double sift_ms = msSince(t0);

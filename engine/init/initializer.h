@@ -77,7 +77,8 @@ struct ViewFeatures {
 
 class Initializer {
  public:
-  // Renders the views and extracts their features, or loads them from the cache.
+  // Renders the views and extracts their features, or loads them from the cache; an
+  // untextured model gets none, and every initialise() says why without running SIFT.
   // InputError for an invalid camera or an empty model.
   Initializer(gpu::Context& context, const render::Model& model, const geometry::CameraModel& camera, const InitOptions& options = {});
   ~Initializer();
