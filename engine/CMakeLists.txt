@@ -1,6 +1,7 @@
 # The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
 # image (front end), render (models, edge models, raster passes).
 add_library(sensable_engine STATIC
+  core/atomic_file.cpp
   core/base64.cpp
   core/cache_dir.cpp
   core/error.cpp

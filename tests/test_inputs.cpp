@@ -2,11 +2,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/geometry/camera.h"
 #include "engine/geometry/pose_io.h"
 #include "engine/image/frontend.h"
 #include "engine/image/pixel_format.h"
+#include "tests/support/files.h"
 #include "tests/support/gpu_test.h"
 
 using namespace sensable;
@@ -137,4 +139,19 @@ TEST_CASE("pose files: 4x4 matrices and ViSP .pos vectors", "[inputs]") {
   CHECK_THROWS_WITH(geometry::loadPose(writeTemp("pose_nan.txt", "0 0 nan 0 0 0")), Contains("pose_nan.txt") && Contains("not finite"));
   CHECK_THROWS_WITH(geometry::loadPose(writeTemp("pose_short.txt", "0 0 1 0 0")), Contains("expected 16 numbers"));
   CHECK_THROWS_WITH(geometry::loadPose(writeTemp("pose_skew.txt", "2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1")), Contains("not a rotation"));
+}
+
+TEST_CASE("files are written whole or not at all, with no temporary left behind", "[inputs]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(test::tempDir()) / "atomic" / "nested";
+  const fs::path file = dir / "report.json";
+  REQUIRE(writeFileAtomically(file, "first"));  // the missing directories are made
+  CHECK(test::readFile(file.string()) == "first");
+  REQUIRE(writeFileAtomically(file, "second, longer"));
+  CHECK(test::readFile(file.string()) == "second, longer");
+  // A target that is a directory cannot be replaced: refused, and nothing changes.
+  CHECK_FALSE(writeFileAtomically(dir, "x"));
+  CHECK(fs::is_directory(dir));
+  CHECK(test::readFile(file.string()) == "second, longer");
+  for (const auto& e : fs::recursive_directory_iterator(dir.parent_path())) CHECK(e.path().extension() != ".tmp");
 }

@@ -26,6 +26,7 @@
 #include "bench/stairs_cao.h"
 #include "bench/suite.h"
 #include "bench/visp_baseline.h"
+#include "engine/core/atomic_file.h"
 #include "engine/core/cache_dir.h"
 #include "engine/core/error.h"
 #include "engine/core/file_pattern.h"
@@ -512,18 +513,6 @@ std::string summaryOf(const json& report) {
   return md;
 }
 
-// Writes `text` to `path` through a temporary file, so a reader never sees half of it.
-void writeAtomically(const fs::path& path, const std::string& text) {
-  const fs::path partial = path.string() + ".partial";
-  {
-    std::ofstream out(partial);
-    if (!out) throw InputError(path.string(), "output", "cannot be written");
-    out << text;
-    if (!out) throw InputError(path.string(), "output", "cannot be written");
-  }
-  fs::rename(partial, path);
-}
-
 // The worst finished sequence: the largest mean translation error where there is
 // ground truth, else the lowest mean confidence. Returns its index, or -1.
 int worstSequence(const json& report) {
@@ -579,9 +568,13 @@ json emptyReport(const bench::Suite& suite) {
   return report;
 }
 
+void writeReportFile(const fs::path& path, const std::string& text) {
+  if (!writeFileAtomically(path, text)) throw InputError(path.string(), "output", "cannot be written");
+}
+
 void writeReport(const fs::path& out, const json& report) {
-  writeAtomically(out / "report.json", report.dump(1) + "\n");
-  writeAtomically(out / "summary.md", summaryOf(report));
+  writeReportFile(out / "report.json", report.dump(1) + "\n");
+  writeReportFile(out / "summary.md", summaryOf(report));
 }
 
 json readReport(const fs::path& path) {

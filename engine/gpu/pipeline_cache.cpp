@@ -8,8 +8,8 @@
 #include <iterator>
 #include <vector>
 
-#include <unistd.h>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/cache_dir.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/vk_check.h"
@@ -59,16 +59,9 @@ PipelineCache::~PipelineCache() {
     if (vkGetPipelineCacheData(device_, cache_, &size, nullptr) == VK_SUCCESS && size > 0) {
       std::vector<char> data(size);
       if (vkGetPipelineCacheData(device_, cache_, &size, data.data()) == VK_SUCCESS) {
-        // Write to a temporary file and rename, so a crash never leaves a torn cache.
-        std::error_code ec;
-        std::filesystem::create_directories(path_.parent_path(), ec);
-        const auto tmp = path_.string() + "." + std::to_string(::getpid()) + ".tmp";
-        {
-          std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-          out.write(data.data(), static_cast<std::streamsize>(size));
-        }
-        std::filesystem::rename(tmp, path_, ec);
-        if (ec) spdlog::debug("could not save pipeline cache {}: {}", path_.string(), ec.message());
+        // Never a torn cache, even if the process dies while writing.
+        if (!writeFileAtomically(path_, std::string_view(data.data(), size)))
+          spdlog::debug("could not save pipeline cache {}", path_.string());
       }
     }
   }

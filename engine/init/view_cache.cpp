@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "engine/core/atomic_file.h"
+
 namespace sensable::init {
 namespace {
 
@@ -136,20 +138,9 @@ bool saveViewFeatures(const std::filesystem::path& path, const std::vector<ViewF
       for (int k = 0; k < 128; ++k) put(out, std::uint8_t(v.features.descriptors(Eigen::Index(i), k)));
     }
   }
-  std::error_code ec;
-  std::filesystem::create_directories(path.parent_path(), ec);
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    if (!file || !file.write(out.data(), std::streamsize(out.size()))) {
-      std::filesystem::remove(tmp, ec);
-      spdlog::warn("could not write the view cache {}", path.string());
-      return false;
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) std::filesystem::remove(tmp, ec);
-  return !ec;
+  if (writeFileAtomically(path, out)) return true;
+  spdlog::warn("could not write the view cache {}", path.string());
+  return false;
 }
 
 }  // namespace sensable::init

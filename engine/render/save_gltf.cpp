@@ -5,9 +5,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/base64.h"
 #include "engine/core/error.h"
 
@@ -92,16 +91,7 @@ void saveGltf(const Model& model, const std::string& path) {
   gltf["scenes"] = json::array({{{"nodes", node_list}}});
   gltf["scene"] = 0;
   gltf["buffers"] = json::array({{{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + base64(buffer.data(), buffer.size())}}});
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out || !(out << gltf.dump(1) << "\n")) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path, "output", "cannot be written");
-    }
-  }
-  std::filesystem::rename(tmp, path);
+  if (!writeFileAtomically(path, gltf.dump(1) + "\n")) throw InputError(path, "output", "cannot be written");
 }
 
 }  // namespace sensable::render
