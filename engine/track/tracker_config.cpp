@@ -1,49 +1,17 @@
 #include "engine/track/tracker_config.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
-#include <functional>
-#include <map>
 
 #include "engine/core/error.h"
+#include "engine/core/yaml_reader.h"
 
 namespace sensable::track {
 namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  // Calls the handler of each key of `node` (a map), refusing keys without one.
-  void map(const YAML::Node& node, const std::string& prefix,
-           const std::map<std::string, std::function<void(const YAML::Node&, const std::string&)>>& handlers) const {
-    if (!node.IsMap()) fail(prefix, "must be a mapping");
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>(), field = prefix.empty() ? key : prefix + "." + key;
-      const auto it = handlers.find(key);
-      if (it == handlers.end()) fail(field, "is not a tracker setting");
-      it->second(item.second, field);
-    }
-  }
-  template <class T>
-  T get(const YAML::Node& node, const std::string& field) const {
-    try {
-      return node.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(field, "has the wrong type");
-    }
-  }
-  [[noreturn]] void fail(const std::string& field, const std::string& problem) const { throw InputError(path_, field, problem); }
-
- private:
-  std::string path_;
-};
-
 // Applies the keys of a parsed configuration document to c; `path` names its source.
 TrackerConfig applyKeys(const YAML::Node& root, const std::string& path, TrackerConfig c) {
-  const Reader r(path);
-  using Handler = std::function<void(const YAML::Node&, const std::string&)>;
+  const YamlReader r(path, "tracker setting");
+  using Handler = YamlReader::Handler;
   auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<double>(n, f); }); };
   auto integer = [&r](int& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<int>(n, f); }); };
   auto flag = [&r](bool& out) { return Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<bool>(n, f); }); };
@@ -78,14 +46,7 @@ TrackerConfig applyKeys(const YAML::Node& root, const std::string& path, Tracker
 }  // namespace
 
 TrackerConfig loadTrackerConfig(const std::string& path, TrackerConfig base) {
-  if (!std::filesystem::exists(path)) throw InputError(path, "tracker configuration", "does not exist");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ParseError(path, e.mark.line + 1, e.msg);
-  }
-  return applyKeys(root, path, std::move(base));
+  return applyKeys(loadYamlFile(path, "tracker configuration"), path, std::move(base));
 }
 
 TrackerConfig parseTrackerConfig(const std::string& yaml, const std::string& source, TrackerConfig base) {
