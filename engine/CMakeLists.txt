@@ -1,11 +1,27 @@
-# The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
-# image (front end), render (models, edge models, raster passes).
-add_library(sensable_engine STATIC
+# core: errors and files, shared by every library. maps: grid and time-parameterised
+# maps, free of Vulkan so that the planners can use them alone.
+add_library(sensable_core STATIC
   core/atomic_file.cpp
   core/base64.cpp
   core/cache_dir.cpp
   core/error.cpp
   core/file_pattern.cpp
+)
+target_include_directories(sensable_core PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(sensable_core PRIVATE sensable_warnings)
+
+add_library(sensable_maps STATIC
+  maps/cell_runs.cpp
+  maps/grid_map.cpp
+  maps/obstacle.cpp
+  maps/planar.cpp
+  maps/timed_map.cpp
+)
+target_link_libraries(sensable_maps PUBLIC sensable_core Eigen3::Eigen PRIVATE sensable_warnings)
+
+# The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
+# image (front end), render (models, edge models, raster passes).
+add_library(sensable_engine STATIC
   gpu/context.cpp
   gpu/descriptors.cpp
   gpu/device_selection.cpp
@@ -65,7 +81,7 @@ add_library(sensable_engine STATIC
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_engine
-  PUBLIC Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
+  PUBLIC sensable_core sensable_maps Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
   PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json yaml-cpp
           ${LZ4_LIBRARY})
 target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,43 @@
+#pragma once
+// Planar geometry for maps and footstep planning: poses (x, y, yaw) and convex
+// polygons, with the separating-axis test that checks footholds and swept swing legs
+// against obstacles without rasterising them.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace sensable::maps {
+
+struct Pose2 {
+  double x = 0, y = 0, yaw = 0;
+  Eigen::Vector2d position() const { return {x, y}; }
+  // A point given in this pose's frame, in the parent frame.
+  Eigen::Vector2d apply(const Eigen::Vector2d& local) const;
+  // This pose followed by `local` (given in this pose's frame).
+  Pose2 compose(const Pose2& local) const;
+  // `other` in this pose's frame.
+  Pose2 relative(const Pose2& other) const;
+};
+
+double wrapAngle(double radians);  // to (-pi, pi]
+
+// A convex polygon, counter-clockwise.
+using Polygon = std::vector<Eigen::Vector2d>;
+
+Polygon rectangle(double half_x, double half_y);
+Polygon transformed(const Polygon& polygon, const Pose2& pose);
+Polygon convexHull(std::vector<Eigen::Vector2d> points);
+// Grows a convex polygon by `margin` along each vertex's outward direction (a
+// conservative offset of at least `margin` everywhere).
+Polygon grown(const Polygon& polygon, double margin);
+Eigen::AlignedBox2d bounds(const Polygon& polygon);
+bool contains(const Polygon& polygon, const Eigen::Vector2d& p);
+// Separating-axis test: true when the closed polygons share a point.
+bool intersects(const Polygon& a, const Polygon& b);
+// Splits a simple polygon (either winding) into counter-clockwise triangles by ear
+// clipping; refuses fewer than three vertices.
+std::vector<Polygon> triangulate(const std::vector<Eigen::Vector2d>& outline);
+double signedArea(const std::vector<Eigen::Vector2d>& outline);
+
+}  // namespace sensable::maps

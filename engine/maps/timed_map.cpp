@@ -1,0 +1,182 @@
+#include "engine/maps/timed_map.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+#include "engine/core/error.h"
+
+namespace sensable::maps {
+namespace {
+
+PlacedPiece place(const ObstaclePiece& piece, const Pose2& pose, int index) {
+  PlacedPiece p;
+  p.outline = transformed(piece.outline, pose);
+  p.box = bounds(p.outline);
+  p.top = piece.top;
+  p.obstacle = index;
+  return p;
+}
+
+bool overlaps(const PlacedPiece& piece, const Eigen::AlignedBox2d& box, const Polygon& region) {
+  return piece.box.intersects(box) && intersects(piece.outline, region);
+}
+
+}  // namespace
+
+void burnPiece(GridMap& map, const Polygon& outline, double top, bool keepout) {
+  GridMap::Layer& height = map.layer(kHeight);
+  GridMap::Layer* occupancy = keepout ? &map.layer(kOccupancy) : nullptr;
+  for (const CellRun& run : coveredCells(outline, map.geometry()).runs)
+    for (int c = run.col_begin; c <= run.col_end; ++c) {
+      height(run.row, c) = std::max(height(run.row, c), float(top));
+      if (occupancy) (*occupancy)(run.row, c) = 1.0f;
+    }
+}
+
+TimedMap::TimedMap(GridMap terrain, std::vector<Obstacle> obstacles) : terrain_(std::move(terrain)), obstacles_(std::move(obstacles)) {
+  if (!terrain_.has(kHeight)) throw InputError("map", "layers", "needs a 'height' layer");
+  if (!terrain_.has(kOccupancy)) terrain_.add(kOccupancy, 0.0f);
+  terrain_.validate("map");
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const Obstacle& o = obstacles_[i];
+    if (o.pieces.empty()) throw InputError("obstacle '" + o.name + "'", "pieces", "none");
+    if (!o.velocity.allFinite() || !std::isfinite(o.angular_velocity))
+      throw InputError("obstacle '" + o.name + "'", "velocity", "must be finite");
+    if (o.moving())
+      moving_.push_back(int(i));
+    else
+      burn(o);
+  }
+  buildTables();
+}
+
+void TimedMap::burn(const Obstacle& o) {
+  for (const ObstaclePiece& piece : o.pieces)
+    burnPiece(terrain_, transformed(piece.outline, o.pose), piece.top, o.kind == ObstacleKind::Keepout);
+}
+
+void TimedMap::buildTables() {
+  const GridGeometry& g = terrain_.geometry();
+  auto prefix = [&](auto value) {
+    RowSums s;
+    s.sums.setZero(g.rows, g.cols + 1);
+    for (int r = 0; r < g.rows; ++r)
+      for (int c = 0; c < g.cols; ++c) s.sums(r, c + 1) = s.sums(r, c) + value(r, c);
+    return s;
+  };
+  for (const std::string& name : terrain_.layerNames()) {
+    const GridMap::Layer& l = terrain_.layer(name);
+    sums_[name] = prefix([&](int r, int c) { return double(l(r, c)); });
+  }
+  const GridMap::Layer& h = terrain_.layer(kHeight);
+  height_squares_ = prefix([&](int r, int c) { return double(h(r, c)) * h(r, c); });
+  occupancy_sums_ = &sums_.at(kOccupancy), height_sums_ = &sums_.at(kHeight);
+  height_max_.assign(1, h);
+  for (int span = 2; span <= g.cols; span *= 2) {
+    const Eigen::MatrixXf& prev = height_max_.back();
+    Eigen::MatrixXf next = prev;
+    for (int c = 0; c + span <= g.cols; ++c) next.col(c) = prev.col(c).cwiseMax(prev.col(c + span / 2));
+    height_max_.push_back(std::move(next));
+  }
+}
+
+double TimedMap::sumIn(const std::string& layer, const CellRun& run) const {
+  const auto it = sums_.find(layer);
+  if (it == sums_.end()) throw InputError("map", layer, "no such layer");
+  return it->second.in(run);
+}
+
+double TimedMap::maxHeightIn(const CellRun& run) const {
+  const int length = run.col_end - run.col_begin + 1;
+  const int level = std::bit_width(unsigned(length)) - 1;
+  const Eigen::MatrixXf& t = height_max_[std::size_t(level)];
+  return std::max(t(run.row, run.col_begin), t(run.row, run.col_end + 1 - (1 << level)));
+}
+
+MapAtTime::MapAtTime(const TimedMap& map, double t) : map_(&map), time_(t) {
+  for (int index : map.movingObstacles()) {
+    const Obstacle& o = map.obstacles()[std::size_t(index)];
+    const Pose2 pose = o.poseAt(t);
+    for (const ObstaclePiece& piece : o.pieces) pieces_.push_back(place(piece, pose, index));
+  }
+}
+
+bool MapAtTime::movingContact(const Polygon& region) const {
+  const Eigen::AlignedBox2d box = bounds(region);
+  return std::any_of(pieces_.begin(), pieces_.end(), [&](const PlacedPiece& p) { return overlaps(p, box, region); });
+}
+
+FootprintStats TimedMap::terrainFootprint(const Polygon& foot) const {
+  FootprintStats s;
+  const Coverage cover = coveredCells(foot, terrain_.geometry());
+  s.off_map = cover.off_map;
+  double sum = 0, squares = 0;
+  for (const CellRun& run : cover.runs) {
+    s.cells += run.col_end - run.col_begin + 1;
+    s.occupied += occupiedIn(run);
+    sum += heightSumIn(run);
+    squares += heightSquaresIn(run);
+  }
+  if (s.cells > 0) {
+    s.mean_height = sum / s.cells;
+    s.height_variance = std::max(0.0, squares / s.cells - s.mean_height * s.mean_height);
+  }
+  return s;
+}
+
+double TimedMap::terrainMaxHeight(const Polygon& region) const {
+  const Coverage cover = coveredCells(region, terrain_.geometry());
+  if (cover.off_map) return std::numeric_limits<double>::infinity();
+  double top = -std::numeric_limits<double>::infinity();
+  for (const CellRun& run : cover.runs) top = std::max(top, maxHeightIn(run));
+  return top;
+}
+
+int TimedMap::terrainOccupied(const Polygon& region) const {
+  int occupied = 0;
+  for (const CellRun& run : coveredCells(region, terrain_.geometry()).runs) occupied += occupiedIn(run);
+  return occupied;
+}
+
+FootprintStats MapAtTime::footprint(const Polygon& foot) const {
+  FootprintStats s = map_->terrainFootprint(foot);
+  s.moving_contact = movingContact(foot);
+  return s;
+}
+
+double MapAtTime::maxHeight(const Polygon& region) const {
+  double top = map_->terrainMaxHeight(region);
+  const Eigen::AlignedBox2d box = bounds(region);
+  for (const PlacedPiece& p : pieces_)
+    if (overlaps(p, box, region)) top = std::max(top, p.top);
+  return top;
+}
+
+double MapAtTime::meanOf(const std::string& layer, const Polygon& region) const {
+  const Coverage cover = coveredCells(region, map_->terrain().geometry());
+  double sum = 0;
+  int cells = 0;
+  for (const CellRun& run : cover.runs) {
+    sum += map_->sumIn(layer, run);
+    cells += run.col_end - run.col_begin + 1;
+  }
+  return cells > 0 ? sum / cells : 0.0;
+}
+
+double MapAtTime::heightAt(const Eigen::Vector2d& p) const {
+  const auto h = map_->terrain().at(kHeight, p);
+  double top = h ? double(*h) : std::numeric_limits<double>::infinity();
+  for (const PlacedPiece& piece : pieces_)
+    if (piece.box.contains(p) && contains(piece.outline, p)) top = std::max(top, piece.top);
+  return top;
+}
+
+GridMap MapAtTime::rasterised() const {
+  GridMap out = map_->terrain();
+  for (const PlacedPiece& p : pieces_) burnPiece(out, p.outline, p.top, true);
+  return out;
+}
+
+}  // namespace sensable::maps
