@@ -1,1 +1,5 @@
-# Nothing is built here yet.
+# Robot descriptions (YAML data) and their reader; free of Vulkan.
+add_library(sensable_robots STATIC robot_model.cpp)
+target_include_directories(sensable_robots PUBLIC "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(sensable_robots PRIVATE SENSABLE_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(sensable_robots PUBLIC sensable_maps PRIVATE sensable_warnings yaml-cpp)

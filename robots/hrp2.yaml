@@ -1,0 +1,37 @@
+# Kawada/AIST HRP-2 for footstep planning and stair climbing.
+name: HRP-2
+source: >-
+  Height 1.54 m (Kaneko et al., "Humanoid robot HRP-2", ICRA 2004). The camera at about
+  1.4 m and the 0.7 s step cycle are the thesis's (sections 6.10 and 8.3). The sole
+  (about 0.24 x 0.14 m) and the limits are our estimates; the step-up limit lets it
+  climb the 0.15 m stairs of scenes/stairs_white.json.
+foot: {length: 0.24, width: 0.14}
+stance_width: 0.19
+limits:
+  step_up: 0.16
+  step_down: 0.16
+  leg_clearance: 0.12
+  height_variance: 1.0e-4
+timing:
+  step_duration: 0.7
+  nominal_step_length: 0.25
+  slow_per_metre: 1.0
+  slow_per_metre_height: 3.0
+camera_height: 1.4
+actions:
+  - [0.00, 0.19, 0]
+  - [0.10, 0.19, 0]
+  - [0.20, 0.19, 0]
+  - [0.30, 0.19, 0]
+  - [-0.10, 0.19, 0]
+  - [0.00, 0.25, 0]
+  - [0.10, 0.25, 0]
+  - [0.00, 0.30, 0]
+  - [0.10, 0.16, 0]
+  - [0.20, 0.16, 0]
+  - [0.15, 0.19, 15]
+  - [0.05, 0.20, 30]
+  - [0.00, 0.22, 45]
+  - [0.20, 0.19, 10]
+  - [0.10, 0.19, -10]
+  - [0.00, 0.19, -20]
