@@ -1,1 +1,9 @@
-# Nothing is built here yet.
+# Planners see maps, robots and cost terms through plain C++ types; no Vulkan here.
+add_library(sensable_planners STATIC
+  footstep/footstep_planner.cpp
+  footstep/heuristic.cpp
+  footstep/step_checker.cpp
+  footstep/swing.cpp
+)
+target_include_directories(sensable_planners PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots PRIVATE sensable_warnings)

@@ -22,13 +22,16 @@ add_executable(sensable_tests
   test_frontend_canny.cpp
   test_frontend_convert.cpp
   test_gpu.cpp
+  test_footstep_planner.cpp
   test_init.cpp
   test_initializer.cpp
   test_inputs.cpp
+  test_maps.cpp
   test_model_views.cpp
   test_models.cpp
   test_plots.cpp
   test_projection.cpp
+  test_robots.cpp
   test_renderer.cpp
   test_scenes.cpp
   test_suite.cpp
@@ -39,7 +42,7 @@ add_executable(sensable_tests
   test_view_matching.cpp
   test_tracker.cpp
 )
-target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
+target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_planners sensable_robots sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
 target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}"

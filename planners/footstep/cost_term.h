@@ -1,0 +1,41 @@
+#pragma once
+// Pluggable step costs: the search adds every term's cost to each step's own. The
+// perception-aware terms (visibility, occlusion) implement this interface beside the
+// engine and are handed in; the search never changes for them.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/maps/timed_map.h"
+#include "planners/footstep/footstep_types.h"
+
+namespace sensable::planners {
+
+class CostTerm {
+ public:
+  virtual ~CostTerm() = default;
+  virtual std::string name() const = 0;
+  // The cost of landing `step` (from `stance`, the foot it pushes off) at its arrival
+  // time on `map`. Must be finite and not negative.
+  virtual double cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime& map) const = 0;
+};
+
+// A map layer averaged under the sole, times a weight (the thesis's costmaps).
+class LayerCost : public CostTerm {
+ public:
+  LayerCost(std::string layer, double weight, maps::Polygon sole)
+      : layer_(std::move(layer)), weight_(weight), sole_(std::move(sole)) {}
+  std::string name() const override { return "layer:" + layer_; }
+  double cost(const Foothold&, const Foothold& step, const maps::MapAtTime& map) const override {
+    return weight_ * map.meanOf(layer_, maps::transformed(sole_, step.pose));
+  }
+
+ private:
+  std::string layer_;
+  double weight_;
+  maps::Polygon sole_;
+};
+
+using CostTerms = std::vector<std::shared_ptr<const CostTerm>>;
+
+}  // namespace sensable::planners

@@ -1,0 +1,428 @@
+#include "planners/footstep/footstep_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <queue>
+#include <unordered_map>
+
+#include "engine/core/error.h"
+#include "planners/footstep/step_checker.h"
+#include "planners/footstep/swing.h"
+
+namespace sensable::planners {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Node {
+  Foothold foothold;
+  int parent = -1;
+  int action = -1;
+  double g = kInf, h = 0;
+  double landed = 0;  // time the foot is down and the next swing starts
+  double duration = 0, apex = 0;
+  bool steps_over = false;
+  bool open = false, closed = false, inconsistent = false;
+};
+
+struct StateKey {
+  std::uint64_t place;
+  std::int64_t when;
+  bool operator==(const StateKey&) const = default;
+};
+struct StateKeyHash {
+  std::size_t operator()(const StateKey& k) const { return std::size_t(k.place * 0x9E3779B97F4A7C15ull ^ std::uint64_t(k.when) * 0xC2B2AE3D27D4EB4Full); }
+};
+
+bool finitePose(const maps::Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+
+bool inGoal(const Goal& goal, const Foothold& f) {
+  if ((f.pose.position() - goal.position).norm() > goal.tolerance) return false;
+  return !goal.yaw || std::abs(maps::wrapAngle(f.pose.yaw - *goal.yaw)) <= goal.yaw_tolerance;
+}
+
+// One search over the lattice; the pieces plan(), replan() and the anytime loop share.
+class Search {
+ public:
+  Search(const FootstepPlanner& planner, const PlanningProblem& problem)
+      : planner_(planner),
+        options_(planner.options()),
+        anytime_(options_.anytime),
+        timed_(!problem.map->movingObstacles().empty()),
+        problem_(problem),
+        robot_(*problem.robot),
+        checker_(*problem.robot, *problem.map),
+        heuristic_(*problem.map, problem.goal, planner.progress(robot_), robot_.leg_clearance, options_.heuristic),
+        started_(Clock::now()),
+        deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))) {}
+
+  // Two roots: the swing foot where it stands (never expanded) and the stance foot.
+  int addRoots() {
+    Node from;
+    from.foothold = problem_.start.swingFoot();
+    nodes_.push_back(from);
+    Node stance;
+    stance.foothold = problem_.start.stanceFoot();
+    stance.parent = 0;
+    stance.g = 0;
+    stance.landed = problem_.start.time;
+    stance.h = heuristic_(stance.foothold.pose.position());
+    nodes_.push_back(stance);
+    index_[key(stance.foothold, stance.landed)] = 1;
+    if (inGoal(problem_.goal, stance.foothold)) best_goal_ = 1;
+    return 1;
+  }
+
+  // Appends a checked step as a child of `parent`, or improves the state's node.
+  int relax(int parent, int action, const maps::Pose2& landing, const StepVerdict& v, double cost) {
+    const Foothold foothold{other(nodes_[std::size_t(parent)].foothold.foot), landing, v.z};
+    const double g = nodes_[std::size_t(parent)].g + cost;
+    const StateKey k = key(foothold, nodes_[std::size_t(parent)].landed + v.duration);
+    auto [it, fresh] = index_.try_emplace(k, int(nodes_.size()));
+    if (fresh) {
+      Node n;
+      n.foothold = foothold;
+      n.h = heuristic_(landing.position());
+      nodes_.push_back(n);
+    }
+    const int id = it->second;
+    Node& n = nodes_[std::size_t(id)];
+    if (g >= n.g) return -1;
+    n.g = g, n.parent = parent, n.action = action, n.foothold = foothold;
+    n.landed = nodes_[std::size_t(parent)].landed + v.duration;
+    n.duration = v.duration, n.apex = v.apex, n.steps_over = v.steps_over;
+    if (inGoal(problem_.goal, foothold) && (best_goal_ < 0 || g < nodes_[std::size_t(best_goal_)].g)) best_goal_ = id;
+    if (!std::isfinite(n.h)) return -1;
+    if (n.closed && anytime_) {
+      n.inconsistent = true;  // ARA*: kept for the next, lower weight
+    } else {
+      n.closed = false;  // A*: the heuristic need not be consistent, so reopen
+      push(id);
+    }
+    return id;
+  }
+
+  void push(int id) {
+    Node& n = nodes_[std::size_t(id)];
+    n.open = true;
+    open_.push({n.g + weight_ * n.h, n.g, id});
+  }
+
+  // Expands until the best goal's cost is below every open key, the budget ends or
+  // the open list empties. Returns false when the budget ended.
+  bool improve() {
+    while (!open_.empty()) {
+      const Entry top = open_.top();
+      Node& n = nodes_[std::size_t(top.id)];
+      if (!n.open || top.g != n.g) {  // stale entry
+        open_.pop();
+        continue;
+      }
+      if (best_goal_ >= 0 && nodes_[std::size_t(best_goal_)].g <= top.key) return true;
+      if ((++expansions_ & 15) == 0 && Clock::now() > deadline_) return false;
+      if (expansions_ >= options_.max_expansions) return false;
+      open_.pop();
+      n.open = false, n.closed = true;
+      if (nearest_ < 0 || n.h < nodes_[std::size_t(nearest_)].h ||
+          (n.h == nodes_[std::size_t(nearest_)].h && n.g < nodes_[std::size_t(nearest_)].g))
+        nearest_ = top.id;
+      expand(top.id);
+    }
+    return true;
+  }
+
+  void expand(int id) {
+    const Node n = nodes_[std::size_t(id)];  // copies: relax() may grow the vector
+    const Foothold from = nodes_[std::size_t(n.parent)].foothold;
+    const Foot swing = other(n.foothold.foot);
+    for (std::size_t a = 0; a < robot_.actions.size(); ++a) {
+      const maps::Pose2 landing = planner_.snap(n.foothold.pose.compose(robot_.actions[a].forSwing(swing)));
+      const StepVerdict v = checker_.step(n.foothold, from, landing, n.landed);
+      if (!v.ok) continue;
+      relax(id, int(a), landing, v, stepCost(n.foothold, a, {swing, landing, v.z}, n.landed + v.duration));
+    }
+  }
+
+  double stepCost(const Foothold& stance, std::size_t action, const Foothold& landing, double arrival) const {
+    double cost = planner_.actionCost(robot_, robot_.actions[action]);
+    if (!problem_.costs.empty()) {
+      const maps::MapAtTime at = problem_.map->at(arrival);
+      for (const auto& term : problem_.costs) cost += term->cost(stance, landing, at);
+    }
+    return cost;
+  }
+
+  // ARA*'s step to a lower weight: everything open or inconsistent is queued again
+  // with the new keys, and nothing is closed.
+  void lowerWeight(double weight) {
+    weight_ = weight;
+    open_ = {};
+    for (std::size_t i = 1; i < nodes_.size(); ++i) {
+      Node& n = nodes_[i];
+      const bool queue = n.open || n.inconsistent;
+      n.closed = n.inconsistent = n.open = false;
+      if (queue && std::isfinite(n.g)) push(int(i));
+    }
+  }
+
+  // Goal cost over the lowest g + h still open or inconsistent (a lower bound on the
+  // optimum for an admissible heuristic), and at most the weight once a round finished.
+  double bound(bool finished) const {
+    if (best_goal_ < 0) return kInf;
+    double lowest = nodes_[std::size_t(best_goal_)].g;
+    for (std::size_t i = 1; i < nodes_.size(); ++i) {
+      const Node& n = nodes_[i];
+      if ((n.open || n.inconsistent) && std::isfinite(n.g)) lowest = std::min(lowest, n.g + n.h);
+    }
+    const double g = nodes_[std::size_t(best_goal_)].g;
+    const double ratio = lowest > 0 ? std::max(1.0, g / lowest) : 1.0;
+    return finished ? std::min(weight_, ratio) : ratio;
+  }
+
+  Plan result(PlanStatus status, std::string reason) const {
+    Plan plan;
+    plan.status = status;
+    plan.reason = std::move(reason);
+    const int last = status == PlanStatus::Reached ? best_goal_ : nearest_;
+    plan.expansions = expansions_;
+    plan.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
+    if (last < 0) return plan;
+    plan.cost = nodes_[std::size_t(last)].g;
+    std::vector<int> chain;
+    for (int id = last; id > 1; id = nodes_[std::size_t(id)].parent) chain.push_back(id);
+    std::reverse(chain.begin(), chain.end());
+    for (int id : chain) {
+      const Node& n = nodes_[std::size_t(id)];
+      const Node& stance = nodes_[std::size_t(n.parent)];
+      const Foothold& from = nodes_[std::size_t(stance.parent)].foothold;
+      PlannedStep s;
+      s.foothold = n.foothold;
+      s.action = n.action;
+      s.start_time = stance.landed;
+      s.duration = n.duration;
+      s.steps_over = n.steps_over;
+      s.swing_knots = swingKnots({from.pose.x, from.pose.y, from.z}, {n.foothold.pose.x, n.foothold.pose.y, n.foothold.z}, n.apex);
+      plan.steps.push_back(std::move(s));
+    }
+    return plan;
+  }
+
+  // The lattice cell of a foothold and, on maps with moving obstacles, of its arrival
+  // time: there the same foothold reached later is another state, so the search can
+  // wait for a gap (step in place) instead of closing the foothold for good.
+  StateKey key(const Foothold& f, double arrival) const {
+    const auto ix = std::int64_t(std::lround(f.pose.x / options_.lattice)) & 0xFFFFFF;
+    const auto iy = std::int64_t(std::lround(f.pose.y / options_.lattice)) & 0xFFFFFF;
+    const auto bin = std::int64_t(std::lround(f.pose.yaw / (2 * std::numbers::pi / options_.yaw_bins)));
+    const auto iyaw = ((bin % options_.yaw_bins) + options_.yaw_bins) % options_.yaw_bins;
+    const std::uint64_t place = std::uint64_t(ix) | std::uint64_t(iy) << 24 | std::uint64_t(iyaw) << 48 | std::uint64_t(f.foot == Foot::Right) << 63;
+    const std::int64_t when = timed_ ? std::int64_t(std::floor(arrival / options_.time_resolution)) : 0;
+    return {place, when};
+  }
+
+  const StepChecker& checker() const { return checker_; }
+  const Heuristic& heuristic() const { return heuristic_; }
+  std::vector<Node>& nodes() { return nodes_; }
+  int bestGoal() const { return best_goal_; }
+  void setWeight(double w) { weight_ = w; }
+  double weight() const { return weight_; }
+  bool timeLeft() const { return Clock::now() < deadline_ && expansions_ < options_.max_expansions; }
+
+ private:
+  struct Entry {
+    double key, g;
+    int id;
+    bool operator>(const Entry& o) const { return key > o.key || (key == o.key && g < o.g); }  // ties: deeper first
+  };
+  const FootstepPlanner& planner_;
+  const PlannerOptions& options_;
+  bool anytime_;
+  bool timed_;
+  const PlanningProblem& problem_;
+  const robots::RobotModel& robot_;
+  StepChecker checker_;
+  Heuristic heuristic_;
+  Clock::time_point started_, deadline_;
+  std::vector<Node> nodes_;
+  std::unordered_map<StateKey, int, StateKeyHash> index_;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  double weight_ = 1;
+  long expansions_ = 0;
+  int best_goal_ = -1, nearest_ = -1;
+};
+
+// Why a problem cannot be planned, or empty if it can.
+std::string refusal(const PlanningProblem& p, const StepChecker& checker) {
+  if (!p.map || !p.robot) return "no plan: the problem has no map or no robot";
+  const Goal& goal = p.goal;
+  if (!goal.position.allFinite() || !(goal.tolerance > 0) || !std::isfinite(goal.tolerance))
+    return "no plan: the goal's position and tolerance must be finite (tolerance positive)";
+  if (!p.map->terrain().geometry().contains(goal.position)) return "no plan: the goal lies off the map";
+  for (const Foothold* f : {&p.start.left, &p.start.right}) {
+    if (!finitePose(f->pose)) return std::string("no plan: the start's ") + robots::name(f->foot) + " foot pose is not finite";
+    const StepVerdict v = checker.foothold(f->pose, p.start.time);
+    if (!v.ok) return std::string("no plan: the start's ") + robots::name(f->foot) + " foot is " + v.reason;
+  }
+  const auto occupied = p.map->terrain().at(maps::kOccupancy, goal.position);
+  if (occupied && *occupied > 0.5f) return "no plan: the goal lies in an obstacle";
+  return {};
+}
+
+Plan refused(std::string why) {
+  Plan plan;
+  plan.status = PlanStatus::Invalid;
+  plan.reason = std::move(why);
+  return plan;
+}
+
+}  // namespace
+
+const char* name(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Reached: return "reached";
+    case PlanStatus::Partial: return "partial";
+    case PlanStatus::Unreachable: return "unreachable";
+    case PlanStatus::Invalid: return "invalid";
+  }
+  return "?";
+}
+
+Stance Stance::standing(const maps::Pose2& centre, double stance_width, Foot next_swing) {
+  Stance s;
+  s.left = {Foot::Left, centre.compose({0, stance_width / 2, 0}), 0};
+  s.right = {Foot::Right, centre.compose({0, -stance_width / 2, 0}), 0};
+  s.next_swing = next_swing;
+  return s;
+}
+
+FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(options)) {
+  const PlannerOptions& o = options_;
+  if (!(o.time_budget > 0) || !std::isfinite(o.time_budget)) throw InputError("footstep planner", "time_budget", "must be positive");
+  if (!(o.lattice > 0) || o.lattice > 0.1) throw InputError("footstep planner", "lattice", "must be in (0, 0.1] m");
+  if (o.yaw_bins < 4 || o.yaw_bins > 720) throw InputError("footstep planner", "yaw_bins", "must be in [4, 720]");
+  if (!(o.time_resolution > 0) || !std::isfinite(o.time_resolution))
+    throw InputError("footstep planner", "time_resolution", "must be positive");
+  if (!(o.step_cost > 0)) throw InputError("footstep planner", "step_cost", "must be positive");
+  if (!(o.distance_weight >= 0) || !(o.turn_weight >= 0)) throw InputError("footstep planner", "weights", "must not be negative");
+  if (!(o.weight >= 1) || !(o.anytime_weight >= 1) || !(o.anytime_step > 0))
+    throw InputError("footstep planner", "weight", "heuristic weights must be at least 1, the anytime step positive");
+}
+
+maps::Pose2 FootstepPlanner::snap(const maps::Pose2& p) const {
+  const double bin = 2 * std::numbers::pi / options_.yaw_bins;
+  return {std::round(p.x / options_.lattice) * options_.lattice, std::round(p.y / options_.lattice) * options_.lattice,
+          maps::wrapAngle(std::round(p.yaw / bin) * bin)};
+}
+
+StepProgress FootstepPlanner::progress(const robots::RobotModel& robot) const {
+  const double snap_slack = options_.lattice * std::numbers::sqrt2 / 2;  // snapping moves a foothold this far at most
+  StepProgress p;
+  p.reach = robot.maxReach() + snap_slack;
+  p.cheapest = kInf;
+  p.pair_rate = kInf;
+  for (const auto& first : robot.actions) {
+    const double c1 = actionCost(robot, first);
+    p.cheapest = std::min(p.cheapest, c1);
+    for (const auto& second : robot.actions) {
+      const maps::Pose2 two = first.forSwing(Foot::Left).compose(second.forSwing(Foot::Right));
+      p.pair_rate = std::min(p.pair_rate, (c1 + actionCost(robot, second)) / (two.position().norm() + 2 * snap_slack));
+    }
+  }
+  return p;
+}
+
+double FootstepPlanner::actionCost(const robots::RobotModel& robot, const robots::StepAction& a) const {
+  return options_.step_cost + options_.distance_weight * std::hypot(a.x, a.y - robot.stance_width) +
+         options_.turn_weight * std::abs(a.yaw);
+}
+
+Plan FootstepPlanner::plan(const PlanningProblem& problem) const { return replan(problem, Plan{}); }
+
+Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previous) const {
+  if (!problem.map || !problem.robot) return refused("no plan: the problem has no map or no robot");
+  problem.robot->validate("robot '" + problem.robot->name + "'");
+  Search search(*this, problem);
+  if (std::string why = refusal(problem, search.checker()); !why.empty()) return refused(std::move(why));
+  const int root = search.addRoots();
+  search.setWeight(options_.anytime ? options_.anytime_weight : options_.weight);
+
+  // Plan reuse (§4.4): follow the previous steps while they stay valid.
+  int tip = root, kept = 0;
+  for (const PlannedStep& step : previous.steps) {
+    const Node stance = search.nodes()[std::size_t(tip)];
+    const Foothold from = search.nodes()[std::size_t(stance.parent)].foothold;
+    if (step.foothold.foot == stance.foothold.foot || step.action < 0 || std::size_t(step.action) >= problem.robot->actions.size()) break;
+    const StepVerdict v = search.checker().step(stance.foothold, from, step.foothold.pose, stance.landed);
+    if (!v.ok) break;
+    const double cost = search.stepCost(stance.foothold, std::size_t(step.action), {step.foothold.foot, step.foothold.pose, v.z},
+                                        stance.landed + v.duration);
+    const int next = search.relax(tip, step.action, step.foothold.pose, v, cost);
+    if (next < 0) break;  // the prefix revisits a state: search from here instead
+    tip = next, ++kept;
+  }
+  if (kept > 0 && kept == int(previous.steps.size()) && search.bestGoal() == tip) {
+    Plan plan = search.result(PlanStatus::Reached, "");
+    plan.reused = true, plan.reused_prefix = kept;
+    plan.suboptimality_bound = previous.suboptimality_bound;
+    return plan;
+  }
+  if (tip == root) search.push(root);
+
+  bool finished = search.improve();
+  double bound = search.bound(finished), finished_weight = search.weight();
+  if (options_.anytime) {
+    double weight = search.weight();
+    while (finished && search.bestGoal() >= 0 && weight > 1 && search.timeLeft()) {
+      weight = std::max(1.0, weight - options_.anytime_step);
+      search.lowerWeight(weight);
+      if (!search.improve()) break;  // the budget ended inside this round: keep the last finished bound
+      bound = search.bound(true), finished_weight = weight;
+    }
+  }
+  Plan plan = search.bestGoal() >= 0 ? search.result(PlanStatus::Reached, "")
+              : !finished            ? search.result(PlanStatus::Partial, "the time budget ended before the goal was reached")
+                                     : search.result(PlanStatus::Unreachable, "no plan: no sequence of safe steps reaches the goal");
+  plan.weight = finished_weight;
+  plan.suboptimality_bound = std::isfinite(bound) ? bound : 1.0;
+  plan.reused_prefix = kept;
+  return plan;
+}
+
+std::optional<PlannedStep> FootstepPlanner::joystick(const PlanningProblem& problem, const maps::Pose2& command) const {
+  if (!problem.map || !problem.robot) throw InputError("joystick", "problem", "has no map or no robot");
+  const robots::RobotModel& robot = *problem.robot;
+  robot.validate("robot '" + robot.name + "'");
+  const StepChecker checker(robot, *problem.map);
+  const Foothold& stance = problem.start.stanceFoot();
+  const Foothold& from = problem.start.swingFoot();
+  const Foot swing = problem.start.next_swing;
+  const double side = swing == Foot::Left ? 1 : -1;
+  std::optional<PlannedStep> best;
+  double best_miss = kInf;
+  for (std::size_t a = 0; a < robot.actions.size(); ++a) {
+    const robots::StepAction& act = robot.actions[a];
+    // The action as a displacement from feet-together, in the stance frame.
+    const double miss = std::hypot(act.x - command.x, side * (act.y - robot.stance_width) - command.y) +
+                        0.3 * std::abs(side * act.yaw - command.yaw);
+    if (miss >= best_miss) continue;
+    const maps::Pose2 landing = snap(stance.pose.compose(act.forSwing(swing)));
+    const StepVerdict v = checker.step(stance, from, landing, problem.start.time);
+    if (!v.ok) continue;
+    best_miss = miss;
+    PlannedStep s;
+    s.foothold = {swing, landing, v.z};
+    s.action = int(a);
+    s.start_time = problem.start.time;
+    s.duration = v.duration;
+    s.steps_over = v.steps_over;
+    s.swing_knots = swingKnots({from.pose.x, from.pose.y, from.z}, {landing.x, landing.y, v.z}, v.apex);
+    best = std::move(s);
+  }
+  return best;
+}
+
+}  // namespace sensable::planners

@@ -1,0 +1,90 @@
+#include "planners/footstep/heuristic.h"
+
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace sensable::planners {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+}  // namespace
+
+Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, double leg_clearance,
+                     const HeuristicOptions& options)
+    : goal_(goal), progress_(progress), options_(options) {
+  if (options.kind != HeuristicKind::Dijkstra) return;
+  const maps::GridMap& terrain = map.terrain();
+  const maps::GridGeometry& fine = terrain.geometry();
+  const int k = std::max(1, int(std::lround(options.cell / fine.resolution)));
+  grid_ = {fine.resolution * k, fine.origin, (fine.rows + k - 1) / k, (fine.cols + k - 1) / k};
+  // Per coarse cell: blocked if most of it is too tall to step over; its length
+  // factor is keepout_factor if most of it is keep-out, else 1.
+  const auto& height = terrain.layer(maps::kHeight);
+  const auto& occupancy = terrain.layer(maps::kOccupancy);
+  const float floor_height = map.at(0).heightAt(goal.position);
+  Eigen::MatrixXf factor(grid_.rows, grid_.cols);
+  for (int r = 0; r < grid_.rows; ++r)
+    for (int c = 0; c < grid_.cols; ++c) {
+      int cells = 0, tall = 0, keepout = 0;
+      for (int fr = r * k; fr < std::min(fine.rows, (r + 1) * k); ++fr)
+        for (int fc = c * k; fc < std::min(fine.cols, (c + 1) * k); ++fc) {
+          ++cells;
+          const bool out = occupancy(fr, fc) > 0.5f;
+          keepout += out;
+          tall += out && height(fr, fc) - (std::isfinite(floor_height) ? floor_height : 0.0f) > leg_clearance;
+        }
+      factor(r, c) = 2 * tall > cells ? kInfinity : 2 * keepout > cells ? float(options.keepout_factor) : 1.0f;
+    }
+  // Dijkstra from every cell within the goal's tolerance, 8-connected.
+  distance_.setConstant(grid_.rows, grid_.cols, kInfinity);
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (int r = 0; r < grid_.rows; ++r)
+    for (int c = 0; c < grid_.cols; ++c)
+      if ((grid_.centre({r, c}) - goal.position).norm() <= goal.tolerance + grid_.resolution * 0.71) {
+        distance_(r, c) = 0;
+        open.push({0.0f, r * grid_.cols + c});
+      }
+  if (open.empty()) {  // a goal region smaller than one cell: start from its cell
+    const maps::Cell g = grid_.cellOf(goal.position);
+    if (grid_.inside(g)) distance_(g.row, g.col) = 0, open.push({0.0f, g.row * grid_.cols + g.col});
+  }
+  const float step = float(grid_.resolution), diagonal = float(grid_.resolution * std::sqrt(2.0));
+  while (!open.empty()) {
+    const auto [d, index] = open.top();
+    open.pop();
+    const int r = index / grid_.cols, c = index % grid_.cols;
+    if (d > distance_(r, c)) continue;
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const int nr = r + dr, nc = c + dc;
+        if ((dr == 0 && dc == 0) || nr < 0 || nc < 0 || nr >= grid_.rows || nc >= grid_.cols) continue;
+        const float f = (factor(r, c) + factor(nr, nc)) / 2;
+        if (!std::isfinite(f)) continue;
+        const float nd = d + f * (dr != 0 && dc != 0 ? diagonal : step);
+        if (nd < distance_(nr, nc)) distance_(nr, nc) = nd, open.push({nd, nr * grid_.cols + nc});
+      }
+  }
+}
+
+double Heuristic::distance(const Eigen::Vector2d& foot) const {
+  const double straight = std::max(0.0, (foot - goal_.position).norm() - goal_.tolerance);
+  if (options_.kind == HeuristicKind::Euclidean) return straight;
+  const maps::Cell c = grid_.cellOf(foot);
+  if (!grid_.inside(c)) return std::numeric_limits<double>::infinity();
+  double grid = distance_(c.row, c.col);
+  // A foothold beside a wall may fall in a coarse cell the wall blocks: go by its
+  // free neighbours then.
+  for (int dr = -1; dr <= 1 && !std::isfinite(grid); ++dr)
+    for (int dc = -1; dc <= 1; ++dc)
+      if (grid_.inside({c.row + dr, c.col + dc}))
+        grid = std::min(grid, distance_(c.row + dr, c.col + dc) + grid_.resolution * std::sqrt(2.0));
+  // The grid measures from cell centres; never report less than the straight line.
+  return std::max(straight, grid);
+}
+
+double Heuristic::operator()(const Eigen::Vector2d& foot) const { return progress_.cost(distance(foot)); }
+
+}  // namespace sensable::planners

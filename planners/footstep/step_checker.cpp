@@ -1,0 +1,102 @@
+#include "planners/footstep/step_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sensable::planners {
+namespace {
+
+// The closest a point moving from a at velocity v comes to p during [0, duration].
+double closestApproach(const Eigen::Vector2d& a, const Eigen::Vector2d& v, double duration, const Eigen::Vector2d& p) {
+  const double vv = v.squaredNorm();
+  const double t = vv > 0 ? std::clamp((p - a).dot(v) / vv, 0.0, duration) : 0.0;
+  return (a + v * t - p).norm();
+}
+
+}  // namespace
+
+StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map)
+    : robot_(robot), map_(map), sole_(robot.sole()) {
+  for (int index : map.movingObstacles()) {
+    const maps::Obstacle& o = map.obstacles()[std::size_t(index)];
+    double radius = 0;
+    for (const auto& piece : o.pieces)
+      for (const auto& v : piece.outline) radius = std::max(radius, v.norm());
+    movers_.push_back({&o, radius, o.velocity.norm() + std::abs(o.angular_velocity) * radius});
+  }
+}
+
+bool StepChecker::movingClear(const maps::Polygon& region, double t0, double t1, double above) const {
+  if (movers_.empty()) return true;
+  const maps::Polygon guarded = maps::grown(region, kTimeMargin);
+  const Eigen::AlignedBox2d box = maps::bounds(guarded);
+  const Eigen::Vector2d centre = box.center();
+  const double reach = (box.max() - centre).norm();
+  for (const Mover& m : movers_) {
+    const maps::Obstacle& o = *m.obstacle;
+    const maps::Pose2 start = o.poseAt(t0);
+    if (closestApproach(start.position(), o.velocity, t1 - t0, centre) > reach + m.radius) continue;
+    const int samples = std::max(2, int(std::ceil((t1 - t0) * m.speed / kTimeMargin)) + 1);
+    for (int i = 0; i < samples; ++i) {
+      const maps::Pose2 pose = o.poseAt(t0 + (t1 - t0) * i / (samples - 1));
+      if ((pose.position() - centre).norm() > reach + m.radius) continue;
+      for (const auto& piece : o.pieces) {
+        if (piece.top <= above) continue;
+        scratch_.clear();
+        for (const auto& v : piece.outline) scratch_.push_back(pose.apply(v));
+        if (maps::bounds(scratch_).intersects(box) && maps::intersects(scratch_, guarded)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
+  StepVerdict v;
+  const maps::FootprintStats s = map_.terrainFootprint(maps::transformed(sole_, pose));
+  if (s.off_map) return v.reason = "off the map", v;
+  if (s.occupied > 0) return v.reason = "on an obstacle", v;
+  if (s.height_variance > robot_.max_height_variance) return v.reason = "on uneven ground", v;
+  v.ok = true, v.z = s.mean_height;
+  return v;
+}
+
+StepVerdict StepChecker::foothold(const maps::Pose2& pose, double time) const {
+  StepVerdict v = ground(pose);
+  // Standing there until the foot lifts again, about one step later.
+  if (v.ok && !movingClear(maps::transformed(sole_, pose), time, time + robot_.step_duration, -1))
+    v.ok = false, v.reason = "in a moving obstacle's way";
+  return v;
+}
+
+StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start) const {
+  StepVerdict v = ground(landing);
+  if (!v.ok) return v;
+  const double dz = v.z - stance.z;
+  if (dz > robot_.max_step_up) return v.ok = false, v.reason = "step up too high", v;
+  if (-dz > robot_.max_step_down) return v.ok = false, v.reason = "step down too deep", v;
+  const double length = std::hypot(landing.x - from.pose.x, landing.y - from.pose.y);
+  v.duration = robot_.step_duration + robot_.slow_per_metre * std::max(0.0, length - robot_.nominal_step_length) +
+               robot_.slow_per_metre_height * std::abs(v.z - from.z);
+  const double arrival = start + v.duration;
+
+  // The swing's swept region: both soles' hull, grown for the turn of the sole.
+  std::vector<Eigen::Vector2d> corners = maps::transformed(sole_, from.pose);
+  for (const auto& c : maps::transformed(sole_, landing)) corners.push_back(c);
+  const maps::Polygon swept = maps::grown(maps::convexHull(corners), kSweepMargin);
+  const double higher = std::max(v.z, from.z);
+  const double top = map_.terrainMaxHeight(swept);
+  if (top - higher > robot_.leg_clearance) return v.ok = false, v.reason = "swing leg would hit an obstacle", v;
+  if (!movingClear(swept, start, arrival, higher + robot_.leg_clearance))
+    return v.ok = false, v.reason = "swing leg would hit a moving obstacle", v;
+  if (!movingClear(maps::transformed(sole_, stance.pose), start, arrival, -1))
+    return v.ok = false, v.reason = "stance foot in a moving obstacle's way", v;
+  if (!movingClear(maps::transformed(sole_, landing), arrival, arrival + robot_.step_duration, -1))
+    return v.ok = false, v.reason = "in a moving obstacle's way", v;
+  // Stepping over: the swing passes keep-out cells, or ground above both footholds.
+  v.steps_over = map_.terrainOccupied(swept) > 0 || top > higher + 0.01;
+  v.apex = std::max(top, higher) + kSwingMargin;
+  return v;
+}
+
+}  // namespace sensable::planners

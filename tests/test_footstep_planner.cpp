@@ -1,0 +1,323 @@
+// The footstep planner: safety properties over random maps, optimality against
+// exhaustive search, budgets, plan reuse, moving obstacles, joystick and bad input.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "engine/core/error.h"
+#include "engine/maps/cell_runs.h"
+#include "planners/footstep/footstep_planner.h"
+#include "planners/footstep/step_checker.h"
+#include "planners/footstep/swing.h"
+
+using namespace sensable;
+using namespace sensable::maps;
+using namespace sensable::planners;
+
+namespace {
+
+robots::RobotModel testRobot() {
+  robots::RobotModel r;
+  r.name = "test";
+  r.foot_length = 0.2, r.foot_width = 0.1, r.stance_width = 0.2;
+  r.leg_clearance = 0.1;
+  r.step_duration = 0.7;
+  r.actions = {{0, 0.2, 0}, {0.1, 0.2, 0}, {0.2, 0.2, 0}, {0.25, 0.2, 0}, {-0.1, 0.2, 0},
+               {0, 0.28, 0}, {0.1, 0.2, 0.35}, {0.1, 0.2, -0.2}, {0.05, 0.22, 0.6}};
+  return r;
+}
+
+GridMap floorMap(double width, double depth, double resolution = 0.01) {
+  GridMap m = GridMap::covering({0, 0}, {width, depth}, resolution);
+  m.add(kHeight, 0.0f);
+  return m;
+}
+
+// Every occupied cell whose square overlaps the polygon with some area, by brute
+// force over the map (a sole edge may lie exactly on a cell edge: that is no overlap).
+int occupiedUnder(const GridMap& m, const Polygon& sole) {
+  const Polygon p = grown(sole, -1e-6);
+  const GridGeometry& g = m.geometry();
+  int count = 0;
+  const Eigen::AlignedBox2d box = bounds(p);
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      const Eigen::Vector2d lo = g.origin + g.resolution * Eigen::Vector2d(c, r);
+      if (lo.x() > box.max().x() || lo.y() > box.max().y() || lo.x() + g.resolution < box.min().x() ||
+          lo.y() + g.resolution < box.min().y())
+        continue;
+      const Polygon cell{lo, lo + Eigen::Vector2d(g.resolution, 0), lo + Eigen::Vector2d(g.resolution, g.resolution),
+                         lo + Eigen::Vector2d(0, g.resolution)};
+      if (m.layer(kOccupancy)(r, c) > 0.5f && intersects(p, cell)) ++count;
+    }
+  return count;
+}
+
+// The highest cell under the sole at a swing sample, if the sole is below it.
+double swingIntrusion(const GridMap& m, const robots::RobotModel& robot, const PlannedStep& step, const Foothold& from) {
+  double worst = 0;
+  for (int i = 0; i <= 40; ++i) {
+    const double s = i / 40.0;
+    const Eigen::Vector3d p = swingPoint(step.swing_knots, s);
+    const double yaw = from.pose.yaw + swingTurn(step.swing_knots, s) * wrapAngle(step.foothold.pose.yaw - from.pose.yaw);
+    const Polygon sole = grown(transformed(robot.sole(), {p.x(), p.y(), yaw}), -1e-6);  // touching an edge is no overlap
+    for (const CellRun& run : coveredCells(sole, m.geometry()).runs)
+      for (int c = run.col_begin; c <= run.col_end; ++c)
+        worst = std::max(worst, double(m.layer(kHeight)(run.row, c)) - p.z());
+  }
+  return worst;
+}
+
+PlanningProblem problemOn(const TimedMap& map, const robots::RobotModel& robot, const Pose2& start, const Eigen::Vector2d& goal) {
+  PlanningProblem p;
+  p.map = &map, p.robot = &robot;
+  p.start = Stance::standing(start, robot.stance_width);
+  p.goal.position = goal;
+  p.goal.tolerance = 0.1;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("footholds never touch obstacles and swing legs clear them on random maps", "[planner]") {
+  std::mt19937 rng(5);
+  const robots::RobotModel robot = testRobot();
+  std::uniform_real_distribution<double> x(0.6, 2.4), y(0.3, 2.7), yaw(-1.5, 1.5), size(0.03, 0.25), top(0.0, 0.3);
+  int plans = 0, steps = 0, step_overs = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    std::vector<Obstacle> obstacles;
+    for (int i = 0; i < 8; ++i) obstacles.push_back(Obstacle::box(std::to_string(i), size(rng), size(rng), top(rng), {x(rng), y(rng), yaw(rng)}));
+    const TimedMap map(floorMap(3, 3), obstacles);
+    PlanningProblem problem = problemOn(map, robot, {0.25, 1.5, 0}, {2.75, 1.5});
+    PlannerOptions options;
+    options.time_budget = 2.0;
+    options.anytime = false;
+    options.weight = 2.5;
+    const Plan plan = FootstepPlanner(options).plan(problem);
+    if (plan.status == PlanStatus::Invalid) continue;  // an obstacle on the start or goal
+    ++plans;
+    Foothold stance = problem.start.stanceFoot(), from = problem.start.swingFoot();
+    for (const PlannedStep& step : plan.steps) {
+      INFO("trial " << trial << ", step " << steps);
+      const Polygon sole = transformed(robot.sole(), step.foothold.pose);
+      REQUIRE(occupiedUnder(map.terrain(), sole) == 0);
+      REQUIRE(swingIntrusion(map.terrain(), robot, step, from) <= 0.02);  // the sole rests on a variance-limited foothold
+      CHECK(std::abs(step.foothold.z - stance.z) <= robot.max_step_up + 1e-9);
+      step_overs += step.steps_over;
+      from = stance, stance = step.foothold;
+      ++steps;
+    }
+  }
+  CHECK(plans >= 8);
+  CHECK(steps > 100);
+  CHECK(step_overs > 0);
+}
+
+TEST_CASE("A* finds the optimal plan that exhaustive search finds", "[planner]") {
+  robots::RobotModel robot = testRobot();
+  robot.actions = {{0.1, 0.2, 0}, {0.25, 0.2, 0}, {0, 0.28, 0}, {0.1, 0.2, 0.6}, {0.15, 0.2, -0.4}};
+  // A low keep-out strip (steppable over, never onto) across part of the way.
+  const TimedMap map(floorMap(1.6, 1.4), {Obstacle::box("strip", 0.04, 0.3, 0.0, {0.75, 0.55, 0})});
+  PlanningProblem problem = problemOn(map, robot, {0.3, 0.6, 0}, {0.95, 0.75});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 1;
+  options.heuristic.kind = HeuristicKind::Euclidean;
+  options.time_budget = 10;
+  const FootstepPlanner planner(options);
+  const Plan plan = planner.plan(problem);
+  REQUIRE(plan.status == PlanStatus::Reached);
+  REQUIRE(plan.steps.size() <= 7);
+
+  const StepChecker checker(robot, map);
+  double best = std::numeric_limits<double>::infinity();
+  std::function<void(const Foothold&, const Foothold&, double, double, int)> explore =
+      [&](const Foothold& stance, const Foothold& from, double t, double cost, int depth) {
+        if (cost >= best) return;
+        if ((stance.pose.position() - problem.goal.position).norm() <= problem.goal.tolerance && depth > 0) {
+          best = cost;
+          return;
+        }
+        if (depth == 7) return;
+        const Foot swing = robots::other(stance.foot);
+        for (const auto& a : robot.actions) {
+          const Pose2 landing = planner.snap(stance.pose.compose(a.forSwing(swing)));
+          const StepVerdict v = checker.step(stance, from, landing, t);
+          if (v.ok) explore({swing, landing, v.z}, stance, t + v.duration, cost + planner.actionCost(robot, a), depth + 1);
+        }
+      };
+  explore(problem.start.stanceFoot(), problem.start.swingFoot(), 0, 0, 0);
+  CHECK(plan.cost == Approx(best).epsilon(1e-9));
+  CHECK(plan.suboptimality_bound == Approx(1.0));
+}
+
+TEST_CASE("the budget ends the search with the best partial plan", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const TimedMap map(floorMap(8, 8, 0.02), {Obstacle::box("wall", 0.05, 2.5, 1.0, {4, 4, 0})});
+  PlanningProblem problem = problemOn(map, robot, {0.5, 4, 0}, {7.5, 4});
+  PlannerOptions options;
+  options.max_expansions = 200;
+  const Plan plan = FootstepPlanner(options).plan(problem);
+  REQUIRE(plan.status == PlanStatus::Partial);
+  CHECK(plan.reason.find("budget") != std::string::npos);
+  REQUIRE_FALSE(plan.steps.empty());
+  const double start_distance = (problem.start.stanceFoot().pose.position() - problem.goal.position).norm();
+  CHECK((plan.steps.back().foothold.pose.position() - problem.goal.position).norm() < start_distance - 0.3);
+
+  options.max_expansions = 5'000'000;
+  options.time_budget = 0.002;
+  const Plan timed = FootstepPlanner(options).plan(problem);
+  CHECK(timed.status == PlanStatus::Partial);
+  CHECK(timed.planning_ms < 200);
+}
+
+TEST_CASE("replanning keeps a valid plan and resumes after an invalidating change", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const TimedMap map(floorMap(4, 2), {});
+  PlanningProblem problem = problemOn(map, robot, {0.3, 1, 0}, {3.5, 1});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 2;
+  const FootstepPlanner planner(options);
+  const Plan first = planner.plan(problem);
+  INFO(name(first.status) << " " << first.reason << " expansions " << first.expansions << " in " << first.planning_ms << " ms, steps " << first.steps.size());
+  REQUIRE(first.status == PlanStatus::Reached);
+  REQUIRE(first.steps.size() > 10);
+
+  // Execute the first step, then replan on the same map: the rest is kept as it is.
+  Plan rest = first;
+  rest.steps.erase(rest.steps.begin());
+  PlanningProblem next = problem;
+  (problem.start.next_swing == Foot::Left ? next.start.left : next.start.right) = first.steps[0].foothold;
+  next.start.next_swing = robots::other(problem.start.next_swing);
+  next.start.time = first.steps[0].start_time + first.steps[0].duration;
+  const Plan kept = planner.replan(next, rest);
+  CHECK(kept.reused);
+  REQUIRE(kept.steps.size() == rest.steps.size());
+  for (std::size_t i = 0; i < kept.steps.size(); ++i) {
+    CHECK(kept.steps[i].foothold.pose.x == rest.steps[i].foothold.pose.x);
+    CHECK(kept.steps[i].foothold.pose.y == rest.steps[i].foothold.pose.y);
+  }
+
+  // A box dropped onto step 6 of the rest invalidates it: the first 6 steps are seeded.
+  const Pose2 blocked = rest.steps[6].foothold.pose;
+  const TimedMap changed(floorMap(4, 2), {Obstacle::box("dropped", 0.12, 0.12, 0.5, {blocked.x, blocked.y, 0})});
+  next.map = &changed;
+  const Plan resumed = planner.replan(next, rest);
+  CHECK_FALSE(resumed.reused);
+  CHECK(resumed.reused_prefix == 6);
+  REQUIRE(resumed.status == PlanStatus::Reached);
+  for (const PlannedStep& s : resumed.steps) CHECK(occupiedUnder(changed.terrain(), transformed(robot.sole(), s.foothold.pose)) == 0);
+}
+
+TEST_CASE("steps are checked against moving obstacles at their own times", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  // A gate 1.2 m long turning clockwise about a pivot on the corridor's wall: it
+  // crosses the robot's line (y = 1) from t = 3.0 s to 5.35 s, when a straight walk
+  // would be in the middle of it.
+  Obstacle gate = Obstacle::polygon("gate", {{0, -0.04}, {1.2, -0.04}, {1.2, 0.04}, {0, 0.04}}, 0.6, {1.5, 0.0, 3.66});
+  gate.angular_velocity = -0.5;
+  const TimedMap map(floorMap(3, 2), {gate});
+  PlanningProblem problem = problemOn(map, robot, {0.3, 1.0, 0}, {2.7, 1.0});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 2;
+  options.time_budget = 5.0;
+  const Plan plan = FootstepPlanner(options).plan(problem);
+  INFO(name(plan.status) << ": " << plan.reason << ", " << plan.expansions << " expansions, " << plan.steps.size() << " steps");
+  REQUIRE(plan.status == PlanStatus::Reached);
+  for (const PlannedStep& s : plan.steps) {
+    const double landed = s.start_time + s.duration;
+    for (double t = landed; t <= landed + robot.step_duration; t += 0.02)
+      REQUIRE_FALSE(map.at(t).movingContact(transformed(robot.sole(), s.foothold.pose)));
+  }
+  // The same route planned as if the gate stood still is not safe in time.
+  Obstacle frozen = gate;
+  frozen.angular_velocity = 0;
+  const TimedMap still(floorMap(3, 2), {frozen});
+  PlanningProblem naive = problem;
+  naive.map = &still;
+  const Plan blind = FootstepPlanner(options).plan(naive);
+  REQUIRE(blind.status == PlanStatus::Reached);
+  bool unsafe = false;
+  for (const PlannedStep& s : blind.steps)
+    for (double t = s.start_time + s.duration; t <= s.start_time + s.duration + robot.step_duration; t += 0.02)
+      unsafe = unsafe || map.at(t).movingContact(transformed(robot.sole(), s.foothold.pose));
+  CHECK(unsafe);
+}
+
+TEST_CASE("the anytime search reports a bound its cost keeps", "[planner]") {
+  robots::RobotModel robot = testRobot();
+  robot.actions = {{0.1, 0.2, 0}, {0.25, 0.2, 0}, {0, 0.28, 0}, {0.1, 0.2, 0.6}, {0.15, 0.2, -0.4}};
+  const TimedMap map(floorMap(2, 1.6), {Obstacle::box("wall", 0.05, 0.3, 1.0, {1, 0.8, 0})});
+  PlanningProblem problem = problemOn(map, robot, {0.4, 0.8, 0}, {1.6, 0.8});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 1;
+  options.lattice = 0.04;  // coarse, so that plain A* finishes quickly
+  options.heuristic.kind = HeuristicKind::Euclidean;
+  options.time_budget = 20;
+  const Plan optimal = FootstepPlanner(options).plan(problem);
+  REQUIRE(optimal.status == PlanStatus::Reached);
+  options.anytime = true;
+  const Plan anytime = FootstepPlanner(options).plan(problem);
+  REQUIRE(anytime.status == PlanStatus::Reached);
+  CHECK(anytime.weight == Approx(1.0));
+  // Validity depends a little on the path (the swing starts where the foot was), so
+  // searches in another order may differ by a hair.
+  CHECK(anytime.cost == Approx(optimal.cost).epsilon(0.01));
+  options.time_budget = 0.05;
+  const Plan rushed = FootstepPlanner(options).plan(problem);
+  if (rushed.status == PlanStatus::Reached) CHECK(rushed.cost <= rushed.suboptimality_bound * optimal.cost + 1e-9);
+}
+
+TEST_CASE("joystick mode side-steps towards the commanded direction", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const FootstepPlanner planner;
+  const TimedMap open(floorMap(2, 2), {});
+  PlanningProblem problem = problemOn(open, robot, {0.5, 1, 0}, {1.5, 1});
+  const auto ahead = planner.joystick(problem, {0.25, 0, 0});
+  REQUIRE(ahead);
+  CHECK(ahead->foothold.pose.x == Approx(0.75).margin(0.011));
+  // A box right ahead of the left foot: the nearest safe step is a shorter one.
+  const TimedMap blocked(floorMap(2, 2), {Obstacle::box("box", 0.1, 0.1, 0.5, {0.8, 1.1, 0})});
+  problem.map = &blocked;
+  const auto around = planner.joystick(problem, {0.25, 0, 0});
+  REQUIRE(around);
+  CHECK(occupiedUnder(blocked.terrain(), transformed(robot.sole(), around->foothold.pose)) == 0);
+  CHECK(around->foothold.pose.x < 0.75);
+}
+
+TEST_CASE("bad problems get a reason, never a silent empty plan", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const TimedMap map(floorMap(2, 2), {Obstacle::box("box", 0.2, 0.2, 0.3, {1.5, 1.5, 0})});
+  const FootstepPlanner planner;
+  PlanningProblem p = problemOn(map, robot, {0.5, 1, 0}, {1.5, 1.5});
+  Plan plan = planner.plan(p);
+  CHECK(plan.status == PlanStatus::Invalid);
+  CHECK(plan.reason == "no plan: the goal lies in an obstacle");
+  p.goal.position = {2.5, 1};
+  CHECK(planner.plan(p).reason == "no plan: the goal lies off the map");
+  p = problemOn(map, robot, {1.5, 1.5, 0}, {0.5, 0.5});
+  CHECK(planner.plan(p).reason == "no plan: the start's left foot is on an obstacle");
+  p = problemOn(map, robot, {0.5, 1, 0}, {0.5, 0.5});
+  p.start.left.pose.x = std::numeric_limits<double>::quiet_NaN();
+  CHECK(planner.plan(p).reason == "no plan: the start's left foot pose is not finite");
+  // A goal walled in: the search runs out of states.
+  const TimedMap walled(floorMap(2, 2), {Obstacle::box("n", 0.5, 0.05, 1, {1.5, 1.9, 0}), Obstacle::box("s", 0.5, 0.05, 1, {1.5, 1.1, 0}),
+                                         Obstacle::box("w", 0.05, 0.5, 1, {1.05, 1.5, 0}), Obstacle::box("e", 0.05, 0.5, 1, {1.95, 1.5, 0})});
+  p = problemOn(walled, robot, {0.4, 0.4, 0}, {1.5, 1.5});
+  plan = planner.plan(p);
+  CHECK(plan.status == PlanStatus::Unreachable);
+  CHECK(plan.reason.rfind("no plan:", 0) == 0);
+  robots::RobotModel legless = robot;
+  legless.actions.clear();
+  p.robot = &legless;
+  CHECK_THROWS_WITH(planner.plan(p), Catch::Contains("actions: is empty"));
+  PlannerOptions no_time;
+  no_time.time_budget = 0;
+  CHECK_THROWS_WITH(FootstepPlanner(no_time), Catch::Contains("time_budget"));
+}
