@@ -57,6 +57,7 @@ add_library(sensable_engine STATIC
   init/sift.cpp
   init/view_cache.cpp
   init/view_matching.cpp
+  maps/scene_height_map.cpp
   render/edge_model.cpp
   render/load_cao.cpp
   render/load_gltf.cpp

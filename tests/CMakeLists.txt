@@ -33,6 +33,7 @@ add_executable(sensable_tests
   test_projection.cpp
   test_robots.cpp
   test_renderer.cpp
+  test_scene_height_map.cpp
   test_scenes.cpp
   test_suite.cpp
   test_sequences.cpp
