@@ -13,6 +13,7 @@ limits:
   step_down: 0.10
   leg_clearance: 0.08      # flat floor obstacles: markers and low boxes
   height_variance: 1.0e-4  # standard deviation of 1 cm under the sole
+  height_range: 0.02       # and its highest and lowest cells within 2 cm
 timing:
   step_duration: 0.8
   nominal_step_length: 0.25

@@ -12,6 +12,7 @@ limits:
   step_down: 0.16
   leg_clearance: 0.12
   height_variance: 1.0e-4
+  height_range: 0.02
 timing:
   step_duration: 0.7
   nominal_step_length: 0.25

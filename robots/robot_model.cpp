@@ -29,6 +29,7 @@ void RobotModel::validate(const std::string& src) const {
   notNegative(max_step_down, "limits.step_down");
   notNegative(leg_clearance, "limits.leg_clearance");
   positive(max_height_variance, "limits.height_variance");
+  notNegative(max_height_range, "limits.height_range");
   positive(step_duration, "timing.step_duration");
   positive(nominal_step_length, "timing.nominal_step_length");
   notNegative(slow_per_metre, "timing.slow_per_metre");
@@ -75,7 +76,8 @@ RobotModel loadRobot(const std::string& path) {
          {"limits", group({{"step_up", number(m.max_step_up)},
                            {"step_down", number(m.max_step_down)},
                            {"leg_clearance", number(m.leg_clearance)},
-                           {"height_variance", number(m.max_height_variance)}})},
+                           {"height_variance", number(m.max_height_variance)},
+                           {"height_range", number(m.max_height_range)}})},
          {"timing", group({{"step_duration", number(m.step_duration)},
                            {"nominal_step_length", number(m.nominal_step_length)},
                            {"slow_per_metre", number(m.slow_per_metre)},

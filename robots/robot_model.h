@@ -28,7 +28,8 @@ struct RobotModel {
   double stance_width = 0.19;                    // lateral distance of the feet standing still
   double max_step_up = 0.15, max_step_down = 0.15;
   double leg_clearance = 0.10;         // highest obstacle the swing foot clears, above the higher foothold
-  double max_height_variance = 1e-4;   // m^2 under one sole: how flat a foothold must be
+  double max_height_variance = 1e-4;   // m^2 under one sole: how flat a foothold must be,
+  double max_height_range = 0.02;      // and the most its highest and lowest cells may differ (m)
   double step_duration = 0.8;          // nominal step cycle, s
   double nominal_step_length = 0.25;   // steps longer than this are slowed down
   double slow_per_metre = 1.0;         // extra s per metre beyond the nominal length

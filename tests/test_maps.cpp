@@ -108,13 +108,13 @@ TEST_CASE("footprint statistics and maxima match brute force over the cells", "[
   const MapAtTime now = map.at(0);
   for (int trial = 0; trial < 100; ++trial) {
     const Polygon p = randomConvex(rng, 0.25);
-    double sum = 0, squares = 0, top = -1;
+    double sum = 0, squares = 0, top = -1, bottom = 1;
     int cells = 0, occupied = 0;
     for (int r = 0; r < 50; ++r)
       for (int c = 0; c < 60; ++c)
         if (intersects(p, square(m.geometry(), {r, c}))) {
           const double v = m.layer(kHeight)(r, c);
-          sum += v, squares += v * v, top = std::max(top, v), ++cells;
+          sum += v, squares += v * v, top = std::max(top, v), bottom = std::min(bottom, v), ++cells;
           occupied += m.layer(kOccupancy)(r, c) > 0;
         }
     const FootprintStats s = now.footprint(p);
@@ -123,6 +123,8 @@ TEST_CASE("footprint statistics and maxima match brute force over the cells", "[
     if (cells == 0) continue;
     CHECK(s.mean_height == Approx(sum / cells).margin(1e-9));
     CHECK(s.height_variance == Approx(squares / cells - (sum / cells) * (sum / cells)).margin(1e-9));
+    CHECK(s.max_height == Approx(top).margin(1e-7));
+    CHECK(s.min_height == Approx(bottom).margin(1e-7));
     if (!s.off_map) CHECK(now.maxHeight(p) == Approx(top).margin(1e-7));
   }
 }

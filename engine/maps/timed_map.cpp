@@ -73,13 +73,18 @@ void TimedMap::buildTables() {
   const GridMap::Layer& h = terrain_.layer(kHeight);
   height_squares_ = prefix([&](int r, int c) { return double(h(r, c)) * h(r, c); });
   occupancy_sums_ = &sums_.at(kOccupancy), height_sums_ = &sums_.at(kHeight);
-  height_max_.assign(1, h);
-  for (int span = 2; span <= g.cols; span *= 2) {
-    const Eigen::MatrixXf& prev = height_max_.back();
-    Eigen::MatrixXf next = prev;
-    for (int c = 0; c + span <= g.cols; ++c) next.col(c) = prev.col(c).cwiseMax(prev.col(c + span / 2));
-    height_max_.push_back(std::move(next));
-  }
+  auto sparse = [&](auto pick) {
+    std::vector<Eigen::MatrixXf> levels(1, h);
+    for (int span = 2; span <= g.cols; span *= 2) {
+      const Eigen::MatrixXf& prev = levels.back();
+      Eigen::MatrixXf next = prev;
+      for (int c = 0; c + span <= g.cols; ++c) next.col(c) = pick(prev.col(c), prev.col(c + span / 2));
+      levels.push_back(std::move(next));
+    }
+    return levels;
+  };
+  height_max_ = sparse([](const auto& a, const auto& b) { return a.cwiseMax(b); });
+  height_min_ = sparse([](const auto& a, const auto& b) { return a.cwiseMin(b); });
 }
 
 double TimedMap::sumIn(const std::string& layer, const CellRun& run) const {
@@ -89,10 +94,15 @@ double TimedMap::sumIn(const std::string& layer, const CellRun& run) const {
 }
 
 double TimedMap::maxHeightIn(const CellRun& run) const {
-  const int length = run.col_end - run.col_begin + 1;
-  const int level = std::bit_width(unsigned(length)) - 1;
+  const int level = std::bit_width(unsigned(run.col_end - run.col_begin + 1)) - 1;
   const Eigen::MatrixXf& t = height_max_[std::size_t(level)];
   return std::max(t(run.row, run.col_begin), t(run.row, run.col_end + 1 - (1 << level)));
+}
+
+double TimedMap::minHeightIn(const CellRun& run) const {
+  const int level = std::bit_width(unsigned(run.col_end - run.col_begin + 1)) - 1;
+  const Eigen::MatrixXf& t = height_min_[std::size_t(level)];
+  return std::min(t(run.row, run.col_begin), t(run.row, run.col_end + 1 - (1 << level)));
 }
 
 MapAtTime::MapAtTime(const TimedMap& map, double t) : map_(&map), time_(t) {
@@ -113,11 +123,14 @@ FootprintStats TimedMap::terrainFootprint(const Polygon& foot) const {
   const Coverage cover = coveredCells(foot, terrain_.geometry());
   s.off_map = cover.off_map;
   double sum = 0, squares = 0;
+  s.min_height = std::numeric_limits<double>::infinity(), s.max_height = -s.min_height;
   for (const CellRun& run : cover.runs) {
     s.cells += run.col_end - run.col_begin + 1;
     s.occupied += occupiedIn(run);
     sum += heightSumIn(run);
     squares += heightSquaresIn(run);
+    s.min_height = std::min(s.min_height, minHeightIn(run));
+    s.max_height = std::max(s.max_height, maxHeightIn(run));
   }
   if (s.cells > 0) {
     s.mean_height = sum / s.cells;

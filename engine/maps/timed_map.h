@@ -29,6 +29,7 @@ struct FootprintStats {
   bool moving_contact = false;  // a moving obstacle overlaps it
   double mean_height = 0;
   double height_variance = 0;
+  double min_height = 0, max_height = 0;
 };
 
 class TimedMap;
@@ -88,6 +89,7 @@ class TimedMap {
   double heightSumIn(const CellRun& run) const { return height_sums_->in(run); }
   double heightSquaresIn(const CellRun& run) const { return height_squares_.in(run); }
   double maxHeightIn(const CellRun& run) const;
+  double minHeightIn(const CellRun& run) const;
 
  private:
   struct RowSums {
@@ -104,7 +106,7 @@ class TimedMap {
   RowSums height_squares_;
   const RowSums* occupancy_sums_ = nullptr;  // the hot layers, without a lookup by name
   const RowSums* height_sums_ = nullptr;
-  std::vector<Eigen::MatrixXf> height_max_;  // level k: max of 2^k cells from (r, c)
+  std::vector<Eigen::MatrixXf> height_max_, height_min_;  // level k: max (min) of 2^k cells from (r, c)
 };
 
 // Burns a placed piece into occupancy and height layers (cells it overlaps).

@@ -56,8 +56,9 @@ StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
   const maps::FootprintStats s = map_.terrainFootprint(maps::transformed(sole_, pose));
   if (s.off_map) return v.reason = "off the map", v;
   if (s.occupied > 0) return v.reason = "on an obstacle", v;
-  if (s.height_variance > robot_.max_height_variance) return v.reason = "on uneven ground", v;
-  v.ok = true, v.z = s.mean_height;
+  if (s.height_variance > robot_.max_height_variance || s.max_height - s.min_height > robot_.max_height_range)
+    return v.reason = "on uneven ground", v;
+  v.ok = true, v.z = s.max_height;  // the sole rests on the highest cells
   return v;
 }
 
