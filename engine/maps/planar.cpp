@@ -59,9 +59,10 @@ double wrapAngle(double a) {
 Polygon rectangle(double hx, double hy) { return {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}}; }
 
 Polygon transformed(const Polygon& polygon, const Pose2& pose) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   Polygon out;
   out.reserve(polygon.size());
-  for (const auto& v : polygon) out.push_back(pose.apply(v));
+  for (const auto& v : polygon) out.emplace_back(pose.x + c * v.x() - s * v.y(), pose.y + s * v.x() + c * v.y());
   return out;
 }
 

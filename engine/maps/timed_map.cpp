@@ -118,6 +118,23 @@ bool MapAtTime::movingContact(const Polygon& region) const {
   return std::any_of(pieces_.begin(), pieces_.end(), [&](const PlacedPiece& p) { return overlaps(p, box, region); });
 }
 
+TimedMap::BoxStats TimedMap::boxStats(const Eigen::AlignedBox2d& box) const {
+  const GridGeometry& g = terrain_.geometry();
+  BoxStats s;
+  s.off_map = (box.min().array() < g.origin.array()).any() || (box.max().array() > g.extentMax().array()).any();
+  const Cell lo = g.cellOf(box.min()), hi = g.cellOf(box.max());
+  const int c0 = std::max(lo.col, 0), c1 = std::min(hi.col, g.cols - 1);
+  s.min_height = std::numeric_limits<double>::infinity(), s.max_height = -s.min_height;
+  if (c0 > c1) return s;
+  for (int r = std::max(lo.row, 0); r <= std::min(hi.row, g.rows - 1); ++r) {
+    const CellRun run{r, c0, c1};
+    s.occupied += occupiedIn(run);
+    s.min_height = std::min(s.min_height, minHeightIn(run));
+    s.max_height = std::max(s.max_height, maxHeightIn(run));
+  }
+  return s;
+}
+
 FootprintStats TimedMap::terrainFootprint(const Polygon& foot) const {
   FootprintStats s;
   const Coverage cover = coveredCells(foot, terrain_.geometry());

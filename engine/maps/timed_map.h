@@ -78,6 +78,15 @@ class TimedMap {
   const std::vector<int>& movingObstacles() const { return moving_; }
   MapAtTime at(double t) const { return MapAtTime(*this, t); }
 
+  // Over the cells of an axis-aligned box (clipped to the map): quick bounds for the
+  // exact polygon queries below, which cover a subset of them.
+  struct BoxStats {
+    bool off_map = false;
+    int occupied = 0;
+    double min_height = 0, max_height = 0;
+  };
+  BoxStats boxStats(const Eigen::AlignedBox2d& box) const;
+
   // The terrain alone (no moving obstacles) under a polygon.
   FootprintStats terrainFootprint(const Polygon& region) const;
   double terrainMaxHeight(const Polygon& region) const;  // +inf if partly off the map
