@@ -41,6 +41,7 @@ add_executable(sensable_tests
   test_track_cli.cpp
   test_track_math.cpp
   test_view_matching.cpp
+  test_walk_sim.cpp
   test_tracker.cpp
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_planners sensable_robots sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2

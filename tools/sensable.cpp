@@ -15,6 +15,7 @@
 #include "bench/track_bench.h"
 #include "tools/bench_run.h"
 #include "tools/init_command.h"
+#include "tools/sim_command.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
 #include "tools/track_command.h"
@@ -142,6 +143,11 @@ int main(int argc, char** argv) {
   sensable::tools::PhotoTextureOptions photo_options;
   CLI::App* photo = app.add_subcommand("photo-texture", "texture a model from a photo at a known pose (the thesis's photo matching)");
   sensable::tools::addPhotoTextureOptions(*photo, photo_options);
+  CLI::App* sim = app.add_subcommand("sim", "closed-loop simulations");
+  sim->require_subcommand(1);
+  sensable::tools::SimWalkOptions walk_options;
+  CLI::App* walk = sim->add_subcommand("walk", "walk a scenario with footstep replanning every step; log and pictures in OUTDIR");
+  sensable::tools::addSimWalkOptions(*walk, walk_options);
   CLI11_PARSE(app, argc, argv);
 
   return sensable::tools::runGuarded("sensable", [&]() -> int {
@@ -151,6 +157,7 @@ int main(int argc, char** argv) {
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
     if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
+    if (walk->parsed()) return sensable::tools::runSimWalk(walk_options);
     if (run_bench->parsed()) {
       std::signal(SIGINT, [](int) { g_stop = true; });
       // On a terminal, one line rewritten in place with the ETA; otherwise the runner's

@@ -127,12 +127,26 @@ class Search {
       if (expansions_ >= options_.max_expansions) return false;
       open_.pop();
       n.open = false, n.closed = true;
-      if (nearest_ < 0 || n.h < nodes_[std::size_t(nearest_)].h ||
-          (n.h == nodes_[std::size_t(nearest_)].h && n.g < nodes_[std::size_t(nearest_)].g))
-        nearest_ = top.id;
+      notePartial(top.id);
       expand(top.id);
     }
     return true;
+  }
+
+  // The partial plan's end: the expanded state nearest the goal among those where the
+  // robot may stand and wait (havens: no moving obstacle can reach either foot), so
+  // that a partial plan never leads into a trap; the nearest of all if no haven
+  // was seen.
+  void notePartial(int id) {
+    const Node& n = nodes_[std::size_t(id)];
+    auto better = [&](int other) {
+      if (other < 0) return true;
+      const Node& o = nodes_[std::size_t(other)];
+      return n.h < o.h || (n.h == o.h && n.g < o.g);
+    };
+    if (better(nearest_)) nearest_ = id;
+    const Foothold& partner = nodes_[std::size_t(n.parent)].foothold;
+    if (better(nearest_haven_) && checker_.haven(n.foothold.pose, partner.pose, n.landed)) nearest_haven_ = id;
   }
 
   void expand(int id) {
@@ -187,9 +201,9 @@ class Search {
     Plan plan;
     plan.status = status;
     plan.reason = std::move(reason);
-    const int last = status == PlanStatus::Reached ? best_goal_ : nearest_;
+    const int last = status == PlanStatus::Reached ? best_goal_ : nearest_haven_ >= 0 ? nearest_haven_ : nearest_;
     plan.expansions = expansions_;
-    plan.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
+    plan.planning_ms = elapsedMs();
     if (last < 0) return plan;
     plan.cost = nodes_[std::size_t(last)].g;
     std::vector<int> chain;
@@ -230,6 +244,7 @@ class Search {
   int bestGoal() const { return best_goal_; }
   void setWeight(double w) { weight_ = w; }
   double weight() const { return weight_; }
+  double elapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - started_).count(); }
   bool timeLeft() const { return Clock::now() < deadline_ && expansions_ < options_.max_expansions; }
 
  private:
@@ -252,7 +267,7 @@ class Search {
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
   double weight_ = 1;
   long expansions_ = 0;
-  int best_goal_ = -1, nearest_ = -1;
+  int best_goal_ = -1, nearest_ = -1, nearest_haven_ = -1;
 };
 
 // Why a problem cannot be planned, or empty if it can.
@@ -264,7 +279,9 @@ std::string refusal(const PlanningProblem& p, const StepChecker& checker) {
   if (!p.map->terrain().geometry().contains(goal.position)) return "no plan: the goal lies off the map";
   for (const Foothold* f : {&p.start.left, &p.start.right}) {
     if (!finitePose(f->pose)) return std::string("no plan: the start's ") + robots::name(f->foot) + " foot pose is not finite";
-    const StepVerdict v = checker.foothold(f->pose, p.start.time);
+    // The stance foot stays down through the first swing; the swing foot lifts now.
+    const double hold = f->foot == p.start.next_swing ? 0.0 : p.robot->step_duration;
+    const StepVerdict v = checker.foothold(f->pose, p.start.time, hold);
     if (!v.ok) return std::string("no plan: the start's ") + robots::name(f->foot) + " foot is " + v.reason;
   }
   const auto occupied = p.map->terrain().at(maps::kOccupancy, goal.position);
@@ -366,13 +383,14 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   }
   if (kept > 0 && kept == int(previous.steps.size()) && search.bestGoal() == tip) {
     Plan plan = search.result(PlanStatus::Reached, "");
-    plan.reused = true, plan.reused_prefix = kept;
+    plan.reused = true, plan.reused_prefix = kept, plan.first_solution_ms = plan.planning_ms;
     plan.suboptimality_bound = previous.suboptimality_bound;
     return plan;
   }
   if (tip == root) search.push(root);
 
   bool finished = search.improve();
+  const double first_solution_ms = search.bestGoal() >= 0 ? search.elapsedMs() : -1;
   double bound = search.bound(finished), finished_weight = search.weight();
   if (options_.anytime) {
     double weight = search.weight();
@@ -389,6 +407,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   plan.weight = finished_weight;
   plan.suboptimality_bound = std::isfinite(bound) ? bound : 1.0;
   plan.reused_prefix = kept;
+  plan.first_solution_ms = first_solution_ms;
   return plan;
 }
 

@@ -66,6 +66,7 @@ struct Plan {
   double weight = 1;               // the heuristic weight of the last completed search
   long expansions = 0;
   double planning_ms = 0;
+  double first_solution_ms = -1;  // when the first plan to the goal was found (-1: none); the rest improved it
   bool reused = false;      // the previous plan was kept unchanged
   int reused_prefix = 0;    // steps of the previous plan seeded into the search
   bool ok() const { return status == PlanStatus::Reached || status == PlanStatus::Partial; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sensable::planners {
 namespace {
@@ -11,6 +12,19 @@ double closestApproach(const Eigen::Vector2d& a, const Eigen::Vector2d& v, doubl
   const double vv = v.squaredNorm();
   const double t = vv > 0 ? std::clamp((p - a).dot(v) / vv, 0.0, duration) : 0.0;
   return (a + v * t - p).norm();
+}
+
+// The distance from a point to a convex polygon (0 inside).
+double distanceTo(const maps::Polygon& polygon, const Eigen::Vector2d& p) {
+  if (maps::contains(polygon, p)) return 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d ab = polygon[(i + 1) % polygon.size()] - a;
+    const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-18), 0.0, 1.0);
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
 }
 
 }  // namespace
@@ -28,7 +42,7 @@ StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& 
 
 bool StepChecker::movingClear(const maps::Polygon& region, double t0, double t1, double above) const {
   if (movers_.empty()) return true;
-  const maps::Polygon guarded = maps::grown(region, kTimeMargin);
+  const maps::Polygon guarded = maps::grown(region, kMovingMargin);
   const Eigen::AlignedBox2d box = maps::bounds(guarded);
   const Eigen::Vector2d centre = box.center();
   const double reach = (box.max() - centre).norm();
@@ -36,7 +50,7 @@ bool StepChecker::movingClear(const maps::Polygon& region, double t0, double t1,
     const maps::Obstacle& o = *m.obstacle;
     const maps::Pose2 start = o.poseAt(t0);
     if (closestApproach(start.position(), o.velocity, t1 - t0, centre) > reach + m.radius) continue;
-    const int samples = std::max(2, int(std::ceil((t1 - t0) * m.speed / kTimeMargin)) + 1);
+    const int samples = std::max(2, int(std::ceil((t1 - t0) * m.speed / (2 * kMovingMargin))) + 1);
     for (int i = 0; i < samples; ++i) {
       const maps::Pose2 pose = o.poseAt(t0 + (t1 - t0) * i / (samples - 1));
       if ((pose.position() - centre).norm() > reach + m.radius) continue;
@@ -51,9 +65,48 @@ bool StepChecker::movingClear(const maps::Polygon& region, double t0, double t1,
   return true;
 }
 
+bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time) const {
+  if (movers_.empty()) return true;
+  // Grown as movingClear grows what it checks, so that a haven always passes it.
+  const maps::Polygon soles[2] = {maps::grown(maps::transformed(sole_, a), kMovingMargin),
+                                  maps::grown(maps::transformed(sole_, b), kMovingMargin)};
+  for (const Mover& m : movers_) {
+    const maps::Obstacle& o = *m.obstacle;
+    const Eigen::Vector2d centre = o.poseAt(time).position();
+    for (const maps::Polygon& sole : soles) {
+      // A mover that only turns sweeps its circle for ever; one that also travels,
+      // its circle along the line for the horizon (the sole's own circle stands in
+      // for the sole then).
+      if (o.velocity.squaredNorm() == 0) {
+        if (distanceTo(sole, centre) <= m.radius) return false;
+      } else {
+        const Eigen::AlignedBox2d box = maps::bounds(sole);
+        const double reach = (box.max() - box.center()).norm();
+        if (closestApproach(centre, o.velocity, kHavenHorizon, box.center()) <= reach + m.radius) return false;
+      }
+    }
+  }
+  return true;
+}
+
 StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
+  // Keyed by the pose's bits: lattice footholds repeat exactly.
+  std::uint64_t key = std::hash<double>()(pose.x);
+  key = key * 0x9E3779B97F4A7C15ull ^ std::hash<double>()(pose.y);
+  key = key * 0x9E3779B97F4A7C15ull ^ std::hash<double>()(pose.yaw);
+  if (const auto it = ground_cache_.find(key); it != ground_cache_.end()) return it->second;
+  StepVerdict v = groundUncached(pose);
+  ground_cache_.emplace(key, v);
+  return v;
+}
+
+StepVerdict StepChecker::groundUncached(const maps::Pose2& pose) const {
   StepVerdict v;
-  const maps::FootprintStats s = map_.terrainFootprint(maps::transformed(sole_, pose));
+  const maps::Polygon sole = maps::transformed(sole_, pose);
+  // Flat, free ground under the sole's bounding box settles it without the exact cells.
+  const maps::TimedMap::BoxStats box = map_.boxStats(maps::bounds(sole));
+  if (!box.off_map && box.occupied == 0 && box.max_height == box.min_height) return v.ok = true, v.z = box.max_height, v;
+  const maps::FootprintStats s = map_.terrainFootprint(sole);
   if (s.off_map) return v.reason = "off the map", v;
   if (s.occupied > 0) return v.reason = "on an obstacle", v;
   if (s.height_variance > robot_.max_height_variance || s.max_height - s.min_height > robot_.max_height_range)
@@ -62,10 +115,9 @@ StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
   return v;
 }
 
-StepVerdict StepChecker::foothold(const maps::Pose2& pose, double time) const {
+StepVerdict StepChecker::foothold(const maps::Pose2& pose, double time, double hold) const {
   StepVerdict v = ground(pose);
-  // Standing there until the foot lifts again, about one step later.
-  if (v.ok && !movingClear(maps::transformed(sole_, pose), time, time + robot_.step_duration, -1))
+  if (v.ok && !movingClear(maps::transformed(sole_, pose), time, time + hold, -1))
     v.ok = false, v.reason = "in a moving obstacle's way";
   return v;
 }
@@ -86,7 +138,9 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
   for (const auto& c : maps::transformed(sole_, landing)) corners.push_back(c);
   const maps::Polygon swept = maps::grown(maps::convexHull(corners), kSweepMargin);
   const double higher = std::max(v.z, from.z);
-  const double top = map_.terrainMaxHeight(swept);
+  const maps::TimedMap::BoxStats box = map_.boxStats(maps::bounds(swept));
+  const bool plain = !box.off_map && box.occupied == 0 && box.max_height <= higher;  // nothing to step over
+  const double top = plain ? box.max_height : map_.terrainMaxHeight(swept);
   if (top - higher > robot_.leg_clearance) return v.ok = false, v.reason = "swing leg would hit an obstacle", v;
   if (!movingClear(swept, start, arrival, higher + robot_.leg_clearance))
     return v.ok = false, v.reason = "swing leg would hit a moving obstacle", v;
@@ -95,7 +149,7 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
   if (!movingClear(maps::transformed(sole_, landing), arrival, arrival + robot_.step_duration, -1))
     return v.ok = false, v.reason = "in a moving obstacle's way", v;
   // Stepping over: the swing passes keep-out cells, or ground above both footholds.
-  v.steps_over = map_.terrainOccupied(swept) > 0 || top > higher + 0.01;
+  v.steps_over = !plain && (map_.terrainOccupied(swept) > 0 || top > higher + 0.01);
   v.apex = std::max(top, higher) + kSwingMargin;
   return v;
 }

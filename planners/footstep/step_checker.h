@@ -4,6 +4,8 @@
 // robot's limits; the swing leg's swept region clear up to the leg clearance; and,
 // against moving obstacles, the landing foot, the stance foot and the swept region
 // clear at times sampled through the swing and the next stance.
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/maps/timed_map.h"
@@ -25,10 +27,14 @@ class StepChecker {
  public:
   StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map);
 
-  // Where the sole would stand (no swing) from `time` for one step: starts and goals.
-  StepVerdict foothold(const maps::Pose2& pose, double time) const;
+  // Where the sole would stand (no swing) from `time` for `hold` seconds: starts.
+  StepVerdict foothold(const maps::Pose2& pose, double time, double hold) const;
   // The swing foot leaves `from` while standing on `stance` at `start_time` and lands at `landing`.
   StepVerdict step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start_time) const;
+
+  // Whether the robot may stand on these two soles from `time` on: no moving obstacle
+  // comes within reach of them for kHavenHorizon (a spinning blade: ever).
+  bool haven(const maps::Pose2& a, const maps::Pose2& b, double time) const;
 
   const robots::RobotModel& robot() const { return robot_; }
   const maps::TimedMap& map() const { return map_; }
@@ -42,8 +48,9 @@ class StepChecker {
   };
   // The sole on the static ground: free, on the map, flat enough; sets z.
   StepVerdict ground(const maps::Pose2& pose) const;
+  StepVerdict groundUncached(const maps::Pose2& pose) const;
   // No moving obstacle whose top exceeds `above` overlaps `region` at any time in
-  // [t0, t1] (times sampled so that no point moves more than the margin between two).
+  // [t0, t1] (see kMovingMargin).
   bool movingClear(const maps::Polygon& region, double t0, double t1, double above) const;
 
   const robots::RobotModel& robot_;
@@ -51,11 +58,18 @@ class StepChecker {
   maps::Polygon sole_;
   std::vector<Mover> movers_;
   mutable maps::Polygon scratch_;  // a placed piece; the checker belongs to one search
+  // ground() by foothold: searches test the same lattice footholds over and over (on
+  // maps with moving obstacles, once per arrival time).
+  mutable std::unordered_map<std::uint64_t, StepVerdict> ground_cache_;
 };
 
 // Margins of the checks, metres.
 inline constexpr double kSweepMargin = 0.02;  // the swept region grows by this (the sole turns while it swings)
-inline constexpr double kTimeMargin = 0.02;   // moving obstacles travel at most this between time samples
-inline constexpr double kSwingMargin = 0.03;  // the swing apex stays this far above what it clears
+// Regions checked against moving obstacles grow by this; the obstacles are sampled in
+// time so that no point of them moves more than twice it between samples, so an
+// overlap between samples still shows as one with the grown region at a sample.
+inline constexpr double kMovingMargin = 0.04;
+inline constexpr double kSwingMargin = 0.03;
+inline constexpr double kHavenHorizon = 5.0;  // seconds a haven must stay clear of obstacles moving in a line  // the swing apex stays this far above what it clears
 
 }  // namespace sensable::planners

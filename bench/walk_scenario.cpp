@@ -1,0 +1,202 @@
+#include "bench/walk_scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "engine/core/error.h"
+#include "engine/core/yaml_reader.h"
+
+namespace sensable::bench {
+namespace {
+
+constexpr double kDegrees = std::numbers::pi / 180;
+
+using Handler = YamlReader::Handler;
+
+std::vector<double> numbers(const YamlReader& r, const YAML::Node& n, const std::string& f, std::size_t count) {
+  if (!n.IsSequence() || n.size() != count) r.fail(f, "must be a list of " + std::to_string(count) + " numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    out.push_back(r.get<double>(n[i], f));
+    if (!std::isfinite(out.back())) r.fail(f, "must be finite");
+  }
+  return out;
+}
+
+maps::Pose2 pose(const YamlReader& r, const YAML::Node& n, const std::string& f) {
+  const auto v = numbers(r, n, f, 3);
+  return {v[0], v[1], v[2] * kDegrees};
+}
+
+Eigen::Vector2d point(const YamlReader& r, const YAML::Node& n, const std::string& f) {
+  const auto v = numbers(r, n, f, 2);
+  return {v[0], v[1]};
+}
+
+maps::Obstacle obstacle(const YamlReader& r, const YAML::Node& n, const std::string& f, std::size_t index) {
+  if (!n.IsMap()) r.fail(f, "must be a mapping");
+  std::string name = "obstacle " + std::to_string(index + 1), kind = "keepout";
+  std::optional<Eigen::Vector2d> box;
+  std::vector<Eigen::Vector2d> outline;
+  double height = 0.01, spin = 0;
+  maps::Pose2 where;
+  Eigen::Vector2d velocity(0, 0);
+  r.map(n, f,
+        {{"name", Handler([&](const YAML::Node& v, const std::string& k) { name = r.get<std::string>(v, k); })},
+         {"box", Handler([&](const YAML::Node& v, const std::string& k) { box = point(r, v, k); })},
+         {"polygon", Handler([&](const YAML::Node& v, const std::string& k) {
+            if (!v.IsSequence()) r.fail(k, "must be a list of [x, y]");
+            for (std::size_t i = 0; i < v.size(); ++i) outline.push_back(point(r, v[i], k + "[" + std::to_string(i) + "]"));
+          })},
+         {"height", Handler([&](const YAML::Node& v, const std::string& k) { height = r.get<double>(v, k); })},
+         {"pose", Handler([&](const YAML::Node& v, const std::string& k) { where = pose(r, v, k); })},
+         {"velocity", Handler([&](const YAML::Node& v, const std::string& k) { velocity = point(r, v, k); })},
+         {"spin", Handler([&](const YAML::Node& v, const std::string& k) { spin = r.get<double>(v, k) * kDegrees; })},
+         {"kind", Handler([&](const YAML::Node& v, const std::string& k) { kind = r.get<std::string>(v, k); })}});
+  if (box.has_value() == !outline.empty()) r.fail(f, "needs exactly one of box and polygon");
+  if (kind != "keepout" && kind != "terrain") r.fail(f + ".kind", "must be keepout or terrain");
+  maps::Obstacle o;
+  try {
+    o = box ? maps::Obstacle::box(name, box->x() / 2, box->y() / 2, height, where) : maps::Obstacle::polygon(name, outline, height, where);
+  } catch (const InputError& e) {
+    r.fail(f, e.what());
+  }
+  o.kind = kind == "terrain" ? maps::ObstacleKind::Terrain : maps::ObstacleKind::Keepout;
+  o.velocity = velocity;
+  o.angular_velocity = spin;
+  if (o.moving() && o.kind == maps::ObstacleKind::Terrain) r.fail(f, "a moving obstacle must be keepout");
+  return o;
+}
+
+void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p) {
+  auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<double>(v, k); }); };
+  r.map(n, f,
+        {{"budget", number(p.time_budget)},
+         {"anytime", Handler([&](const YAML::Node& v, const std::string& k) { p.anytime = r.get<bool>(v, k); })},
+         {"weight", Handler([&](const YAML::Node& v, const std::string& k) {
+            p.weight = p.anytime_weight = r.get<double>(v, k);
+          })},
+         {"lattice", number(p.lattice)},
+         {"time_resolution", number(p.time_resolution)},
+         {"heuristic", Handler([&](const YAML::Node& v, const std::string& k) {
+            const std::string h = r.get<std::string>(v, k);
+            if (h != "dijkstra" && h != "euclidean") r.fail(k, "must be dijkstra or euclidean");
+            p.heuristic.kind = h == "dijkstra" ? planners::HeuristicKind::Dijkstra : planners::HeuristicKind::Euclidean;
+          })}});
+  try {
+    planners::FootstepPlanner check(p);
+  } catch (const InputError& e) {
+    r.fail(f, e.what());
+  }
+}
+
+}  // namespace
+
+WalkScenario loadWalkScenario(const std::string& path) {
+  const YAML::Node root = loadYamlFile(path, "walking scenario");
+  const YamlReader r(path, "scenario setting");
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  auto relative = [&](const std::string& p) { return std::filesystem::path(p).is_absolute() ? p : (base / p).string(); };
+  WalkScenario s;
+  s.path = path;
+  std::string robot;
+  auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<double>(v, k); }); };
+  auto flag = [&r](bool& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<bool>(v, k); }); };
+  auto range = [&r](int& lo, int& hi) {
+    return Handler([&r, &lo, &hi](const YAML::Node& v, const std::string& k) {
+      const auto p = numbers(r, v, k, 2);
+      lo = int(p[0]), hi = int(p[1]);
+      if (lo < 0 || hi < lo) r.fail(k, "must be [low, high] with 0 <= low <= high");
+    });
+  };
+  r.map(root, "",
+        {{"name", Handler([&](const YAML::Node& v, const std::string& k) { s.name = r.get<std::string>(v, k); })},
+         {"robot", Handler([&](const YAML::Node& v, const std::string& k) { robot = r.get<std::string>(v, k); })},
+         {"map", Handler([&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k,
+                  {{"min", Handler([&](const YAML::Node& m, const std::string& f) { s.map_min = point(r, m, f); })},
+                   {"max", Handler([&](const YAML::Node& m, const std::string& f) { s.map_max = point(r, m, f); })},
+                   {"resolution", number(s.resolution)}});
+          })},
+         {"terrain", Handler([&](const YAML::Node& v, const std::string& k) {
+            auto names = [&](std::vector<std::string>& out) {
+              return Handler([&r, &out](const YAML::Node& m, const std::string& f) { out = r.get<std::vector<std::string>>(m, f); });
+            };
+            r.map(v, k,
+                  {{"scene", Handler([&](const YAML::Node& m, const std::string& f) {
+                      s.terrain.scene = relative(r.get<std::string>(m, f));
+                      if (!std::filesystem::exists(s.terrain.scene)) r.fail(f, s.terrain.scene + " does not exist");
+                    })},
+                   {"ignore", names(s.terrain.ignore)},
+                   {"keepout", names(s.terrain.keepout)}});
+          })},
+         {"start", Handler([&](const YAML::Node& v, const std::string& k) { s.starts = {pose(r, v, k)}; })},
+         {"starts", Handler([&](const YAML::Node& v, const std::string& k) {
+            if (!v.IsSequence() || v.size() == 0) r.fail(k, "must be a list of [x, y, yaw]");
+            s.starts.clear();
+            for (std::size_t i = 0; i < v.size(); ++i) s.starts.push_back(pose(r, v[i], k + "[" + std::to_string(i) + "]"));
+          })},
+         {"goals", Handler([&](const YAML::Node& v, const std::string& k) {
+            if (!v.IsSequence() || v.size() == 0) r.fail(k, "must be a list of [x, y]");
+            for (std::size_t i = 0; i < v.size(); ++i) s.goals.push_back(point(r, v[i], k + "[" + std::to_string(i) + "]"));
+          })},
+         {"goal_tolerance", number(s.goal_tolerance)},
+         {"goal_moves", flag(s.goal_moves)},
+         {"duration", number(s.duration)},
+         {"obstacles", Handler([&](const YAML::Node& v, const std::string& k) {
+            if (!v.IsSequence()) r.fail(k, "must be a list");
+            for (std::size_t i = 0; i < v.size(); ++i) s.obstacles.push_back(obstacle(r, v[i], k + "[" + std::to_string(i) + "]", i));
+          })},
+         {"experimenter", Handler([&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k,
+                  {{"every", Handler([&](const YAML::Node& m, const std::string& f) { s.experimenter.every = r.get<int>(m, f); })},
+                   {"ahead", range(s.experimenter.ahead_min, s.experimenter.ahead_max)},
+                   {"seed", Handler([&](const YAML::Node& m, const std::string& f) { s.experimenter.seed = r.get<unsigned>(m, f); })},
+                   {"clearance", number(s.experimenter.clearance)}});
+          })},
+         {"randomise", Handler([&](const YAML::Node& v, const std::string& k) {
+            Randomise z;
+            r.map(v, k,
+                  {{"seed", Handler([&](const YAML::Node& m, const std::string& f) { z.seed = r.get<unsigned>(m, f); })},
+                   {"spin", Handler([&](const YAML::Node& m, const std::string& f) {
+                      const auto p = numbers(r, m, f, 2);
+                      z.spin_min = p[0] * kDegrees, z.spin_max = p[1] * kDegrees;
+                      if (z.spin_min < 0 || z.spin_max < z.spin_min) r.fail(f, "must be [low, high] degrees per second, 0 <= low <= high");
+                    })},
+                   {"reverse", flag(z.reverse)},
+                   {"phase", flag(z.phase)},
+                   {"keep", range(z.keep_min, z.keep_max)}});
+            s.randomise = z;
+          })},
+         {"runs", Handler([&](const YAML::Node& v, const std::string& k) { s.runs = r.get<int>(v, k); })},
+         {"velocities_known", flag(s.velocities_known)},
+         {"stop_on_collision", flag(s.stop_on_collision)},
+         {"success", Handler([&](const YAML::Node& v, const std::string& k) {
+            r.map(v, k, {{"top_tread", Handler([&](const YAML::Node& m, const std::string& f) { s.top_tread = r.get<double>(m, f); })}});
+          })},
+         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner); })}});
+
+  if (s.name.empty()) s.name = std::filesystem::path(path).stem().string();
+  if (robot.empty()) r.fail("robot", "is missing");
+  const std::string robot_path = robot.find('/') == std::string::npos && robot.find('.') == std::string::npos ? robots::robotFile(robot) : relative(robot);
+  s.robot = robots::loadRobot(robot_path);
+  if (!(s.resolution > 0) || s.resolution > 0.1) r.fail("map.resolution", "must be in (0, 0.1] m");
+  if ((s.map_max.array() <= s.map_min.array()).any()) r.fail("map", "max must exceed min in x and y");
+  if (s.starts.empty()) r.fail("start", "is missing");
+  if (s.goals.empty()) r.fail("goals", "is missing");
+  if (!(s.goal_tolerance > 0)) r.fail("goal_tolerance", "must be positive");
+  if (!(s.duration > 0) || !std::isfinite(s.duration)) r.fail("duration", "must be positive");
+  if (s.runs < 1 || s.runs > 1000) r.fail("runs", "must be in [1, 1000]");
+  if (s.starts.size() > 1 && s.runs != 1 && s.runs != int(s.starts.size())) r.fail("runs", "must match the number of starts");
+  if (s.starts.size() > 1) s.runs = int(s.starts.size());
+  if (s.experimenter.every < 0) r.fail("experimenter.every", "must not be negative");
+  for (std::size_t i = 0; i < s.goals.size(); ++i) {
+    const Eigen::Vector2d& g = s.goals[i];
+    if ((g.array() < s.map_min.array()).any() || (g.array() > s.map_max.array()).any())
+      r.fail("goals[" + std::to_string(i) + "]", "lies off the map");
+  }
+  return s;
+}
+
+}  // namespace sensable::bench

@@ -1,0 +1,82 @@
+#pragma once
+// A closed-loop walking scenario for `sensable sim walk SCENARIO.yaml`: the robot, the
+// map, obstacles and how they move, the goal and how it moves, the planner's options
+// and how many runs to make. For example:
+//
+//   name: asimo-room
+//   robot: asimo                      # robots/<name>.yaml, or a path to a robot file
+//   map: {min: [0, 0], max: [5, 4], resolution: 0.01}
+//   terrain: {scene: ../stairs_white.json, ignore: [floor]}   # optional: the height map of a scene
+//   start: [0.5, 2.0, 0]              # x, y, yaw in degrees of the feet's centre
+//   starts: [[..], ..]                # or one run per start
+//   goals: [[4.5, 2.0], [0.6, 0.6]]   # visited in turn; a list of one ends the run on arrival
+//   goal_tolerance: 0.2
+//   goal_moves: true                  # the goal jumps to the next one when the robot is 2 steps from it
+//   duration: 600                     # simulated seconds at most
+//   obstacles:
+//     - {name: a, box: [0.3, 0.2], height: 0.01, pose: [2, 2, 30]}          # full sizes, metres
+//     - {name: b, polygon: [[0, 0], [0.4, 0], [0, 0.3]], height: 0.3, pose: [3, 1, 0],
+//        velocity: [0.1, 0], spin: 45, kind: keepout}                          # spin in degrees per second
+//   experimenter: {every: 6, ahead: [3, 8], seed: 1}   # every N steps an obstacle is pushed onto the plan
+//   randomise: {seed: 7, spin: [20, 60], reverse: true, phase: true, keep: [2, 4]}  # per run, moving obstacles
+//   runs: 40
+//   velocities_known: true            # false: the planner sees obstacles where they are, standing still
+//   stop_on_collision: true
+//   planner: {budget: 0.5, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra}
+//   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
+//
+// Paths are relative to the scenario file. Unknown keys, wrong types and impossible
+// values are refused with the file and the key.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/maps/obstacle.h"
+#include "planners/footstep/footstep_planner.h"
+#include "robots/robot_model.h"
+
+namespace sensable::bench {
+
+struct WalkTerrain {
+  std::string scene;  // empty: a flat floor
+  std::vector<std::string> ignore, keepout;
+};
+
+struct Experimenter {
+  int every = 0;  // steps between pushes; 0: nobody pushes
+  int ahead_min = 3, ahead_max = 8;
+  unsigned seed = 1;
+  double clearance = 0.4;  // never pushes an obstacle within this of the robot's feet
+};
+
+struct Randomise {
+  unsigned seed = 1;
+  double spin_min = 0, spin_max = 0;  // rad/s magnitudes
+  bool reverse = false, phase = false;
+  int keep_min = 0, keep_max = 0;  // moving obstacles kept per run (0: all)
+};
+
+struct WalkScenario {
+  std::string name, path;
+  robots::RobotModel robot;
+  Eigen::Vector2d map_min{0, 0}, map_max{1, 1};
+  double resolution = 0.01;
+  WalkTerrain terrain;
+  std::vector<maps::Pose2> starts;
+  std::vector<Eigen::Vector2d> goals;
+  double goal_tolerance = 0.2;
+  bool goal_moves = false;
+  double duration = 60;
+  std::vector<maps::Obstacle> obstacles;
+  Experimenter experimenter;
+  std::optional<Randomise> randomise;
+  int runs = 1;
+  bool velocities_known = true;
+  bool stop_on_collision = false;
+  std::optional<double> top_tread;  // success needs both feet at this height (stairs)
+  planners::PlannerOptions planner;
+};
+
+WalkScenario loadWalkScenario(const std::string& path);
+
+}  // namespace sensable::bench

@@ -1,0 +1,249 @@
+#include "bench/walk_sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "engine/maps/timed_map.h"
+#include "planners/footstep/footstep_planner.h"
+#include "planners/footstep/step_checker.h"
+
+namespace sensable::bench {
+namespace {
+
+using planners::Foothold;
+using planners::Plan;
+using planners::PlanStatus;
+
+// Per-run variation of the moving obstacles: speeds, directions, phases, how many.
+std::vector<maps::Obstacle> randomised(const WalkScenario& s, int index) {
+  std::vector<maps::Obstacle> out = s.obstacles;
+  if (!s.randomise) return out;
+  const Randomise& z = *s.randomise;
+  std::mt19937 rng(z.seed + 7919u * unsigned(index));
+  std::vector<std::size_t> moving;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i].moving()) moving.push_back(i);
+  for (std::size_t i : moving) {
+    maps::Obstacle& o = out[i];
+    if (z.spin_max > 0) o.angular_velocity = std::copysign(std::uniform_real_distribution<double>(z.spin_min, z.spin_max)(rng), o.angular_velocity);
+    if (z.reverse && std::bernoulli_distribution(0.5)(rng)) o.angular_velocity = -o.angular_velocity, o.velocity = -o.velocity;
+    if (z.phase) o.pose.yaw = std::uniform_real_distribution<double>(-std::numbers::pi, std::numbers::pi)(rng);
+  }
+  if (z.keep_max > 0 && int(moving.size()) > z.keep_min) {
+    std::shuffle(moving.begin(), moving.end(), rng);
+    const int keep = std::uniform_int_distribution<int>(z.keep_min, std::min(z.keep_max, int(moving.size())))(rng);
+    std::vector<std::size_t> drop(moving.begin() + keep, moving.end());
+    std::sort(drop.rbegin(), drop.rend());
+    for (std::size_t i : drop) out.erase(out.begin() + std::ptrdiff_t(i));
+  }
+  return out;
+}
+
+// What the planner believes: the truth, or (velocities unknown) every obstacle where
+// it is now, standing still.
+std::vector<maps::Obstacle> believed(const std::vector<maps::Obstacle>& truth, double now, bool velocities_known) {
+  if (velocities_known) return truth;
+  std::vector<maps::Obstacle> seen = truth;
+  for (maps::Obstacle& o : seen) {
+    o.pose = o.poseAt(now);
+    o.velocity.setZero();
+    o.angular_velocity = 0;
+  }
+  return seen;
+}
+
+bool inGoal(const Eigen::Vector2d& goal, double tolerance, const Foothold& f) {
+  return (f.pose.position() - goal).norm() <= tolerance;
+}
+
+// The thin strip between the two soles' centres: an obstacle under it is stepped over;
+// one only under the swept hull is a corner cut.
+maps::Polygon centreStrip(const Foothold& a, const Foothold& b) {
+  const Eigen::Vector2d d = b.pose.position() - a.pose.position();
+  const double length = d.norm();
+  const maps::Pose2 mid{(a.pose.x + b.pose.x) / 2, (a.pose.y + b.pose.y) / 2, std::atan2(d.y(), d.x())};
+  return maps::transformed(maps::rectangle(std::max(length / 2, 0.005), 0.01), mid);
+}
+
+class Simulation {
+ public:
+  Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index)
+      : s_(s), terrain_(terrain), planner_(s.planner), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
+    run_.index = index;
+    run_.start = s.starts[std::size_t(index) % s.starts.size()];
+    obstacles_ = randomised(s, index);
+    run_.obstacles = obstacles_;
+    stance_ = planners::Stance::standing(run_.start, s.robot.stance_width);
+    rebuildTruth();
+  }
+
+  WalkRun run() {
+    double t = 0;
+    Plan previous;
+    bool changed = true;
+    while (t < s_.duration) {
+      stance_.time = t;
+      const maps::TimedMap* planning_map = truth_.get();
+      std::unique_ptr<maps::TimedMap> seen;
+      if (!s_.velocities_known && !truth_->movingObstacles().empty()) {
+        seen = std::make_unique<maps::TimedMap>(terrain_, believed(obstacles_, t, false));
+        planning_map = seen.get();
+      }
+      planners::PlanningProblem problem;
+      problem.map = planning_map, problem.robot = &s_.robot, problem.start = stance_;
+      problem.goal.position = goal(), problem.goal.tolerance = s_.goal_tolerance;
+      const Plan plan = planner_.replan(problem, previous);
+      WalkStep record;
+      record.time = t, record.planning_ms = plan.planning_ms, record.expansions = plan.expansions, record.status = plan.status;
+      record.first_solution_ms = plan.first_solution_ms;
+      record.plan_steps = int(plan.steps.size()), record.reused = plan.reused, record.reused_prefix = plan.reused_prefix;
+      record.after_change = changed;
+      changed = false;
+      run_.last_plan = plan.steps;
+      if (plan.steps.empty()) {
+        if (plan.status == PlanStatus::Reached && reachGoal()) {  // standing in the goal already
+          if (done_) break;
+          previous = {}, changed = true;
+          continue;
+        }
+        // No step to take: stand through one cycle, and see whether anything hits the feet.
+        record.waited = true;
+        const planners::StepChecker truth_check(s_.robot, *truth_);
+        for (const Foothold* f : {&stance_.left, &stance_.right})
+          if (const auto v = truth_check.foothold(f->pose, t, s_.robot.step_duration); !v.ok && record.collision.empty()) record.collision = v.reason;
+        t += s_.robot.step_duration;
+        finishStep(record);
+        previous = {};
+        if (stopped()) break;
+        continue;
+      }
+      const planners::PlannedStep& step = plan.steps.front();
+      execute(step, t, record);
+      t += step.duration;
+      previous = plan;
+      previous.steps.erase(previous.steps.begin());
+      finishStep(record);
+      if (stopped()) break;
+      if (inGoal(goal(), s_.goal_tolerance, step.foothold) && reachGoal()) {
+        if (done_) break;
+        previous = {}, changed = true;
+      } else if (s_.goal_moves && previous.steps.size() <= 2 && s_.goals.size() > 1) {
+        nextGoal();  // about to reach it: the goal moves on
+        ++run_.goal_moves;
+        previous = {}, changed = true;
+      }
+      if (push(previous)) changed = true;
+    }
+    run_.end_time = std::min(t, s_.duration);
+    const bool tour = s_.goals.size() > 1;
+    if (run_.outcome.empty()) run_.outcome = done_ ? "reached" : tour ? "walked " + std::to_string(int(run_.end_time)) + " s" : "time out";
+    run_.success = run_.collisions == 0 && (tour ? run_.end_time >= s_.duration : done_ && topTreadOk());
+    if (done_ && !topTreadOk()) run_.outcome = "reached, but not on the top tread";
+    return std::move(run_);
+  }
+
+ private:
+  const Eigen::Vector2d& goal() const { return s_.goals[goal_index_]; }
+  void nextGoal() { goal_index_ = (goal_index_ + 1) % s_.goals.size(); }
+
+  // The robot arrives: a single goal ends the run; a tour moves on to the next goal.
+  bool reachGoal() {
+    ++run_.goals_reached;
+    run_.goals_visited.push_back(goal());
+    if (s_.goals.size() == 1) {
+      done_ = true;
+      return true;
+    }
+    nextGoal();
+    return true;
+  }
+
+  bool topTreadOk() const {
+    if (!s_.top_tread) return true;
+    return std::abs(stance_.left.z - *s_.top_tread) < 0.01 && std::abs(stance_.right.z - *s_.top_tread) < 0.01;
+  }
+
+  void execute(const planners::PlannedStep& step, double t, WalkStep& record) {
+    const planners::StepChecker truth_check(s_.robot, *truth_);
+    const Foothold stance = stance_.stanceFoot(), from = stance_.swingFoot();
+    const auto v = truth_check.step(stance, from, step.foothold.pose, t);
+    if (!v.ok) record.collision = v.reason;
+    record.foothold = step.foothold;
+    if (v.ok) record.foothold.z = v.z;
+    const maps::Polygon sole = s_.robot.sole();
+    std::vector<Eigen::Vector2d> corners = maps::transformed(sole, from.pose);
+    for (const auto& c : maps::transformed(sole, step.foothold.pose)) corners.push_back(c);
+    const bool over_hull = truth_->terrainOccupied(maps::convexHull(corners)) > 0;
+    record.steps_over = truth_->terrainOccupied(centreStrip(from, step.foothold)) > 0;
+    record.cuts_corner = over_hull && !record.steps_over;
+    (stance_.next_swing == robots::Foot::Left ? stance_.left : stance_.right) = record.foothold;
+    stance_.next_swing = robots::other(stance_.next_swing);
+  }
+
+  void finishStep(const WalkStep& record) {
+    if (!record.collision.empty()) ++run_.collisions;
+    run_.steps.push_back(record);
+  }
+
+  bool stopped() {
+    if (s_.stop_on_collision && run_.collisions > 0) {
+      run_.outcome = "collision: " + run_.steps.back().collision;
+      return true;
+    }
+    return false;
+  }
+
+  // The experimenter pushes a standing obstacle onto a step a few ahead in the plan.
+  bool push(const Plan& plan) {
+    const Experimenter& e = s_.experimenter;
+    if (e.every <= 0 || run_.steps.size() % std::size_t(e.every) != 0 || int(plan.steps.size()) <= e.ahead_min) return false;
+    std::vector<std::size_t> movable;
+    for (std::size_t i = 0; i < obstacles_.size(); ++i)
+      if (!obstacles_[i].moving() && obstacles_[i].kind == maps::ObstacleKind::Keepout && farFromFeet(obstacles_[i].pose.position()))
+        movable.push_back(i);
+    if (movable.empty()) return false;
+    const int ahead = std::uniform_int_distribution<int>(e.ahead_min, std::min(e.ahead_max, int(plan.steps.size()) - 1))(rng_);
+    const Eigen::Vector2d target = plan.steps[std::size_t(ahead)].foothold.pose.position();
+    if (!farFromFeet(target) || (target - goal()).norm() < s_.goal_tolerance + 0.3) return false;
+    maps::Obstacle& o = obstacles_[movable[std::uniform_int_distribution<std::size_t>(0, movable.size() - 1)(rng_)]];
+    o.pose = {target.x(), target.y(), std::uniform_real_distribution<double>(-std::numbers::pi, std::numbers::pi)(rng_)};
+    rebuildTruth();
+    ++run_.pushes;
+    return true;
+  }
+
+  bool farFromFeet(const Eigen::Vector2d& p) const {
+    return (p - stance_.left.pose.position()).norm() > s_.experimenter.clearance &&
+           (p - stance_.right.pose.position()).norm() > s_.experimenter.clearance;
+  }
+
+  void rebuildTruth() { truth_ = std::make_unique<maps::TimedMap>(terrain_, obstacles_); }
+
+  const WalkScenario& s_;
+  const maps::GridMap& terrain_;
+  planners::FootstepPlanner planner_;
+  std::mt19937 rng_;
+  WalkRun run_;
+  std::vector<maps::Obstacle> obstacles_;
+  std::unique_ptr<maps::TimedMap> truth_;
+  planners::Stance stance_;
+  std::size_t goal_index_ = 0;
+  bool done_ = false;
+};
+
+}  // namespace
+
+maps::GridMap flatTerrain(const WalkScenario& s) {
+  maps::GridMap m = maps::GridMap::covering(s.map_min, s.map_max, s.resolution);
+  m.add(maps::kHeight, 0.0f);
+  m.add(maps::kOccupancy, 0.0f);
+  return m;
+}
+
+WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index) {
+  return Simulation(scenario, terrain, index).run();
+}
+
+}  // namespace sensable::bench

@@ -1,0 +1,55 @@
+#pragma once
+// The closed walking loop of `sensable sim walk` (thesis §4.4-4.6, §6.11): at every
+// step cycle the robot executes the first step of its plan, obstacles move (by their
+// velocities and the scripted experimenter), and the planner replans within its
+// budget from the new stance, reusing the previous plan. Every step is checked
+// against the true world at its own times, so a plan made with wrong knowledge (say,
+// without velocities) shows up as collisions.
+#include <string>
+#include <vector>
+
+#include "bench/walk_scenario.h"
+#include "engine/maps/grid_map.h"
+#include "planners/footstep/footstep_types.h"
+
+namespace sensable::bench {
+
+struct WalkStep {
+  double time = 0;                   // when the swing started
+  bool waited = false;               // no step: the robot stood through the cycle
+  planners::Foothold foothold;
+  double planning_ms = 0;
+  double first_solution_ms = -1;     // when the planner had a plan to the goal (-1: none)
+  long expansions = 0;
+  planners::PlanStatus status = planners::PlanStatus::Invalid;
+  int plan_steps = 0;                // the plan's length when this step was taken
+  bool reused = false, after_change = false;
+  int reused_prefix = 0;
+  bool steps_over = false;           // the swing crossed an obstacle between the feet
+  bool cuts_corner = false;          // the swing passed over the corner of an obstacle
+  std::string collision;             // why the step was unsafe in the true world, or empty
+};
+
+struct WalkRun {
+  int index = 0;
+  maps::Pose2 start;
+  std::vector<maps::Obstacle> obstacles;  // as they were at the start of the run
+  std::vector<WalkStep> steps;
+  std::vector<planners::PlannedStep> last_plan;
+  std::vector<Eigen::Vector2d> goals_visited;
+  double end_time = 0;
+  int goals_reached = 0, goal_moves = 0, pushes = 0, collisions = 0;
+  // A single goal: reached without collision (and on the top tread, if asked). A
+  // moving goal (a tour): walked the whole duration without collision.
+  bool success = false;
+  std::string outcome;  // "reached", "collision: why", "time out", "walked 600 s", ...
+};
+
+// Terrain for a scenario: a flat floor, or the height map of its terrain scene
+// (which needs a GPU context; see maps::renderHeightMap).
+maps::GridMap flatTerrain(const WalkScenario& scenario);
+
+// One run: `index` picks the start (with several starts) and seeds the randomisation.
+WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index);
+
+}  // namespace sensable::bench

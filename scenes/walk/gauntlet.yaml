@@ -1,0 +1,24 @@
+# Thesis §4.6: ASIMO crosses a gauntlet of spinning blades, flat bars on the floor
+# like its other obstacles: it may step over them but never on them, and a foot must
+# not be where a blade will sweep while it stands. The corridor is 1.44 m wide and
+# the blades 1.4 m long, so there is no way round them. Each run keeps 2 to 4 of the
+# blades, with random speeds, directions and phases; the planner knows their
+# velocities (compare with --velocities false, which shows it where they are now,
+# standing still).
+name: gauntlet
+robot: asimo
+map: {min: [0, 0.78], max: [8.4, 2.22], resolution: 0.01}
+start: [0.4, 1.5, 0]
+goals: [[8.0, 1.5]]
+goal_tolerance: 0.2
+duration: 120
+obstacles:   # blades spinning about their centres, 2 cm high
+  - {name: blade1, box: [1.4, 0.06], height: 0.02, pose: [1.6, 1.5, 0], spin: 30}
+  - {name: blade2, box: [1.4, 0.06], height: 0.02, pose: [3.4, 1.5, 90], spin: -40}
+  - {name: blade3, box: [1.4, 0.06], height: 0.02, pose: [5.2, 1.5, 45], spin: 35}
+  - {name: blade4, box: [1.4, 0.06], height: 0.02, pose: [7.0, 1.5, 0], spin: -25}
+randomise: {seed: 11, spin: [20, 45], reverse: true, phase: true, keep: [2, 4]}
+runs: 40
+stop_on_collision: true
+velocities_known: true
+planner: {budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2}

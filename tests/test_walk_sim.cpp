@@ -1,0 +1,84 @@
+// The closed walking loop: scenarios load strictly, runs avoid obstacles, the
+// experimenter and the moving goal act, and a planner blind to velocities is hit.
+#include <catch2/catch.hpp>
+
+#include "bench/walk_sim.h"
+#include "engine/core/error.h"
+#include "support/files.h"
+
+using namespace sensable;
+
+namespace {
+
+const char* kRoom = R"(name: small-room
+robot: asimo
+map: {min: [0, 0], max: [3, 2.5], resolution: 0.01}
+start: [0.4, 1.25, 0]
+goals: [[2.6, 1.25], [0.5, 0.5]]
+goal_moves: true
+duration: 30
+obstacles:
+  - {name: a, box: [0.3, 0.2], height: 0.01, pose: [1.4, 1.3, 20]}
+  - {name: b, box: [0.25, 0.25], height: 0.01, pose: [2.0, 0.6, 0]}
+  - {name: c, polygon: [[0, 0], [0.3, 0], [0, 0.25]], height: 0.01, pose: [0.8, 2.0, 0]}
+experimenter: {every: 4, ahead: [2, 5], seed: 2}
+planner: {budget: 0.1}
+)";
+
+const char* kBlade = R"(name: one-blade
+robot: asimo
+map: {min: [0, 0.78], max: [3.2, 2.22], resolution: 0.01}
+start: [0.4, 1.5, 0]
+goals: [[2.8, 1.5]]
+duration: 40
+obstacles:
+  - {name: blade, box: [1.4, 0.06], height: 0.02, pose: [1.6, 1.5, 80], spin: -40}
+stop_on_collision: true
+planner: {budget: 0.3}
+)";
+
+bench::WalkRun runScenario(const char* text, const std::string& name, bool velocities = true) {
+  bench::WalkScenario s = bench::loadWalkScenario(test::writeFile(name, text));
+  s.velocities_known = velocities;
+  return bench::simulateWalk(s, bench::flatTerrain(s), 0);
+}
+
+}  // namespace
+
+TEST_CASE("a walk through a room with a pushing experimenter and a moving goal steps on nothing", "[walk]") {
+  const bench::WalkRun run = runScenario(kRoom, "room.yaml");
+  CHECK(run.collisions == 0);
+  CHECK(run.success);
+  CHECK(run.pushes > 0);
+  CHECK(run.goal_moves + run.goals_reached > 0);
+  int steps = 0;
+  for (const auto& s : run.steps) steps += !s.waited;
+  CHECK(steps > 25);
+}
+
+TEST_CASE("a spinning blade is crossed when its velocity is known, and hits a planner blind to it", "[walk]") {
+  const bench::WalkRun known = runScenario(kBlade, "blade.yaml");
+  INFO(known.outcome);
+  CHECK(known.success);
+  CHECK(known.collisions == 0);
+  const bench::WalkRun blind = runScenario(kBlade, "blade.yaml", false);
+  INFO(blind.outcome);
+  CHECK_FALSE(blind.success);
+  CHECK(blind.collisions > 0);
+}
+
+TEST_CASE("scenario files are refused with the file and key", "[walk]") {
+  auto load = [](const std::string& name, const std::string& text) { return bench::loadWalkScenario(test::writeFile(name, text)); };
+  const std::string base = "robot: asimo\nmap: {min: [0, 0], max: [2, 2]}\nstart: [0.5, 0.5, 0]\n";
+  CHECK_NOTHROW(load("ok.yaml", base + "goals: [[1.5, 1.5]]\n"));
+  CHECK_THROWS_WITH(load("nogoal.yaml", base), Catch::Contains("nogoal.yaml: goals: is missing"));
+  CHECK_THROWS_WITH(load("off.yaml", base + "goals: [[2.5, 1.5]]\n"), Catch::Contains("off.yaml: goals[0]: lies off the map"));
+  CHECK_THROWS_WITH(load("key.yaml", base + "goals: [[1, 1]]\nwind: 3\n"), Catch::Contains("key.yaml: wind: is not a scenario setting"));
+  CHECK_THROWS_WITH(load("shape.yaml", base + "goals: [[1, 1]]\nobstacles: [{pose: [1, 1, 0]}]\n"),
+                    Catch::Contains("obstacles[0]: needs exactly one of box and polygon"));
+  CHECK_THROWS_WITH(load("robot.yaml", "robot: robots/none.yaml\nmap: {min: [0, 0], max: [2, 2]}\nstart: [0, 0, 0]\ngoals: [[1, 1]]\n"),
+                    Catch::Contains("none.yaml: robot file: does not exist"));
+  CHECK_THROWS_WITH(load("budget.yaml", base + "goals: [[1, 1]]\nplanner: {budget: 0}\n"), Catch::Contains("budget.yaml: planner"));
+  CHECK_THROWS_WITH(load("pose.yaml", base + "goals: [[1, 1]]\nobstacles: [{box: [1, 1], pose: [1, 1]}]\n"),
+                    Catch::Contains("obstacles[0].pose: must be a list of 3 numbers"));
+}

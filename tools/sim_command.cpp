@@ -1,0 +1,167 @@
+#include "tools/sim_command.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "bench/bench_util.h"
+#include "bench/walk_picture.h"
+#include "bench/walk_sim.h"
+#include "engine/gpu/context.h"
+#include "engine/maps/scene_height_map.h"
+#include "engine/render/scene.h"
+
+namespace sensable::tools {
+namespace {
+
+using nlohmann::json;
+
+maps::GridMap terrainOf(const bench::WalkScenario& s, const std::string& device) {
+  if (s.terrain.scene.empty()) return bench::flatTerrain(s);
+  gpu::ContextOptions options;
+  options.device = device;
+  gpu::Context context(options);
+  const render::Scene scene = render::loadScene(s.terrain.scene);
+  maps::SceneHeightOptions h;
+  h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
+  h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
+  h.keepout = {s.terrain.keepout.begin(), s.terrain.keepout.end()};
+  return maps::renderHeightMap(context, scene, h);
+}
+
+// Planning time per cycle, and after a change (a push, a goal move) the time to the
+// first plan that reaches the goal: the replanning latency (the anytime search goes
+// on improving that plan for the rest of its budget).
+struct PlanningStats {
+  double median = 0, max = 0, after_change_median = 0, after_change_max = 0;
+  int after_change_unsolved = 0;  // changes after which the budget ended without a plan to the goal
+};
+
+PlanningStats planningStats(const std::vector<bench::WalkStep>& steps) {
+  std::vector<double> all, changed;
+  PlanningStats p;
+  for (const auto& s : steps) {
+    all.push_back(s.planning_ms);
+    if (!s.after_change) continue;
+    if (s.first_solution_ms >= 0)
+      changed.push_back(s.first_solution_ms);
+    else
+      ++p.after_change_unsolved;
+  }
+  p.median = bench::median(all);
+  p.max = all.empty() ? 0 : *std::max_element(all.begin(), all.end());
+  p.after_change_median = bench::median(changed);
+  p.after_change_max = changed.empty() ? 0 : *std::max_element(changed.begin(), changed.end());
+  return p;
+}
+
+json planningJson(const PlanningStats& p) {
+  return {{"median_ms", p.median},
+          {"max_ms", p.max},
+          {"after_change_first_plan_median_ms", p.after_change_median},
+          {"after_change_first_plan_max_ms", p.after_change_max},
+          {"after_change_unsolved", p.after_change_unsolved}};
+}
+
+json stepJson(const bench::WalkStep& s) {
+  json j = {{"time", s.time}, {"planning_ms", s.planning_ms}, {"first_solution_ms", s.first_solution_ms},
+            {"expansions", s.expansions}, {"status", planners::name(s.status)},
+            {"plan_steps", s.plan_steps}, {"reused", s.reused}, {"reused_prefix", s.reused_prefix}, {"after_change", s.after_change}};
+  if (s.waited) {
+    j["waited"] = true;
+  } else {
+    j["foot"] = robots::name(s.foothold.foot);
+    j["foothold"] = {s.foothold.pose.x, s.foothold.pose.y, s.foothold.pose.yaw, s.foothold.z};
+    j["steps_over"] = s.steps_over;
+    j["cuts_corner"] = s.cuts_corner;
+  }
+  if (!s.collision.empty()) j["collision"] = s.collision;
+  return j;
+}
+
+json runJson(const bench::WalkRun& r) {
+  const PlanningStats p = planningStats(r.steps);
+  int steps = 0, overs = 0, corners = 0, waits = 0;
+  for (const auto& s : r.steps) {
+    steps += !s.waited, waits += s.waited;
+    overs += s.steps_over, corners += s.cuts_corner;
+  }
+  json j = {{"index", r.index},
+            {"start", {r.start.x, r.start.y, r.start.yaw}},
+            {"outcome", r.outcome},
+            {"success", r.success},
+            {"simulated_s", r.end_time},
+            {"steps", steps},
+            {"waits", waits},
+            {"collisions", r.collisions},
+            {"step_overs", overs},
+            {"corner_cuts", corners},
+            {"goals_reached", r.goals_reached},
+            {"goal_moves", r.goal_moves},
+            {"pushes", r.pushes},
+            {"planning", planningJson(p)}};
+  j["log"] = json::array();
+  for (const auto& s : r.steps) j["log"].push_back(stepJson(s));
+  return j;
+}
+
+}  // namespace
+
+void addSimWalkOptions(CLI::App& app, SimWalkOptions& o) {
+  app.add_option("scenario", o.scenario, "the scenario file (YAML, see bench/walk_scenario.h)")->required()->check(CLI::ExistingFile);
+  app.add_option("-o,--out", o.out_dir, "where walk.json and the pictures go (default: walk-<name>)");
+  app.add_option("--runs", o.runs, "runs to make (default: the scenario's)");
+  app.add_option("--velocities", o.velocities, "whether the planner knows obstacle velocities (default: the scenario's)");
+  app.add_option("--budget", o.budget, "planning budget per step, seconds (default: the scenario's)");
+  app.add_option("--duration", o.duration, "simulated seconds per run at most (default: the scenario's)");
+  app.add_option("--pictures", o.pictures, "PNG pictures for the first runs; failed runs always get one")->capture_default_str();
+  app.add_option("--device", o.device, "Vulkan device for a terrain scene's height map: index or name substring");
+}
+
+int runSimWalk(const SimWalkOptions& o) {
+  bench::WalkScenario s = bench::loadWalkScenario(o.scenario);
+  if (o.runs > 0) s.runs = s.starts.size() > 1 ? std::min(o.runs, int(s.starts.size())) : o.runs;
+  if (o.velocities) s.velocities_known = *o.velocities;
+  if (o.budget > 0) s.planner.time_budget = o.budget;
+  if (o.duration > 0) s.duration = o.duration;
+  const maps::GridMap terrain = terrainOf(s, o.device);
+  const std::filesystem::path out = o.out_dir.empty() ? "walk-" + s.name : o.out_dir;
+  std::filesystem::create_directories(out);
+
+  json report = {{"scenario", s.name}, {"file", s.path}, {"robot", s.robot.name}, {"velocities_known", s.velocities_known},
+                 {"planning_budget_s", s.planner.time_budget}, {"runs", json::array()}};
+  std::printf("%-4s %-34s %6s %5s %5s %5s %6s %10s %12s\n", "run", "outcome", "steps", "hits", "overs", "cuts", "goals",
+              "plan med", "replan max");
+  int successes = 0;
+  std::vector<bench::WalkStep> every_step;
+  for (int i = 0; i < s.runs; ++i) {
+    const bench::WalkRun run = bench::simulateWalk(s, terrain, i);
+    successes += run.success;
+    json j = runJson(run);
+    if (i < o.pictures || !run.success) {
+      const std::string picture = (out / ("run-" + std::to_string(i) + ".png")).string();
+      bench::writeWalkPicture(picture, s, terrain, run);
+      j["picture"] = picture;
+    }
+    std::printf("%-4d %-34s %6d %5d %5d %5d %6d %7.1f ms %9.1f ms\n", i, run.outcome.substr(0, 34).c_str(), int(j["steps"]),
+                run.collisions, int(j["step_overs"]), int(j["corner_cuts"]), run.goals_reached,
+                double(j["planning"]["median_ms"]), double(j["planning"]["after_change_first_plan_max_ms"]));
+    every_step.insert(every_step.end(), run.steps.begin(), run.steps.end());
+    report["runs"].push_back(std::move(j));
+  }
+  const PlanningStats p = planningStats(every_step);
+  report["summary"] = {{"runs", s.runs},
+                       {"successes", successes},
+                       {"success_rate", double(successes) / s.runs},
+                       {"planning", planningJson(p)}};
+  std::printf("%d of %d runs succeeded (%.0f %%); planning median %.1f ms; after a change, a plan to the goal within %.1f ms"
+              " (median %.1f ms; %d changes left without one when the budget ended)\n",
+              successes, s.runs, 100.0 * successes / s.runs, p.median, p.after_change_max, p.after_change_median,
+              p.after_change_unsolved);
+  bench::writeJson(report, (out / "walk.json").string());
+  return successes == s.runs ? 0 : 1;
+}
+
+}  // namespace sensable::tools

@@ -1,0 +1,23 @@
+#pragma once
+// `sensable sim walk SCENARIO.yaml`: closed-loop walking runs (bench/walk_sim.h),
+// with a JSON log of every step and a top-down PNG per run, and a table of outcomes,
+// collisions, step-overs and planning times.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+namespace sensable::tools {
+
+struct SimWalkOptions {
+  std::string scenario, out_dir, device;
+  int runs = 0;                        // 0: the scenario's own
+  std::optional<bool> velocities;      // override the scenario's velocities_known
+  double budget = 0, duration = 0;     // 0: the scenario's own
+  int pictures = 10;                   // PNGs for the first runs (failed runs always get one)
+};
+
+void addSimWalkOptions(CLI::App& app, SimWalkOptions& options);
+int runSimWalk(const SimWalkOptions& options);  // 0: every run succeeded; 1: some did not
+
+}  // namespace sensable::tools
