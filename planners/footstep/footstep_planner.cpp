@@ -40,9 +40,13 @@ struct StateKeyHash {
 
 bool finitePose(const maps::Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 
-bool inGoal(const Goal& goal, const Foothold& f) {
-  if ((f.pose.position() - goal.position).norm() > goal.tolerance) return false;
-  return !goal.yaw || std::abs(maps::wrapAngle(f.pose.yaw - *goal.yaw)) <= goal.yaw_tolerance;
+
+// Where the last foot may be when the goal is reached: with both feet, as far as half
+// a step from the feet's midpoint (so that the heuristic stays admissible).
+Goal lastFootGoal(const PlanningProblem& p) {
+  Goal g = p.goal;
+  if (g.both_feet) g.tolerance += p.robot->maxReach() / 2;
+  return g;
 }
 
 // One search over the lattice; the pieces plan(), replan() and the anytime loop share.
@@ -56,7 +60,8 @@ class Search {
         problem_(problem),
         robot_(*problem.robot),
         checker_(*problem.robot, *problem.map),
-        heuristic_(*problem.map, problem.goal, planner.progress(robot_), robot_.leg_clearance, options_.heuristic),
+        heuristic_(*problem.map, lastFootGoal(problem), planner.progress(robot_),
+                   {robot_.leg_clearance, robot_.max_step_up, robot_.max_step_down}, options_.heuristic),
         started_(Clock::now()),
         deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))) {}
 
@@ -73,7 +78,7 @@ class Search {
     stance.h = heuristic_(stance.foothold.pose.position());
     nodes_.push_back(stance);
     index_[key(stance.foothold, stance.landed)] = 1;
-    if (inGoal(problem_.goal, stance.foothold)) best_goal_ = 1;
+    if (problem_.goal.reachedBy(stance.foothold, from.foothold)) best_goal_ = 1;
     return 1;
   }
 
@@ -95,7 +100,9 @@ class Search {
     n.g = g, n.parent = parent, n.action = action, n.foothold = foothold;
     n.landed = nodes_[std::size_t(parent)].landed + v.duration;
     n.duration = v.duration, n.apex = v.apex, n.steps_over = v.steps_over;
-    if (inGoal(problem_.goal, foothold) && (best_goal_ < 0 || g < nodes_[std::size_t(best_goal_)].g)) best_goal_ = id;
+    if (problem_.goal.reachedBy(foothold, nodes_[std::size_t(parent)].foothold) &&
+        (best_goal_ < 0 || g < nodes_[std::size_t(best_goal_)].g))
+      best_goal_ = id;
     if (!std::isfinite(n.h)) return -1;
     if (n.closed && anytime_) {
       n.inconsistent = true;  // ARA*: kept for the next, lower weight
@@ -306,6 +313,12 @@ const char* name(PlanStatus s) {
     case PlanStatus::Invalid: return "invalid";
   }
   return "?";
+}
+
+bool Goal::reachedBy(const Foothold& last, const Foothold& other) const {
+  const Eigen::Vector2d where = both_feet ? Eigen::Vector2d((last.pose.position() + other.pose.position()) / 2) : last.pose.position();
+  if ((where - position).norm() > tolerance) return false;
+  return !yaw || std::abs(maps::wrapAngle(last.pose.yaw - *yaw)) <= yaw_tolerance;
 }
 
 Stance Stance::standing(const maps::Pose2& centre, double stance_width, Foot next_swing) {

@@ -31,13 +31,16 @@ struct Stance {
   static Stance standing(const maps::Pose2& centre, double stance_width, Foot next_swing = Foot::Left);
 };
 
-// Reached when the last foothold's centre lies within `tolerance` of `position`
-// (and, if given, its heading within `yaw_tolerance` of `yaw`).
+// Reached when the last foothold's centre lies within `tolerance` of `position` (with
+// `both_feet`, the midpoint of both feet: standing there, as on a stair's top tread),
+// and, if given, its heading within `yaw_tolerance` of `yaw`.
 struct Goal {
   Eigen::Vector2d position{0, 0};
   double tolerance = 0.15;
+  bool both_feet = false;
   std::optional<double> yaw;
   double yaw_tolerance = 0.35;
+  bool reachedBy(const Foothold& last, const Foothold& other) const;
 };
 
 struct PlannedStep {

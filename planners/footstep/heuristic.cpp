@@ -11,7 +11,7 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
-Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, double leg_clearance,
+Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, const TerrainLimits& limits,
                      const HeuristicOptions& options)
     : goal_(goal), progress_(progress), options_(options) {
   if (options.kind != HeuristicKind::Dijkstra) return;
@@ -20,30 +20,38 @@ Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProg
   const int k = std::max(1, int(std::lround(options.cell / fine.resolution)));
   grid_ = {fine.resolution * k, fine.origin, (fine.rows + k - 1) / k, (fine.cols + k - 1) / k};
   // Per coarse cell: blocked if most of it is too tall to step over; its length
-  // factor is keepout_factor if most of it is keep-out, else 1.
+  // factor is keepout_factor if most of it is keep-out, else 1; its level is its
+  // highest ground that is not keep-out.
   const auto& height = terrain.layer(maps::kHeight);
   const auto& occupancy = terrain.layer(maps::kOccupancy);
   const float floor_height = map.at(0).heightAt(goal.position);
-  Eigen::MatrixXf factor(grid_.rows, grid_.cols);
+  Eigen::MatrixXf factor(grid_.rows, grid_.cols), level = Eigen::MatrixXf::Zero(grid_.rows, grid_.cols);
   for (int r = 0; r < grid_.rows; ++r)
     for (int c = 0; c < grid_.cols; ++c) {
       int cells = 0, tall = 0, keepout = 0;
+      float ground = -kInfinity;
       for (int fr = r * k; fr < std::min(fine.rows, (r + 1) * k); ++fr)
         for (int fc = c * k; fc < std::min(fine.cols, (c + 1) * k); ++fc) {
           ++cells;
           const bool out = occupancy(fr, fc) > 0.5f;
           keepout += out;
-          tall += out && height(fr, fc) - (std::isfinite(floor_height) ? floor_height : 0.0f) > leg_clearance;
+          tall += out && height(fr, fc) - (std::isfinite(floor_height) ? floor_height : 0.0f) > limits.leg_clearance;
+          if (!out) ground = std::max(ground, height(fr, fc));
         }
       factor(r, c) = 2 * tall > cells ? kInfinity : 2 * keepout > cells ? float(options.keepout_factor) : 1.0f;
+      if (std::isfinite(ground)) level(r, c) = ground;
     }
   // Dijkstra from every cell within the goal's tolerance, 8-connected.
   distance_.setConstant(grid_.rows, grid_.cols, kInfinity);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  // The goal region's cells, on the goal's own level (not the floor behind a stair's top).
+  const maps::Cell goal_cell = grid_.cellOf(goal.position);
+  const float goal_level = grid_.inside(goal_cell) ? level(goal_cell.row, goal_cell.col) : 0.0f;
   for (int r = 0; r < grid_.rows; ++r)
     for (int c = 0; c < grid_.cols; ++c)
-      if ((grid_.centre({r, c}) - goal.position).norm() <= goal.tolerance + grid_.resolution * 0.71) {
+      if ((grid_.centre({r, c}) - goal.position).norm() <= goal.tolerance + grid_.resolution * 0.71 &&
+          std::abs(level(r, c) - goal_level) <= 0.02f) {
         distance_(r, c) = 0;
         open.push({0.0f, r * grid_.cols + c});
       }
@@ -63,6 +71,9 @@ Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProg
         if ((dr == 0 && dc == 0) || nr < 0 || nc < 0 || nr >= grid_.rows || nc >= grid_.cols) continue;
         const float f = (factor(r, c) + factor(nr, nc)) / 2;
         if (!std::isfinite(f)) continue;
+        // The robot walks from (nr, nc) towards the goal through (r, c).
+        const float climb = level(r, c) - level(nr, nc);
+        if (climb > limits.step_up || -climb > limits.step_down) continue;
         const float nd = d + f * (dr != 0 && dc != 0 ? diagonal : step);
         if (nd < distance_(nr, nc)) distance_(nr, nc) = nd, open.push({nd, nr * grid_.cols + nc});
       }

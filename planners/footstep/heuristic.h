@@ -2,8 +2,10 @@
 // Cost-to-go estimates in step-cost units, from a distance to the goal region by
 // StepProgress. Euclidean: the straight-line distance (admissible). Dijkstra: the thesis's mobile-robot planner run backwards from the
 // goal over a coarse free-space grid of the terrain (moving obstacles left out),
-// where ground too tall to step over blocks and keep-out ground costs extra, so the
-// search is led around walls but may still step over low obstacles.
+// where ground too tall to step over blocks, keep-out ground costs extra, and a move
+// between cells that climbs or drops more than a step allows is not taken, so the
+// search is led around walls and up stairs from the front, but may still step over
+// low obstacles.
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -33,9 +35,14 @@ struct StepProgress {
   }
 };
 
+// What the robot's legs allow, for the Dijkstra grid.
+struct TerrainLimits {
+  double leg_clearance = 0.1, step_up = 0.15, step_down = 0.15;
+};
+
 class Heuristic {
  public:
-  Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, double leg_clearance,
+  Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, const TerrainLimits& limits,
             const HeuristicOptions& options);
   double operator()(const Eigen::Vector2d& foot) const;
   // Metres to the goal region along the grid (+inf where it cannot be reached).
