@@ -69,10 +69,11 @@ maps::Obstacle obstacle(const YamlReader& r, const YAML::Node& n, const std::str
   return o;
 }
 
-void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p) {
+void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p, double& first_budget) {
   auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<double>(v, k); }); };
   r.map(n, f,
         {{"budget", number(p.time_budget)},
+         {"first_budget", number(first_budget)},
          {"anytime", Handler([&](const YAML::Node& v, const std::string& k) { p.anytime = r.get<bool>(v, k); })},
          {"weight", Handler([&](const YAML::Node& v, const std::string& k) {
             p.weight = p.anytime_weight = r.get<double>(v, k);
@@ -89,6 +90,7 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
   } catch (const InputError& e) {
     r.fail(f, e.what());
   }
+  if (!(first_budget >= 0) || !std::isfinite(first_budget)) r.fail(f + ".first_budget", "must be finite and not negative");
 }
 
 }  // namespace
@@ -143,6 +145,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
           })},
          {"goal_tolerance", number(s.goal_tolerance)},
          {"goal_moves", flag(s.goal_moves)},
+         {"goal_both_feet", flag(s.goal_both_feet)},
          {"duration", number(s.duration)},
          {"obstacles", Handler([&](const YAML::Node& v, const std::string& k) {
             if (!v.IsSequence()) r.fail(k, "must be a list");
@@ -175,7 +178,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
          {"success", Handler([&](const YAML::Node& v, const std::string& k) {
             r.map(v, k, {{"top_tread", Handler([&](const YAML::Node& m, const std::string& f) { s.top_tread = r.get<double>(m, f); })}});
           })},
-         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner); })}});
+         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.first_budget); })}});
 
   if (s.name.empty()) s.name = std::filesystem::path(path).stem().string();
   if (robot.empty()) r.fail("robot", "is missing");

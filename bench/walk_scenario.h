@@ -11,6 +11,7 @@
 //   starts: [[..], ..]                # or one run per start
 //   goals: [[4.5, 2.0], [0.6, 0.6]]   # visited in turn; a list of one ends the run on arrival
 //   goal_tolerance: 0.2
+//   goal_both_feet: false             # true: the feet's midpoint must be there (standing on a tread)
 //   goal_moves: true                  # the goal jumps to the next one when the robot is 2 steps from it
 //   duration: 600                     # simulated seconds at most
 //   obstacles:
@@ -22,7 +23,8 @@
 //   runs: 40
 //   velocities_known: true            # false: the planner sees obstacles where they are, standing still
 //   stop_on_collision: true
-//   planner: {budget: 0.5, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra}
+//   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra}
+//                                     # first_budget: before the first step, while the robot stands
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
 //
 // Paths are relative to the scenario file. Unknown keys, wrong types and impossible
@@ -65,6 +67,7 @@ struct WalkScenario {
   std::vector<maps::Pose2> starts;
   std::vector<Eigen::Vector2d> goals;
   double goal_tolerance = 0.2;
+  bool goal_both_feet = false;
   bool goal_moves = false;
   double duration = 60;
   std::vector<maps::Obstacle> obstacles;
@@ -75,6 +78,7 @@ struct WalkScenario {
   bool stop_on_collision = false;
   std::optional<double> top_tread;  // success needs both feet at this height (stairs)
   planners::PlannerOptions planner;
+  double first_budget = 0;  // planning budget before the first step (0: the same as every step's)
 };
 
 WalkScenario loadWalkScenario(const std::string& path);

@@ -54,10 +54,6 @@ std::vector<maps::Obstacle> believed(const std::vector<maps::Obstacle>& truth, d
   return seen;
 }
 
-bool inGoal(const Eigen::Vector2d& goal, double tolerance, const Foothold& f) {
-  return (f.pose.position() - goal).norm() <= tolerance;
-}
-
 // The thin strip between the two soles' centres: an obstacle under it is stepped over;
 // one only under the swept hull is a corner cut.
 maps::Polygon centreStrip(const Foothold& a, const Foothold& b) {
@@ -67,10 +63,15 @@ maps::Polygon centreStrip(const Foothold& a, const Foothold& b) {
   return maps::transformed(maps::rectangle(std::max(length / 2, 0.005), 0.01), mid);
 }
 
+planners::PlannerOptions withBudget(planners::PlannerOptions options, double budget) {
+  if (budget > 0) options.time_budget = budget;
+  return options;
+}
+
 class Simulation {
  public:
   Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index)
-      : s_(s), terrain_(terrain), planner_(s.planner), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
+      : s_(s), terrain_(terrain), planner_(s.planner), first_planner_(withBudget(s.planner, s.first_budget)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
     run_.index = index;
     run_.start = s.starts[std::size_t(index) % s.starts.size()];
     obstacles_ = randomised(s, index);
@@ -82,7 +83,7 @@ class Simulation {
   WalkRun run() {
     double t = 0;
     Plan previous;
-    bool changed = true;
+    bool changed = false;  // the first plan is no replanning
     while (t < s_.duration) {
       stance_.time = t;
       const maps::TimedMap* planning_map = truth_.get();
@@ -93,8 +94,8 @@ class Simulation {
       }
       planners::PlanningProblem problem;
       problem.map = planning_map, problem.robot = &s_.robot, problem.start = stance_;
-      problem.goal.position = goal(), problem.goal.tolerance = s_.goal_tolerance;
-      const Plan plan = planner_.replan(problem, previous);
+      problem.goal = currentGoal();
+      const Plan plan = (run_.steps.empty() ? first_planner_ : planner_).replan(problem, previous);
       WalkStep record;
       record.time = t, record.planning_ms = plan.planning_ms, record.expansions = plan.expansions, record.status = plan.status;
       record.first_solution_ms = plan.first_solution_ms;
@@ -126,7 +127,7 @@ class Simulation {
       previous.steps.erase(previous.steps.begin());
       finishStep(record);
       if (stopped()) break;
-      if (inGoal(goal(), s_.goal_tolerance, step.foothold) && reachGoal()) {
+      if (currentGoal().reachedBy(step.foothold, stance_.swingFoot()) && reachGoal()) {
         if (done_) break;
         previous = {}, changed = true;
       } else if (s_.goal_moves && previous.steps.size() <= 2 && s_.goals.size() > 1) {
@@ -146,6 +147,11 @@ class Simulation {
 
  private:
   const Eigen::Vector2d& goal() const { return s_.goals[goal_index_]; }
+  planners::Goal currentGoal() const {
+    planners::Goal g;
+    g.position = goal(), g.tolerance = s_.goal_tolerance, g.both_feet = s_.goal_both_feet;
+    return g;
+  }
   void nextGoal() { goal_index_ = (goal_index_ + 1) % s_.goals.size(); }
 
   // The robot arrives: a single goal ends the run; a tour moves on to the next goal.
@@ -223,7 +229,7 @@ class Simulation {
 
   const WalkScenario& s_;
   const maps::GridMap& terrain_;
-  planners::FootstepPlanner planner_;
+  planners::FootstepPlanner planner_, first_planner_;
   std::mt19937 rng_;
   WalkRun run_;
   std::vector<maps::Obstacle> obstacles_;

@@ -2,9 +2,14 @@
 // experimenter and the moving goal act, and a planner blind to velocities is hit.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "bench/walk_sim.h"
 #include "engine/core/error.h"
+#include "engine/maps/scene_height_map.h"
+#include "engine/render/scene.h"
 #include "support/files.h"
+#include "support/gpu_test.h"
 
 using namespace sensable;
 
@@ -81,4 +86,23 @@ TEST_CASE("scenario files are refused with the file and key", "[walk]") {
   CHECK_THROWS_WITH(load("budget.yaml", base + "goals: [[1, 1]]\nplanner: {budget: 0}\n"), Catch::Contains("budget.yaml: planner"));
   CHECK_THROWS_WITH(load("pose.yaml", base + "goals: [[1, 1]]\nobstacles: [{box: [1, 1], pose: [1, 1]}]\n"),
                     Catch::Contains("obstacles[0].pose: must be a list of 3 numbers"));
+}
+
+GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[walk][render]") {
+  bench::WalkScenario s = bench::loadWalkScenario(std::string(SENSABLE_SCENES_DIR) + "/walk/hrp2_stairs.yaml");
+  const render::Scene scene = render::loadScene(s.terrain.scene);
+  maps::SceneHeightOptions h;
+  h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
+  h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
+  const maps::GridMap terrain = maps::renderHeightMap(test::context(), scene, h);
+  const bench::WalkRun run = bench::simulateWalk(s, terrain, 0);  // straight on, 1 m away
+  INFO(run.outcome);
+  CHECK(run.success);
+  CHECK(run.collisions == 0);
+  // Every foothold on one level: the floor or a tread.
+  for (const bench::WalkStep& step : run.steps) {
+    if (step.waited) continue;
+    const double z = step.foothold.z;
+    CHECK(std::abs(z - 0.15 * std::round(z / 0.15)) < 0.005);
+  }
 }
