@@ -10,6 +10,7 @@
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
+#include "bench/footstep_bench.h"
 #include "bench/init_bench.h"
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
@@ -122,6 +123,17 @@ int main(int argc, char** argv) {
   init_bench->add_option("--trials", init_bench_options.trials, "random-pose initialisations per scene (0: SIFT only)")->capture_default_str();
   init_bench->add_option("--views", init_bench_options.views, "model views per object (0: the cases' own, 32)")->capture_default_str();
   addSizesOption(init_bench, init_bench_options.sizes);
+  sensable::bench::FootstepBenchOptions footstep_options;
+  CLI::App* footstep_bench = bench->add_subcommand("footstep", "footstep planning time and cost against optimal A* (room, stairs)");
+  footstep_bench->add_option("--runs", footstep_options.runs, "timed plans per case")->capture_default_str();
+  footstep_bench->add_option("--budget", footstep_options.budget, "the anytime planner's budget per plan, s")->capture_default_str();
+  footstep_bench->add_option("--optimal-budget", footstep_options.optimal_budget, "plain A*'s budget for the reference, s")
+      ->capture_default_str();
+  footstep_bench->add_option("--lattice", footstep_options.lattice, "foothold lattice, m (both planners)")->capture_default_str();
+  footstep_bench->add_option("--yaw-bins", footstep_options.yaw_bins, "heading bins (both planners)")->capture_default_str();
+  footstep_bench->add_flag("--euclidean", footstep_options.euclidean, "the anytime planner uses the Euclidean heuristic");
+  footstep_bench->add_option("--device", footstep_options.device, "Vulkan device for the stairs' height map");
+  footstep_bench->add_option("--json", footstep_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::tools::BenchRunOptions run_options;
   CLI::App* run_bench = bench->add_subcommand("run", "a benchmark suite of recorded sequences, ours beside ViSP; report in OUTDIR");
   run_bench->add_option("suite", run_options.suite, "the suite file (YAML, see bench/suite.h)")->required();
@@ -158,6 +170,7 @@ int main(int argc, char** argv) {
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
     if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
     if (walk->parsed()) return sensable::tools::runSimWalk(walk_options);
+    if (footstep_bench->parsed()) return sensable::bench::runFootstepBench(footstep_options);
     if (run_bench->parsed()) {
       std::signal(SIGINT, [](int) { g_stop = true; });
       // On a terminal, one line rewritten in place with the ETA; otherwise the runner's
