@@ -321,3 +321,30 @@ TEST_CASE("bad problems get a reason, never a silent empty plan", "[planner]") {
   no_time.time_budget = 0;
   CHECK_THROWS_WITH(FootstepPlanner(no_time), Catch::Contains("time_budget"));
 }
+
+TEST_CASE("cost terms steer the plan: a costly map layer is walked around", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  GridMap m = floorMap(3, 2);
+  GridMap::Layer& mud = m.add("mud", 0.0f);
+  for (int r = 70; r < 130; ++r)  // y in [0.7, 1.3)
+    for (int c = 100; c < 200; ++c) mud(r, c) = 1.0f;  // x in [1, 2)
+  const TimedMap map(std::move(m), {});
+  PlanningProblem problem = problemOn(map, robot, {0.3, 1.0, 0}, {2.7, 1.0});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 1.5;
+  options.time_budget = 5;
+  auto inMud = [&](const Plan& plan) {  // soles' worth of mud stepped on
+    double mud_steps = 0;
+    for (const PlannedStep& s : plan.steps) mud_steps += map.at(0).meanOf("mud", transformed(robot.sole(), s.foothold.pose));
+    return mud_steps;
+  };
+  const Plan straight = FootstepPlanner(options).plan(problem);
+  REQUIRE(straight.status == PlanStatus::Reached);
+  CHECK(inMud(straight) > 3);
+  problem.costs.push_back(std::make_shared<LayerCost>("mud", 5.0, robot.sole()));
+  const Plan around = FootstepPlanner(options).plan(problem);
+  REQUIRE(around.status == PlanStatus::Reached);
+  CHECK(inMud(around) < 0.5);
+  CHECK(around.steps.size() > straight.steps.size());
+}

@@ -246,7 +246,6 @@ class Search {
   }
 
   const StepChecker& checker() const { return checker_; }
-  const Heuristic& heuristic() const { return heuristic_; }
   std::vector<Node>& nodes() { return nodes_; }
   int bestGoal() const { return best_goal_; }
   void setWeight(double w) { weight_ = w; }
