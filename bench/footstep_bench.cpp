@@ -80,6 +80,7 @@ json benchCase(const Case& c, const FootstepBenchOptions& o) {
   ours.time_budget = o.budget;
   ours.lattice = o.lattice, ours.yaw_bins = o.yaw_bins;
   if (o.euclidean) ours.heuristic.kind = planners::HeuristicKind::Euclidean;
+  if (o.weight > 0) ours.anytime = false, ours.weight = o.weight;
   const planners::FootstepPlanner planner(ours);
   std::vector<double> first, total, rate, cost, steps, weights;
   int reached = 0;

@@ -17,6 +17,7 @@ struct FootstepBenchOptions {
   double lattice = 0.03;
   int yaw_bins = 36;
   bool euclidean = false;    // the anytime planner's heuristic: Euclidean instead of Dijkstra
+  double weight = 0;         // > 0: plain weighted A* with this weight instead of the anytime search
   std::string device;        // for the stairs' height map
   std::string json_path = "footstep_bench.json";
 };

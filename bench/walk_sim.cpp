@@ -99,6 +99,7 @@ class Simulation {
       WalkStep record;
       record.time = t, record.planning_ms = plan.planning_ms, record.expansions = plan.expansions, record.status = plan.status;
       record.first_solution_ms = plan.first_solution_ms;
+      record.reason = plan.reason;
       record.plan_steps = int(plan.steps.size()), record.reused = plan.reused, record.reused_prefix = plan.reused_prefix;
       record.after_change = changed;
       changed = false;

@@ -22,6 +22,7 @@ struct WalkStep {
   double first_solution_ms = -1;     // when the planner had a plan to the goal (-1: none)
   long expansions = 0;
   planners::PlanStatus status = planners::PlanStatus::Invalid;
+  std::string reason;                // the planner's, for anything but a plan to the goal
   int plan_steps = 0;                // the plan's length when this step was taken
   bool reused = false, after_change = false;
   int reused_prefix = 0;

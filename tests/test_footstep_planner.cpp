@@ -312,7 +312,15 @@ TEST_CASE("bad problems get a reason, never a silent empty plan", "[planner]") {
   p = problemOn(walled, robot, {0.4, 0.4, 0}, {1.5, 1.5});
   plan = planner.plan(p);
   CHECK(plan.status == PlanStatus::Unreachable);
-  CHECK(plan.reason.rfind("no plan:", 0) == 0);
+  CHECK(plan.reason == "no plan: no sequence of safe steps reaches the goal");
+  // Facing a wall with forward steps only: every step is refused, and the reason says why.
+  robots::RobotModel forward = robot;
+  forward.actions = {{0.1, 0.2, 0}, {0.2, 0.2, 0}, {0.25, 0.2, 0}};
+  const TimedMap wall(floorMap(2, 2), {Obstacle::box("wall", 0.25, 0.8, 1, {1.37, 1.0, 0})});
+  p = problemOn(wall, forward, {1.0, 1.0, 0}, {1.0, 0.2});
+  plan = planner.plan(p);
+  CHECK(plan.status == PlanStatus::Unreachable);
+  CHECK(plan.reason == "no plan: every step from the start is refused: 3 on an obstacle");
   robots::RobotModel legless = robot;
   legless.actions.clear();
   p.robot = &legless;

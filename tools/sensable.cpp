@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
   footstep_bench->add_option("--lattice", footstep_options.lattice, "foothold lattice, m (both planners)")->capture_default_str();
   footstep_bench->add_option("--yaw-bins", footstep_options.yaw_bins, "heading bins (both planners)")->capture_default_str();
   footstep_bench->add_flag("--euclidean", footstep_options.euclidean, "the anytime planner uses the Euclidean heuristic");
+  footstep_bench->add_option("--weight", footstep_options.weight, "plain weighted A* with this weight instead of the anytime search");
   footstep_bench->add_option("--device", footstep_options.device, "Vulkan device for the stairs' height map");
   footstep_bench->add_option("--json", footstep_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::tools::BenchRunOptions run_options;

@@ -78,6 +78,7 @@ json stepJson(const bench::WalkStep& s) {
     j["cuts_corner"] = s.cuts_corner;
   }
   if (!s.collision.empty()) j["collision"] = s.collision;
+  if (!s.reason.empty()) j["reason"] = s.reason;
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <queue>
 #include <unordered_map>
@@ -134,16 +135,15 @@ class Search {
       if (expansions_ >= options_.max_expansions) return false;
       open_.pop();
       n.open = false, n.closed = true;
-      notePartial(top.id);
-      expand(top.id);
+      if (expand(top.id)) notePartial(top.id);
     }
     return true;
   }
 
-  // The partial plan's end: the expanded state nearest the goal among those where the
-  // robot may stand and wait (havens: no moving obstacle can reach either foot), so
-  // that a partial plan never leads into a trap; the nearest of all if no haven
-  // was seen.
+  // The partial plan's end: the expanded state nearest the goal among those with a
+  // safe next step and where the robot may stand and wait (havens: no moving obstacle
+  // can reach either foot), so that a partial plan does not lead into a dead end or
+  // a trap; the nearest with a next step if no haven was seen.
   void notePartial(int id) {
     const Node& n = nodes_[std::size_t(id)];
     auto better = [&](int other) {
@@ -156,16 +156,23 @@ class Search {
     if (better(nearest_haven_) && checker_.haven(n.foothold.pose, partner.pose, n.landed)) nearest_haven_ = id;
   }
 
-  void expand(int id) {
+  // Relaxes every safe step from `id`; false if there was none (a dead end).
+  bool expand(int id) {
     const Node n = nodes_[std::size_t(id)];  // copies: relax() may grow the vector
     const Foothold from = nodes_[std::size_t(n.parent)].foothold;
     const Foot swing = other(n.foothold.foot);
+    bool any = false;
     for (std::size_t a = 0; a < robot_.actions.size(); ++a) {
       const maps::Pose2 landing = planner_.snap(n.foothold.pose.compose(robot_.actions[a].forSwing(swing)));
       const StepVerdict v = checker_.step(n.foothold, from, landing, n.landed);
-      if (!v.ok) continue;
+      if (!v.ok) {
+        if (id == 1) ++root_refusals_[v.reason];
+        continue;
+      }
       relax(id, int(a), landing, v, stepCost(n.foothold, a, {swing, landing, v.z}, n.landed + v.duration));
+      any = true;
     }
+    return any;
   }
 
   double stepCost(const Foothold& stance, std::size_t action, const Foothold& landing, double arrival) const {
@@ -250,6 +257,17 @@ class Search {
   int bestGoal() const { return best_goal_; }
   void setWeight(double w) { weight_ = w; }
   double weight() const { return weight_; }
+  // "every step from the start is refused: 12 on an obstacle, 4 off the map", or empty
+  // if some step from the start was safe.
+  std::string rootRefusals() const {
+    int total = 0;
+    std::string parts;
+    for (const auto& [why, count] : root_refusals_) {
+      parts += (parts.empty() ? "" : ", ") + std::to_string(count) + " " + why;
+      total += count;
+    }
+    return total == int(robot_.actions.size()) ? "every step from the start is refused: " + parts : "";
+  }
   double elapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - started_).count(); }
   bool timeLeft() const { return Clock::now() < deadline_ && expansions_ < options_.max_expansions; }
 
@@ -274,6 +292,7 @@ class Search {
   double weight_ = 1;
   long expansions_ = 0;
   int best_goal_ = -1, nearest_ = -1, nearest_haven_ = -1;
+  std::map<std::string, int> root_refusals_;  // why steps from the start were refused
 };
 
 // Why a problem cannot be planned, or empty if it can.
@@ -293,6 +312,10 @@ std::string refusal(const PlanningProblem& p, const StepChecker& checker) {
   const auto occupied = p.map->terrain().at(maps::kOccupancy, goal.position);
   if (occupied && *occupied > 0.5f) return "no plan: the goal lies in an obstacle";
   return {};
+}
+
+std::string unreachable(const std::string& root_refusals) {
+  return root_refusals.empty() ? "no plan: no sequence of safe steps reaches the goal" : "no plan: " + root_refusals;
 }
 
 Plan refused(std::string why) {
@@ -415,7 +438,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   }
   Plan plan = search.bestGoal() >= 0 ? search.result(PlanStatus::Reached, "")
               : !finished            ? search.result(PlanStatus::Partial, "the time budget ended before the goal was reached")
-                                     : search.result(PlanStatus::Unreachable, "no plan: no sequence of safe steps reaches the goal");
+                                     : search.result(PlanStatus::Unreachable, unreachable(search.rootRefusals()));
   plan.weight = finished_weight;
   plan.suboptimality_bound = std::isfinite(bound) ? bound : 1.0;
   plan.reused_prefix = kept;
