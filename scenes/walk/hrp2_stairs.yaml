@@ -28,4 +28,4 @@ goal_tolerance: 0.06
 goal_both_feet: true
 success: {top_tread: 0.45}
 duration: 60
-planner: {budget: 0.5, first_budget: 3, anytime: true, weight: 2.5, heuristic: dijkstra}
+planner: {budget: 0.5, first_budget: 10, anytime: true, weight: 2.5, heuristic: dijkstra}
