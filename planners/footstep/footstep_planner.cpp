@@ -156,6 +156,18 @@ class Search {
     if (better(nearest_haven_) && checker_.haven(n.foothold.pose, partner.pose, n.landed)) nearest_haven_ = id;
   }
 
+  // The open state with the lowest key, or the start if none.
+  int frontier() const {
+    auto open = open_;
+    while (!open.empty()) {
+      const Entry& top = open.top();
+      const Node& n = nodes_[std::size_t(top.id)];
+      if (n.open && top.g == n.g) return top.id;
+      open.pop();
+    }
+    return 1;
+  }
+
   // Relaxes every safe step from `id`; false if there was none (a dead end).
   bool expand(int id) {
     const Node n = nodes_[std::size_t(id)];  // copies: relax() may grow the vector
@@ -215,7 +227,12 @@ class Search {
     Plan plan;
     plan.status = status;
     plan.reason = std::move(reason);
-    const int last = status == PlanStatus::Reached ? best_goal_ : nearest_haven_ >= 0 ? nearest_haven_ : nearest_;
+    int last = status == PlanStatus::Reached ? best_goal_ : nearest_haven_ >= 0 ? nearest_haven_ : nearest_;
+    // No expanded state beats the start: the robot stands in a pocket of the heuristic
+    // (say, a gap the coarse grid sees but feet cannot pass). Follow the search's own
+    // frontier then, the state it would have expanded next, so that replanning every
+    // step walks out of the pocket instead of standing in it.
+    if (status == PlanStatus::Partial && last == 1) last = frontier();
     plan.expansions = expansions_;
     plan.planning_ms = elapsedMs();
     if (last < 0) return plan;
@@ -422,7 +439,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
     plan.suboptimality_bound = previous.suboptimality_bound;
     return plan;
   }
-  if (tip == root) search.push(root);
+  search.push(root);  // the search may still leave the prefix anywhere, even at the first step
 
   bool finished = search.improve();
   const double first_solution_ms = search.bestGoal() >= 0 ? search.elapsedMs() : -1;
