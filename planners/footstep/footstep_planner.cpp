@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -23,7 +24,8 @@ struct Node {
   Foothold foothold;
   int parent = -1;
   int action = -1;
-  double g = kInf, h = 0;
+  double g = kInf;
+  double h = std::numeric_limits<double>::quiet_NaN();  // NaN until the search first needs it
   double landed = 0;  // time the foot is down and the next swing starts
   double duration = 0, apex = 0;
   bool steps_over = false;
@@ -40,7 +42,6 @@ struct StateKeyHash {
 };
 
 bool finitePose(const maps::Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
-
 
 // Where the last foot may be when the goal is reached: with both feet, as far as half
 // a step from the feet's midpoint (so that the heuristic stays admissible).
@@ -60,11 +61,9 @@ class Search {
         timed_(!problem.map->movingObstacles().empty()),
         problem_(problem),
         robot_(*problem.robot),
-        checker_(*problem.robot, *problem.map),
-        heuristic_(*problem.map, lastFootGoal(problem), planner.progress(robot_),
-                   {robot_.leg_clearance, robot_.max_step_up, robot_.max_step_down}, options_.heuristic),
-        started_(Clock::now()),
-        deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))) {}
+        started_(Clock::now()),  // the heuristic's grid search counts as planning
+        deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))),
+        checker_(*problem.robot, *problem.map) {}
 
   // Two roots: the swing foot where it stands (never expanded) and the stance foot.
   int addRoots() {
@@ -76,7 +75,6 @@ class Search {
     stance.parent = 0;
     stance.g = 0;
     stance.landed = problem_.start.time;
-    stance.h = heuristic_(stance.foothold.pose.position());
     nodes_.push_back(stance);
     index_[key(stance.foothold, stance.landed)] = 1;
     if (problem_.goal.reachedBy(stance.foothold, from.foothold)) best_goal_ = 1;
@@ -92,7 +90,6 @@ class Search {
     if (fresh) {
       Node n;
       n.foothold = foothold;
-      n.h = heuristic_(landing.position());
       nodes_.push_back(n);
     }
     const int id = it->second;
@@ -104,7 +101,6 @@ class Search {
     if (problem_.goal.reachedBy(foothold, nodes_[std::size_t(parent)].foothold) &&
         (best_goal_ < 0 || g < nodes_[std::size_t(best_goal_)].g))
       best_goal_ = id;
-    if (!std::isfinite(n.h)) return -1;
     if (n.closed && anytime_) {
       n.inconsistent = true;  // ARA*: kept for the next, lower weight
     } else {
@@ -114,10 +110,21 @@ class Search {
     return id;
   }
 
+  // Queues a state, unless the heuristic says the goal cannot be reached from it.
   void push(int id) {
     Node& n = nodes_[std::size_t(id)];
+    if (std::isnan(n.h)) n.h = heuristic()(n.foothold.pose.position());
+    if (!std::isfinite(n.h)) return;
     n.open = true;
     open_.push({n.g + weight_ * n.h, n.g, id});
+  }
+
+  // Built on first use: a kept plan (plan reuse) needs no grid search.
+  const Heuristic& heuristic() {
+    if (!heuristic_)
+      heuristic_.emplace(*problem_.map, lastFootGoal(problem_), planner_.progress(robot_),
+                         TerrainLimits{robot_.leg_clearance, robot_.max_step_up, robot_.max_step_down}, options_.heuristic);
+    return *heuristic_;
   }
 
   // Expands until the best goal's cost is below every open key, the budget ends or
@@ -300,9 +307,9 @@ class Search {
   bool timed_;
   const PlanningProblem& problem_;
   const robots::RobotModel& robot_;
-  StepChecker checker_;
-  Heuristic heuristic_;
   Clock::time_point started_, deadline_;
+  StepChecker checker_;
+  std::optional<Heuristic> heuristic_;
   std::vector<Node> nodes_;
   std::unordered_map<StateKey, int, StateKeyHash> index_;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
@@ -314,7 +321,6 @@ class Search {
 
 // Why a problem cannot be planned, or empty if it can.
 std::string refusal(const PlanningProblem& p, const StepChecker& checker) {
-  if (!p.map || !p.robot) return "no plan: the problem has no map or no robot";
   const Goal& goal = p.goal;
   if (!goal.position.allFinite() || !(goal.tolerance > 0) || !std::isfinite(goal.tolerance))
     return "no plan: the goal's position and tolerance must be finite (tolerance positive)";

@@ -122,6 +122,12 @@ StepVerdict StepChecker::foothold(const maps::Pose2& pose, double time, double h
   return v;
 }
 
+maps::Polygon StepChecker::sweptRegion(const maps::Pose2& from, const maps::Pose2& landing) const {
+  std::vector<Eigen::Vector2d> corners = maps::transformed(sole_, from);
+  for (const auto& c : maps::transformed(sole_, landing)) corners.push_back(c);
+  return maps::grown(maps::convexHull(corners), kSweepMargin);
+}
+
 StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start) const {
   StepVerdict v = ground(landing);
   if (!v.ok) return v;
@@ -133,10 +139,7 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
                robot_.slow_per_metre_height * std::abs(v.z - from.z);
   const double arrival = start + v.duration;
 
-  // The swing's swept region: both soles' hull, grown for the turn of the sole.
-  std::vector<Eigen::Vector2d> corners = maps::transformed(sole_, from.pose);
-  for (const auto& c : maps::transformed(sole_, landing)) corners.push_back(c);
-  const maps::Polygon swept = maps::grown(maps::convexHull(corners), kSweepMargin);
+  const maps::Polygon swept = sweptRegion(from.pose, landing);
   const double higher = std::max(v.z, from.z);
   const maps::TimedMap::BoxStats box = map_.boxStats(maps::bounds(swept));
   const bool plain = !box.off_map && box.occupied == 0 && box.max_height <= higher;  // nothing to step over

@@ -36,6 +36,9 @@ class StepChecker {
   // comes within reach of them for kHavenHorizon (a spinning blade: ever).
   bool haven(const maps::Pose2& a, const maps::Pose2& b, double time) const;
 
+  // The swing's swept region: both soles' hull, grown for the turn of the sole.
+  maps::Polygon sweptRegion(const maps::Pose2& from, const maps::Pose2& landing) const;
+
   const robots::RobotModel& robot() const { return robot_; }
   const maps::TimedMap& map() const { return map_; }
 
