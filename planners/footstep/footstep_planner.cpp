@@ -81,8 +81,9 @@ class Search {
     return 1;
   }
 
-  // Appends a checked step as a child of `parent`, or improves the state's node.
-  int relax(int parent, int action, const maps::Pose2& landing, const StepVerdict& v, double cost) {
+  // Appends a checked step as a child of `parent`, or improves the state's node, and
+  // queues it unless `queue` is false (the caller pushes it later).
+  int relax(int parent, int action, const maps::Pose2& landing, const StepVerdict& v, double cost, bool queue = true) {
     const Foothold foothold{other(nodes_[std::size_t(parent)].foothold.foot), landing, v.z};
     const double g = nodes_[std::size_t(parent)].g + cost;
     const StateKey k = key(foothold, nodes_[std::size_t(parent)].landed + v.duration);
@@ -105,7 +106,7 @@ class Search {
       n.inconsistent = true;  // ARA*: kept for the next, lower weight
     } else {
       n.closed = false;  // A*: the heuristic need not be consistent, so reopen
-      push(id);
+      if (queue) push(id);
     }
     return id;
   }
@@ -427,6 +428,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
 
   // Plan reuse (§4.4): follow the previous steps while they stay valid.
   int tip = root, kept = 0;
+  std::vector<int> prefix{root};  // queued only if the plan is not kept as it is
   for (const PlannedStep& step : previous.steps) {
     const Node stance = search.nodes()[std::size_t(tip)];
     const Foothold from = search.nodes()[std::size_t(stance.parent)].foothold;
@@ -435,9 +437,10 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
     if (!v.ok) break;
     const double cost = search.stepCost(stance.foothold, std::size_t(step.action), {step.foothold.foot, step.foothold.pose, v.z},
                                         stance.landed + v.duration);
-    const int next = search.relax(tip, step.action, step.foothold.pose, v, cost);
+    const int next = search.relax(tip, step.action, step.foothold.pose, v, cost, false);
     if (next < 0) break;  // the prefix revisits a state: search from here instead
     tip = next, ++kept;
+    prefix.push_back(next);
   }
   if (kept > 0 && kept == int(previous.steps.size()) && search.bestGoal() == tip) {
     Plan plan = search.result(PlanStatus::Reached, "");
@@ -445,7 +448,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
     plan.suboptimality_bound = previous.suboptimality_bound;
     return plan;
   }
-  search.push(root);  // the search may still leave the prefix anywhere, even at the first step
+  for (int id : prefix) search.push(id);  // the search may leave the prefix anywhere, even at the first step
 
   bool finished = search.improve();
   const double first_solution_ms = search.bestGoal() >= 0 ? search.elapsedMs() : -1;
