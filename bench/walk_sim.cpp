@@ -136,7 +136,7 @@ class Simulation {
         ++run_.goal_moves;
         previous = {}, changed = true;
       }
-      if (push(previous)) changed = true;
+      if (push(previous, t)) changed = true;
     }
     run_.end_time = std::min(t, s_.duration);
     const bool tour = s_.goals.size() > 1;
@@ -200,7 +200,9 @@ class Simulation {
   }
 
   // The experimenter pushes a standing obstacle onto a step a few ahead in the plan.
-  bool push(const Plan& plan) {
+  // He blocks the path, never traps the robot: a push after which no sequence of
+  // safe steps leads to the goal is taken back.
+  bool push(const Plan& plan, double now) {
     const Experimenter& e = s_.experimenter;
     if (e.every <= 0 || run_.steps.size() % std::size_t(e.every) != 0 || int(plan.steps.size()) <= e.ahead_min) return false;
     std::vector<std::size_t> movable;
@@ -212,8 +214,18 @@ class Simulation {
     const Eigen::Vector2d target = plan.steps[std::size_t(ahead)].foothold.pose.position();
     if (!farFromFeet(target) || (target - goal()).norm() < s_.goal_tolerance + 0.3) return false;
     maps::Obstacle& o = obstacles_[movable[std::uniform_int_distribution<std::size_t>(0, movable.size() - 1)(rng_)]];
+    const maps::Pose2 before = o.pose;
     o.pose = {target.x(), target.y(), std::uniform_real_distribution<double>(-std::numbers::pi, std::numbers::pi)(rng_)};
     rebuildTruth();
+    planners::PlanningProblem problem;
+    problem.map = truth_.get(), problem.robot = &s_.robot, problem.start = stance_, problem.goal = currentGoal();
+    problem.start.time = now;
+    const PlanStatus after = planner_.plan(problem).status;
+    if (after == PlanStatus::Unreachable || after == PlanStatus::Invalid) {
+      o.pose = before;
+      rebuildTruth();
+      return false;
+    }
     ++run_.pushes;
     return true;
   }
