@@ -179,7 +179,7 @@ class Simulation {
     if (!v.ok) record.collision = v.reason;
     record.foothold = step.foothold;
     if (v.ok) record.foothold.z = v.z;
-    const bool over_hull = truth_->terrainOccupied(truth_check.sweptRegion(from.pose, step.foothold.pose)) > 0;
+    const bool over_hull = truth_->terrainOccupied(truth_check.sweptRegion(from.pose, step.foothold.pose, 0)) > 0;
     record.steps_over = truth_->terrainOccupied(centreStrip(from, step.foothold)) > 0;
     record.cuts_corner = over_hull && !record.steps_over;
     (stance_.next_swing == robots::Foot::Left ? stance_.left : stance_.right) = record.foothold;

@@ -122,10 +122,10 @@ StepVerdict StepChecker::foothold(const maps::Pose2& pose, double time, double h
   return v;
 }
 
-maps::Polygon StepChecker::sweptRegion(const maps::Pose2& from, const maps::Pose2& landing) const {
+maps::Polygon StepChecker::sweptRegion(const maps::Pose2& from, const maps::Pose2& landing, double margin) const {
   std::vector<Eigen::Vector2d> corners = maps::transformed(sole_, from);
   for (const auto& c : maps::transformed(sole_, landing)) corners.push_back(c);
-  return maps::grown(maps::convexHull(corners), kSweepMargin);
+  return maps::grown(maps::convexHull(corners), margin);
 }
 
 StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start) const {

@@ -14,6 +14,15 @@
 
 namespace sensable::planners {
 
+// Margins of the checks, metres.
+inline constexpr double kSweepMargin = 0.02;  // the swept region grows by this (the sole turns while it swings)
+// Regions checked against moving obstacles grow by this; the obstacles are sampled in
+// time so that no point of them moves more than twice it between samples, so an
+// overlap between samples still shows as one with the grown region at a sample.
+inline constexpr double kMovingMargin = 0.04;
+inline constexpr double kSwingMargin = 0.03;  // the swing apex stays this far above what it clears
+inline constexpr double kHavenHorizon = 5.0;  // seconds a haven must stay clear of obstacles moving in a line
+
 struct StepVerdict {
   bool ok = false;
   const char* reason = "";  // why not, for messages and statistics
@@ -36,8 +45,9 @@ class StepChecker {
   // comes within reach of them for kHavenHorizon (a spinning blade: ever).
   bool haven(const maps::Pose2& a, const maps::Pose2& b, double time) const;
 
-  // The swing's swept region: both soles' hull, grown for the turn of the sole.
-  maps::Polygon sweptRegion(const maps::Pose2& from, const maps::Pose2& landing) const;
+  // The swing's swept region: both soles' hull, grown by `margin` (by default for the
+  // turn of the sole; 0 gives the hull itself).
+  maps::Polygon sweptRegion(const maps::Pose2& from, const maps::Pose2& landing, double margin = kSweepMargin) const;
 
   const robots::RobotModel& robot() const { return robot_; }
   const maps::TimedMap& map() const { return map_; }
@@ -65,14 +75,5 @@ class StepChecker {
   // maps with moving obstacles, once per arrival time).
   mutable std::unordered_map<std::uint64_t, StepVerdict> ground_cache_;
 };
-
-// Margins of the checks, metres.
-inline constexpr double kSweepMargin = 0.02;  // the swept region grows by this (the sole turns while it swings)
-// Regions checked against moving obstacles grow by this; the obstacles are sampled in
-// time so that no point of them moves more than twice it between samples, so an
-// overlap between samples still shows as one with the grown region at a sample.
-inline constexpr double kMovingMargin = 0.04;
-inline constexpr double kSwingMargin = 0.03;
-inline constexpr double kHavenHorizon = 5.0;  // seconds a haven must stay clear of obstacles moving in a line  // the swing apex stays this far above what it clears
 
 }  // namespace sensable::planners
