@@ -22,6 +22,7 @@ add_executable(sensable_tests
   test_frontend_canny.cpp
   test_frontend_convert.cpp
   test_gpu.cpp
+  test_flat_hash_map.cpp
   test_footstep_planner.cpp
   test_init.cpp
   test_initializer.cpp

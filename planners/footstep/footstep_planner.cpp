@@ -8,9 +8,9 @@
 #include <numbers>
 #include <optional>
 #include <queue>
-#include <unordered_map>
 
 #include "engine/core/error.h"
+#include "engine/core/flat_hash_map.h"
 #include "planners/footstep/step_checker.h"
 #include "planners/footstep/swing.h"
 
@@ -38,7 +38,7 @@ struct StateKey {
   bool operator==(const StateKey&) const = default;
 };
 struct StateKeyHash {
-  std::size_t operator()(const StateKey& k) const { return std::size_t(k.place * 0x9E3779B97F4A7C15ull ^ std::uint64_t(k.when) * 0xC2B2AE3D27D4EB4Full); }
+  std::uint64_t operator()(const StateKey& k) const { return k.place ^ mixBits(std::uint64_t(k.when)); }
 };
 
 bool finitePose(const maps::Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
@@ -76,7 +76,7 @@ class Search {
     stance.g = 0;
     stance.landed = problem_.start.time;
     nodes_.push_back(stance);
-    index_[key(stance.foothold, stance.landed)] = 1;
+    index_.tryEmplace(key(stance.foothold, stance.landed), 1);
     if (problem_.goal.reachedBy(stance.foothold, from.foothold)) best_goal_ = 1;
     return 1;
   }
@@ -87,13 +87,13 @@ class Search {
     const Foothold foothold{other(nodes_[std::size_t(parent)].foothold.foot), landing, v.z};
     const double g = nodes_[std::size_t(parent)].g + cost;
     const StateKey k = key(foothold, nodes_[std::size_t(parent)].landed + v.duration);
-    auto [it, fresh] = index_.try_emplace(k, int(nodes_.size()));
+    const auto [slot, fresh] = index_.tryEmplace(k, int(nodes_.size()));
+    const int id = *slot;
     if (fresh) {
       Node n;
       n.foothold = foothold;
       nodes_.push_back(n);
     }
-    const int id = it->second;
     Node& n = nodes_[std::size_t(id)];
     if (g >= n.g) return -1;
     n.g = g, n.parent = parent, n.action = action, n.foothold = foothold;
@@ -312,7 +312,7 @@ class Search {
   StepChecker checker_;
   std::optional<Heuristic> heuristic_;
   std::vector<Node> nodes_;
-  std::unordered_map<StateKey, int, StateKeyHash> index_;
+  FlatHashMap<StateKey, int, StateKeyHash> index_{1 << 12};
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
   double weight_ = 1;
   long expansions_ = 0;

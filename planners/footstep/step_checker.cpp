@@ -1,8 +1,11 @@
 #include "planners/footstep/step_checker.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <optional>
 
 namespace sensable::planners {
 namespace {
@@ -28,6 +31,11 @@ double distanceTo(const maps::Polygon& polygon, const Eigen::Vector2d& p) {
 }
 
 }  // namespace
+
+std::uint64_t StepChecker::PoseHash::operator()(const PoseKey& k) const {
+  return mixBits(std::bit_cast<std::uint64_t>(k.x)) ^ mixBits(std::bit_cast<std::uint64_t>(k.y) + 1) * 3 ^
+         std::bit_cast<std::uint64_t>(k.yaw);
+}
 
 StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map)
     : robot_(robot), map_(map), sole_(robot.sole()) {
@@ -90,13 +98,11 @@ bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time)
 }
 
 StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
-  // Keyed by the pose's bits: lattice footholds repeat exactly.
-  std::uint64_t key = std::hash<double>()(pose.x);
-  key = key * 0x9E3779B97F4A7C15ull ^ std::hash<double>()(pose.y);
-  key = key * 0x9E3779B97F4A7C15ull ^ std::hash<double>()(pose.yaw);
-  if (const auto it = ground_cache_.find(key); it != ground_cache_.end()) return it->second;
-  StepVerdict v = groundUncached(pose);
-  ground_cache_.emplace(key, v);
+  // Keyed by the pose itself: lattice footholds repeat exactly.
+  const PoseKey key{pose.x, pose.y, pose.yaw};
+  if (const StepVerdict* cached = ground_cache_.find(key)) return *cached;
+  const StepVerdict v = groundUncached(pose);
+  ground_cache_.tryEmplace(key, v);
   return v;
 }
 
@@ -139,20 +145,27 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
                robot_.slow_per_metre_height * std::abs(v.z - from.z);
   const double arrival = start + v.duration;
 
-  const maps::Polygon swept = sweptRegion(from.pose, landing);
   const double higher = std::max(v.z, from.z);
-  const maps::TimedMap::BoxStats box = map_.boxStats(maps::bounds(swept));
+  // Most swings pass over plain floor: a box round both soles settles that without
+  // the hull. It holds the grown hull, whose corners (turns of at most 90 degrees)
+  // move out by at most margin * sqrt(2).
+  Eigen::AlignedBox2d reach = maps::bounds(maps::transformed(sole_, from.pose));
+  reach.extend(maps::bounds(maps::transformed(sole_, landing)));
+  const Eigen::Vector2d pad = Eigen::Vector2d::Constant(kSweepMargin * std::numbers::sqrt2);
+  const maps::TimedMap::BoxStats box = map_.boxStats({reach.min() - pad, reach.max() + pad});
   const bool plain = !box.off_map && box.occupied == 0 && box.max_height <= higher;  // nothing to step over
-  const double top = plain ? box.max_height : map_.terrainMaxHeight(swept);
+  std::optional<maps::Polygon> swept;
+  if (!plain || !movers_.empty()) swept = sweptRegion(from.pose, landing);
+  const double top = plain ? box.max_height : map_.terrainMaxHeight(*swept);
   if (top - higher > robot_.leg_clearance) return v.ok = false, v.reason = "swing leg would hit an obstacle", v;
-  if (!movingClear(swept, start, arrival, higher + robot_.leg_clearance))
+  if (swept && !movingClear(*swept, start, arrival, higher + robot_.leg_clearance))
     return v.ok = false, v.reason = "swing leg would hit a moving obstacle", v;
   if (!movingClear(maps::transformed(sole_, stance.pose), start, arrival, -1))
     return v.ok = false, v.reason = "stance foot in a moving obstacle's way", v;
   if (!movingClear(maps::transformed(sole_, landing), arrival, arrival + robot_.step_duration, -1))
     return v.ok = false, v.reason = "in a moving obstacle's way", v;
   // Stepping over: the swing passes keep-out cells, or ground above both footholds.
-  v.steps_over = !plain && (map_.terrainOccupied(swept) > 0 || top > higher + 0.01);
+  v.steps_over = !plain && (map_.terrainOccupied(*swept) > 0 || top > higher + 0.01);
   v.apex = std::max(top, higher) + kSwingMargin;
   return v;
 }

@@ -5,9 +5,9 @@
 // against moving obstacles, the landing foot, the stance foot and the swept region
 // clear at times sampled through the swing and the next stance.
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
+#include "engine/core/flat_hash_map.h"
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/footstep_types.h"
 #include "robots/robot_model.h"
@@ -73,7 +73,14 @@ class StepChecker {
   mutable maps::Polygon scratch_;  // a placed piece; the checker belongs to one search
   // ground() by foothold: searches test the same lattice footholds over and over (on
   // maps with moving obstacles, once per arrival time).
-  mutable std::unordered_map<std::uint64_t, StepVerdict> ground_cache_;
+  struct PoseKey {
+    double x, y, yaw;
+    bool operator==(const PoseKey&) const = default;
+  };
+  struct PoseHash {
+    std::uint64_t operator()(const PoseKey& k) const;
+  };
+  mutable FlatHashMap<PoseKey, StepVerdict, PoseHash> ground_cache_{1 << 12};
 };
 
 }  // namespace sensable::planners
