@@ -81,6 +81,8 @@ json benchCase(const Case& c, const FootstepBenchOptions& o) {
   ours.lattice = o.lattice, ours.yaw_bins = o.yaw_bins;
   if (o.euclidean) ours.heuristic.kind = planners::HeuristicKind::Euclidean;
   if (o.weight > 0) ours.anytime = false, ours.weight = o.weight;
+  if (o.anytime_weight > 0) ours.anytime_weight = o.anytime_weight;
+  if (o.anytime_step > 0) ours.anytime_step = o.anytime_step;
   const planners::FootstepPlanner planner(ours);
   std::vector<double> first, total, rate, cost, steps, weights;
   int reached = 0;

@@ -18,6 +18,7 @@ struct FootstepBenchOptions {
   int yaw_bins = 36;
   bool euclidean = false;    // the anytime planner's heuristic: Euclidean instead of Dijkstra
   double weight = 0;         // > 0: plain weighted A* with this weight instead of the anytime search
+  double anytime_weight = 0, anytime_step = 0;  // > 0: the anytime search's first weight and its step down
   std::string device;        // for the stairs' height map
   std::string json_path = "footstep_bench.json";
 };

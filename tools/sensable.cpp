@@ -133,6 +133,8 @@ int main(int argc, char** argv) {
   footstep_bench->add_option("--yaw-bins", footstep_options.yaw_bins, "heading bins (both planners)")->capture_default_str();
   footstep_bench->add_flag("--euclidean", footstep_options.euclidean, "the anytime planner uses the Euclidean heuristic");
   footstep_bench->add_option("--weight", footstep_options.weight, "plain weighted A* with this weight instead of the anytime search");
+  footstep_bench->add_option("--anytime-weight", footstep_options.anytime_weight, "the anytime search's first weight");
+  footstep_bench->add_option("--anytime-step", footstep_options.anytime_step, "how much the anytime search lowers its weight");
   footstep_bench->add_option("--device", footstep_options.device, "Vulkan device for the stairs' height map");
   footstep_bench->add_option("--json", footstep_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::tools::BenchRunOptions run_options;
