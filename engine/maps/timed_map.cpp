@@ -74,10 +74,10 @@ void TimedMap::buildTables() {
   height_squares_ = prefix([&](int r, int c) { return double(h(r, c)) * h(r, c); });
   occupancy_sums_ = &sums_.at(kOccupancy), height_sums_ = &sums_.at(kHeight);
   auto sparse = [&](auto pick) {
-    std::vector<Eigen::MatrixXf> levels(1, h);
+    std::vector<RowMajorF> levels(1, RowMajorF(h));
     for (int span = 2; span <= g.cols; span *= 2) {
-      const Eigen::MatrixXf& prev = levels.back();
-      Eigen::MatrixXf next = prev;
+      const RowMajorF& prev = levels.back();
+      RowMajorF next = prev;
       for (int c = 0; c + span <= g.cols; ++c) next.col(c) = pick(prev.col(c), prev.col(c + span / 2));
       levels.push_back(std::move(next));
     }
@@ -85,6 +85,33 @@ void TimedMap::buildTables() {
   };
   height_max_ = sparse([](const auto& a, const auto& b) { return a.cwiseMax(b); });
   height_min_ = sparse([](const auto& a, const auto& b) { return a.cwiseMin(b); });
+  buildBlocks();
+}
+
+void TimedMap::buildBlocks() {
+  const GridGeometry& g = terrain_.geometry();
+  const GridMap::Layer& h = terrain_.layer(kHeight);
+  const GridMap::Layer& occupancy = terrain_.layer(kOccupancy);
+  block_rows_ = (g.rows + kBlock - 1) / kBlock, block_cols_ = (g.cols + kBlock - 1) / kBlock;
+  blocks_.assign(std::size_t(block_rows_) * std::size_t(block_cols_),
+                 {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0});
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) {
+      Block& b = blocks_[std::size_t(r / kBlock * block_cols_ + c / kBlock)];
+      b.min_height = std::min(b.min_height, h(r, c)), b.max_height = std::max(b.max_height, h(r, c));
+      b.occupied += occupancy(r, c) > 0.5f;
+    }
+}
+
+bool TimedMap::uniformBlocks(const Cell& lo, const Cell& hi, double& height) const {
+  const Block& first = blocks_[std::size_t(lo.row / kBlock * block_cols_ + lo.col / kBlock)];
+  for (int br = lo.row / kBlock; br <= hi.row / kBlock; ++br)
+    for (int bc = lo.col / kBlock; bc <= hi.col / kBlock; ++bc) {
+      const Block& b = blocks_[std::size_t(br * block_cols_ + bc)];
+      if (b.occupied != 0 || b.min_height != first.max_height || b.max_height != first.max_height) return false;
+    }
+  height = first.max_height;
+  return true;
 }
 
 double TimedMap::sumIn(const std::string& layer, const CellRun& run) const {
@@ -95,13 +122,13 @@ double TimedMap::sumIn(const std::string& layer, const CellRun& run) const {
 
 double TimedMap::maxHeightIn(const CellRun& run) const {
   const int level = std::bit_width(unsigned(run.col_end - run.col_begin + 1)) - 1;
-  const Eigen::MatrixXf& t = height_max_[std::size_t(level)];
+  const RowMajorF& t = height_max_[std::size_t(level)];
   return std::max(t(run.row, run.col_begin), t(run.row, run.col_end + 1 - (1 << level)));
 }
 
 double TimedMap::minHeightIn(const CellRun& run) const {
   const int level = std::bit_width(unsigned(run.col_end - run.col_begin + 1)) - 1;
-  const Eigen::MatrixXf& t = height_min_[std::size_t(level)];
+  const RowMajorF& t = height_min_[std::size_t(level)];
   return std::min(t(run.row, run.col_begin), t(run.row, run.col_end + 1 - (1 << level)));
 }
 
@@ -118,6 +145,13 @@ bool MapAtTime::movingContact(const Polygon& region) const {
   return std::any_of(pieces_.begin(), pieces_.end(), [&](const PlacedPiece& p) { return overlaps(p, box, region); });
 }
 
+bool TimedMap::openFloor(const Eigen::AlignedBox2d& box, double& height) const {
+  const GridGeometry& g = terrain_.geometry();
+  if ((box.min().array() < g.origin.array()).any() || (box.max().array() > g.extentMax().array()).any()) return false;
+  const Cell lo = g.cellOf(box.min()), hi = g.cellOf(box.max());
+  return uniformBlocks({std::max(lo.row, 0), std::max(lo.col, 0)}, {std::min(hi.row, g.rows - 1), std::min(hi.col, g.cols - 1)}, height);
+}
+
 TimedMap::BoxStats TimedMap::boxStats(const Eigen::AlignedBox2d& box) const {
   const GridGeometry& g = terrain_.geometry();
   BoxStats s;
@@ -125,8 +159,11 @@ TimedMap::BoxStats TimedMap::boxStats(const Eigen::AlignedBox2d& box) const {
   const Cell lo = g.cellOf(box.min()), hi = g.cellOf(box.max());
   const int c0 = std::max(lo.col, 0), c1 = std::min(hi.col, g.cols - 1);
   s.min_height = std::numeric_limits<double>::infinity(), s.max_height = -s.min_height;
-  if (c0 > c1) return s;
-  for (int r = std::max(lo.row, 0); r <= std::min(hi.row, g.rows - 1); ++r) {
+  const int r0 = std::max(lo.row, 0), r1 = std::min(hi.row, g.rows - 1);
+  if (c0 > c1 || r0 > r1) return s;
+  // Open floor: every cell of the blocks is free at one height, so are the box's.
+  if (double height; uniformBlocks({r0, c0}, {r1, c1}, height)) return s.min_height = s.max_height = height, s;
+  for (int r = r0; r <= r1; ++r) {
     const CellRun run{r, c0, c1};
     s.occupied += occupiedIn(run);
     s.min_height = std::min(s.min_height, minHeightIn(run));

@@ -86,6 +86,9 @@ class TimedMap {
     double min_height = 0, max_height = 0;
   };
   BoxStats boxStats(const Eigen::AlignedBox2d& box) const;
+  // Whether the box lies on the map over free ground of one height (then set): the
+  // quick answer for open floor, from block summaries; false may still be flat.
+  bool openFloor(const Eigen::AlignedBox2d& box, double& height) const;
 
   // The terrain alone (no moving obstacles) under a polygon.
   FootprintStats terrainFootprint(const Polygon& region) const;
@@ -101,12 +104,25 @@ class TimedMap {
   double minHeightIn(const CellRun& run) const;
 
  private:
+  // Row-major: the queries walk along rows.
+  using RowMajorD = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct RowSums {
-    Eigen::MatrixXd sums;  // (rows, cols + 1): sums(r, c) = sum of the row's first c cells
+    RowMajorD sums;  // (rows, cols + 1): sums(r, c) = sum of the row's first c cells
     double in(const CellRun& run) const { return sums(run.row, run.col_end + 1) - sums(run.row, run.col_begin); }
+  };
+  // A square of kBlock x kBlock cells: boxes over open floor are settled from these
+  // few summaries instead of a scan of every row.
+  static constexpr int kBlock = 8;
+  struct Block {
+    float min_height, max_height;
+    int occupied;
   };
   void burn(const Obstacle& obstacle);
   void buildTables();
+  void buildBlocks();
+  // Whether every block touching cells [lo, hi] is free and flat at one height (set).
+  bool uniformBlocks(const Cell& lo, const Cell& hi, double& height) const;
 
   GridMap terrain_;
   std::vector<Obstacle> obstacles_;
@@ -115,7 +131,9 @@ class TimedMap {
   RowSums height_squares_;
   const RowSums* occupancy_sums_ = nullptr;  // the hot layers, without a lookup by name
   const RowSums* height_sums_ = nullptr;
-  std::vector<Eigen::MatrixXf> height_max_, height_min_;  // level k: max (min) of 2^k cells from (r, c)
+  std::vector<RowMajorF> height_max_, height_min_;  // level k: max (min) of 2^k cells from (r, c)
+  std::vector<Block> blocks_;  // row-major, block_cols_ per row
+  int block_rows_ = 0, block_cols_ = 0;
 };
 
 // Burns a placed piece into occupancy and height layers (cells it overlaps).
