@@ -48,3 +48,15 @@ TEST_CASE("flat hash map keeps colliding keys apart", "[core]") {
   *flat.tryEmplace(5000, -1).first = 42;
   REQUIRE(*flat.find(5000) == 42);
 }
+
+TEST_CASE("flat hash map clear empties it and keeps working", "[core]") {
+  sensable::FlatHashMap<std::uint64_t, int, IdentityHash> flat(16);
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < 500; ++i) REQUIRE(flat.tryEmplace(std::uint64_t(i + round), i).second);
+    REQUIRE(flat.size() == 500);
+    REQUIRE(*flat.find(std::uint64_t(round)) == 0);
+    flat.clear();
+    REQUIRE(flat.size() == 0);
+    for (int i = 0; i < 600; ++i) REQUIRE(flat.find(std::uint64_t(i)) == nullptr);
+  }
+}

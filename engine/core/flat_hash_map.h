@@ -3,6 +3,7 @@
 // for the planners' hot lookups: one probe usually lands in the cache line that
 // holds the value, where std::unordered_map chases a pointer per bucket. Insertion
 // and lookup only; values live in the table, so pointers to them move on growth.
+// clear() keeps the table, so a map reused across searches costs no fresh pages.
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -30,32 +31,40 @@ class FlatHashMap {
   std::pair<Value*, bool> tryEmplace(const Key& key, const Value& value) {
     if (2 * (size_ + 1) > slots_.size()) rehash(2 * slots_.size());
     Slot& s = probe(key);
-    if (s.used) return {&s.value, false};
-    s = {key, value, true};
+    if (used(s)) return {&s.value, false};
+    s = {key, value, generation_};
     ++size_;
     return {&s.value, true};
   }
 
   const Value* find(const Key& key) const {
     const Slot& s = const_cast<FlatHashMap*>(this)->probe(key);
-    return s.used ? &s.value : nullptr;
+    return used(s) ? &s.value : nullptr;
   }
 
   std::size_t size() const { return size_; }
+
+  // Empties the map in constant time: slots of older generations count as empty.
+  void clear() {
+    size_ = 0;
+    if (++generation_ == 0) reset(slots_.size());  // wrapped: really empty the slots once
+  }
 
  private:
   struct Slot {
     Key key{};
     Value value{};
-    bool used = false;
+    std::uint32_t generation = 0;  // in use when it equals the map's
   };
+
+  bool used(const Slot& s) const { return s.generation == generation_; }
 
   // The slot holding `key`, or the empty slot where it belongs.
   Slot& probe(const Key& key) {
     const std::size_t mask = slots_.size() - 1;
     for (std::size_t i = mixBits(std::uint64_t(Hash{}(key))) & mask;; i = (i + 1) & mask) {
       Slot& s = slots_[i];
-      if (!s.used || s.key == key) return s;
+      if (!used(s) || s.key == key) return s;
     }
   }
 
@@ -64,17 +73,20 @@ class FlatHashMap {
     while (n < capacity) n *= 2;
     slots_.assign(n, Slot{});
     size_ = 0;
+    generation_ = 1;
   }
 
   void rehash(std::size_t capacity) {
     std::vector<Slot> old = std::move(slots_);
+    const std::uint32_t live = generation_;
     reset(capacity);
-    for (const Slot& s : old)
-      if (s.used) probe(s.key) = s, ++size_;
+    for (Slot& s : old)
+      if (s.generation == live) s.generation = generation_, probe(s.key) = s, ++size_;
   }
 
   std::vector<Slot> slots_;
   std::size_t size_ = 0;
+  std::uint32_t generation_ = 1;
 };
 
 }  // namespace sensable
