@@ -121,27 +121,34 @@ TEST_CASE("A* finds the optimal plan that exhaustive search finds", "[planner]")
   robot.actions = {{0.1, 0.2, 0}, {0.25, 0.2, 0}, {0, 0.28, 0}, {0.1, 0.2, 0.6}, {0.15, 0.2, -0.4}};
   // A low keep-out strip (steppable over, never onto) across part of the way.
   const TimedMap map(floorMap(1.6, 1.4), {Obstacle::box("strip", 0.04, 0.3, 0.0, {0.75, 0.55, 0})});
+  // Each heuristic (the grid one with its heading, step-count and midpoint bounds),
+  // for a goal of the last foot and one of both feet.
+  const auto [kind, both_feet] = GENERATE(std::pair{HeuristicKind::Euclidean, false}, std::pair{HeuristicKind::Dijkstra, false},
+                                          std::pair{HeuristicKind::Euclidean, true}, std::pair{HeuristicKind::Dijkstra, true});
   PlanningProblem problem = problemOn(map, robot, {0.3, 0.6, 0}, {0.95, 0.75});
+  problem.goal.both_feet = both_feet;
   PlannerOptions options;
   options.anytime = false;
   options.weight = 1;
-  options.heuristic.kind = HeuristicKind::Euclidean;
+  options.heuristic.kind = kind;
   options.time_budget = 10;
   const FootstepPlanner planner(options);
   const Plan plan = planner.plan(problem);
+  INFO("heuristic " << (kind == HeuristicKind::Dijkstra ? "dijkstra" : "euclidean") << ", both feet " << both_feet);
   REQUIRE(plan.status == PlanStatus::Reached);
-  REQUIRE(plan.steps.size() <= 7);
+  const int depth_limit = both_feet ? 8 : 7;  // bounds the exhaustive search below
+  REQUIRE(int(plan.steps.size()) <= depth_limit);
 
   const StepChecker checker(robot, map);
   double best = std::numeric_limits<double>::infinity();
   std::function<void(const Foothold&, const Foothold&, double, double, int)> explore =
       [&](const Foothold& stance, const Foothold& from, double t, double cost, int depth) {
         if (cost >= best) return;
-        if ((stance.pose.position() - problem.goal.position).norm() <= problem.goal.tolerance && depth > 0) {
+        if (depth > 0 && problem.goal.reachedBy(stance, from)) {
           best = cost;
           return;
         }
-        if (depth == 7) return;
+        if (depth == depth_limit) return;
         const Foot swing = robots::other(stance.foot);
         for (const auto& a : robot.actions) {
           const Pose2 landing = planner.snap(stance.pose.compose(a.forSwing(swing)));
@@ -152,6 +159,42 @@ TEST_CASE("A* finds the optimal plan that exhaustive search finds", "[planner]")
   explore(problem.start.stanceFoot(), problem.start.swingFoot(), 0, 0, 0);
   CHECK(plan.cost == Approx(best).epsilon(1e-9));
   CHECK(plan.suboptimality_bound == Approx(1.0));
+}
+
+TEST_CASE("the cost-to-go bounds never exceed what random walks cost", "[planner]") {
+  // Random snapped walks: whatever distance a walk brings a foot or the feet's
+  // midpoint, the bounds of that distance stay within the walk's cost. Half the walks
+  // start standing (the step that led there unknown), half after a first step.
+  for (const robots::RobotModel& robot : {testRobot(), robots::loadRobot(robots::robotFile("hrp2"))}) {
+    const FootstepPlanner planner;
+    const StepProgress progress = planner.progress(robot);
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<std::size_t> pick(0, robot.actions.size() - 1);
+    const auto stepFrom = [&](const Foothold& stance, std::size_t a) {
+      const Foot swing = robots::other(stance.foot);
+      return Foothold{swing, planner.snap(stance.pose.compose(robot.actions[a].forSwing(swing))), 0};
+    };
+    for (int walk = 0; walk < 400; ++walk) {
+      Foothold stance{Foot::Right, {0, 0, 0.3}, 0}, from{Foot::Left, Pose2{0, 0, 0.3}.compose({0, robot.stance_width, 0}), 0};
+      int led_here = -1;
+      if (walk % 2) {
+        led_here = int(pick(rng));
+        from = stance, stance = stepFrom(stance, std::size_t(led_here));
+      }
+      const Eigen::Vector2d start_midpoint = (stance.pose.position() + from.pose.position()) / 2;
+      const Eigen::Vector2d start_foot = stance.pose.position();
+      double cost = 0;
+      for (int step = 1; step <= 12; ++step) {
+        const std::size_t a = pick(rng);
+        cost += planner.actionCost(robot, robot.actions[a]);
+        from = stance, stance = stepFrom(stance, a);
+        const double midpoint = ((stance.pose.position() + from.pose.position()) / 2 - start_midpoint).norm();
+        INFO(robot.name << ", walk " << walk << ", step " << step);
+        REQUIRE(progress.midpointCost(midpoint, led_here) <= cost + 1e-9);
+        REQUIRE(progress.cost((stance.pose.position() - start_foot).norm()) <= cost + 1e-9);
+      }
+    }
+  }
 }
 
 TEST_CASE("the budget ends the search with the best partial plan", "[planner]") {

@@ -7,7 +7,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
-#include <queue>
+#include <mutex>
 
 #include "engine/core/error.h"
 #include "engine/core/flat_hash_map.h"
@@ -29,6 +29,7 @@ struct Node {
   double landed = 0;  // time the foot is down and the next swing starts
   double duration = 0, apex = 0;
   bool steps_over = false;
+  bool goal = false;  // the goal is reached with this foot down
   bool open = false, closed = false, inconsistent = false;
 };
 
@@ -40,6 +41,32 @@ struct StateKey {
 struct StateKeyHash {
   std::uint64_t operator()(const StateKey& k) const { return k.place ^ mixBits(std::uint64_t(k.when)); }
 };
+
+// A state's node and its cost so far (also in the node; here it spares a cache miss).
+struct Indexed {
+  int id = -1;
+  double g = kInf;
+};
+
+struct Entry {
+  double key, g;
+  int id;
+  bool operator>(const Entry& o) const { return key > o.key || (key == o.key && g < o.g); }  // ties: deeper first
+};
+
+}  // namespace
+
+// The search's tables, kept between plans: a fresh search would fault in new pages
+// for every table as it grows, a sixth of a plan's time on the stair approach.
+struct SearchMemory {
+  std::mutex in_use;  // one search at a time
+  std::vector<Node> nodes;
+  FlatHashMap<StateKey, Indexed, StateKeyHash> index{1 << 12};
+  std::vector<Entry> open;
+  StepChecker::GroundCache ground{1 << 12};
+};
+
+namespace {
 
 bool finitePose(const maps::Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 
@@ -54,7 +81,7 @@ Goal lastFootGoal(const PlanningProblem& p) {
 // One search over the lattice; the pieces plan(), replan() and the anytime loop share.
 class Search {
  public:
-  Search(const FootstepPlanner& planner, const PlanningProblem& problem)
+  Search(const FootstepPlanner& planner, const PlanningProblem& problem, SearchMemory& memory)
       : planner_(planner),
         options_(planner.options()),
         anytime_(options_.anytime),
@@ -63,7 +90,12 @@ class Search {
         robot_(*problem.robot),
         started_(Clock::now()),  // the heuristic's grid search counts as planning
         deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))),
-        checker_(*problem.robot, *problem.map) {}
+        checker_(*problem.robot, *problem.map, &memory.ground),
+        nodes_(memory.nodes),
+        index_(memory.index),
+        open_(memory.open) {
+    nodes_.clear(), index_.clear(), open_.clear();
+  }
 
   // Two roots: the swing foot where it stands (never expanded) and the stance foot.
   int addRoots() {
@@ -76,8 +108,8 @@ class Search {
     stance.g = 0;
     stance.landed = problem_.start.time;
     nodes_.push_back(stance);
-    index_.tryEmplace(key(stance.foothold, stance.landed), 1);
-    if (problem_.goal.reachedBy(stance.foothold, from.foothold)) best_goal_ = 1;
+    index_.tryEmplace(key(stance.foothold, stance.landed), {1, 0.0});
+    if (problem_.goal.reachedBy(stance.foothold, from.foothold)) best_goal_ = 1, nodes_[1].goal = true;
     return 1;
   }
 
@@ -87,21 +119,21 @@ class Search {
     const Foothold foothold{other(nodes_[std::size_t(parent)].foothold.foot), landing, v.z};
     const double g = nodes_[std::size_t(parent)].g + cost;
     const StateKey k = key(foothold, nodes_[std::size_t(parent)].landed + v.duration);
-    const auto [slot, fresh] = index_.tryEmplace(k, int(nodes_.size()));
-    const int id = *slot;
+    const auto [slot, fresh] = index_.tryEmplace(k, {int(nodes_.size()), kInf});
+    if (g >= slot->g) return -1;
+    slot->g = g;
+    const int id = slot->id;
     if (fresh) {
       Node n;
       n.foothold = foothold;
       nodes_.push_back(n);
     }
     Node& n = nodes_[std::size_t(id)];
-    if (g >= n.g) return -1;
     n.g = g, n.parent = parent, n.action = action, n.foothold = foothold;
     n.landed = nodes_[std::size_t(parent)].landed + v.duration;
     n.duration = v.duration, n.apex = v.apex, n.steps_over = v.steps_over;
-    if (problem_.goal.reachedBy(foothold, nodes_[std::size_t(parent)].foothold) &&
-        (best_goal_ < 0 || g < nodes_[std::size_t(best_goal_)].g))
-      best_goal_ = id;
+    n.goal = problem_.goal.reachedBy(foothold, nodes_[std::size_t(parent)].foothold);
+    if (n.goal && (best_goal_ < 0 || g < nodes_[std::size_t(best_goal_)].g)) best_goal_ = id;
     if (n.closed && anytime_) {
       n.inconsistent = true;  // ARA*: kept for the next, lower weight
     } else {
@@ -114,10 +146,43 @@ class Search {
   // Queues a state, unless the heuristic says the goal cannot be reached from it.
   void push(int id) {
     Node& n = nodes_[std::size_t(id)];
-    if (std::isnan(n.h)) n.h = heuristic()(n.foothold.pose.position());
+    if (std::isnan(n.h)) n.h = estimate(n);
     if (!std::isfinite(n.h)) return;
     n.open = true;
-    open_.push({n.g + weight_ * n.h, n.g, id});
+    open_.push_back({n.g + weight_ * n.h, n.g, id});
+    std::push_heap(open_.begin(), open_.end(), std::greater<>());
+  }
+
+  // The heuristic, and short of the goal one step at least, two if no single step
+  // from here could reach it with the terrain ignored (checked exactly near the goal,
+  // where the distance-based estimate is near zero: it takes the lattice's wide goal
+  // plateau away).
+  double estimate(const Node& n) {
+    if (n.goal) return 0;
+    const StepProgress& progress = heuristic().progress();
+    const double far = std::max(heuristic()(n.foothold), midpointEstimate(n));
+    if (far >= 2 * progress.cheapest) return far;
+    return std::max(far, finishesNext(n.foothold) ? progress.cheapest : 2 * progress.cheapest);
+  }
+
+  // The midpoint bound (heuristic.h) from the straight-line distance: exact about
+  // both-feet goals, where the last foot's distance loses half a step.
+  double midpointEstimate(const Node& n) {
+    const StepProgress& progress = heuristic().progress();
+    const Foothold& partner = nodes_[std::size_t(n.parent)].foothold;
+    const Eigen::Vector2d midpoint = (n.foothold.pose.position() + partner.pose.position()) / 2;
+    const Goal& goal = problem_.goal;
+    // A one-foot goal: the midpoint ends up to half a step from the last foot.
+    const double slack = goal.both_feet ? 0.0 : progress.reach / 2;
+    const double metres = (midpoint - goal.position).norm() - goal.tolerance - slack;
+    return progress.midpointCost(metres, n.action);
+  }
+
+  bool finishesNext(const Foothold& stance) const {
+    const Foot swing = other(stance.foot);
+    for (const auto& action : robot_.actions)
+      if (problem_.goal.reachedBy({swing, planner_.snap(stance.pose.compose(action.forSwing(swing))), 0}, stance)) return true;
+    return false;
   }
 
   // Built on first use: a kept plan (plan reuse) needs no grid search.
@@ -132,16 +197,16 @@ class Search {
   // the open list empties. Returns false when the budget ended.
   bool improve() {
     while (!open_.empty()) {
-      const Entry top = open_.top();
+      const Entry top = open_.front();
       Node& n = nodes_[std::size_t(top.id)];
       if (!n.open || top.g != n.g) {  // stale entry
-        open_.pop();
+        popOpen();
         continue;
       }
       if (best_goal_ >= 0 && nodes_[std::size_t(best_goal_)].g <= top.key) return true;
       if ((++expansions_ & 15) == 0 && Clock::now() > deadline_) return false;
       if (expansions_ >= options_.max_expansions) return false;
-      open_.pop();
+      popOpen();
       n.open = false, n.closed = true;
       if (expand(top.id)) notePartial(top.id);
     }
@@ -164,16 +229,19 @@ class Search {
     if (better(nearest_haven_) && checker_.haven(n.foothold.pose, partner.pose, n.landed)) nearest_haven_ = id;
   }
 
+  void popOpen() {
+    std::pop_heap(open_.begin(), open_.end(), std::greater<>());
+    open_.pop_back();
+  }
+
   // The open state with the lowest key, or the start if none.
   int frontier() const {
-    auto open = open_;
-    while (!open.empty()) {
-      const Entry& top = open.top();
-      const Node& n = nodes_[std::size_t(top.id)];
-      if (n.open && top.g == n.g) return top.id;
-      open.pop();
+    const Entry* best = nullptr;
+    for (const Entry& e : open_) {
+      const Node& n = nodes_[std::size_t(e.id)];
+      if (n.open && e.g == n.g && (!best || *best > e)) best = &e;
     }
-    return 1;
+    return best ? best->id : 1;
   }
 
   // Relaxes every safe step from `id`; false if there was none (a dead end).
@@ -182,8 +250,18 @@ class Search {
     const Foothold from = nodes_[std::size_t(n.parent)].foothold;
     const Foot swing = other(n.foothold.foot);
     bool any = false;
+    std::vector<std::pair<std::size_t, maps::Pose2>> skipped;
+    const maps::Pose2& at = n.foothold.pose;
+    const double c = std::cos(at.yaw), s = std::sin(at.yaw);  // once for every action
     for (std::size_t a = 0; a < robot_.actions.size(); ++a) {
-      const maps::Pose2 landing = planner_.snap(n.foothold.pose.compose(robot_.actions[a].forSwing(swing)));
+      const maps::Pose2 step = robot_.actions[a].forSwing(swing);
+      const maps::Pose2 landing = planner_.snap({at.x + c * step.x - s * step.y, at.y + s * step.x + c * step.y, at.yaw + step.yaw});
+      // Without moving obstacles a state is its foothold alone, and cost terms add
+      // nothing negative: a state already reached as cheaply needs no step check.
+      if (!timed_ && reachedAsCheaply({swing, landing, 0}, n.g + planner_.actionCost(robot_, robot_.actions[a]))) {
+        skipped.emplace_back(a, landing);
+        continue;
+      }
       const StepVerdict v = checker_.step(n.foothold, from, landing, n.landed);
       if (!v.ok) {
         if (id == 1) ++root_refusals_[v.reason];
@@ -192,7 +270,14 @@ class Search {
       relax(id, int(a), landing, v, stepCost(n.foothold, a, {swing, landing, v.z}, n.landed + v.duration));
       any = true;
     }
+    // A dead end only if no skipped step is safe either.
+    for (std::size_t i = 0; !any && i < skipped.size(); ++i) any = checker_.step(n.foothold, from, skipped[i].second, n.landed).ok;
     return any;
+  }
+
+  bool reachedAsCheaply(const Foothold& f, double g) const {
+    const Indexed* state = index_.find(key(f, 0));
+    return state && state->g <= g;
   }
 
   double stepCost(const Foothold& stance, std::size_t action, const Foothold& landing, double arrival) const {
@@ -208,7 +293,7 @@ class Search {
   // with the new keys, and nothing is closed.
   void lowerWeight(double weight) {
     weight_ = weight;
-    open_ = {};
+    open_.clear();
     for (std::size_t i = 1; i < nodes_.size(); ++i) {
       Node& n = nodes_[i];
       const bool queue = n.open || n.inconsistent;
@@ -297,11 +382,6 @@ class Search {
   bool timeLeft() const { return Clock::now() < deadline_ && expansions_ < options_.max_expansions; }
 
  private:
-  struct Entry {
-    double key, g;
-    int id;
-    bool operator>(const Entry& o) const { return key > o.key || (key == o.key && g < o.g); }  // ties: deeper first
-  };
   const FootstepPlanner& planner_;
   const PlannerOptions& options_;
   bool anytime_;
@@ -311,9 +391,9 @@ class Search {
   Clock::time_point started_, deadline_;
   StepChecker checker_;
   std::optional<Heuristic> heuristic_;
-  std::vector<Node> nodes_;
-  FlatHashMap<StateKey, int, StateKeyHash> index_{1 << 12};
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  std::vector<Node>& nodes_;
+  FlatHashMap<StateKey, Indexed, StateKeyHash>& index_;
+  std::vector<Entry>& open_;  // a min-heap on the key
   double weight_ = 1;
   long expansions_ = 0;
   int best_goal_ = -1, nearest_ = -1, nearest_haven_ = -1;
@@ -375,7 +455,7 @@ Stance Stance::standing(const maps::Pose2& centre, double stance_width, Foot nex
   return s;
 }
 
-FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(options)) {
+FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(options)), memory_(std::make_shared<SearchMemory>()) {
   const PlannerOptions& o = options_;
   if (!(o.time_budget > 0) || !std::isfinite(o.time_budget)) throw InputError("footstep planner", "time_budget", "must be positive");
   if (!(o.lattice > 0) || o.lattice > 0.1) throw InputError("footstep planner", "lattice", "must be in (0, 0.1] m");
@@ -389,9 +469,12 @@ FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(op
 }
 
 maps::Pose2 FootstepPlanner::snap(const maps::Pose2& p) const {
+  // Each heading bin maps to one double, so that lattice footholds repeat bit for bit.
   const double bin = 2 * std::numbers::pi / options_.yaw_bins;
-  return {std::round(p.x / options_.lattice) * options_.lattice, std::round(p.y / options_.lattice) * options_.lattice,
-          maps::wrapAngle(std::round(p.yaw / bin) * bin)};
+  long k = std::lround(p.yaw / bin) % options_.yaw_bins;
+  if (k < 0) k += options_.yaw_bins;
+  const double yaw = 2 * k > options_.yaw_bins ? (k - options_.yaw_bins) * bin : k * bin;
+  return {std::round(p.x / options_.lattice) * options_.lattice, std::round(p.y / options_.lattice) * options_.lattice, yaw};
 }
 
 StepProgress FootstepPlanner::progress(const robots::RobotModel& robot) const {
@@ -400,20 +483,58 @@ StepProgress FootstepPlanner::progress(const robots::RobotModel& robot) const {
   p.reach = robot.maxReach() + snap_slack;
   p.cheapest = kInf;
   p.pair_rate = kInf;
+  p.pair_reach = p.reach;
+  p.oblique.fill(kInf);
+  const double bin = 2 * std::numbers::pi / StepProgress::kAngleBins;
   for (const auto& first : robot.actions) {
     const double c1 = actionCost(robot, first);
     p.cheapest = std::min(p.cheapest, c1);
     for (const auto& second : robot.actions) {
       const maps::Pose2 two = first.forSwing(Foot::Left).compose(second.forSwing(Foot::Right));
-      p.pair_rate = std::min(p.pair_rate, (c1 + actionCost(robot, second)) / (two.position().norm() + 2 * snap_slack));
+      const double pair = c1 + actionCost(robot, second);
+      p.pair_rate = std::min(p.pair_rate, pair / (two.position().norm() + 2 * snap_slack));
+      p.pair_reach = std::max(p.pair_reach, two.position().norm() + 2 * snap_slack);
+      // Walking at an angle to the sole: the pair's progress along that angle, at the
+      // least favourable angle of its bin; mirrored, as the right foot may lead.
+      for (int i = 0; i < StepProgress::kAngleBins; ++i)
+        for (double edge : {-0.5, 0.5})
+          for (double side : {1.0, -1.0}) {
+            const double angle = side * (i + edge) * bin;
+            const double along = two.x * std::cos(angle) + two.y * std::sin(angle) + 2 * snap_slack;
+            if (along > 0) p.oblique[std::size_t(i)] = std::min(p.oblique[std::size_t(i)], pair / along);
+          }
     }
   }
+  // Turning: what a turning step costs beyond the forward progress it makes, per
+  // radian (snapping may add half a heading bin).
+  p.yaw_slack = std::numbers::pi / options_.yaw_bins;
+  p.turn_rate = kInf;
+  for (const auto& a : robot.actions)
+    if (a.yaw != 0)
+      p.turn_rate = std::min(p.turn_rate, std::max(0.0, actionCost(robot, a) - p.pair_rate * std::max(0.0, a.x)) /
+                                              (std::abs(a.yaw) + p.yaw_slack));
+  if (!std::isfinite(p.turn_rate)) p.turn_rate = 0;  // no turning step: the lattice cannot turn, nothing to charge
+  // The midpoint bound (heuristic.h): distance_weight and turn_weight both pay for
+  // midpoint travel, the latter at 2 / stance_width per radian.
+  const double w = robot.stance_width;
+  p.step_cost = options_.step_cost;
+  p.stride_rate = std::min(options_.distance_weight, 2 * options_.turn_weight / w);
+  p.stride_slack = snap_slack * 2 + w * p.yaw_slack;
+  p.stride_max = 0;
+  for (const auto& a : robot.actions) {
+    p.stride_max = std::max(p.stride_max, stride(robot, a) + w / 2 * std::abs(a.yaw));
+    p.head_starts.push_back((stride(robot, a) + w * std::abs(a.yaw) + p.stride_slack) / 2);
+  }
+  for (double& rate : p.oblique) rate = std::max(rate, p.pair_rate);
   return p;
 }
 
+double FootstepPlanner::stride(const robots::RobotModel& robot, const robots::StepAction& a) {
+  return std::hypot(a.x, a.y - robot.stance_width);
+}
+
 double FootstepPlanner::actionCost(const robots::RobotModel& robot, const robots::StepAction& a) const {
-  return options_.step_cost + options_.distance_weight * std::hypot(a.x, a.y - robot.stance_width) +
-         options_.turn_weight * std::abs(a.yaw);
+  return options_.step_cost + options_.distance_weight * stride(robot, a) + options_.turn_weight * std::abs(a.yaw);
 }
 
 Plan FootstepPlanner::plan(const PlanningProblem& problem) const { return replan(problem, Plan{}); }
@@ -421,7 +542,8 @@ Plan FootstepPlanner::plan(const PlanningProblem& problem) const { return replan
 Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previous) const {
   if (!problem.map || !problem.robot) return refused("no plan: the problem has no map or no robot");
   problem.robot->validate("robot '" + problem.robot->name + "'");
-  Search search(*this, problem);
+  const std::lock_guard lock(memory_->in_use);
+  Search search(*this, problem, *memory_);
   if (std::string why = refusal(problem, search.checker()); !why.empty()) return refused(std::move(why));
   const int root = search.addRoots();
   search.setWeight(options_.anytime ? options_.anytime_weight : options_.weight);

@@ -7,6 +7,7 @@
 // re-searched); replanning keeps a still-valid plan and otherwise seeds the search
 // with its valid prefix (§4.4). Joystick mode picks the one safe step nearest a
 // commanded direction (§5.3).
+#include <memory>
 #include <optional>
 
 #include "engine/maps/timed_map.h"
@@ -44,6 +45,10 @@ struct PlanningProblem {
   CostTerms costs;
 };
 
+struct SearchMemory;  // the search's tables, reused from plan to plan
+
+// Plans one at a time: concurrent calls on one planner (or its copies, which share
+// the tables) wait for each other; give each thread its own planner.
 class FootstepPlanner {
  public:
   explicit FootstepPlanner(PlannerOptions options = {});
@@ -62,9 +67,12 @@ class FootstepPlanner {
   StepProgress progress(const robots::RobotModel& robot) const;
   // The action's own cost, without cost terms.
   double actionCost(const robots::RobotModel& robot, const robots::StepAction& action) const;
+  // How far the action lands from feet-together, metres.
+  static double stride(const robots::RobotModel& robot, const robots::StepAction& action);
 
  private:
   PlannerOptions options_;
+  std::shared_ptr<SearchMemory> memory_;
 };
 
 }  // namespace sensable::planners

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <vector>
 #include <queue>
 
 namespace sensable::planners {
@@ -10,6 +12,36 @@ namespace {
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 }  // namespace
+
+int StepProgress::steps(double metres) const {
+  if (!(metres > 0)) return 0;
+  if (metres <= reach) return 1;
+  const double even = 2 * std::ceil(metres / pair_reach), odd = 2 * std::ceil((metres - reach) / pair_reach) + 1;
+  return int(std::min(even, odd));
+}
+
+double StepProgress::midpointCost(double metres, int action) const {
+  const double head_start = action >= 0 && std::size_t(action) < head_starts.size()
+                                ? head_starts[std::size_t(action)]
+                                : *std::max_element(head_starts.begin(), head_starts.end());
+  const double left = metres - head_start;
+  if (!(left > 0)) return 0;
+  const double k = std::ceil(left / (stride_max + stride_slack));
+  return k * step_cost + stride_rate * std::max(0.0, left - k * stride_slack);
+}
+
+double StepProgress::obliqueRate(double angle) const {
+  const double bin = 2 * std::numbers::pi / kAngleBins;
+  const int i = int(std::lround(maps::wrapAngle(angle) / bin));
+  return oblique[std::size_t(((i % kAngleBins) + kAngleBins) % kAngleBins)];
+}
+
+double StepProgress::headingCost(double angle, double metres) const {
+  const double off = std::abs(maps::wrapAngle(angle));
+  const double turn = turn_rate * std::max(0.0, off - yaw_slack);
+  const double sideways = (obliqueRate(angle) - pair_rate) * std::max(0.0, metres - reach);
+  return std::max(0.0, std::min(turn, sideways));
+}
 
 Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, const TerrainLimits& limits,
                      const HeuristicOptions& options)
@@ -43,6 +75,7 @@ Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProg
     }
   // Dijkstra from every cell within the goal's tolerance, 8-connected.
   distance_.setConstant(grid_.rows, grid_.cols, kInfinity);
+  std::vector<int> next(std::size_t(grid_.rows) * std::size_t(grid_.cols), -1);  // the cell a path moves on to
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   // The goal region's cells, on the goal's own level (not the floor behind a stair's top).
@@ -75,27 +108,64 @@ Heuristic::Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProg
         const float climb = level(r, c) - level(nr, nc);
         if (climb > limits.step_up || -climb > limits.step_down) continue;
         const float nd = d + f * (dr != 0 && dc != 0 ? diagonal : step);
-        if (nd < distance_(nr, nc)) distance_(nr, nc) = nd, open.push({nd, nr * grid_.cols + nc});
+        if (nd < distance_(nr, nc)) {
+          distance_(nr, nc) = nd, open.push({nd, nr * grid_.cols + nc});
+          next[std::size_t(nr * grid_.cols + nc)] = index;
+        }
       }
   }
+
+  // The path's direction from each cell: towards the cell `lookahead` further along
+  // it (8-connected moves alone would give only eight headings).
+  direction_.setConstant(grid_.rows, grid_.cols, std::numeric_limits<float>::quiet_NaN());
+  const int hops = std::max(1, int(std::lround(options.lookahead / grid_.resolution)));
+  for (int i = 0; i < grid_.rows * grid_.cols; ++i) {
+    int ahead = i;
+    for (int h = 0; h < hops && next[std::size_t(ahead)] >= 0; ++h) ahead = next[std::size_t(ahead)];
+    if (ahead == i) continue;
+    const Eigen::Vector2d d = grid_.centre({ahead / grid_.cols, ahead % grid_.cols}) - grid_.centre({i / grid_.cols, i % grid_.cols});
+    direction_(i / grid_.cols, i % grid_.cols) = float(std::atan2(d.y(), d.x()));
+  }
+}
+
+maps::Cell Heuristic::lookup(const Eigen::Vector2d& foot, double& metres) const {
+  metres = std::numeric_limits<double>::infinity();
+  const maps::Cell c = grid_.cellOf(foot);
+  if (!grid_.inside(c)) return c;
+  metres = distance_(c.row, c.col);
+  if (std::isfinite(metres)) return c;
+  // A foothold beside a wall may fall in a coarse cell the wall blocks: go by its
+  // free neighbours then.
+  maps::Cell best = c;
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc) {
+      const maps::Cell n{c.row + dr, c.col + dc};
+      if (!grid_.inside(n)) continue;
+      const double via = distance_(n.row, n.col) + grid_.resolution * std::numbers::sqrt2;
+      if (via < metres) metres = via, best = n;
+    }
+  return best;
 }
 
 double Heuristic::distance(const Eigen::Vector2d& foot) const {
   const double straight = std::max(0.0, (foot - goal_.position).norm() - goal_.tolerance);
   if (options_.kind == HeuristicKind::Euclidean) return straight;
-  const maps::Cell c = grid_.cellOf(foot);
-  if (!grid_.inside(c)) return std::numeric_limits<double>::infinity();
-  double grid = distance_(c.row, c.col);
-  // A foothold beside a wall may fall in a coarse cell the wall blocks: go by its
-  // free neighbours then.
-  for (int dr = -1; dr <= 1 && !std::isfinite(grid); ++dr)
-    for (int dc = -1; dc <= 1; ++dc)
-      if (grid_.inside({c.row + dr, c.col + dc}))
-        grid = std::min(grid, distance_(c.row + dr, c.col + dc) + grid_.resolution * std::sqrt(2.0));
+  double grid;
+  lookup(foot, grid);
   // The grid measures from cell centres; never report less than the straight line.
   return std::max(straight, grid);
 }
 
-double Heuristic::operator()(const Eigen::Vector2d& foot) const { return progress_.cost(distance(foot)); }
+double Heuristic::operator()(const Foothold& foot) const {
+  const Eigen::Vector2d at = foot.pose.position();
+  if (options_.kind == HeuristicKind::Euclidean || !options_.heading) return progress_.cost(distance(at));
+  double grid;
+  const maps::Cell c = lookup(at, grid);
+  if (!std::isfinite(grid)) return grid;
+  const double metres = std::max(grid, std::max(0.0, (at - goal_.position).norm() - goal_.tolerance));
+  const float heading = direction_(c.row, c.col);
+  const double turn = std::isnan(heading) ? 0.0 : progress_.headingCost(foot.pose.yaw - heading, metres);
+  return progress_.cost(metres) + turn;
+}
 
 }  // namespace sensable::planners

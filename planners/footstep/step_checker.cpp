@@ -37,8 +37,9 @@ std::uint64_t StepChecker::PoseHash::operator()(const PoseKey& k) const {
          std::bit_cast<std::uint64_t>(k.yaw);
 }
 
-StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map)
-    : robot_(robot), map_(map), sole_(robot.sole()) {
+StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache)
+    : robot_(robot), map_(map), sole_(robot.sole()), ground_cache_(cache ? cache : &own_cache_) {
+  ground_cache_->clear();
   for (int index : map.movingObstacles()) {
     const maps::Obstacle& o = map.obstacles()[std::size_t(index)];
     double radius = 0;
@@ -98,11 +99,14 @@ bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time)
 }
 
 StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
+  // Open floor is settled without the cache, whose misses would cost more.
+  StepVerdict v;
+  if (map_.openFloor(maps::bounds(maps::transformed(sole_, pose)), v.z)) return v.ok = true, v;
   // Keyed by the pose itself: lattice footholds repeat exactly.
   const PoseKey key{pose.x, pose.y, pose.yaw};
-  if (const StepVerdict* cached = ground_cache_.find(key)) return *cached;
-  const StepVerdict v = groundUncached(pose);
-  ground_cache_.tryEmplace(key, v);
+  if (const StepVerdict* cached = ground_cache_->find(key)) return *cached;
+  v = groundUncached(pose);
+  ground_cache_->tryEmplace(key, v);
   return v;
 }
 
@@ -156,7 +160,8 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
   const bool plain = !box.off_map && box.occupied == 0 && box.max_height <= higher;  // nothing to step over
   std::optional<maps::Polygon> swept;
   if (!plain || !movers_.empty()) swept = sweptRegion(from.pose, landing);
-  const double top = plain ? box.max_height : map_.terrainMaxHeight(*swept);
+  const maps::FootprintStats under = plain ? maps::FootprintStats{} : map_.terrainFootprint(*swept);
+  const double top = plain ? box.max_height : under.off_map ? std::numeric_limits<double>::infinity() : under.max_height;
   if (top - higher > robot_.leg_clearance) return v.ok = false, v.reason = "swing leg would hit an obstacle", v;
   if (swept && !movingClear(*swept, start, arrival, higher + robot_.leg_clearance))
     return v.ok = false, v.reason = "swing leg would hit a moving obstacle", v;
@@ -165,7 +170,7 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
   if (!movingClear(maps::transformed(sole_, landing), arrival, arrival + robot_.step_duration, -1))
     return v.ok = false, v.reason = "in a moving obstacle's way", v;
   // Stepping over: the swing passes keep-out cells, or ground above both footholds.
-  v.steps_over = !plain && (map_.terrainOccupied(*swept) > 0 || top > higher + 0.01);
+  v.steps_over = !plain && (under.occupied > 0 || top > higher + 0.01);
   v.apex = std::max(top, higher) + kSwingMargin;
   return v;
 }

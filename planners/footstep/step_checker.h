@@ -34,7 +34,22 @@ struct StepVerdict {
 
 class StepChecker {
  public:
-  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map);
+  // ground() verdicts by exact sole pose: searches test the same lattice footholds
+  // over and over (on maps with moving obstacles, once per arrival time).
+  struct PoseKey {
+    double x, y, yaw;
+    bool operator==(const PoseKey&) const = default;
+  };
+  struct PoseHash {
+    std::uint64_t operator()(const PoseKey& k) const;
+  };
+  using GroundCache = FlatHashMap<PoseKey, StepVerdict, PoseHash>;
+
+  // `cache`, if given, is cleared and used instead of the checker's own, so that a
+  // planner can keep one table across searches.
+  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr);
+  StepChecker(const StepChecker&) = delete;  // points at its own cache
+  StepChecker& operator=(const StepChecker&) = delete;
 
   // Where the sole would stand (no swing) from `time` for `hold` seconds: starts.
   StepVerdict foothold(const maps::Pose2& pose, double time, double hold) const;
@@ -71,16 +86,8 @@ class StepChecker {
   maps::Polygon sole_;
   std::vector<Mover> movers_;
   mutable maps::Polygon scratch_;  // a placed piece; the checker belongs to one search
-  // ground() by foothold: searches test the same lattice footholds over and over (on
-  // maps with moving obstacles, once per arrival time).
-  struct PoseKey {
-    double x, y, yaw;
-    bool operator==(const PoseKey&) const = default;
-  };
-  struct PoseHash {
-    std::uint64_t operator()(const PoseKey& k) const;
-  };
-  mutable FlatHashMap<PoseKey, StepVerdict, PoseHash> ground_cache_{1 << 12};
+  GroundCache own_cache_{16};
+  GroundCache* ground_cache_;
 };
 
 }  // namespace sensable::planners
