@@ -324,8 +324,11 @@ class Search {
     // No expanded state beats the start: the robot stands in a pocket of the heuristic
     // (say, a gap the coarse grid sees but feet cannot pass). Follow the search's own
     // frontier then, the state it would have expanded next, so that replanning every
-    // step walks out of the pocket instead of standing in it.
-    if (status == PlanStatus::Partial && last == 1) last = frontier();
+    // step walks out of the pocket instead of standing in it. Not where the start is
+    // the best haven among moving obstacles: the frontier may lie in a blade's path,
+    // and waiting where no obstacle comes is safe.
+    const bool wait_in_haven = timed_ && nearest_haven_ == 1;
+    if (status == PlanStatus::Partial && last == 1 && !wait_in_haven) last = frontier();
     plan.expansions = expansions_;
     plan.planning_ms = elapsedMs();
     if (last < 0) return plan;
