@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 
 #include "bench/bench_util.h"
@@ -22,8 +24,8 @@ using nlohmann::json;
 struct Case {
   std::string name;
   robots::RobotModel robot;
-  std::unique_ptr<maps::TimedMap> map;
-  planners::Stance start;
+  std::shared_ptr<const maps::TimedMap> map;
+  std::vector<maps::Pose2> starts;  // one plan problem each; a case reports medians over them
   planners::Goal goal;
 };
 
@@ -37,15 +39,17 @@ Case roomCase() {
   obstacles.push_back(maps::Obstacle::box("crate", 0.25, 0.2, 0.4, {2.0, 2.4, 0.3}));
   obstacles.push_back(maps::Obstacle::box("bin", 0.15, 0.15, 0.5, {3.4, 1.8, 0}));
   obstacles.push_back(maps::Obstacle::box("cabinet", 0.4, 0.2, 0.9, {1.2, 3.0, 0}));
-  c.map = std::make_unique<maps::TimedMap>(flatTerrain(room), obstacles);
-  c.start = planners::Stance::standing({0.5, 0.5, 0.4}, c.robot.stance_width);
+  c.map = std::make_shared<maps::TimedMap>(flatTerrain(room), obstacles);
+  c.starts = {{0.5, 0.5, 0.4}};
   c.goal.position = {4.5, 3.5};
   c.goal.tolerance = 0.15;
   return c;
 }
 
-// HRP-2 from 2.5 m away and 1.2 m aside, up onto the top tread of the white stairs.
-Case stairsCase(const std::string& device) {
+// HRP-2 up onto the top tread of the white stairs: from the 15 starts of the stair
+// scenario (thesis §6.11), and from 2.5 m away and 1.2 m aside, the hardest approach
+// we know (it must side-step into line with the treads).
+std::vector<Case> stairsCases(const std::string& device) {
   const WalkScenario stairs = loadWalkScenario(std::string(SENSABLE_SCENES_DIR) + "/walk/hrp2_stairs.yaml");
   gpu::ContextOptions options;
   options.device = device;
@@ -54,20 +58,32 @@ Case stairsCase(const std::string& device) {
   h.min = stairs.map_min, h.max = stairs.map_max, h.cell = stairs.resolution;
   h.ignore = {stairs.terrain.ignore.begin(), stairs.terrain.ignore.end()};
   Case c;
-  c.name = "stair approach (HRP-2)";
   c.robot = stairs.robot;
-  c.map = std::make_unique<maps::TimedMap>(maps::renderHeightMap(context, render::loadScene(stairs.terrain.scene), h),
+  c.map = std::make_shared<maps::TimedMap>(maps::renderHeightMap(context, render::loadScene(stairs.terrain.scene), h),
                                            std::vector<maps::Obstacle>{});
-  c.start = planners::Stance::standing({-2.5, 1.2, -0.3}, c.robot.stance_width);
   c.goal.position = stairs.goals.front();
   c.goal.tolerance = stairs.goal_tolerance;
   c.goal.both_feet = stairs.goal_both_feet;
-  return c;
+  Case aside = c;
+  c.name = "stair approach, 15 starts";
+  c.starts = stairs.starts;
+  aside.name = "stair approach, 1.2 m aside";
+  aside.starts = {{-2.5, 1.2, -0.3}};
+  return {c, aside};
 }
 
-json benchCase(const Case& c, const FootstepBenchOptions& o) {
+struct StartResult {
+  double first_ms = 0, total_ms = 0, rate = 0, cost = 0, steps = 0, optimal = 0, optimal_ms = 0;
+  int reached = 0;
+  bool have_optimal = false;
+  double median_ratio = -1;  // a case's summary: the median of its starts' ratios
+  double ratio() const { return median_ratio >= 0 ? median_ratio : have_optimal && reached > 0 ? cost / optimal : 0; }
+};
+
+StartResult benchStart(const Case& c, const maps::Pose2& start, const FootstepBenchOptions& o) {
   planners::PlanningProblem problem;
-  problem.map = c.map.get(), problem.robot = &c.robot, problem.start = c.start, problem.goal = c.goal;
+  problem.map = c.map.get(), problem.robot = &c.robot, problem.goal = c.goal;
+  problem.start = planners::Stance::standing(start, c.robot.stance_width);
   planners::PlannerOptions optimal_options;
   optimal_options.anytime = false;
   optimal_options.weight = 1;
@@ -84,50 +100,104 @@ json benchCase(const Case& c, const FootstepBenchOptions& o) {
   if (o.anytime_weight > 0) ours.anytime_weight = o.anytime_weight;
   if (o.anytime_step > 0) ours.anytime_step = o.anytime_step;
   const planners::FootstepPlanner planner(ours);
-  std::vector<double> first, total, rate, cost, steps, weights;
-  int reached = 0;
+  std::vector<double> first, total, rate, cost, steps;
+  StartResult r;
   for (int i = 0; i < o.runs; ++i) {
     const planners::Plan p = planner.plan(problem);
     if (p.status != planners::PlanStatus::Reached) continue;
-    ++reached;
+    ++r.reached;
     first.push_back(p.first_solution_ms);
     total.push_back(p.planning_ms);
     rate.push_back(p.expansions / (p.planning_ms / 1000));
     cost.push_back(p.cost);
     steps.push_back(double(p.steps.size()));
-    weights.push_back(p.weight);
   }
-  const bool have_optimal = optimal.status == planners::PlanStatus::Reached;
-  const double ratio = have_optimal && !cost.empty() ? median(cost) / optimal.cost : 0;
-  std::printf("%-24s %5.0f %9.1f %9.1f %10.0f %8.2f %8.2f %7.3f %9.0f %8s\n", c.name.c_str(), median(steps), median(first),
-              median(total), median(rate), median(cost), have_optimal ? optimal.cost : 0.0, ratio, optimal.planning_ms,
-              have_optimal ? "" : planners::name(optimal.status));
+  r.first_ms = median(first), r.total_ms = median(total), r.rate = median(rate), r.cost = median(cost), r.steps = median(steps);
+  r.have_optimal = optimal.status == planners::PlanStatus::Reached;
+  r.optimal = optimal.cost, r.optimal_ms = optimal.planning_ms;
+  return r;
+}
+
+void printRow(const std::string& name, const StartResult& r) {
+  std::printf("%-28s %5.0f %9.1f %9.1f %10.0f %8.2f %8.2f %7.3f %9.0f %s\n", name.c_str(), r.steps, r.first_ms, r.total_ms, r.rate,
+              r.cost, r.have_optimal ? r.optimal : 0.0, r.ratio(), r.optimal_ms,
+              r.reached == 0 ? "no plan in the budget" : r.have_optimal ? "" : "no optimal plan in its budget");
+}
+
+json benchCase(const Case& c, const FootstepBenchOptions& o) {
+  std::vector<StartResult> results;
+  json starts = json::array();
+  for (std::size_t i = 0; i < c.starts.size(); ++i) {
+    const StartResult r = benchStart(c, c.starts[i], o);
+    results.push_back(r);
+    const maps::Pose2& s = c.starts[i];
+    if (c.starts.size() > 1) printRow("  start " + std::to_string(i), r);
+    starts.push_back({{"start", {s.x, s.y, s.yaw}}, {"runs", o.runs}, {"reached", r.reached}, {"steps_median", r.steps},
+                      {"first_plan_ms_median", r.first_ms}, {"planning_ms_median", r.total_ms},
+                      {"expansions_per_s_median", r.rate}, {"cost_median", r.cost},
+                      {"optimal", {{"reached", r.have_optimal}, {"cost", r.optimal}, {"planning_ms", r.optimal_ms}}},
+                      {"cost_ratio_to_optimal", r.ratio()}});
+  }
+  // The case: medians over its starts; a start without a plan counts as the budget in
+  // the time to a first plan and is left out of the rest.
+  auto over = [&](auto field) {
+    std::vector<double> v;
+    for (const StartResult& r : results)
+      if (r.reached) v.push_back(field(r));
+    return median(v);
+  };
+  StartResult summary;
+  summary.steps = over([](const StartResult& r) { return r.steps; });
+  std::vector<double> first;
+  for (const StartResult& r : results) first.push_back(r.reached ? r.first_ms : o.budget * 1000);
+  summary.first_ms = median(first);
+  summary.total_ms = over([](const StartResult& r) { return r.total_ms; });
+  summary.rate = over([](const StartResult& r) { return r.rate; });
+  summary.cost = over([](const StartResult& r) { return r.cost; });
+  summary.optimal = over([](const StartResult& r) { return r.optimal; });
+  summary.optimal_ms = over([](const StartResult& r) { return r.optimal_ms; });
+  summary.reached = int(std::count_if(results.begin(), results.end(), [](const StartResult& r) { return r.reached > 0; }));
+  std::vector<double> ratios;
+  double worst = 0;
+  for (const StartResult& r : results)
+    if (r.reached && r.have_optimal) ratios.push_back(r.ratio()), worst = std::max(worst, r.ratio());
+  const double ratio = median(ratios);
+  summary.have_optimal = !ratios.empty();
+  summary.median_ratio = ratio;
+  printRow(c.name, summary);
+  if (c.starts.size() > 1) std::printf("%-28s median cost ratio %.3f, worst %.3f, %d of %zu starts planned\n", "", ratio, worst,
+                                       summary.reached, c.starts.size());
   return {{"case", c.name},
-          {"runs", o.runs},
-          {"reached", reached},
-          {"steps_median", median(steps)},
-          {"first_plan_ms_median", median(first)},
-          {"planning_ms_median", median(total)},
-          {"expansions_per_s_median", median(rate)},
-          {"cost_median", median(cost)},
-          {"final_weight_median", median(weights)},
-          {"optimal", {{"status", planners::name(optimal.status)}, {"cost", optimal.cost}, {"steps", optimal.steps.size()},
-                       {"planning_ms", optimal.planning_ms}, {"expansions", optimal.expansions}}},
-          {"cost_ratio_to_optimal", ratio}};
+          {"starts", starts},
+          {"first_plan_ms_median", summary.first_ms},
+          {"planning_ms_median", summary.total_ms},
+          {"expansions_per_s_median", summary.rate},
+          {"cost_ratio_to_optimal_median", ratio},
+          {"cost_ratio_to_optimal_worst", worst},
+          {"starts_planned", summary.reached}};
 }
 
 }  // namespace
 
 int runFootstepBench(const FootstepBenchOptions& o) {
-  std::printf("footstep planning: anytime (ARA*, weight 2.5 down to 1) with a %.0f ms budget, %d runs per case; optimal: plain A*,"
-              " admissible heuristic\n\n", o.budget * 1000, o.runs);
-  std::printf("%-24s %5s %9s %9s %10s %8s %8s %7s %9s\n", "case", "steps", "first ms", "total ms", "exp/s", "cost", "optimal",
+  const planners::PlannerOptions defaults;
+  const double first_weight = o.anytime_weight > 0 ? o.anytime_weight : defaults.anytime_weight;
+  const double step = o.anytime_step > 0 ? o.anytime_step : defaults.anytime_step;
+  char search[96];
+  if (o.weight > 0)
+    std::snprintf(search, sizeof search, "weighted A* (weight %.2f)", o.weight);
+  else
+    std::snprintf(search, sizeof search, "anytime (ARA*, weight %.2f down by %.2f to 1)", first_weight, step);
+  std::printf("footstep planning: %s, %s heuristic, %.0f ms budget, %d runs per start; optimal: plain A*, Euclidean bounds\n\n",
+              search, o.euclidean ? "Euclidean" : "grid (Dijkstra)", o.budget * 1000, o.runs);
+  std::printf("%-28s %5s %9s %9s %10s %8s %8s %7s %9s\n", "case", "steps", "first ms", "total ms", "exp/s", "cost", "optimal",
               "ratio", "A* ms");
   json report;
   report["budget_s"] = o.budget;
   report["cases"].push_back(benchCase(roomCase(), o));
-  report["cases"].push_back(benchCase(stairsCase(o.device), o));
+  for (const Case& c : stairsCases(o.device)) report["cases"].push_back(benchCase(c, o));
   std::printf("\nfirst ms: time to the first plan to the goal; total: the budget the anytime search then spends improving it.\n"
+              "A case of several starts reports medians over them (a start with no plan counts as the whole budget).\n"
               "The thesis's planner (Chestnutt's, on ASIMO): 20-30 steps in about 1 s.\n");
   writeJson(report, o.json_path);
   return 0;
