@@ -31,9 +31,9 @@ struct PlannerOptions {
   // wide plateaus of nearly equal plans, which A* expands in full.
   double weight = 1.0;
   // Start at anytime_weight, a plan in a few milliseconds, and lower the weight by
-  // anytime_step towards 1 while the budget lasts (ARA*).
+  // anytime_step towards 1 while the budget lasts (ARA*; 0.3 measured best in bench footstep).
   bool anytime = true;
-  double anytime_weight = 2.5, anytime_step = 0.5;
+  double anytime_weight = 2.5, anytime_step = 0.3;
   HeuristicOptions heuristic;
 };
 
