@@ -14,6 +14,7 @@ add_library(sensable_maps STATIC
   maps/cell_runs.cpp
   maps/grid_map.cpp
   maps/obstacle.cpp
+  maps/obstacle_tracker.cpp
   maps/planar.cpp
   maps/timed_map.cpp
 )

@@ -1,0 +1,123 @@
+// The obstacle tracker (thesis §4.6) on synthetic detections at the overhead camera's
+// 25 fps: velocities, association, track life cycle and the map it feeds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "engine/core/error.h"
+#include "engine/maps/obstacle_tracker.h"
+#include "engine/maps/timed_map.h"
+
+using namespace sensable;
+using namespace sensable::maps;
+
+namespace {
+
+constexpr double kFrame = 1.0 / 25;
+
+// A blob seen by the camera: the true pose with noise; the orientation of a bar only
+// up to a half turn.
+ObstacleDetection seen(const Pose2& truth, std::mt19937& rng, double position_sigma = 0.005, double angle_sigma = 0.0175) {
+  std::normal_distribution<double> p(0, position_sigma), a(0, angle_sigma);
+  ObstacleDetection d;
+  d.position = {truth.x + p(rng), truth.y + p(rng)};
+  d.orientation = std::fmod(truth.yaw + a(rng) + 100 * std::numbers::pi, std::numbers::pi);
+  d.half_length = 0.4, d.half_width = 0.03;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("a spinning blade's angular velocity is known within 2 % after 1 s at 25 fps", "[obstacles]") {
+  // Orientation noise of 0.5 degrees, about what a blob's second moments give for a
+  // blade some 80 pixels long; 20 noise draws per rate, every one within 2 %.
+  for (const double rate : {1.5, -0.8, 3.0})
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+      INFO("yaw rate " << rate << ", seed " << seed);
+      std::mt19937 rng(seed);
+      ObstacleTracker tracker;
+      const Pose2 hub{2.0, 1.0, 0.3};
+      for (int frame = 0; frame <= 25; ++frame) {
+        const double t = frame * kFrame;
+        tracker.update(t, {seen({hub.x, hub.y, hub.yaw + rate * t}, rng, 0.005, 0.0087)});
+      }
+      REQUIRE(tracker.tracks().size() == 1);
+      const ObstacleTrack& track = tracker.tracks().front();
+      CHECK(track.confirmed);
+      CHECK(std::abs(track.state(5) - rate) <= 0.02 * std::abs(rate));
+      CHECK(std::hypot(track.state(3), track.state(4)) < 0.05);  // it only turns
+    }
+}
+
+TEST_CASE("a moving box's map extrapolates to where it will be", "[obstacles]") {
+  std::mt19937 rng(3);
+  ObstacleTracker tracker;
+  const Eigen::Vector2d start{0.5, 2.0}, velocity{0.3, -0.1};
+  double t = 0;
+  for (int frame = 0; frame <= 50; ++frame) {
+    t = 10.0 + frame * kFrame;  // the tracker's clock need not start at 0
+    const Eigen::Vector2d at = start + velocity * (t - 10.0);
+    tracker.update(t, {seen({at.x(), at.y(), 0.2}, rng)});
+  }
+  const std::vector<Obstacle> obstacles = tracker.obstacles();
+  REQUIRE(obstacles.size() == 1);
+  CHECK((obstacles[0].velocity - velocity).norm() < 0.02);
+  // Half a second ahead, on the map's clock (the tracker's).
+  const Pose2 predicted = obstacles[0].poseAt(t + 0.5);
+  const Eigen::Vector2d truth = start + velocity * (t + 0.5 - 10.0);
+  CHECK((predicted.position() - truth).norm() < 0.02);
+  // The box is a moving keep-out obstacle of a time-parameterised map.
+  GridMap terrain = GridMap::covering({0, 0}, {4, 4}, 0.02);
+  terrain.add(kHeight, 0.0f);
+  const TimedMap map(std::move(terrain), obstacles);
+  REQUIRE(map.movingObstacles().size() == 1);
+  CHECK(map.at(t + 0.5).heightAt(truth) > 0);
+}
+
+TEST_CASE("crossing obstacles keep their tracks; tracks appear and disappear", "[obstacles]") {
+  std::mt19937 rng(9);
+  ObstacleTrackerOptions options;
+  options.confirm_hits = 3, options.drop_misses = 4;
+  ObstacleTracker tracker(options);
+  // Two carts crossing at right angles through (2, 2) at t = 1 s, and a third that
+  // shows up late.
+  auto cart_a = [](double t) { return Pose2{1.0 + 1.0 * t, 2.0, 0.0}; };
+  auto cart_b = [](double t) { return Pose2{2.0, 1.0 + 1.0 * t, 1.5707963}; };
+  int id_a = -1, id_b = -1;
+  for (int frame = 0; frame <= 50; ++frame) {
+    const double t = frame * kFrame;
+    std::vector<ObstacleDetection> seen_now{seen(cart_a(t), rng), seen(cart_b(t), rng)};
+    if (frame >= 40) seen_now.push_back(seen({0.5, 0.5, 0.0}, rng));
+    tracker.update(t, seen_now);
+    if (frame == 10) {
+      REQUIRE(tracker.tracks().size() == 2);
+      for (const ObstacleTrack& tr : tracker.tracks()) (tr.state(0) < 1.5 ? id_a : id_b) = tr.id;
+    }
+    if (frame == 41) CHECK(tracker.obstacles().size() == 2);  // the newcomer is still tentative
+  }
+  REQUIRE(tracker.tracks().size() == 3);
+  CHECK(tracker.obstacles().size() == 3);
+  for (const ObstacleTrack& tr : tracker.tracks()) {
+    if (tr.id == id_a) CHECK(tr.state(0) == Approx(cart_a(50 * kFrame).x).margin(0.03));
+    if (tr.id == id_b) CHECK(tr.state(1) == Approx(cart_b(50 * kFrame).y).margin(0.03));
+  }
+  // Nothing seen for drop_misses frames: every track is dropped.
+  for (int frame = 51; frame <= 54; ++frame) tracker.update(frame * kFrame, {});
+  CHECK(tracker.tracks().empty());
+}
+
+TEST_CASE("the tracker refuses bad input by name", "[obstacles]") {
+  ObstacleTrackerOptions bad;
+  bad.position_sigma = 0;
+  CHECK_THROWS_WITH(ObstacleTracker(bad), Catch::Contains("position_sigma"));
+  bad = {};
+  bad.confirm_hits = 0;
+  CHECK_THROWS_WITH(ObstacleTracker(bad), Catch::Contains("confirm_hits"));
+  ObstacleTracker tracker;
+  tracker.update(1.0, {});
+  CHECK_THROWS_WITH(tracker.update(0.5, {}), Catch::Contains("went back"));
+  ObstacleDetection nan;
+  nan.position = {std::nan(""), 0};
+  CHECK_THROWS_WITH(tracker.update(2.0, {nan}), Catch::Contains("detection 0"));
+}
