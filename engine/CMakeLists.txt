@@ -43,6 +43,7 @@ add_library(sensable_engine STATIC
   eval/pose_metrics.cpp
   eval/reference_poses.cpp
   geometry/camera.cpp
+  geometry/ground_plane.cpp
   geometry/pose_io.cpp
   geometry/projection.cpp
   geometry/se3.cpp
@@ -58,6 +59,7 @@ add_library(sensable_engine STATIC
   init/sift.cpp
   init/view_cache.cpp
   init/view_matching.cpp
+  maps/range_height_map.cpp
   maps/scene_height_map.cpp
   render/edge_model.cpp
   render/load_cao.cpp

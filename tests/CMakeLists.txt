@@ -25,6 +25,7 @@ add_executable(sensable_tests
   test_flat_hash_map.cpp
   test_footstep_planner.cpp
   test_obstacle_tracker.cpp
+  test_perception_maps.cpp
   test_init.cpp
   test_initializer.cpp
   test_inputs.cpp
