@@ -59,6 +59,7 @@ add_library(sensable_engine STATIC
   init/sift.cpp
   init/view_cache.cpp
   init/view_matching.cpp
+  maps/range_height_gpu.cpp
   maps/range_height_map.cpp
   maps/scene_height_map.cpp
   render/edge_model.cpp

@@ -9,7 +9,10 @@
 
 #include "engine/core/error.h"
 #include "engine/geometry/ground_plane.h"
+#include "engine/maps/range_height_gpu.h"
 #include "engine/maps/range_height_map.h"
+#include "engine/graph/frame_graph.h"
+#include "support/gpu_test.h"
 
 using namespace sensable;
 
@@ -154,4 +157,45 @@ TEST_CASE("range images of a box build its height map within 5 mm", "[perception
   CHECK(with_spike.raw()(cell.row, cell.col) == Approx(spike.z()).margin(1e-4));  // there before filtering
   CHECK(spike.z() > 0.1);
   CHECK(std::abs(with_spike.heights().layer(maps::kHeight)(cell.row, cell.col)) <= 0.005);  // gone after
+}
+
+GPU_TEST_CASE("the GPU range height map matches the CPU reference on a box", "[perception][gpu]") {
+  const geometry::CameraModel cam = camera(320, 240);
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(1.9, -0.15, 0), Eigen::Vector3d(2.2, 0.1, 0.25));
+  const maps::GridGeometry grid = maps::GridMap::covering({0.5, -1.5}, {3.5, 1.5}, 0.02).geometry();
+  maps::RangeHeightMap cpu(grid);
+  maps::GpuRangeHeightMap gpu(test::context(), grid, cam);
+  for (const Eigen::Isometry3d& sensor : {headCamera({0.0, 0.0, 1.4}, 0.6), headCamera({0.6, 0.8, 1.4}, 0.7, -0.5)}) {
+    const maps::DepthImage depth = castDepth(cam, sensor, box);
+    cpu.add(depth, cam, sensor);
+    gpu.add(depth, sensor);
+  }
+  const auto& expected = cpu.heights().layer(maps::kHeight);
+  const auto& got = gpu.heights().layer(maps::kHeight);
+  // The GPU projects in float, the CPU in double: a point on a cell border may fall on
+  // either side, so a few cells may differ in coverage; none by more than 5 mm where
+  // both have a height, and the box top agrees everywhere.
+  int both = 0, coverage_differs = 0, off = 0;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      if (std::isnan(expected(r, c)) != std::isnan(got(r, c))) {
+        ++coverage_differs;
+        continue;
+      }
+      if (std::isnan(expected(r, c))) continue;
+      ++both;
+      off += std::abs(expected(r, c) - got(r, c)) > 0.005f;
+    }
+  CHECK(both > 5000);
+  CHECK(coverage_differs <= both / 200);
+  CHECK(off <= both / 500);  // the median may pick a neighbour across a box edge
+  const maps::Cell top = grid.cellOf({2.05, -0.02});
+  CHECK(got(top.row, top.col) == Approx(0.25).margin(0.005));
+  // reset() forgets the map; a wrong-size depth image is refused by name.
+  gpu.reset();
+  CHECK(std::isnan(gpu.heights().layer(maps::kHeight)(top.row, top.col)));
+  const maps::DepthImage small{16, 24, std::vector<float>(16 * 24, 1.0f)};
+  CHECK_THROWS_WITH(gpu.add(small, headCamera({0, 0, 1.4}, 0.5)), Catch::Contains("depth image"));
+  const auto& timings = gpu.timings();
+  CHECK(timings.passes.size() == 2);
 }
