@@ -60,6 +60,9 @@ add_library(sensable_engine STATIC
   init/view_cache.cpp
   init/view_matching.cpp
   maps/range_height_gpu.cpp
+  perception/blobs.cpp
+  perception/colour_classes.cpp
+  perception/overhead_segmenter.cpp
   maps/range_height_map.cpp
   maps/scene_height_map.cpp
   render/edge_model.cpp

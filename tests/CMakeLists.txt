@@ -26,6 +26,7 @@ add_executable(sensable_tests
   test_footstep_planner.cpp
   test_obstacle_tracker.cpp
   test_perception_maps.cpp
+  test_overhead.cpp
   test_init.cpp
   test_initializer.cpp
   test_inputs.cpp

@@ -11,6 +11,7 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
 #include "bench/footstep_bench.h"
+#include "bench/overhead_bench.h"
 #include "bench/init_bench.h"
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
@@ -93,6 +94,14 @@ int main(int argc, char** argv) {
   sensable::bench::FrontendBenchOptions frontend_options;
   CLI::App* frontend = bench->add_subcommand("frontend", "GPU image front end against OpenCV on the same cores");
   sensable::tools::addFrontendBenchOptions(*frontend, frontend_options);
+  sensable::bench::OverheadBenchOptions overhead_options;
+  CLI::App* overhead_bench = bench->add_subcommand("overhead", "overhead-camera segmentation and blobs against OpenCV");
+  overhead_bench->add_option("--frames", overhead_options.frames, "timed frames per size (median reported)")->capture_default_str();
+  overhead_bench->add_option("--open", overhead_options.open_radius, "opening radius, pixels")->capture_default_str();
+  overhead_bench->add_option("--close", overhead_options.close_radius, "closing radius, pixels")->capture_default_str();
+  overhead_bench->add_option("--cv-threads", overhead_options.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str();
+  overhead_bench->add_option("--device", overhead_options.device, "Vulkan device: index or name substring");
+  overhead_bench->add_option("--json", overhead_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::bench::RenderBenchOptions render_options;
   CLI::App* render_bench = bench->add_subcommand("render", "frames per second of textured scene rendering");
   render_bench->add_option("--scene", render_options.scene, "scene file")->capture_default_str();
@@ -170,6 +179,7 @@ int main(int argc, char** argv) {
       return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device);
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
+    if (overhead_bench->parsed()) return sensable::bench::runOverheadBench(overhead_options);
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
     if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
     if (walk->parsed()) return sensable::tools::runSimWalk(walk_options);
