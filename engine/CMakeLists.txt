@@ -62,6 +62,7 @@ add_library(sensable_engine STATIC
   maps/range_height_gpu.cpp
   perception/blobs.cpp
   perception/colour_classes.cpp
+  perception/floor_mosaic.cpp
   perception/overhead_segmenter.cpp
   maps/range_height_map.cpp
   maps/scene_height_map.cpp

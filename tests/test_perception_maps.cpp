@@ -1,6 +1,7 @@
 // Maps from perception: the floor homography of a calibrated camera and the height
 // map a range sensor accumulates, against direct projection and analytic ray casts.
 #include <catch2/catch.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "engine/geometry/ground_plane.h"
 #include "engine/maps/range_height_gpu.h"
 #include "engine/maps/range_height_map.h"
+#include "engine/perception/floor_mosaic.h"
 #include "engine/graph/frame_graph.h"
 #include "support/gpu_test.h"
 
@@ -198,4 +200,54 @@ GPU_TEST_CASE("the GPU range height map matches the CPU reference on a box", "[p
   CHECK_THROWS_WITH(gpu.add(small, headCamera({0, 0, 1.4}, 0.5)), Catch::Contains("depth image"));
   const auto& timings = gpu.timings();
   CHECK(timings.passes.size() == 2);
+}
+
+GPU_TEST_CASE("the floor mosaic warps views as cv::warpPerspective does; newer views overwrite", "[perception][gpu]") {
+  const geometry::CameraModel cam = camera(320, 240);
+  // A smooth random texture: blurred noise, the kind of floor a mosaic shows.
+  cv::Mat noise(cam.height, cam.width, CV_8U), frame;
+  cv::randu(noise, 0, 255);
+  cv::GaussianBlur(noise, frame, {0, 0}, 3.0);
+  cv::normalize(frame, frame, 0, 255, cv::NORM_MINMAX);
+  const maps::GridGeometry floor{0.01, {0.8, -1.2}, 240, 240};  // rows, cols
+  REQUIRE(floor.cols % 4 == 0);
+  perception::FloorMosaic mosaic(test::context(), floor, cam);
+  const Eigen::Isometry3d sensor = headCamera({0.0, 0.0, 1.4}, 0.6, 0.1);
+  mosaic.add({frame.data, frame.total()}, sensor.inverse());
+  // OpenCV from the same cell-to-pixel map.
+  cv::Mat m(3, 3, CV_64F);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.at<double>(i, j) = mosaic.cellToPixel()(i, j);
+  cv::Mat expected(floor.rows, floor.cols, CV_8U, cv::Scalar(0));
+  cv::warpPerspective(frame, expected, m, expected.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_TRANSPARENT);
+  const perception::MaskView image = mosaic.image(), seen = mosaic.seen();
+  double sum = 0;
+  int compared = 0, seen_cells = 0, worst = 0;
+  for (int r = 0; r < floor.rows; ++r)
+    for (int c = 0; c < floor.cols; ++c) {
+      if (!seen.data[std::size_t(r) * seen.stride + std::size_t(c)]) continue;
+      ++seen_cells;
+      // Away from the frame's edge, where OpenCV's and our border rules differ.
+      const Eigen::Vector3d p = mosaic.cellToPixel() * Eigen::Vector3d(c, r, 1);
+      const Eigen::Vector2d uv = p.hnormalized();
+      if (uv.x() < 1 || uv.y() < 1 || uv.x() > cam.width - 2 || uv.y() > cam.height - 2) continue;
+      const int d = std::abs(int(image.data[std::size_t(r) * image.stride + std::size_t(c)]) - int(expected.at<uchar>(r, c)));
+      sum += d, worst = std::max(worst, d), ++compared;
+    }
+  REQUIRE(compared > 10000);
+  CHECK(sum / compared <= 1.0);
+  CHECK(worst <= 3);
+  // A second view from elsewhere overwrites what it covers and keeps the rest.
+  const std::vector<std::uint8_t> before(image.data, image.data + std::size_t(floor.rows) * floor.cols);
+  const cv::Mat white(cam.height, cam.width, CV_8U, cv::Scalar(255));
+  mosaic.add({white.data, white.total()}, headCamera({1.0, 0.8, 1.4}, 0.9, -1.2).inverse());
+  int overwritten = 0, kept = 0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    if (!before[i] && !mosaic.seen().data[i]) continue;
+    if (mosaic.image().data[i] == 255) ++overwritten;
+    else if (mosaic.image().data[i] == before[i]) ++kept;
+  }
+  CHECK(overwritten > 1000);
+  CHECK(kept > 1000);
+  CHECK_THROWS_WITH(mosaic.add({white.data, 100}, sensor.inverse()), Catch::Contains("320x240 gray"));
 }
