@@ -63,6 +63,7 @@ add_library(sensable_engine STATIC
   perception/blobs.cpp
   perception/colour_classes.cpp
   perception/floor_mosaic.cpp
+  perception/overhead_localiser.cpp
   perception/overhead_segmenter.cpp
   maps/range_height_map.cpp
   maps/scene_height_map.cpp

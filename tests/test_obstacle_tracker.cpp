@@ -121,3 +121,21 @@ TEST_CASE("the tracker refuses bad input by name", "[obstacles]") {
   nan.position = {std::nan(""), 0};
   CHECK_THROWS_WITH(tracker.update(2.0, {nan}), Catch::Contains("detection 0"));
 }
+
+TEST_CASE("an obstacle hidden under the robot's body keeps its track", "[obstacles]") {
+  std::mt19937 rng(4);
+  ObstacleTrackerOptions options;
+  options.drop_misses = 3;
+  ObstacleTracker tracker(options);
+  const Pose2 marker{1.0, 1.0, 0.0};
+  for (int frame = 0; frame < 10; ++frame) tracker.update(frame * kFrame, {seen(marker, rng)});
+  REQUIRE(tracker.obstacles().size() == 1);
+  // The robot walks over it for a second: no detections, but the track stays.
+  const Polygon body = transformed(rectangle(0.3, 0.2), {1.05, 1.0, 0.0});
+  for (int frame = 10; frame < 35; ++frame) tracker.update(frame * kFrame, {}, &body);
+  REQUIRE(tracker.obstacles().size() == 1);
+  CHECK((tracker.obstacles()[0].poseAt(35 * kFrame).position() - marker.position()).norm() < 0.02);
+  // Out from under the body and still unseen, it is dropped.
+  for (int frame = 35; frame < 38; ++frame) tracker.update(frame * kFrame, {});
+  CHECK(tracker.tracks().empty());
+}

@@ -2,6 +2,7 @@
 // on the frame's (Y, U, V), cv::morphologyEx opening then closing, and
 // cv::connectedComponentsWithStats with cv::moments.
 #include <opencv2/core.hpp>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -14,6 +15,9 @@
 #include "engine/core/error.h"
 #include "engine/graph/frame_graph.h"
 #include "engine/perception/blobs.h"
+#include "engine/geometry/projection.h"
+#include "engine/maps/planar.h"
+#include "engine/perception/overhead_localiser.h"
 #include "engine/perception/overhead_segmenter.h"
 #include "support/gpu_test.h"
 
@@ -157,4 +161,99 @@ TEST_CASE("a colour class sampled from example pixels holds them and little else
   CHECK_FALSE(c.contains(120, 128, 128));  // the floor
   CHECK(c.high[0] - c.low[0] < 40);
   CHECK_THROWS_WITH(sampleColourClass("none", {}), Catch::Contains("samples"));
+}
+
+namespace {
+
+// An overhead camera 3 m above the floor looking straight down, with barrel distortion.
+geometry::CameraModel overheadCamera() {
+  geometry::CameraModel c;
+  c.width = 640, c.height = 480, c.fx = c.fy = 520, c.cx = 319.5, c.cy = 239.5;
+  c.distortion = {-0.12, 0.03, 0.0005, -0.0003};
+  return c;
+}
+Eigen::Isometry3d overheadPose() {  // world -> camera
+  Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
+  camera_to_world.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // x along world x, y against world y, looking down
+  camera_to_world.translation() = Eigen::Vector3d(2.0, 1.5, 3.0);
+  return camera_to_world.inverse();
+}
+
+// Sets `bit` on every pixel a filled world region (points every 2 mm) projects to.
+template <class Inside>
+void paint(std::vector<std::uint8_t>& mask, const geometry::CameraModel& cam, const Eigen::Isometry3d& pose, const Eigen::Vector2d& lo,
+           const Eigen::Vector2d& hi, double z, int bit, Inside inside) {
+  for (double x = lo.x(); x <= hi.x(); x += 0.002)
+    for (double y = lo.y(); y <= hi.y(); y += 0.002) {
+      if (!inside(Eigen::Vector2d(x, y))) continue;
+      const Eigen::Vector2d p = geometry::project(cam, pose, {x, y, z});
+      const int u = int(std::lround(p.x())), v = int(std::lround(p.y()));
+      if (u >= 0 && v >= 0 && u < cam.width && v < cam.height) mask[std::size_t(v) * std::size_t(cam.width) + std::size_t(u)] |= std::uint8_t(1 << bit);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("undistortPixel inverts the lens model as cv::undistortPoints does", "[overhead]") {
+  const geometry::CameraModel cam = overheadCamera();
+  const cv::Matx33d k(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+  std::vector<cv::Point2f> pixels{{10, 10}, {320, 240}, {600, 50}, {100, 470}, {630, 470}}, expected;
+  cv::undistortPoints(pixels, expected, k, cam.distortion, cv::noArray(), k,
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const Eigen::Vector2d ours = geometry::undistortPixel(cam, {pixels[i].x, pixels[i].y});
+    CHECK(ours.x() == Approx(expected[i].x).margin(0.01));
+    CHECK(ours.y() == Approx(expected[i].y).margin(0.01));
+    // And distorting it again gives the pixel back.
+    const Eigen::Vector2d n((ours.x() - cam.cx) / cam.fx, (ours.y() - cam.cy) / cam.fy);
+    const Eigen::Vector2d back = geometry::distortNormalized(cam, n);
+    CHECK(back.x() * cam.fx + cam.cx == Approx(pixels[i].x).margin(1e-6));
+  }
+}
+
+TEST_CASE("the overhead localiser finds the robot, the goal and obstacles within 2 cm", "[overhead]") {
+  const geometry::CameraModel cam = overheadCamera();
+  const Eigen::Isometry3d pose = overheadPose();
+  OverheadLocaliserConfig config;
+  config.camera = cam, config.world_to_camera = pose;
+  config.robot_front = 0, config.robot_back = 1, config.goal = 2, config.obstacles = {3};
+  config.marker_height = 1.0;
+  const maps::Pose2 robot{1.2, 1.1, 0.5};
+  const Eigen::Vector2d goal(3.1, 2.3);
+  const maps::Pose2 bar{2.6, 0.8, -0.4}, block{1.2, 2.2, 0.3}, hidden{1.25, 1.05, 0.0};  // the last under the robot
+  std::vector<std::uint8_t> mask(std::size_t(cam.width) * cam.height, 0);
+  const Eigen::Vector2d heading(std::cos(robot.yaw), std::sin(robot.yaw));
+  for (const auto& [offset, bit] : {std::pair{0.12, 0}, std::pair{-0.12, 1}}) {
+    const Eigen::Vector2d c = robot.position() + offset * heading;
+    paint(mask, cam, pose, c.array() - 0.05, c.array() + 0.05, config.marker_height, bit,
+          [&](const Eigen::Vector2d& p) { return (p - c).norm() <= 0.05; });
+  }
+  paint(mask, cam, pose, goal.array() - 0.08, goal.array() + 0.08, 0, 2, [&](const Eigen::Vector2d& p) { return (p - goal).norm() <= 0.08; });
+  for (const auto& [o, half_length] : {std::pair{bar, 0.25}, std::pair{block, 0.08}, std::pair{hidden, 0.08}}) {
+    const maps::Polygon outline = maps::transformed(maps::rectangle(half_length, 0.04), o);
+    const Eigen::AlignedBox2d box = maps::bounds(outline);
+    paint(mask, cam, pose, box.min(), box.max(), 0, 3, [&](const Eigen::Vector2d& p) { return maps::contains(outline, p); });
+  }
+  // Only half the hidden block shows, seen round the body; the localiser must leave
+  // it out rather than report it in the wrong place.
+  OverheadLocaliser localiser(config);
+  const OverheadObservation seen = localiser.update(0.0, {mask.data(), cam.width, cam.height, std::size_t(cam.width)});
+  REQUIRE(seen.robot);
+  CHECK((seen.robot->position() - robot.position()).norm() < 0.02);
+  CHECK(std::abs(maps::wrapAngle(seen.robot->yaw - robot.yaw)) < 0.035);
+  REQUIRE(seen.goal);
+  CHECK((*seen.goal - goal).norm() < 0.02);
+  REQUIRE(seen.obstacles.size() == 2);
+  for (const maps::ObstacleDetection& d : seen.obstacles) {
+    const maps::Pose2& truth = (d.position - bar.position()).norm() < 0.2 ? bar : block;
+    INFO("obstacle near " << truth.x << ", " << truth.y);
+    CHECK((d.position - truth.position()).norm() < 0.02);
+    // Orientation modulo a half turn (a bar's blob has no front).
+    CHECK(std::abs(std::remainder(d.orientation - truth.yaw, M_PI)) < 0.035);
+  }
+  const maps::ObstacleDetection long_one =
+      std::max_element(seen.obstacles.begin(), seen.obstacles.end(), [](auto& a, auto& b) { return a.half_length < b.half_length; })[0];
+  CHECK(long_one.half_length == Approx(0.25).epsilon(0.1));
+  CHECK(long_one.half_width == Approx(0.04).epsilon(0.25));
+  CHECK_FALSE(localiser.body().empty());
 }

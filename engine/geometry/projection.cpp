@@ -1,5 +1,7 @@
 #include "engine/geometry/projection.h"
 
+#include <Eigen/LU>
+
 namespace sensable::geometry {
 
 Eigen::Vector2d distortNormalized(const CameraModel& camera, const Eigen::Vector2d& n) {
@@ -19,6 +21,24 @@ Eigen::Vector2d projectToPixel(const CameraModel& camera, const Eigen::Vector3d&
 
 Eigen::Vector2d project(const CameraModel& camera, const Eigen::Isometry3d& cam_T_obj, const Eigen::Vector3d& point) {
   return projectToPixel(camera, cam_T_obj * point);
+}
+
+Eigen::Vector2d undistortPixel(const CameraModel& camera, const Eigen::Vector2d& pixel) {
+  if (!camera.hasDistortion()) return pixel;
+  const Eigen::Vector2d distorted((pixel.x() - camera.cx) / camera.fx, (pixel.y() - camera.cy) / camera.fy);
+  // Newton on distort(n) = distorted, with a numeric Jacobian: converges in a few
+  // steps inside the calibrated field, where fixed-point iteration can stall.
+  Eigen::Vector2d n = distorted;
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector2d error = distortNormalized(camera, n) - distorted;
+    if (error.norm() < 1e-12) break;
+    constexpr double h = 1e-7;
+    Eigen::Matrix2d jacobian;
+    jacobian.col(0) = (distortNormalized(camera, n + Eigen::Vector2d(h, 0)) - distortNormalized(camera, n)) / h;
+    jacobian.col(1) = (distortNormalized(camera, n + Eigen::Vector2d(0, h)) - distortNormalized(camera, n)) / h;
+    n -= jacobian.inverse() * error;
+  }
+  return {camera.fx * n.x() + camera.cx, camera.fy * n.y() + camera.cy};
 }
 
 Eigen::Vector3d unprojectPinhole(const CameraModel& camera, const Eigen::Vector2d& pixel, double z) {

@@ -18,6 +18,10 @@ Eigen::Vector2d projectToPixel(const CameraModel& camera, const Eigen::Vector3d&
 // Pixel of an object-frame point seen from pose cam_T_obj.
 Eigen::Vector2d project(const CameraModel& camera, const Eigen::Isometry3d& cam_T_obj, const Eigen::Vector3d& point);
 
+// The pinhole (undistorted) pixel whose distorted image is `pixel`: the inverse of the
+// lens model, as cv::undistortPoints with P = K computes it.
+Eigen::Vector2d undistortPixel(const CameraModel& camera, const Eigen::Vector2d& pixel);
+
 // Camera-frame point at depth z (along the optical axis) behind an undistorted
 // pixel: the inverse of the pinhole part of the projection, used on rendered depth.
 Eigen::Vector3d unprojectPinhole(const CameraModel& camera, const Eigen::Vector2d& pixel, double z);

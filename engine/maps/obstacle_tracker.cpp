@@ -101,7 +101,7 @@ void ObstacleTracker::correct(ObstacleTrack& t, const ObstacleDetection& d) cons
   t.half_width += 0.3 * (d.half_width - t.half_width);
 }
 
-void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& detections) {
+void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& detections, const Polygon* hidden) {
   if (!std::isfinite(time)) throw InputError("obstacle tracker", "time", "must be finite");
   if (time < time_) throw InputError("obstacle tracker", "time", "went back from " + std::to_string(time_) + " to " + std::to_string(time));
   for (std::size_t i = 0; i < detections.size(); ++i) {
@@ -110,7 +110,8 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
       throw InputError("obstacle tracker", "detection " + std::to_string(i), "has a non-finite or negative value");
   }
   time_ = time;
-  for (ObstacleTrack& t : tracks_) predict(t, time);
+  std::vector<Vector6> last_seen;  // for tracks that turn out hidden
+  for (ObstacleTrack& t : tracks_) last_seen.push_back(t.state), predict(t, time);
 
   // Global nearest neighbour: all gated pairs, cheapest first.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
@@ -133,8 +134,14 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
     ++t.hits, t.misses = 0;
     t.confirmed = t.confirmed || t.hits >= options_.confirm_hits;
   }
-  for (std::size_t ti = 0; ti < tracks_.size(); ++ti)
-    if (!track_taken[ti]) ++tracks_[ti].misses;
+  for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
+    if (track_taken[ti]) continue;
+    ObstacleTrack& t = tracks_[ti];
+    if (hidden && contains(*hidden, last_seen[ti].head<2>()))
+      t.state.head<3>() = last_seen[ti].head<3>();  // where it was last seen, not where it would have drifted
+    else
+      ++t.misses;
+  }
   std::erase_if(tracks_, [&](const ObstacleTrack& t) { return t.misses >= options_.drop_misses; });
 
   // Births: the pose as seen, the velocity unknown.

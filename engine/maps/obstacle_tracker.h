@@ -58,9 +58,11 @@ class ObstacleTracker {
   // Refuses non-positive noises, gate, counts and period, naming the option.
   explicit ObstacleTracker(ObstacleTrackerOptions options = {});
 
-  // One frame's detections at `time` (seconds, increasing). Refuses a time that goes
-  // back and non-finite detections.
-  void update(double time, const std::vector<ObstacleDetection>& detections);
+  // One frame's detections at `time` (seconds, increasing). Tracks inside `hidden`
+  // (the robot's body, seen from above) are not missed: their last estimate stands
+  // until they come out (obstacle permanence, §4.3). Refuses a time that goes back
+  // and non-finite detections.
+  void update(double time, const std::vector<ObstacleDetection>& detections, const Polygon* hidden = nullptr);
 
   const std::vector<ObstacleTrack>& tracks() const { return tracks_; }
   // Confirmed tracks as boxes for a TimedMap whose clock is the tracker's: each pose
