@@ -20,6 +20,7 @@
 #include "engine/perception/overhead_localiser.h"
 #include "engine/perception/overhead_segmenter.h"
 #include "support/gpu_test.h"
+#include "tools/calibrate_colours.h"
 
 using namespace sensable;
 using namespace sensable::perception;
@@ -256,4 +257,41 @@ TEST_CASE("the overhead localiser finds the robot, the goal and obstacles within
   CHECK(long_one.half_length == Approx(0.25).epsilon(0.1));
   CHECK(long_one.half_width == Approx(0.04).epsilon(0.25));
   CHECK_FALSE(localiser.body().empty());
+}
+
+TEST_CASE("calibrate-colours samples classes from rectangles of a UYVY frame", "[overhead][cli]") {
+  // 64 x 32: the left half a red marker, the right half the floor, both noisy.
+  const int width = 64, height = 32;
+  std::mt19937 rng(6);
+  std::normal_distribution<double> n(0, 3);
+  std::vector<std::uint8_t> uyvy(std::size_t(width) * height * 2);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; x += 2) {
+      const bool marker = x < width / 2;
+      std::uint8_t* p = &uyvy[(std::size_t(y) * width + x) * 2];
+      p[0] = cv::saturate_cast<uchar>((marker ? 100 : 128) + n(rng));  // U
+      p[1] = cv::saturate_cast<uchar>((marker ? 80 : 120) + n(rng));   // Y0
+      p[2] = cv::saturate_cast<uchar>((marker ? 200 : 128) + n(rng));  // V
+      p[3] = cv::saturate_cast<uchar>((marker ? 80 : 120) + n(rng));   // Y1
+    }
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sensable_calibrate_colours";
+  std::filesystem::create_directories(dir);
+  const std::string frame = (dir / "frame.uyvy").string(), out = (dir / "classes.yaml").string();
+  std::ofstream(frame, std::ios::binary).write(reinterpret_cast<const char*>(uyvy.data()), std::streamsize(uyvy.size()));
+  tools::CalibrateColoursOptions options;
+  options.frame = frame, options.size = "64x32", options.out = out;
+  options.classes = {"red=2,2,28,28", "floor=34,2,28,28"};
+  REQUIRE(tools::runCalibrateColours(options) == 0);
+  const std::vector<ColourClass> classes = loadColourClasses(out);
+  REQUIRE(classes.size() == 2);
+  CHECK(classes[0].name == "red");
+  CHECK(classes[0].contains(80, 100, 200));
+  CHECK_FALSE(classes[0].contains(120, 128, 128));
+  CHECK(classes[1].contains(120, 128, 128));
+  options.classes = {"red=50,2,28,28"};
+  CHECK_THROWS_WITH(tools::runCalibrateColours(options), Catch::Contains("inside the 64x32 frame"));
+  options.classes = {"red:2,2,4,4"};
+  CHECK_THROWS_WITH(tools::runCalibrateColours(options), Catch::Contains("NAME=X,Y,W,H"));
+  options.classes = {"red=2,2,4,4"}, options.size = "64x31";
+  CHECK_THROWS_WITH(tools::runCalibrateColours(options), Catch::Contains("bytes"));
 }

@@ -6,17 +6,14 @@
 #include "engine/core/error.h"
 
 namespace sensable::tools {
-namespace {
 
-std::pair<int, int> parseSize(const std::string& text) {
+std::pair<int, int> parseSize(const std::string& text, const std::string& option) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
-    throw InputError("--sizes", text, "expected WIDTHxHEIGHT, e.g. 1024x768");
+    throw InputError(option, text, "expected WIDTHxHEIGHT, e.g. 1024x768");
   return {w, h};
 }
-
-}  // namespace
 
 void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
   app.add_option_function<std::vector<std::string>>(

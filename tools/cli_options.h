@@ -7,6 +7,8 @@
 namespace sensable::tools {
 
 void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& options);
+// WIDTHxHEIGHT; InputError naming `option` otherwise.
+std::pair<int, int> parseSize(const std::string& text, const std::string& option = "--sizes");
 
 // Runs `body`, turning library errors into one line on stderr and exit code 1.
 int runGuarded(const char* program, const std::function<int()>& body);

@@ -12,6 +12,7 @@
 #include "engine/gpu/device_selection.h"
 #include "bench/footstep_bench.h"
 #include "bench/overhead_bench.h"
+#include "tools/calibrate_colours.h"
 #include "bench/init_bench.h"
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
@@ -167,6 +168,9 @@ int main(int argc, char** argv) {
   sensable::tools::PhotoTextureOptions photo_options;
   CLI::App* photo = app.add_subcommand("photo-texture", "texture a model from a photo at a known pose (the thesis's photo matching)");
   sensable::tools::addPhotoTextureOptions(*photo, photo_options);
+  sensable::tools::CalibrateColoursOptions colours_options;
+  CLI::App* colours = app.add_subcommand("calibrate-colours", "sample the overhead camera's marker colour classes from a UYVY frame");
+  sensable::tools::addCalibrateColoursOptions(*colours, colours_options);
   CLI::App* sim = app.add_subcommand("sim", "closed-loop simulations");
   sim->require_subcommand(1);
   sensable::tools::SimWalkOptions walk_options;
@@ -180,6 +184,7 @@ int main(int argc, char** argv) {
     if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
     if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
     if (overhead_bench->parsed()) return sensable::bench::runOverheadBench(overhead_options);
+    if (colours->parsed()) return sensable::tools::runCalibrateColours(colours_options);
     if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
     if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
     if (walk->parsed()) return sensable::tools::runSimWalk(walk_options);
