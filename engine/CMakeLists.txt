@@ -39,6 +39,7 @@ add_library(sensable_engine STATIC
   graph/frame_graph_dot.cpp
   graph/frame_graph_execute.cpp
   graph/resource.cpp
+  graph/storage_binding.cpp
   eval/feature_metrics.cpp
   eval/pose_metrics.cpp
   eval/reference_poses.cpp

@@ -7,11 +7,11 @@
 #include "engine/core/error.h"
 #include "engine/geometry/ground_plane.h"
 #include "engine/gpu/context.h"
-#include "engine/gpu/descriptors.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/shader_registry.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/graph/storage_binding.h"
 
 namespace sensable::maps {
 namespace {
@@ -79,7 +79,7 @@ struct GpuRangeHeightMap::Impl {
           d.cells = b.write(cell, graph::Access::StorageReadWrite);
         },
         [this](const Scattered& d, graph::PassContext& ctx) {
-          bind(ctx, *scatter, ctx.buffer(d.in), ctx.buffer(d.cells));
+          graph::bindStorageBuffers(ctx, *scatter, {d.in, d.cells});
           scatter->pushConstants(ctx.cmd(), push);
           vkCmdDispatch(ctx.cmd(), std::uint32_t((camera.width * camera.height + 63) / 64), 1, 1);
         });
@@ -94,7 +94,7 @@ struct GpuRangeHeightMap::Impl {
           b.sideEffect();  // read back by the host
         },
         [this](const Filtered& d, graph::PassContext& ctx) {
-          bind(ctx, *median, ctx.buffer(d.cells), ctx.buffer(d.out));
+          graph::bindStorageBuffers(ctx, *median, {d.cells, d.out});
           const MedianPush p{grid.rows, grid.cols};
           median->pushConstants(ctx.cmd(), p);
           vkCmdDispatch(ctx.cmd(), std::uint32_t((grid.cols + 7) / 8), std::uint32_t((grid.rows + 7) / 8), 1);
@@ -102,12 +102,6 @@ struct GpuRangeHeightMap::Impl {
     g.compile();
   }
 
-  static void bind(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, VkBuffer a, VkBuffer b) {
-    const VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
-    gpu::DescriptorWriter().buffer(0, kStorage, a).buffer(1, kStorage, b).update(ctx.device(), set);
-    pipe.bind(ctx.cmd());
-    pipe.bindSet(ctx.cmd(), set);
-  }
 };
 
 GpuRangeHeightMap::GpuRangeHeightMap(gpu::Context& context, const GridGeometry& grid, const geometry::CameraModel& camera,

@@ -6,11 +6,11 @@
 #include "engine/core/error.h"
 #include "engine/geometry/ground_plane.h"
 #include "engine/gpu/context.h"
-#include "engine/gpu/descriptors.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/shader_registry.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/graph/storage_binding.h"
 
 namespace sensable::perception {
 namespace {
@@ -74,14 +74,7 @@ struct FloorMosaic::Impl {
           b.sideEffect();
         },
         [this](const Warped& d, graph::PassContext& ctx) {
-          const VkDescriptorSet set = ctx.descriptors().allocate(warp->setLayout());
-          gpu::DescriptorWriter()
-              .buffer(0, kStorage, ctx.buffer(d.in))
-              .buffer(1, kStorage, ctx.buffer(d.image))
-              .buffer(2, kStorage, ctx.buffer(d.covered))
-              .update(ctx.device(), set);
-          warp->bind(ctx.cmd());
-          warp->bindSet(ctx.cmd(), set);
+          graph::bindStorageBuffers(ctx, *warp, {d.in, d.image, d.covered});
           warp->pushConstants(ctx.cmd(), push);
           vkCmdDispatch(ctx.cmd(), std::uint32_t((floor.rows * floor.cols / 4 + 63) / 64), 1, 1);
         });

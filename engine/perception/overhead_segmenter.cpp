@@ -5,11 +5,11 @@
 
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
-#include "engine/gpu/descriptors.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/shader_registry.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/graph/storage_binding.h"
 
 namespace sensable::perception {
 namespace {
@@ -73,14 +73,6 @@ struct OverheadSegmenter::Impl {
     buildGraph();
   }
 
-  static void bindPair(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, graph::BufferHandle from,
-                       graph::BufferHandle to) {
-    const VkDescriptorSet set = ctx.descriptors().allocate(pipe.setLayout());
-    gpu::DescriptorWriter().buffer(0, kStorage, ctx.buffer(from)).buffer(1, kStorage, ctx.buffer(to)).update(ctx.device(), set);
-    pipe.bind(ctx.cmd());
-    pipe.bindSet(ctx.cmd(), set);
-  }
-
   std::uint32_t groups() const { return std::uint32_t((config.width * config.height / 4 + 63) / 64); }
 
   void buildGraph() {
@@ -110,7 +102,7 @@ struct OverheadSegmenter::Impl {
             if (last) b.sideEffect();
           },
           [this, &pipe, first = i == 0](const Step& d, graph::PassContext& ctx) {
-            bindPair(ctx, pipe, d.from, d.to);
+            graph::bindStorageBuffers(ctx, pipe, {d.from, d.to});
             if (first) {
               pipe.pushConstants(ctx.cmd(), segment_push);
             } else {
