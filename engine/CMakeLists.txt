@@ -65,6 +65,7 @@ add_library(sensable_engine STATIC
   perception/colour_classes.cpp
   perception/floor_mosaic.cpp
   perception/overhead_localiser.cpp
+  perception/overhead_perception.cpp
   perception/overhead_segmenter.cpp
   maps/range_height_map.cpp
   maps/scene_height_map.cpp

@@ -17,7 +17,9 @@
 #include "engine/perception/blobs.h"
 #include "engine/geometry/projection.h"
 #include "engine/maps/planar.h"
+#include "engine/maps/timed_map.h"
 #include "engine/perception/overhead_localiser.h"
+#include "engine/perception/overhead_perception.h"
 #include "engine/perception/overhead_segmenter.h"
 #include "support/gpu_test.h"
 #include "tools/calibrate_colours.h"
@@ -294,4 +296,77 @@ TEST_CASE("calibrate-colours samples classes from rectangles of a UYVY frame", "
   CHECK_THROWS_WITH(tools::runCalibrateColours(options), Catch::Contains("NAME=X,Y,W,H"));
   options.classes = {"red=2,2,4,4"}, options.size = "64x31";
   CHECK_THROWS_WITH(tools::runCalibrateColours(options), Catch::Contains("bytes"));
+}
+
+namespace {
+
+// Paints a world region's colour into a UYVY frame: Y at each pixel it covers, and the
+// pair's chroma.
+template <class Inside>
+void paintColour(std::vector<std::uint8_t>& uyvy, const geometry::CameraModel& cam, const Eigen::Isometry3d& pose,
+                 const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double z, const std::array<std::uint8_t, 3>& yuv,
+                 Inside inside) {
+  for (double x = lo.x(); x <= hi.x(); x += 0.002)
+    for (double y = lo.y(); y <= hi.y(); y += 0.002) {
+      if (!inside(Eigen::Vector2d(x, y))) continue;
+      const Eigen::Vector2d p = geometry::project(cam, pose, {x, y, z});
+      const int u = int(std::lround(p.x())), v = int(std::lround(p.y()));
+      if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
+      std::uint8_t* pair = &uyvy[(std::size_t(v) * std::size_t(cam.width) + std::size_t(u & ~1)) * 2];
+      pair[0] = yuv[1], pair[2] = yuv[2], pair[u & 1 ? 3 : 1] = yuv[0];
+    }
+}
+
+}  // namespace
+
+GPU_TEST_CASE("overhead perception end to end: a spinning blade's map from 25 fps frames", "[overhead][gpu]") {
+  const geometry::CameraModel cam = overheadCamera();
+  const Eigen::Isometry3d pose = overheadPose();
+  OverheadPerceptionConfig config;
+  config.segmenter = {cam.width, cam.height, markerClasses(), 1, 1};
+  config.segmenter.classes.push_back({"yellow", {150, 25, 135}, {190, 55, 165}});
+  config.localiser.camera = cam, config.localiser.world_to_camera = pose;
+  config.localiser.robot_front = 0, config.localiser.robot_back = 1, config.localiser.goal = 2, config.localiser.obstacles = {3};
+  OverheadPerception perception(test::context(), config);
+  const maps::Pose2 robot{1.0, 1.0, 0.3};
+  const Eigen::Vector2d hub(2.6, 1.8);
+  const double rate = 1.2;  // rad/s
+  std::mt19937 rng(12);
+  std::normal_distribution<double> noise(0, 2);
+  double t = 0;
+  OverheadObservation seen;
+  for (int frame = 0; frame <= 30; ++frame) {
+    t = frame / 25.0;
+    std::vector<std::uint8_t> uyvy(std::size_t(cam.width) * cam.height * 2);
+    for (std::size_t i = 0; i < uyvy.size(); ++i) uyvy[i] = cv::saturate_cast<uchar>((i % 2 ? 120 : 128) + noise(rng));
+    const Eigen::Vector2d heading(std::cos(robot.yaw), std::sin(robot.yaw));
+    for (const auto& [offset, colour] : {std::pair{0.12, std::array<std::uint8_t, 3>{80, 100, 200}},
+                                         std::pair{-0.12, std::array<std::uint8_t, 3>{140, 70, 60}}}) {
+      const Eigen::Vector2d c = robot.position() + offset * heading;
+      paintColour(uyvy, cam, pose, c.array() - 0.05, c.array() + 0.05, 1.0, colour, [&](const Eigen::Vector2d& p) { return (p - c).norm() <= 0.05; });
+    }
+    const maps::Polygon blade = maps::transformed(maps::rectangle(0.35, 0.03), {hub.x(), hub.y(), rate * t});
+    const Eigen::AlignedBox2d box = maps::bounds(blade);
+    paintColour(uyvy, cam, pose, box.min(), box.max(), 0, {170, 40, 150}, [&](const Eigen::Vector2d& p) { return maps::contains(blade, p); });
+    seen = perception.update(t, uyvy);
+  }
+  REQUIRE(seen.robot);
+  CHECK((seen.robot->position() - robot.position()).norm() < 0.02);
+  const std::vector<maps::Obstacle> obstacles = perception.localiser().tracker().obstacles();
+  REQUIRE(obstacles.size() == 1);
+  CHECK(obstacles[0].angular_velocity == Approx(rate).epsilon(0.02));
+  CHECK((obstacles[0].poseAt(t).position() - hub).norm() < 0.02);
+  // The planner's map half a second ahead: the blade's tip where it will be, not where it was.
+  maps::GridMap terrain = maps::GridMap::covering({0, 0}, {4, 3}, 0.02);
+  terrain.add(maps::kHeight, 0.0f);
+  const maps::TimedMap map = perception.map(std::move(terrain));
+  const double later = t + 0.5;
+  const Eigen::Vector2d tip_then = hub + 0.3 * Eigen::Vector2d(std::cos(rate * later), std::sin(rate * later));
+  const Eigen::Vector2d tip_now = hub + 0.3 * Eigen::Vector2d(std::cos(rate * t), std::sin(rate * t));
+  CHECK(map.at(later).heightAt(tip_then) > 0);
+  CHECK(map.at(later).heightAt(tip_now) == 0);
+  // Class indices the segmenter has no class for are refused.
+  OverheadPerceptionConfig bad = config;
+  bad.localiser.obstacles = {5};
+  CHECK_THROWS_WITH(OverheadPerception(test::context(), bad), Catch::Contains("class index"));
 }
