@@ -44,7 +44,7 @@ struct GpuRangeHeightMap::Impl {
 
   Impl(gpu::Context& ctx, const GridGeometry& g, const geometry::CameraModel& cam, const RangeHeightOptions& o)
       : context(ctx), grid(g), camera(cam), options(o) {
-    RangeHeightMap check(g, o);  // the same refusals of grid and options
+    RangeHeightMap::validate(g, o);
     camera.validate("range sensor");
     scatter = std::make_unique<gpu::ComputePipeline>(ctx, "range_height_scatter_comp", gpu::engineShader("range_height_scatter_comp"),
                                                      gpu::PipelineLayoutDesc{{kStorage, kStorage}, sizeof(ScatterPush)});

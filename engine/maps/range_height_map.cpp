@@ -14,11 +14,15 @@ constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
 
-RangeHeightMap::RangeHeightMap(const GridGeometry& grid, RangeHeightOptions options) : grid_(grid), options_(options) {
+void RangeHeightMap::validate(const GridGeometry& grid, const RangeHeightOptions& options) {
   if (!(grid.resolution > 0) || grid.rows <= 0 || grid.cols <= 0) throw InputError("range height map", "grid", "is empty");
   if (!(options.min_range >= 0) || !(options.max_range > options.min_range))
     throw InputError("range height map", "range", "needs 0 <= min_range < max_range");
-  if (options.median_radius < 0) throw InputError("range height map", "median_radius", "must not be negative");
+  if (options.median_radius < 0 || options.median_radius > 3) throw InputError("range height map", "median_radius", "must be in [0, 3]");
+}
+
+RangeHeightMap::RangeHeightMap(const GridGeometry& grid, RangeHeightOptions options) : grid_(grid), options_(options) {
+  validate(grid, options);
   highest_.setConstant(grid.rows, grid.cols, kNone);
 }
 

@@ -23,13 +23,15 @@ struct DepthImage {
 
 struct RangeHeightOptions {
   double min_range = 0.1, max_range = 5.0;  // returns outside are dropped, metres
-  int median_radius = 1;                    // 3 x 3; 0 turns the filter off
+  int median_radius = 1;                    // 3 x 3; 0 turns the filter off; at most 3
 };
 
 class RangeHeightMap {
  public:
-  // Cells never hit have no height (NaN in heights()).
+  // Cells never hit have no height (NaN in heights()). Refuses an empty grid and bad
+  // options (validate).
   RangeHeightMap(const GridGeometry& grid, RangeHeightOptions options = {});
+  static void validate(const GridGeometry& grid, const RangeHeightOptions& options);
 
   // Adds one frame. `sensor_to_world` maps the camera frame (x right, y down, z
   // forward) into the world (z up). Refuses a depth image of the wrong size, a bad
