@@ -251,3 +251,53 @@ GPU_TEST_CASE("the floor mosaic warps views as cv::warpPerspective does; newer v
   CHECK(kept > 1000);
   CHECK_THROWS_WITH(mosaic.add({white.data, 100}, sensor.inverse()), Catch::Contains("320x240 gray"));
 }
+
+GPU_TEST_CASE("obstacles segmented from the floor mosaic land in the occupancy layer", "[perception][gpu]") {
+  const geometry::CameraModel cam = camera(320, 240);
+  const Eigen::Isometry3d sensor = headCamera({0.0, 0.0, 1.4}, 0.6);
+  // A light floor, a dark mat at (2.0, 0.2) and dark specks the opening removes.
+  cv::Mat noise(cam.height, cam.width, CV_8U), frame;
+  cv::randu(noise, 110, 150);
+  cv::GaussianBlur(noise, frame, {0, 0}, 1.5);
+  const Eigen::Vector2d mat_lo(1.85, 0.05), mat_hi(2.15, 0.35);
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      Eigen::Vector2d floor;
+      const geometry::GroundPlane plane(cam, sensor.inverse());
+      if (plane.toFloor({u, v}, floor) && (floor.array() >= mat_lo.array()).all() && (floor.array() <= mat_hi.array()).all())
+        frame.at<uchar>(v, u) = 30;
+    }
+  cv::RNG rng(5);
+  for (int i = 0; i < 40; ++i) frame.at<uchar>(rng.uniform(120, cam.height), rng.uniform(0, cam.width)) = 20;
+  const maps::GridGeometry floor{0.01, {0.8, -1.2}, 240, 240};
+  perception::FloorObstacleOptions options;
+  options.floor_low = 90, options.floor_high = 170, options.open_radius = 1;
+  perception::FloorMosaic mosaic(test::context(), floor, cam, options);
+  mosaic.add({frame.data, frame.total()}, sensor.inverse());
+  // The CPU reference from the GPU's own mosaic: the range test, then cv::morphologyEx.
+  const perception::MaskView image = mosaic.image(), seen = mosaic.seen(), obstacles = mosaic.obstacles();
+  cv::Mat expected(floor.rows, floor.cols, CV_8U);
+  for (int r = 0; r < floor.rows; ++r)
+    for (int c = 0; c < floor.cols; ++c) {
+      const std::uint8_t g = image.data[std::size_t(r) * image.stride + std::size_t(c)];
+      expected.at<uchar>(r, c) = seen.data[std::size_t(r) * seen.stride + std::size_t(c)] && (g < 90 || g > 170) ? 255 : 0;
+    }
+  const int before_opening = cv::countNonZero(expected);
+  cv::morphologyEx(expected, expected, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  int differ = 0;
+  for (int r = 0; r < floor.rows; ++r)
+    for (int c = 0; c < floor.cols; ++c) differ += (obstacles.data[std::size_t(r) * obstacles.stride + std::size_t(c)] != 0) != (expected.at<uchar>(r, c) != 0);
+  CHECK(differ == 0);
+  CHECK(cv::countNonZero(expected) < before_opening);  // the specks were there, and went
+  // The mat's cells are occupied; the floor around it is not.
+  const maps::GridMap occupancy = mosaic.occupancyMap();
+  CHECK(*occupancy.at(maps::kOccupancy, {2.0, 0.2}) == 1.0f);
+  CHECK(*occupancy.at(maps::kOccupancy, {1.5, -0.4}) == 0.0f);
+  int occupied = 0;
+  for (int r = 0; r < floor.rows; ++r)
+    for (int c = 0; c < floor.cols; ++c) occupied += occupancy.layer(maps::kOccupancy)(r, c) > 0.5f;
+  CHECK(occupied == Approx(30 * 30).epsilon(0.1));  // the 0.3 m mat at 1 cm
+  perception::FloorObstacleOptions bad;
+  bad.floor_low = 200, bad.floor_high = 100;
+  CHECK_THROWS_WITH(perception::FloorMosaic(test::context(), floor, cam, bad), Catch::Contains("floor range"));
+}

@@ -1,6 +1,7 @@
 #include "engine/perception/floor_mosaic.h"
 
 #include <cstring>
+#include <vector>
 #include <string>
 
 #include "engine/core/error.h"
@@ -15,6 +16,13 @@
 namespace sensable::perception {
 namespace {
 
+struct ObstaclePush {
+  std::int32_t words;
+  std::uint32_t floor_low, floor_high;
+};
+struct MorphPush {
+  std::int32_t width, height;
+};
 struct WarpPush {
   float cell_to_pixel[3][4];  // rows, padded
   std::int32_t width, height, stride, cols, rows;
@@ -29,22 +37,39 @@ struct FloorMosaic::Impl {
   gpu::Context& context;
   maps::GridGeometry floor;
   geometry::CameraModel camera;
+  FloorObstacleOptions options;
   int stride;
   Eigen::Matrix3d cell_to_pixel = Eigen::Matrix3d::Identity();
   WarpPush push{};
-  std::unique_ptr<gpu::ComputePipeline> warp;
-  gpu::Buffer frame, mosaic, seen;
+  std::unique_ptr<gpu::ComputePipeline> warp, classify;
+  std::vector<std::unique_ptr<gpu::ComputePipeline>> opening;  // erode, dilate
+  gpu::Buffer frame, mosaic, seen, scratch_a, scratch_b, obstacles;
   std::unique_ptr<graph::FrameGraph> graph;
 
-  Impl(gpu::Context& ctx, const maps::GridGeometry& f, const geometry::CameraModel& cam)
-      : context(ctx), floor(f), camera(cam), stride((cam.width + 3) / 4 * 4) {
+  Impl(gpu::Context& ctx, const maps::GridGeometry& f, const geometry::CameraModel& cam, const FloorObstacleOptions& o)
+      : context(ctx), floor(f), camera(cam), options(o), stride((cam.width + 3) / 4 * 4) {
+    if (o.floor_low > o.floor_high) throw InputError("floor mosaic", "floor range", "needs floor_low <= floor_high");
+    if (o.open_radius < 0 || o.open_radius > 4) throw InputError("floor mosaic", "open_radius", "must be in [0, 4]");
     camera.validate("floor mosaic camera");
     if (f.rows <= 0 || f.cols <= 0 || f.cols % 4 != 0 || !(f.resolution > 0))
       throw InputError("floor mosaic", "floor grid", std::to_string(f.cols) + " columns: needs a positive multiple of 4");
     if (cam.width < 2 || cam.height < 2) throw InputError("floor mosaic camera", "size", "must be at least 2x2");
     warp = std::make_unique<gpu::ComputePipeline>(ctx, "floor_warp", gpu::engineShader("floor_warp_comp"),
                                                   gpu::PipelineLayoutDesc{{kStorage, kStorage, kStorage}, sizeof(WarpPush)});
+    classify = std::make_unique<gpu::ComputePipeline>(ctx, "floor_obstacles", gpu::engineShader("floor_obstacles_comp"),
+                                                      gpu::PipelineLayoutDesc{{kStorage, kStorage, kStorage}, sizeof(ObstaclePush)});
+    for (const bool dilate : {false, true}) {
+      if (o.open_radius == 0) break;
+      const gpu::SpecializationConstant constants[2] = {{0, std::uint32_t(o.open_radius)}, {1, dilate ? 1u : 0u}};
+      opening.push_back(std::make_unique<gpu::ComputePipeline>(ctx, dilate ? "floor_open_dilate" : "floor_open_erode",
+                                                               gpu::engineShader("overhead_morph_comp"),
+                                                               gpu::PipelineLayoutDesc{{kStorage, kStorage}, sizeof(MorphPush)}, constants));
+    }
     const VkDeviceSize cells = VkDeviceSize(f.rows) * VkDeviceSize(f.cols);
+    scratch_a = gpu::Buffer(ctx, cells, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::DeviceLocal);
+    scratch_b = gpu::Buffer(ctx, cells, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::DeviceLocal);
+    obstacles = gpu::Buffer(ctx, cells, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostReadback);
+    std::memset(obstacles.mapped(), 0, cells);
     frame = gpu::Buffer(ctx, VkDeviceSize(stride) * VkDeviceSize(cam.height), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                         gpu::MemoryUsage::HostUpload);
     mosaic = gpu::Buffer(ctx, cells, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostReadback);
@@ -53,6 +78,8 @@ struct FloorMosaic::Impl {
     std::memset(seen.mapped(), 0, cells);
     buildGraph();
   }
+
+  std::uint32_t groups() const { return std::uint32_t((floor.rows * floor.cols / 4 + 63) / 64); }
 
   void buildGraph() {
     graph = std::make_unique<graph::FrameGraph>(context, 1);
@@ -65,7 +92,7 @@ struct FloorMosaic::Impl {
     struct Warped {
       graph::BufferHandle in, image, covered;
     };
-    g.addPass<Warped>(
+    const Warped& warped = g.addPass<Warped>(
         "floor_warp", graph::PassKind::Compute,
         [&](graph::PassBuilder& b, Warped& d) {
           d.in = b.read(in, graph::Access::StorageRead);
@@ -76,14 +103,54 @@ struct FloorMosaic::Impl {
         [this](const Warped& d, graph::PassContext& ctx) {
           graph::bindStorageBuffers(ctx, *warp, {d.in, d.image, d.covered});
           warp->pushConstants(ctx.cmd(), push);
-          vkCmdDispatch(ctx.cmd(), std::uint32_t((floor.rows * floor.cols / 4 + 63) / 64), 1, 1);
+          vkCmdDispatch(ctx.cmd(), groups(), 1, 1);
         });
+    // Obstacles: classify, then open; the last step writes the host-visible result.
+    const graph::BufferHandle result = g.importBuffer("floor_obstacles", {&obstacles}, host_read);
+    graph::BufferHandle scratch[2] = {g.importBuffer("floor_obstacles_a", {&scratch_a}), g.importBuffer("floor_obstacles_b", {&scratch_b})};
+    struct Step {
+      graph::BufferHandle image, covered, from, to;
+    };
+    const Step& classified = g.addPass<Step>(
+        "floor_obstacles", graph::PassKind::Compute,
+        [&](graph::PassBuilder& b, Step& d) {
+          d.image = b.read(warped.image, graph::Access::StorageRead);
+          d.covered = b.read(warped.covered, graph::Access::StorageRead);
+          d.to = b.write(opening.empty() ? result : scratch[0], graph::Access::StorageWrite);
+          if (opening.empty()) b.sideEffect();
+        },
+        [this](const Step& d, graph::PassContext& ctx) {
+          graph::bindStorageBuffers(ctx, *classify, {d.image, d.covered, d.to});
+          const ObstaclePush p{floor.rows * floor.cols / 4, options.floor_low, options.floor_high};
+          classify->pushConstants(ctx.cmd(), p);
+          vkCmdDispatch(ctx.cmd(), groups(), 1, 1);
+        });
+    graph::BufferHandle current = classified.to;
+    for (std::size_t i = 0; i < opening.size(); ++i) {
+      const bool last = i + 1 == opening.size();
+      const gpu::ComputePipeline& pipe = *opening[i];
+      const Step& step = g.addPass<Step>(
+          pipe.name(), graph::PassKind::Compute,
+          [&](graph::PassBuilder& b, Step& d) {
+            d.from = b.read(current, graph::Access::StorageRead);
+            d.to = b.write(last ? result : scratch[1], graph::Access::StorageWrite);
+            if (last) b.sideEffect();
+          },
+          [this, &pipe](const Step& d, graph::PassContext& ctx) {
+            graph::bindStorageBuffers(ctx, pipe, {d.from, d.to});
+            const MorphPush p{floor.cols, floor.rows};
+            pipe.pushConstants(ctx.cmd(), p);
+            vkCmdDispatch(ctx.cmd(), groups(), 1, 1);
+          });
+      current = step.to;
+    }
     g.compile();
   }
 };
 
-FloorMosaic::FloorMosaic(gpu::Context& context, const maps::GridGeometry& floor, const geometry::CameraModel& camera)
-    : impl_(std::make_unique<Impl>(context, floor, camera)) {}
+FloorMosaic::FloorMosaic(gpu::Context& context, const maps::GridGeometry& floor, const geometry::CameraModel& camera,
+                         FloorObstacleOptions obstacles)
+    : impl_(std::make_unique<Impl>(context, floor, camera, obstacles)) {}
 FloorMosaic::~FloorMosaic() = default;
 
 void FloorMosaic::add(std::span<const std::uint8_t> gray, const Eigen::Isometry3d& world_to_camera) {
@@ -112,6 +179,21 @@ void FloorMosaic::add(std::span<const std::uint8_t> gray, const Eigen::Isometry3
 
 MaskView FloorMosaic::image() const { return {impl_->mosaic.mapped(), impl_->floor.cols, impl_->floor.rows, std::size_t(impl_->floor.cols)}; }
 MaskView FloorMosaic::seen() const { return {impl_->seen.mapped(), impl_->floor.cols, impl_->floor.rows, std::size_t(impl_->floor.cols)}; }
+MaskView FloorMosaic::obstacles() const {
+  return {impl_->obstacles.mapped(), impl_->floor.cols, impl_->floor.rows, std::size_t(impl_->floor.cols)};
+}
+
+maps::GridMap FloorMosaic::occupancyMap() const {
+  const maps::GridGeometry& f = impl_->floor;
+  maps::GridMap map(f.resolution, f.origin, f.rows, f.cols);
+  maps::GridMap::Layer& occupancy = map.add(maps::kOccupancy, 0.0f);
+  map.add(maps::kHeight, 0.0f);
+  const std::uint8_t* cells = impl_->obstacles.mapped();
+  for (int r = 0; r < f.rows; ++r)
+    for (int c = 0; c < f.cols; ++c) occupancy(r, c) = cells[std::size_t(r) * std::size_t(f.cols) + std::size_t(c)] ? 1.0f : 0.0f;
+  return map;
+}
+
 const Eigen::Matrix3d& FloorMosaic::cellToPixel() const { return impl_->cell_to_pixel; }
 const graph::FrameTimings& FloorMosaic::timings() const { return impl_->graph->timings(); }
 
