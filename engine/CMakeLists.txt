@@ -64,6 +64,7 @@ add_library(sensable_engine STATIC
   perception/blobs.cpp
   perception/colour_classes.cpp
   perception/floor_mosaic.cpp
+  perception/morphology_pipeline.cpp
   perception/overhead_localiser.cpp
   perception/overhead_perception.cpp
   perception/overhead_segmenter.cpp

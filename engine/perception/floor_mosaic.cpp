@@ -12,6 +12,7 @@
 #include "engine/gpu/shader_registry.h"
 #include "engine/graph/frame_graph.h"
 #include "engine/graph/storage_binding.h"
+#include "engine/perception/morphology_pipeline.h"
 
 namespace sensable::perception {
 namespace {
@@ -19,9 +20,6 @@ namespace {
 struct ObstaclePush {
   std::int32_t words;
   std::uint32_t floor_low, floor_high;
-};
-struct MorphPush {
-  std::int32_t width, height;
 };
 struct WarpPush {
   float cell_to_pixel[3][4];  // rows, padded
@@ -58,13 +56,9 @@ struct FloorMosaic::Impl {
                                                   gpu::PipelineLayoutDesc{{kStorage, kStorage, kStorage}, sizeof(WarpPush)});
     classify = std::make_unique<gpu::ComputePipeline>(ctx, "floor_obstacles", gpu::engineShader("floor_obstacles_comp"),
                                                       gpu::PipelineLayoutDesc{{kStorage, kStorage, kStorage}, sizeof(ObstaclePush)});
-    for (const bool dilate : {false, true}) {
-      if (o.open_radius == 0) break;
-      const gpu::SpecializationConstant constants[2] = {{0, std::uint32_t(o.open_radius)}, {1, dilate ? 1u : 0u}};
-      opening.push_back(std::make_unique<gpu::ComputePipeline>(ctx, dilate ? "floor_open_dilate" : "floor_open_erode",
-                                                               gpu::engineShader("overhead_morph_comp"),
-                                                               gpu::PipelineLayoutDesc{{kStorage, kStorage}, sizeof(MorphPush)}, constants));
-    }
+    if (o.open_radius > 0)
+      for (const bool dilate : {false, true})
+        opening.push_back(makeMorphologyPipeline(ctx, dilate ? "floor_open_dilate" : "floor_open_erode", o.open_radius, dilate));
     const VkDeviceSize cells = VkDeviceSize(f.rows) * VkDeviceSize(f.cols);
     scratch_a = gpu::Buffer(ctx, cells, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::DeviceLocal);
     scratch_b = gpu::Buffer(ctx, cells, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::DeviceLocal);
@@ -138,7 +132,7 @@ struct FloorMosaic::Impl {
           },
           [this, &pipe](const Step& d, graph::PassContext& ctx) {
             graph::bindStorageBuffers(ctx, pipe, {d.from, d.to});
-            const MorphPush p{floor.cols, floor.rows};
+            const MorphologyPush p{floor.cols, floor.rows};
             pipe.pushConstants(ctx.cmd(), p);
             vkCmdDispatch(ctx.cmd(), groups(), 1, 1);
           });

@@ -10,6 +10,7 @@
 #include "engine/gpu/shader_registry.h"
 #include "engine/graph/frame_graph.h"
 #include "engine/graph/storage_binding.h"
+#include "engine/perception/morphology_pipeline.h"
 
 namespace sensable::perception {
 namespace {
@@ -17,9 +18,6 @@ namespace {
 struct SegmentPush {
   std::uint32_t low[8], high[8];  // Y | U << 8 | V << 16 per class
   std::int32_t words, classes;
-};
-struct MorphPush {
-  std::int32_t width, height;
 };
 static_assert(sizeof(SegmentPush) == 72);
 
@@ -56,12 +54,7 @@ struct OverheadSegmenter::Impl {
     const gpu::PipelineLayoutDesc two_buffers_segment{{kStorage, kStorage}, sizeof(SegmentPush)};
     segment = std::make_unique<gpu::ComputePipeline>(ctx, "overhead_segment_comp", gpu::engineShader("overhead_segment_comp"),
                                                      two_buffers_segment);
-    auto morph = [&](const char* name, int radius, bool dilate) {
-      const gpu::SpecializationConstant constants[2] = {{0, std::uint32_t(radius)}, {1, dilate ? 1u : 0u}};
-      steps.push_back(std::make_unique<gpu::ComputePipeline>(ctx, name, gpu::engineShader("overhead_morph_comp"),
-                                                             gpu::PipelineLayoutDesc{{kStorage, kStorage}, sizeof(MorphPush)},
-                                                             constants));
-    };
+    auto morph = [&](const char* name, int radius, bool dilate) { steps.push_back(makeMorphologyPipeline(ctx, name, radius, dilate)); };
     if (c.open_radius > 0) morph("overhead_open_erode", c.open_radius, false), morph("overhead_open_dilate", c.open_radius, true);
     if (c.close_radius > 0) morph("overhead_close_dilate", c.close_radius, true), morph("overhead_close_erode", c.close_radius, false);
 
@@ -106,7 +99,7 @@ struct OverheadSegmenter::Impl {
             if (first) {
               pipe.pushConstants(ctx.cmd(), segment_push);
             } else {
-              const MorphPush p{config.width, config.height};
+              const MorphologyPush p{config.width, config.height};
               pipe.pushConstants(ctx.cmd(), p);
             }
             vkCmdDispatch(ctx.cmd(), groups(), 1, 1);
