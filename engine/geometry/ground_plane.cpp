@@ -8,15 +8,6 @@
 
 namespace sensable::geometry {
 
-void validatePose(const Eigen::Isometry3d& pose, const std::string& source) {
-  if (!pose.matrix().allFinite()) throw InputError(source, "pose", "holds a non-finite value");
-  const Eigen::Matrix3d r = pose.linear();
-  const double off = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (off > 1e-6 || std::abs(r.determinant() - 1) > 1e-6)
-    throw InputError(source, "rotation", "is not orthonormal with determinant +1 (|R'R - I| = " + std::to_string(off) +
-                                             ", det " + std::to_string(r.determinant()) + ")");
-}
-
 GroundPlane::GroundPlane(const CameraModel& camera, const Eigen::Isometry3d& world_to_camera) : world_to_camera_(world_to_camera) {
   camera.validate("ground plane camera");
   validatePose(world_to_camera, "ground plane camera");

@@ -10,17 +10,14 @@
 #include <string>
 
 #include "engine/geometry/camera.h"
+#include "engine/geometry/se3.h"
 
 namespace sensable::geometry {
-
-// Refuses a pose whose rotation is not orthonormal with determinant +1 (within 1e-6)
-// or that holds non-finite values, naming `source`.
-void validatePose(const Eigen::Isometry3d& pose, const std::string& source);
 
 class GroundPlane {
  public:
   // `world_to_camera` maps world points (z up, the floor at z = 0) into the camera
-  // frame. Refuses a bad pose (validatePose) and a camera that looks along the floor.
+  // frame. Refuses a bad pose (validatePose, se3.h) and a camera that looks along the floor.
   GroundPlane(const CameraModel& camera, const Eigen::Isometry3d& world_to_camera);
 
   const Eigen::Matrix3d& homography() const { return floor_to_pixel_; }  // floor (X, Y, 1) -> pixel

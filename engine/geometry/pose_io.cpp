@@ -1,4 +1,5 @@
 #include "engine/geometry/pose_io.h"
+#include "engine/geometry/se3.h"
 
 #include <cmath>
 #include <fstream>
@@ -35,11 +36,9 @@ Eigen::Isometry3d loadPose(const std::string& path) {
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = v[std::size_t(4 * r + c)];
-  const Eigen::Matrix3d rotation = m.topLeftCorner<3, 3>();
-  if ((rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-4 || rotation.determinant() < 0)
-    throw InputError(path, "pose", "the rotation part is not a rotation");
   if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) throw InputError(path, "pose", "the last row must be 0 0 0 1");
   pose.matrix() = m;
+  validatePose(pose, path, 1e-4);  // files hold rounded digits
   return pose;
 }
 

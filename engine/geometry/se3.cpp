@@ -1,6 +1,9 @@
 #include "engine/geometry/se3.h"
 
 #include <cmath>
+#include <string>
+
+#include "engine/core/error.h"
 
 namespace sensable::geometry {
 namespace {
@@ -58,6 +61,15 @@ Matrix6d adjoint(const Eigen::Isometry3d& motion) {
   a.topRightCorner<3, 3>() = skew(motion.translation()) * r;
   a.bottomRightCorner<3, 3>() = r;
   return a;
+}
+
+void validatePose(const Eigen::Isometry3d& pose, const std::string& source, double tolerance) {
+  if (!pose.matrix().allFinite()) throw InputError(source, "pose", "holds a non-finite value");
+  const Eigen::Matrix3d r = pose.linear();
+  const double off = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (off > tolerance || std::abs(r.determinant() - 1) > tolerance)
+    throw InputError(source, "rotation", "is not a rotation: orthonormal with determinant +1 is needed (|R'R - I| = " +
+                                             std::to_string(off) + ", det " + std::to_string(r.determinant()) + ")");
 }
 
 }  // namespace sensable::geometry
