@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "engine/core/error.h"
-#include "engine/geometry/ground_plane.h"
 #include "engine/geometry/projection.h"
 #include "engine/perception/colour_classes.h"
 
@@ -19,10 +18,13 @@ std::optional<Blob> largest(const std::vector<Blob>& blobs) {
 
 }  // namespace
 
-OverheadLocaliser::OverheadLocaliser(OverheadLocaliserConfig config) : config_(std::move(config)), tracker_(config_.tracker) {
+OverheadLocaliser::OverheadLocaliser(OverheadLocaliserConfig config)
+    : config_(std::move(config)),
+      // GroundPlane validates the camera and the pose.
+      floor_(config_.camera, config_.world_to_camera),
+      markers_(config_.camera, config_.world_to_camera * Eigen::Translation3d(0, 0, config_.marker_height)),
+      tracker_(config_.tracker) {
   const OverheadLocaliserConfig& c = config_;
-  c.camera.validate("overhead camera");
-  geometry::validatePose(c.world_to_camera, "overhead camera");
   std::vector<int> classes = c.obstacles;
   classes.insert(classes.end(), {c.robot_front, c.robot_back, c.goal});
   for (const int k : classes)
@@ -31,9 +33,9 @@ OverheadLocaliser::OverheadLocaliser(OverheadLocaliserConfig config) : config_(s
     throw InputError("overhead localiser", "body, marker_height, min_area", "must be positive");
 }
 
-maps::ObstacleDetection OverheadLocaliser::toWorld(const Blob& blob, double height) const {
-  // The plane z = height seen by the camera: the floor homography of a lifted world.
-  const geometry::GroundPlane plane(config_.camera, config_.world_to_camera * Eigen::Translation3d(0, 0, height));
+maps::ObstacleDetection OverheadLocaliser::toWorld(const Blob& blob, bool on_markers) const {
+  // The plane z = marker_height is the floor homography of a world lifted by it.
+  const geometry::GroundPlane& plane = on_markers ? markers_ : floor_;
   const Eigen::Vector2d axis(std::cos(blob.orientation), std::sin(blob.orientation));
   auto world = [&](const Eigen::Vector2d& pixel) {
     Eigen::Vector2d floor;
@@ -60,14 +62,14 @@ OverheadObservation OverheadLocaliser::update(double time, const MaskView& masks
   OverheadObservation out;
   const std::optional<Blob> front = largest(blobsOf(c.robot_front)), back = largest(blobsOf(c.robot_back));
   if (front && back) {
-    const Eigen::Vector2d f = toWorld(*front, c.marker_height).position, b = toWorld(*back, c.marker_height).position;
+    const Eigen::Vector2d f = toWorld(*front, true).position, b = toWorld(*back, true).position;
     out.robot = maps::Pose2{(f.x() + b.x()) / 2, (f.y() + b.y()) / 2, std::atan2(f.y() - b.y(), f.x() - b.x())};
     body_ = maps::transformed(maps::rectangle(c.body_half_length, c.body_half_width), *out.robot);
   }
-  if (const std::optional<Blob> goal = largest(blobsOf(c.goal))) out.goal = toWorld(*goal, 0).position;
+  if (const std::optional<Blob> goal = largest(blobsOf(c.goal))) out.goal = toWorld(*goal, false).position;
   for (const int k : c.obstacles)
     for (const Blob& blob : blobsOf(k)) {
-      const maps::ObstacleDetection d = toWorld(blob, 0);
+      const maps::ObstacleDetection d = toWorld(blob, false);
       if (!body_.empty() && maps::contains(body_, d.position)) continue;  // the robot's own colours, or half-hidden
       out.obstacles.push_back(d);
     }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/geometry/camera.h"
+#include "engine/geometry/ground_plane.h"
 #include "engine/maps/obstacle_tracker.h"
 #include "engine/maps/planar.h"
 #include "engine/perception/blobs.h"
@@ -46,11 +47,13 @@ class OverheadLocaliser {
   // The robot's body where it was last seen (empty before the first sighting).
   const maps::Polygon& body() const { return body_; }
 
-  // A blob on the plane z = height, in the world: centroid, orientation, box.
-  maps::ObstacleDetection toWorld(const Blob& blob, double height) const;
+  // A blob on the floor or at the markers' height, in the world: centroid,
+  // orientation, box.
+  maps::ObstacleDetection toWorld(const Blob& blob, bool on_markers) const;
 
  private:
   OverheadLocaliserConfig config_;
+  geometry::GroundPlane floor_, markers_;  // the planes z = 0 and z = marker_height
   maps::ObstacleTracker tracker_;
   maps::Polygon body_;
 };
