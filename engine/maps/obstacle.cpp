@@ -17,6 +17,14 @@ void checkTop(const std::string& name, double top) {
   if (!(top >= 0) || !std::isfinite(top)) throw InputError("obstacle '" + name + "'", "height", "must be finite and not negative");
 }
 
+// Convex, either winding: its own hull, with every vertex a corner and the same area
+// (which a self-crossing star with the same corners lacks).
+bool isConvex(const std::vector<Eigen::Vector2d>& outline) {
+  const Polygon hull = convexHull(outline);
+  const double area = std::abs(signedArea(outline));
+  return hull.size() == outline.size() && std::abs(signedArea(hull) - area) <= 1e-9 * area;
+}
+
 }  // namespace
 
 Pose2 Obstacle::poseAt(double t) const {
@@ -44,6 +52,13 @@ Obstacle Obstacle::polygon(std::string name, const std::vector<Eigen::Vector2d>&
     throw InputError("obstacle '" + name + "'", "outline", "has no area");
   Obstacle o;
   o.name = std::move(name);
+  if (isConvex(outline)) {  // one piece: fewer separating-axis tests than its triangles
+    Polygon ccw = outline;
+    if (signedArea(ccw) < 0) std::reverse(ccw.begin(), ccw.end());
+    o.pieces.push_back({std::move(ccw), top});
+    o.pose = pose;
+    return o;
+  }
   try {
     for (Polygon& t : triangulate(outline)) o.pieces.push_back({std::move(t), top});
   } catch (const InputError& e) {

@@ -34,7 +34,7 @@ struct Obstacle {
 
   // Refuse non-finite values, empty outlines and negative heights, naming the obstacle.
   static Obstacle box(std::string name, double half_x, double half_y, double top, const Pose2& pose);
-  // A simple polygon (either winding), split into triangles.
+  // A simple polygon (either winding): one piece if it is convex, else its triangles.
   static Obstacle polygon(std::string name, const std::vector<Eigen::Vector2d>& outline, double top, const Pose2& pose);
   // A triangle mesh (vertices in the obstacle frame, z up), seen from above: each
   // non-degenerate triangle becomes a piece whose top is its highest vertex.
