@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "engine/core/error.h"
+#include "engine/maps/planar.h"
 
 namespace sensable::perception {
 namespace {
@@ -75,6 +76,7 @@ std::vector<Blob> findBlobs(const MaskView& mask, std::uint8_t bits, int min_are
   struct Sums {
     double m00 = 0, m10 = 0, m01 = 0, m20 = 0, m11 = 0, m02 = 0;
     int left = 1 << 30, top = 1 << 30, right = -1, bottom = -1;
+    std::vector<Eigen::Vector2d> corners;  // of each run's end pixels: the hull's candidates
   };
   std::vector<Sums> sums;
   std::vector<int> final_label(runs.size(), 0);
@@ -92,11 +94,13 @@ std::vector<Blob> findBlobs(const MaskView& mask, std::uint8_t bits, int min_are
     s.m20 += squares(run.x1) - squares(run.x0 - 1), s.m11 += sx * y, s.m02 += n * y * y;
     s.left = std::min(s.left, run.x0), s.right = std::max(s.right, run.x1);
     s.top = std::min(s.top, run.y), s.bottom = std::max(s.bottom, run.y);
+    const double x0 = run.x0 - 0.5, x1 = run.x1 + 0.5;
+    s.corners.insert(s.corners.end(), {{x0, y - 0.5}, {x0, y + 0.5}, {x1, y - 0.5}, {x1, y + 0.5}});
   }
   std::vector<Blob> blobs;
   std::vector<int> kept(sums.size() + 1, 0);
   for (std::size_t i = 0; i < sums.size(); ++i) {
-    const Sums& s = sums[i];
+    Sums& s = sums[i];
     if (s.m00 < min_area) continue;
     Blob b;
     b.label = int(i) + 1;
@@ -111,6 +115,7 @@ std::vector<Blob> findBlobs(const MaskView& mask, std::uint8_t bits, int min_are
     const double spread = std::sqrt(4 * bb * bb + (a - c) * (a - c));
     b.major = std::sqrt(2 * (a + c + spread));  // semi-axes of the ellipse with the same moments
     b.minor = std::sqrt(std::max(0.0, 2 * (a + c - spread)));
+    b.hull = maps::convexHull(std::move(sums[i].corners));
     kept[i + 1] = b.label;
     blobs.push_back(b);
   }

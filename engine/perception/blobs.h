@@ -21,6 +21,10 @@ struct Blob {
   // (radians, from +x towards +y, in (-pi/2, pi/2]) and semi-axes (pixels).
   double orientation = 0, major = 0, minor = 0;
   double mu20 = 0, mu11 = 0, mu02 = 0;  // central moments, pixels^4 / ... as cv::moments
+  // The convex hull of the pixels' squares (pixel centres at integers, so corners at
+  // half-integers), counter-clockwise: the outline that covers every pixel, for maps
+  // that must keep the feet off all of a marker, not its equivalent ellipse.
+  std::vector<Eigen::Vector2d> hull;
 };
 
 struct MaskView {
