@@ -127,15 +127,87 @@ TEST_CASE("an obstacle hidden under the robot's body keeps its track", "[obstacl
   ObstacleTrackerOptions options;
   options.drop_misses = 3;
   ObstacleTracker tracker(options);
-  const Pose2 marker{1.0, 1.0, 0.0};
-  for (int frame = 0; frame < 10; ++frame) tracker.update(frame * kFrame, {seen(marker, rng)});
-  REQUIRE(tracker.obstacles().size() == 1);
-  // The robot walks over it for a second: no detections, but the track stays.
+  // One under the body's middle, one whose centre is beside the body but whose end
+  // reaches under it.
+  const Pose2 marker{1.0, 1.0, 0.0}, edge{1.0, 1.22, 0.0};
+  for (int frame = 0; frame < 10; ++frame) tracker.update(frame * kFrame, {seen(marker, rng), seen(edge, rng)});
+  REQUIRE(tracker.obstacles().size() == 2);
+  // The robot walks over them for a second: no detections, but the tracks stay.
   const Polygon body = transformed(rectangle(0.3, 0.2), {1.05, 1.0, 0.0});
   for (int frame = 10; frame < 35; ++frame) tracker.update(frame * kFrame, {}, &body);
-  REQUIRE(tracker.obstacles().size() == 1);
-  CHECK((tracker.obstacles()[0].poseAt(35 * kFrame).position() - marker.position()).norm() < 0.02);
+  REQUIRE(tracker.obstacles().size() == 2);
+  for (const Obstacle& o : tracker.obstacles()) {
+    CHECK_FALSE(o.moving());
+    const Pose2& truth = o.pose.y > 1.1 ? edge : marker;
+    CHECK((o.poseAt(35 * kFrame).position() - truth.position()).norm() < 0.02);
+  }
   // Out from under the body and still unseen, it is dropped.
   for (int frame = 35; frame < 38; ++frame) tracker.update(frame * kFrame, {});
   CHECK(tracker.tracks().empty());
+}
+
+TEST_CASE("a standing marker stands still in the map, with the outline it was seen with", "[obstacles]") {
+  std::mt19937 rng(12);
+  ObstacleTracker tracker;
+  // A triangle; its detections' frame is its centroid and the blob's major axis.
+  const Polygon triangle{{-0.15, -0.1}, {0.3, -0.1}, {-0.15, 0.2}};
+  const Pose2 where{2.0, 1.5, 0.4};
+  for (int frame = 0; frame < 100; ++frame) {
+    ObstacleDetection d = seen(where, rng);
+    d.outline = triangle;
+    tracker.update(frame * kFrame, {d});
+  }
+  const std::vector<Obstacle> obstacles = tracker.obstacles();
+  REQUIRE(obstacles.size() == 1);
+  CHECK_FALSE(obstacles[0].moving());
+  REQUIRE(obstacles[0].pieces.size() == 1);  // a convex outline is one piece
+  const Polygon placed = transformed(obstacles[0].pieces[0].outline, obstacles[0].pose), truth = transformed(triangle, where);
+  REQUIRE(placed.size() == 3);
+  for (const Eigen::Vector2d& corner : truth) {
+    double nearest = 1e9;
+    for (const Eigen::Vector2d& p : placed) nearest = std::min(nearest, (p - corner).norm());
+    CHECK(nearest < 0.02);
+  }
+  // The same marker pushed along at 20 cm/s moves in the map.
+  ObstacleTracker pushed;
+  for (int frame = 0; frame < 100; ++frame) {
+    const double t = frame * kFrame;
+    pushed.update(t, {seen({where.x + 0.2 * t, where.y, where.yaw}, rng)});
+  }
+  REQUIRE(pushed.obstacles().size() == 1);
+  CHECK(pushed.obstacles()[0].moving());
+  CHECK(pushed.obstacles()[0].velocity.x() == Approx(0.2).margin(0.03));
+}
+
+TEST_CASE("a marker partly in the robot's shadow is tracked from what shows, and cut-off views move no track", "[obstacles]") {
+  std::mt19937 rng(21);
+  ObstacleTrackerOptions options;
+  options.drop_misses = 3;
+  ObstacleTracker tracker(options);
+  const Polygon shadow = transformed(rectangle(0.3, 0.3), {1.0, 1.0, 0.0});  // x up to 1.3
+  // Dropped beside the robot: only the part beyond the shadow shows (which reaches a
+  // little into it, as the localiser's hidden floor has a margin), a blob centred 8 cm
+  // off the marker's centre. It is new, so it starts a track, which it confirms.
+  const Pose2 marker{1.3, 1.0, 0.0};
+  auto cut = [&] {
+    ObstacleDetection d = seen({1.38, 1.0, 0.0}, rng);
+    d.half_length = 0.1, d.outline = rectangle(0.1, 0.03);
+    return d;
+  };
+  for (int frame = 0; frame < 5; ++frame) tracker.update(frame * kFrame, {cut()}, &shadow);
+  REQUIRE(tracker.obstacles().size() == 1);
+  // The robot steps away: the whole marker shows, away from the partial track's centre.
+  // It is tracked whole, and the partial track, seen no more, is dropped.
+  for (int frame = 5; frame < 30; ++frame) {
+    ObstacleDetection d = seen(marker, rng);
+    d.half_length = 0.2, d.outline = rectangle(0.2, 0.03);
+    tracker.update(frame * kFrame, {d});
+  }
+  REQUIRE(tracker.obstacles().size() == 1);
+  CHECK((tracker.tracks()[0].state.head<2>() - marker.position()).norm() < 0.02);
+  // It comes back into the shadow: cut-off views keep its track where it is.
+  for (int frame = 30; frame < 55; ++frame) tracker.update(frame * kFrame, {cut()}, &shadow);
+  REQUIRE(tracker.tracks().size() == 1);
+  CHECK((tracker.tracks()[0].state.head<2>() - marker.position()).norm() < 0.02);
+  CHECK(tracker.tracks()[0].hits >= 50);
 }

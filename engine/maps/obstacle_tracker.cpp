@@ -46,6 +46,10 @@ ObstacleTracker::ObstacleTracker(ObstacleTrackerOptions options) : options_(opti
   requirePositive(o.orientation_period, "orientation_period");
   requirePositive(o.gate, "gate");
   requirePositive(o.top, "top");
+  requirePositive(o.still_gate, "still_gate");
+  requirePositive(o.still_turn_gate, "still_turn_gate");
+  if (!(o.outline_margin >= 0) || !std::isfinite(o.outline_margin))
+    throw InputError("obstacle tracker", "outline_margin", "must be finite and not negative");
   if (o.confirm_hits < 1) throw InputError("obstacle tracker", "confirm_hits", "must be at least 1");
   if (o.drop_misses < 1) throw InputError("obstacle tracker", "drop_misses", "must be at least 1");
 }
@@ -99,6 +103,48 @@ void ObstacleTracker::correct(ObstacleTrack& t, const ObstacleDetection& d) cons
   // The box's size, smoothed: blobs of a partly hidden obstacle shrink for a frame.
   t.half_length += 0.3 * (d.half_length - t.half_length);
   t.half_width += 0.3 * (d.half_width - t.half_width);
+  t.outline = inTrackFrame(t, d);
+}
+
+// A cut-off bar still shows its axis: an orientation-only update (gated at 1 DoF,
+// 99 %) for a bar-shaped track seen as a bar-shaped blob.
+void ObstacleTracker::correctOrientation(ObstacleTrack& t, const ObstacleDetection& d) const {
+  constexpr double kBar = 3;  // length over width
+  if (d.half_length < kBar * d.half_width || t.half_length < kBar * t.half_width) return;
+  const double innovation = wrapPeriod(d.orientation - t.state(2), options_.orientation_period);
+  const double r = options_.orientation_sigma * options_.orientation_sigma, s = t.covariance(2, 2) + r;
+  if (innovation * innovation > 6.63 * s) return;
+  const Vector6 gain = t.covariance.col(2) / s;
+  t.state += gain * innovation;
+  Matrix6 i_kh = Matrix6::Identity();
+  i_kh.col(2) -= gain;
+  t.covariance = i_kh * t.covariance * i_kh.transpose() + r * gain * gain.transpose();
+  t.state(2) = wrapAngle(t.state(2));
+}
+
+// The detection's outline moved from its own frame into the corrected track's.
+Polygon ObstacleTracker::inTrackFrame(const ObstacleTrack& t, const ObstacleDetection& d) {
+  const Pose2 track{t.state(0), t.state(1), t.state(2)}, seen{d.position.x(), d.position.y(), d.orientation};
+  return transformed(d.outline, track.relative(seen));
+}
+
+Polygon ObstacleTracker::footprint(const ObstacleDetection& d) {
+  return transformed(d.outline.size() >= 3 ? d.outline : rectangle(std::max(d.half_length, 1e-3), std::max(d.half_width, 1e-3)),
+                     {d.position.x(), d.position.y(), d.orientation});
+}
+
+Polygon ObstacleTrack::footprint() const {
+  return transformed(outline.size() >= 3 ? outline : rectangle(std::max(half_length, 1e-3), std::max(half_width, 1e-3)),
+                     {state(0), state(1), state(2)});
+}
+
+bool ObstacleTracker::translates(const ObstacleTrack& t) const {
+  const Eigen::Vector2d v = t.state.segment<2>(3);
+  return v.dot(t.covariance.block<2, 2>(3, 3).ldlt().solve(v)) > options_.still_gate;
+}
+
+bool ObstacleTracker::turns(const ObstacleTrack& t) const {
+  return t.state(5) * t.state(5) > options_.still_turn_gate * t.covariance(5, 5);
 }
 
 void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& detections, const Polygon* hidden) {
@@ -112,13 +158,16 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
   time_ = time;
   std::vector<Vector6> last_seen;  // for tracks that turn out hidden
   for (ObstacleTrack& t : tracks_) last_seen.push_back(t.state), predict(t, time);
+  std::vector<bool> partial(detections.size(), false);
+  for (std::size_t di = 0; di < detections.size(); ++di) partial[di] = hidden && intersects(*hidden, footprint(detections[di]));
 
-  // Global nearest neighbour: all gated pairs, cheapest first.
+  // Global nearest neighbour over the whole detections: all gated pairs, cheapest first.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
     const Eigen::Matrix3d s = innovationCovariance(tracks_[ti]);
     const Eigen::LDLT<Eigen::Matrix3d> solver(s);
     for (std::size_t di = 0; di < detections.size(); ++di) {
+      if (partial[di]) continue;
       const Eigen::Vector3d v = innovation(tracks_[ti], detections[di]);
       const double distance = v.dot(solver.solve(v));
       if (distance <= options_.gate) pairs.emplace_back(distance, ti, di);
@@ -130,37 +179,72 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
     if (track_taken[ti] || detection_taken[di]) continue;
     track_taken[ti] = detection_taken[di] = true;
     ObstacleTrack& t = tracks_[ti];
-    correct(t, detections[di]);
+    if (t.whole) {
+      correct(t, detections[di]);
+    } else {
+      const ObstacleTrack restarted = born(time, detections[di], t.id);
+      t.state = restarted.state, t.covariance = restarted.covariance, t.outline = restarted.outline;
+      t.half_length = restarted.half_length, t.half_width = restarted.half_width, t.whole = true;
+    }
     ++t.hits, t.misses = 0;
     t.confirmed = t.confirmed || t.hits >= options_.confirm_hits;
+  }
+  // Cut-off detections keep the tracks under them alive.
+  for (std::size_t di = 0; di < detections.size(); ++di) {
+    if (!partial[di]) continue;
+    const Polygon seen = footprint(detections[di]);
+    for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
+      ObstacleTrack& t = tracks_[ti];
+      if (!intersects(seen, t.footprint())) continue;
+      detection_taken[di] = true;
+      if (track_taken[ti]) continue;
+      track_taken[ti] = true;
+      ++t.hits, t.misses = 0;
+      t.confirmed = t.confirmed || t.hits >= options_.confirm_hits;
+      correctOrientation(t, detections[di]);
+      if (standsStill(t) && t.outline.size() >= 3) {
+        Polygon both = t.outline;
+        const Polygon more = inTrackFrame(t, detections[di]);
+        both.insert(both.end(), more.begin(), more.end());
+        t.outline = convexHull(std::move(both));
+      }
+    }
   }
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
     if (track_taken[ti]) continue;
     ObstacleTrack& t = tracks_[ti];
-    if (hidden && contains(*hidden, last_seen[ti].head<2>()))
-      t.state.head<3>() = last_seen[ti].head<3>();  // where it was last seen, not where it would have drifted
-    else
+    ObstacleTrack seen = t;
+    seen.state = last_seen[ti];
+    if (!hidden || !intersects(*hidden, seen.footprint()))
       ++t.misses;
+    else if (standsStill(seen))
+      t.state.head<3>() = last_seen[ti].head<3>();  // where it was last seen, not where noise would drift it
   }
   std::erase_if(tracks_, [&](const ObstacleTrack& t) { return t.misses >= options_.drop_misses; });
 
-  // Births: the pose as seen, the velocity unknown.
   for (std::size_t di = 0; di < detections.size(); ++di) {
     if (detection_taken[di]) continue;
-    const ObstacleDetection& d = detections[di];
-    ObstacleTrack t;
-    t.id = next_id_++;
-    t.time = time;
-    t.state << d.position.x(), d.position.y(), wrapAngle(d.orientation), 0, 0, 0;
-    t.covariance.setZero();
-    t.covariance.diagonal() << std::pow(options_.position_sigma, 2), std::pow(options_.position_sigma, 2),
-        std::pow(options_.orientation_sigma, 2), std::pow(options_.initial_speed_sigma, 2),
-        std::pow(options_.initial_speed_sigma, 2), std::pow(options_.initial_yaw_rate_sigma, 2);
-    t.half_length = d.half_length, t.half_width = d.half_width;
-    t.hits = 1;
-    t.confirmed = options_.confirm_hits <= 1;
+    ObstacleTrack t = born(time, detections[di], next_id_++);
+    t.whole = !partial[di];
     tracks_.push_back(t);
   }
+}
+
+// A new track: the pose as seen, the velocity unknown.
+ObstacleTrack ObstacleTracker::born(double time, const ObstacleDetection& d, int id) const {
+  ObstacleTrack t;
+  t.id = id;
+  t.time = time;
+  t.state << d.position.x(), d.position.y(), wrapAngle(d.orientation), 0, 0, 0;
+  t.covariance.setZero();
+  t.covariance.diagonal() << std::pow(options_.position_sigma, 2), std::pow(options_.position_sigma, 2),
+      std::pow(options_.orientation_sigma, 2), std::pow(options_.initial_speed_sigma, 2),
+      std::pow(options_.initial_speed_sigma, 2), std::pow(options_.initial_yaw_rate_sigma, 2);
+  t.half_length = d.half_length, t.half_width = d.half_width;
+  t.outline = inTrackFrame(t, d);
+  t.hits = 1;
+  t.confirmed = options_.confirm_hits <= 1;
+  return t;
 }
 
 std::vector<Obstacle> ObstacleTracker::obstacles() const {
@@ -169,11 +253,15 @@ std::vector<Obstacle> ObstacleTracker::obstacles() const {
     if (!t.confirmed) continue;
     const Vector6& x = t.state;
     // Back to time 0 along the estimated motion: poseAt(t.time) is the estimate.
-    const Pose2 at_zero{x(0) - x(3) * t.time, x(1) - x(4) * t.time, wrapAngle(x(2) - x(5) * t.time)};
-    Obstacle o = Obstacle::box("track " + std::to_string(t.id), std::max(t.half_length, 1e-3), std::max(t.half_width, 1e-3),
-                               options_.top, at_zero);
-    o.velocity = {x(3), x(4)};
-    o.angular_velocity = x(5);
+    const Eigen::Vector2d velocity = translates(t) ? Eigen::Vector2d(x(3), x(4)) : Eigen::Vector2d::Zero();
+    const double yaw_rate = turns(t) ? x(5) : 0.0;
+    const Pose2 at_zero{x(0) - velocity.x() * t.time, x(1) - velocity.y() * t.time, wrapAngle(x(2) - yaw_rate * t.time)};
+    const std::string name = "track " + std::to_string(t.id);
+    const double m = options_.outline_margin;
+    Obstacle o = t.outline.size() >= 3 ? Obstacle::polygon(name, grown(t.outline, m), options_.top, at_zero)
+                                       : Obstacle::box(name, std::max(t.half_length, 1e-3) + m, std::max(t.half_width, 1e-3) + m,
+                                                       options_.top, at_zero);
+    o.velocity = velocity, o.angular_velocity = yaw_rate;
     out.push_back(std::move(o));
   }
   return out;

@@ -26,6 +26,9 @@ struct ObstacleDetection {
   Eigen::Vector2d position{0, 0};  // centroid, world frame, metres
   double orientation = 0;          // major axis, radians (any multiple of the period is the same)
   double half_length = 0.05, half_width = 0.05;  // of the oriented box the blob fills, metres
+  // The blob's outline (convex, counter-clockwise) in the detection's frame: origin at
+  // the centroid, x along the orientation. Empty: the box above stands for it.
+  Polygon outline;
 };
 
 struct ObstacleTrackerOptions {
@@ -40,6 +43,15 @@ struct ObstacleTrackerOptions {
   int confirm_hits = 3;
   int drop_misses = 5;
   double top = 0.5;                    // height given to tracked obstacles, metres
+  // A track whose linear velocity is within this chi-square (2 DoF, 99 %) of zero does
+  // not move in the map, and one whose yaw rate is within the 1-DoF gate does not
+  // turn: the noise in a standing marker's velocity estimate, or in a blade's
+  // drift, would otherwise move it by centimetres over a plan of many steps.
+  double still_gate = 9.21, still_turn_gate = 6.63;
+  // Map outlines are grown by this, metres: a blob's edge pixels blend with the floor
+  // and fall short of the colour thresholds, so what was seen is a little smaller than
+  // the marker.
+  double outline_margin = 0;
 };
 
 struct ObstacleTrack {
@@ -49,8 +61,15 @@ struct ObstacleTrack {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   double time = 0;
   double half_length = 0, half_width = 0;  // smoothed box size
+  Polygon outline;                          // the last detection's, in the track's frame
   int hits = 0, misses = 0;
   bool confirmed = false;
+  // Seen whole at least once. A track started from a cut-off blob has its centre in
+  // the wrong place; its first whole view restarts it there instead of correcting it
+  // (which would read the jump as a velocity).
+  bool whole = true;
+  // Its footprint at its current estimate: the outline, or the box.
+  Polygon footprint() const;
 };
 
 class ObstacleTracker {
@@ -58,24 +77,38 @@ class ObstacleTracker {
   // Refuses non-positive noises, gate, counts and period, naming the option.
   explicit ObstacleTracker(ObstacleTrackerOptions options = {});
 
-  // One frame's detections at `time` (seconds, increasing). Tracks inside `hidden`
-  // (the robot's body, seen from above) are not missed: their last estimate stands
-  // until they come out (obstacle permanence, §4.3). Refuses a time that goes back
-  // and non-finite detections.
+  // One frame's detections at `time` (seconds, increasing). `hidden` is the floor the
+  // robot's body hides from the camera (obstacle permanence, §4.3):
+  // - tracks whose footprint meets it are not missed: a standing one keeps its last
+  //   estimate, a moving one goes on as predicted, until it comes out;
+  // - detections that meet it are cut off, so they correct no position. One over a
+  //   track keeps it alive, corrects its orientation if both are bars (a cut-off bar
+  //   still shows its axis) and widens a standing track's outline to cover what it
+  //   shows; one over no track is something new, partly seen, and starts a track.
+  // Refuses a time that goes back and non-finite detections.
   void update(double time, const std::vector<ObstacleDetection>& detections, const Polygon* hidden = nullptr);
 
   const std::vector<ObstacleTrack>& tracks() const { return tracks_; }
-  // Confirmed tracks as boxes for a TimedMap whose clock is the tracker's: each pose
-  // is moved back to time 0 along its estimated motion, so poseAt(t) extrapolates it.
+  // Confirmed tracks as obstacles (their outlines, or boxes) for a TimedMap whose
+  // clock is the tracker's: each pose is moved back to time 0 along its estimated
+  // motion, so poseAt(t) extrapolates it. A velocity or yaw rate not told from zero
+  // (see still_gate) is zero.
   std::vector<Obstacle> obstacles() const;
+  bool translates(const ObstacleTrack& track) const;
+  bool turns(const ObstacleTrack& track) const;
+  bool standsStill(const ObstacleTrack& track) const { return !translates(track) && !turns(track); }
 
  private:
   void predict(ObstacleTrack& track, double time) const;
   void correct(ObstacleTrack& track, const ObstacleDetection& detection) const;
+  void correctOrientation(ObstacleTrack& track, const ObstacleDetection& detection) const;
   // Innovation (position, wrapped orientation) and its covariance for a pair.
   Eigen::Vector3d innovation(const ObstacleTrack& track, const ObstacleDetection& detection) const;
   Eigen::Matrix3d innovationCovariance(const ObstacleTrack& track) const;
   Eigen::Matrix3d measurementNoise() const;
+  static Polygon inTrackFrame(const ObstacleTrack& track, const ObstacleDetection& detection);
+  static Polygon footprint(const ObstacleDetection& detection);
+  ObstacleTrack born(double time, const ObstacleDetection& detection, int id) const;
 
   ObstacleTrackerOptions options_;
   std::vector<ObstacleTrack> tracks_;
