@@ -103,6 +103,17 @@ TEST_CASE("blobs equal connectedComponentsWithStats up to renumbering, moments w
     CHECK(b.mu02 == Approx(m.mu02).epsilon(0.005));
     const double cv_angle = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02);
     CHECK(b.orientation == Approx(cv_angle).margin(1e-6));
+    // The hull is OpenCV's hull of the component's pixel squares.
+    std::vector<cv::Point2f> corners, cv_hull;
+    for (int y = 0; y < mask.rows; ++y)
+      for (int x = 0; x < mask.cols; ++x)
+        if (cv_labels.at<int>(y, x) == l)
+          for (const float dx : {-0.5f, 0.5f})
+            for (const float dy : {-0.5f, 0.5f}) corners.emplace_back(float(x) + dx, float(y) + dy);
+    cv::convexHull(corners, cv_hull);
+    CHECK(std::abs(maps::signedArea(b.hull)) == Approx(cv::contourArea(cv_hull)).epsilon(1e-9));
+    CHECK(maps::signedArea(b.hull) > 0);
+    for (const cv::Point2f& c : corners) CHECK(cv::pointPolygonTest(cv_hull, c, false) >= 0);
   }
 }
 
@@ -237,8 +248,8 @@ TEST_CASE("the overhead localiser finds the robot, the goal and obstacles within
     const Eigen::AlignedBox2d box = maps::bounds(outline);
     paint(mask, cam, pose, box.min(), box.max(), 0, 3, [&](const Eigen::Vector2d& p) { return maps::contains(outline, p); });
   }
-  // Only half the hidden block shows, seen round the body; the localiser must leave
-  // it out rather than report it in the wrong place.
+  // Only half the hidden block shows, seen round the body: it is reported, and the
+  // hidden floor tells the tracker it is cut off.
   OverheadLocaliser localiser(config);
   const OverheadObservation seen = localiser.update(0.0, {mask.data(), cam.width, cam.height, std::size_t(cam.width)});
   REQUIRE(seen.robot);
@@ -246,19 +257,44 @@ TEST_CASE("the overhead localiser finds the robot, the goal and obstacles within
   CHECK(std::abs(maps::wrapAngle(seen.robot->yaw - robot.yaw)) < 0.035);
   REQUIRE(seen.goal);
   CHECK((*seen.goal - goal).norm() < 0.02);
-  REQUIRE(seen.obstacles.size() == 2);
+  REQUIRE(seen.obstacles.size() == 3);
   for (const maps::ObstacleDetection& d : seen.obstacles) {
+    const maps::Polygon placed = maps::transformed(d.outline, {d.position.x(), d.position.y(), d.orientation});
+    if ((d.position - hidden.position()).norm() < 0.2) {
+      CHECK(maps::intersects(placed, localiser.body()));
+      continue;
+    }
+    CHECK_FALSE(maps::intersects(placed, localiser.body()));
     const maps::Pose2& truth = (d.position - bar.position()).norm() < 0.2 ? bar : block;
     INFO("obstacle near " << truth.x << ", " << truth.y);
     CHECK((d.position - truth.position()).norm() < 0.02);
     // Orientation modulo a half turn (a bar's blob has no front).
     CHECK(std::abs(std::remainder(d.orientation - truth.yaw, M_PI)) < 0.035);
   }
+  // The outline covers the marker it came from, to a pixel (about 7 mm here).
+  const maps::ObstacleDetection bar_seen = *std::find_if(seen.obstacles.begin(), seen.obstacles.end(),
+                                                         [&](auto& d) { return (d.position - bar.position()).norm() < 0.2; });
+  const maps::Polygon bar_outline = maps::transformed(bar_seen.outline, {bar_seen.position.x(), bar_seen.position.y(), bar_seen.orientation});
+  for (const Eigen::Vector2d& corner : maps::transformed(maps::rectangle(0.25, 0.04), bar)) {
+    double nearest = 1e9;
+    for (const Eigen::Vector2d& p : bar_outline) nearest = std::min(nearest, (p - corner).norm());
+    CHECK(nearest < 0.015);
+  }
   const maps::ObstacleDetection long_one =
       std::max_element(seen.obstacles.begin(), seen.obstacles.end(), [](auto& a, auto& b) { return a.half_length < b.half_length; })[0];
   CHECK(long_one.half_length == Approx(0.25).epsilon(0.1));
   CHECK(long_one.half_width == Approx(0.04).epsilon(0.25));
-  CHECK_FALSE(localiser.body().empty());
+  // The hidden floor: the footprint and, beyond it, the shadow of the body's top as
+  // seen from the camera 3 m up.
+  const maps::Polygon& hidden_floor = localiser.body();
+  CHECK(maps::contains(hidden_floor, robot.position()));
+  const Eigen::Vector2d camera(2.0, 1.5);
+  const maps::Polygon footprint = maps::transformed(maps::rectangle(config.body_half_length, config.body_half_width), *seen.robot);
+  const Eigen::Vector2d far_corner =
+      *std::max_element(footprint.begin(), footprint.end(), [&](auto& a, auto& b) { return (a - camera).norm() < (b - camera).norm(); });
+  const double lift = 3.0 / (3.0 - config.body_height);
+  CHECK(maps::contains(hidden_floor, camera + 0.98 * lift * (far_corner - camera)));
+  CHECK_FALSE(maps::contains(hidden_floor, camera + 1.03 * lift * (far_corner - camera)));
 }
 
 TEST_CASE("calibrate-colours samples classes from rectangles of a UYVY frame", "[overhead][cli]") {

@@ -124,6 +124,16 @@ double signedArea(const std::vector<Eigen::Vector2d>& outline) {
   return area / 2;
 }
 
+Eigen::Vector2d extentCentre(const std::vector<Eigen::Vector2d>& outline, double angle) {
+  const Eigen::Vector2d u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+  double lo_u = 1e300, hi_u = -1e300, lo_v = 1e300, hi_v = -1e300;
+  for (const Eigen::Vector2d& p : outline) {
+    lo_u = std::min(lo_u, p.dot(u)), hi_u = std::max(hi_u, p.dot(u));
+    lo_v = std::min(lo_v, p.dot(v)), hi_v = std::max(hi_v, p.dot(v));
+  }
+  return (lo_u + hi_u) / 2 * u + (lo_v + hi_v) / 2 * v;
+}
+
 std::vector<Polygon> triangulate(const std::vector<Eigen::Vector2d>& outline) {
   if (outline.size() < 3) throw InputError("polygon", "vertices", "needs at least three");
   std::vector<Eigen::Vector2d> ring = outline;

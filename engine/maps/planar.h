@@ -39,5 +39,7 @@ bool intersects(const Polygon& a, const Polygon& b);
 // clipping; refuses fewer than three vertices.
 std::vector<Polygon> triangulate(const std::vector<Eigen::Vector2d>& outline);
 double signedArea(const std::vector<Eigen::Vector2d>& outline);
+// The centre of the smallest box along `angle` (radians) that holds the points.
+Eigen::Vector2d extentCentre(const std::vector<Eigen::Vector2d>& outline, double angle);
 
 }  // namespace sensable::maps

@@ -4,8 +4,10 @@
 // the plane it lies on (the floor for obstacles and the goal, the backpack height for
 // the robot's two markers); its major axis is mapped the same way for orientation and
 // size. The robot's pose comes from its two markers (back to front), the goal from its
-// marker, and obstacle blobs feed an ObstacleTracker. The robot's body hides the floor
-// under it: blobs there are the robot's own, and tracks there keep their last estimate.
+// marker, and obstacle blobs feed an ObstacleTracker. The robot's body, a box up to
+// body_height, hides the floor under it and, seen in perspective, a shadow beyond it:
+// the tracker is told that region, in which blobs are cut off and tracks keep their
+// last estimate.
 #include <Eigen/Geometry>
 
 #include <optional>
@@ -25,7 +27,12 @@ struct OverheadLocaliserConfig {
   int robot_front = 0, robot_back = 1, goal = 2;  // class indices (mask bits)
   std::vector<int> obstacles;       // classes whose blobs are obstacles
   double marker_height = 1.0;       // the backpack markers above the floor, metres
+  // Their centres' distance apart, metres; a pair further from it than a quarter is
+  // not the robot (0: unchecked). Marker blobs that touch the image border are cut
+  // off and never used.
+  double marker_separation = 0;
   double body_half_length = 0.3, body_half_width = 0.25;  // the robot seen from above, metres
+  double body_height = 1.2;         // its top; the markers may sit lower (a backpack)
   int min_area = 12;                // pixels; smaller blobs are noise
   maps::ObstacleTrackerOptions tracker;
 };
@@ -33,7 +40,7 @@ struct OverheadLocaliserConfig {
 struct OverheadObservation {
   std::optional<maps::Pose2> robot;
   std::optional<Eigen::Vector2d> goal;
-  std::vector<maps::ObstacleDetection> obstacles;  // this frame's, outside the robot's body
+  std::vector<maps::ObstacleDetection> obstacles;  // this frame's, whole or cut off by the body
 };
 
 class OverheadLocaliser {
@@ -44,8 +51,10 @@ class OverheadLocaliser {
   // One frame's masks at `time`: measures, then updates the obstacle tracks.
   OverheadObservation update(double time, const MaskView& masks);
   const maps::ObstacleTracker& tracker() const { return tracker_; }
-  // The robot's body where it was last seen (empty before the first sighting).
+  // The floor the robot's body hides, where it was last seen (empty before the first
+  // sighting): the footprint and the shadow of its top, cast from the camera centre.
   const maps::Polygon& body() const { return body_; }
+  maps::Polygon hiddenFloor(const maps::Pose2& robot) const;
 
   // A blob on the floor or at the markers' height, in the world: centroid,
   // orientation, box.
@@ -54,6 +63,7 @@ class OverheadLocaliser {
  private:
   OverheadLocaliserConfig config_;
   geometry::GroundPlane floor_, markers_;  // the planes z = 0 and z = marker_height
+  Eigen::Vector3d camera_centre_;
   maps::ObstacleTracker tracker_;
   maps::Polygon body_;
 };
