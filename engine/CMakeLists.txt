@@ -80,6 +80,7 @@ add_library(sensable_engine STATIC
   render/save_gltf.cpp
   render/renderer.cpp
   render/scene.cpp
+  render/camera_image.cpp
   render/sequence.cpp
   render/shapes.cpp
   render/token_cursor.cpp
