@@ -404,13 +404,14 @@ class Search {
 };
 
 // Why a problem cannot be planned, or empty if it can.
-std::string refusal(const PlanningProblem& p, const StepChecker& checker) {
+std::string refusal(const PlanningProblem& p, const StepChecker& checker, bool trust_start) {
   const Goal& goal = p.goal;
   if (!goal.position.allFinite() || !(goal.tolerance > 0) || !std::isfinite(goal.tolerance))
     return "no plan: the goal's position and tolerance must be finite (tolerance positive)";
   if (!p.map->terrain().geometry().contains(goal.position)) return "no plan: the goal lies off the map";
   for (const Foothold* f : {&p.start.left, &p.start.right}) {
     if (!finitePose(f->pose)) return std::string("no plan: the start's ") + robots::name(f->foot) + " foot pose is not finite";
+    if (trust_start) continue;
     // The stance foot stays down through the first swing; the swing foot lifts now.
     const double hold = f->foot == p.start.next_swing ? 0.0 : p.robot->step_duration;
     const StepVerdict v = checker.foothold(f->pose, p.start.time, hold);
@@ -547,7 +548,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   problem.robot->validate("robot '" + problem.robot->name + "'");
   const std::lock_guard lock(memory_->in_use);
   Search search(*this, problem, *memory_);
-  if (std::string why = refusal(problem, search.checker()); !why.empty()) return refused(std::move(why));
+  if (std::string why = refusal(problem, search.checker(), options_.trust_start); !why.empty()) return refused(std::move(why));
   const int root = search.addRoots();
   search.setWeight(options_.anytime ? options_.anytime_weight : options_.weight);
 

@@ -35,6 +35,11 @@ struct PlannerOptions {
   bool anytime = true;
   double anytime_weight = 2.5, anytime_step = 0.3;
   HeuristicOptions heuristic;
+  // The feet stand where they stand: the start is refused only for non-finite poses,
+  // not because the map puts an obstacle's edge under a sole. For maps from
+  // perception, whose edges move by millimetres from frame to frame while a foot
+  // planned to land beside them does not.
+  bool trust_start = false;
 };
 
 struct PlanningProblem {
