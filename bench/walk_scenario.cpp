@@ -93,7 +93,56 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
   if (!(first_budget >= 0) || !std::isfinite(first_budget)) r.fail(f + ".first_budget", "must be finite and not negative");
 }
 
+PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const std::string& f) {
+  PerceptionSettings p;
+  if (n.IsScalar()) {
+    p.type = r.get<std::string>(n, f);
+    return p;
+  }
+  auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<double>(v, k); }); };
+  r.map(n, f,
+        {{"type", Handler([&](const YAML::Node& v, const std::string& k) { p.type = r.get<std::string>(v, k); })},
+         {"size", Handler([&](const YAML::Node& v, const std::string& k) {
+            const auto wh = numbers(r, v, k, 2);
+            if (wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]) || wh[0] < 16 || wh[1] < 16 || wh[0] > 4096 || wh[1] > 4096)
+              r.fail(k, "must be [width, height], whole pixels in [16, 4096]");
+            p.width = int(wh[0]), p.height = int(wh[1]);
+          })},
+         {"camera_height", number(p.camera_height)},
+         {"distortion", Handler([&](const YAML::Node& v, const std::string& k) { p.distortion = r.get<std::vector<double>>(v, k); })},
+         {"noise", number(p.noise)},
+         {"fps", number(p.fps)},
+         {"seed", Handler([&](const YAML::Node& v, const std::string& k) { p.seed = r.get<unsigned>(v, k); })},
+         {"obstacle_height", number(p.obstacle_height)},
+         {"body", Handler([&](const YAML::Node& v, const std::string& k) {
+            const auto b = numbers(r, v, k, 3);
+            p.body_half_length = b[0], p.body_half_width = b[1], p.body_height = b[2];
+          })},
+         {"morphology", Handler([&](const YAML::Node& v, const std::string& k) {
+            const auto m = numbers(r, v, k, 2);
+            if (m[0] != std::floor(m[0]) || m[1] != std::floor(m[1]) || m[0] < 0 || m[1] < 0 || m[0] > 4 || m[1] > 4)
+              r.fail(k, "must be [open, close], whole radii in [0, 4] pixels");
+            p.open_radius = int(m[0]), p.close_radius = int(m[1]);
+          })}});
+  return p;
+}
+
 }  // namespace
+
+void validatePerception(const PerceptionSettings& p, const std::string& source) {
+  auto fail = [&](const std::string& field, const std::string& problem) { throw InputError(source, "perception." + field, problem); };
+  if (p.type != "none" && p.type != "overhead-camera") fail("type", "must be none or overhead-camera, not '" + p.type + "'");
+  if (p.width % 4) fail("size", "width must be a multiple of 4 (UYVY frames, four mask bytes per word)");
+  if (!(p.camera_height > p.body_height) || !std::isfinite(p.camera_height)) fail("camera_height", "must be finite and above the robot's body");
+  if (p.distortion.size() != 4 && p.distortion.size() != 5 && p.distortion.size() != 8) fail("distortion", "needs 4, 5 or 8 coefficients");
+  for (double d : p.distortion)
+    if (!std::isfinite(d)) fail("distortion", "must be finite");
+  if (!(p.noise >= 0 && p.noise <= 50)) fail("noise", "must be in [0, 50] gray levels");
+  if (!(p.fps > 0 && p.fps <= 120)) fail("fps", "must be in (0, 120]");
+  if (!(p.obstacle_height > 0 && p.obstacle_height < 2)) fail("obstacle_height", "must be in (0, 2) m");
+  if (!(p.body_half_length > 0 && p.body_half_width > 0 && p.body_height > 0) || p.body_height > 3)
+    fail("body", "must be positive half length, half width and height (at most 3 m)");
+}
 
 WalkScenario loadWalkScenario(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "walking scenario");
@@ -178,7 +227,8 @@ WalkScenario loadWalkScenario(const std::string& path) {
          {"success", Handler([&](const YAML::Node& v, const std::string& k) {
             r.map(v, k, {{"top_tread", Handler([&](const YAML::Node& m, const std::string& f) { s.top_tread = r.get<double>(m, f); })}});
           })},
-         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.first_budget); })}});
+         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.first_budget); })},
+         {"perception", Handler([&](const YAML::Node& v, const std::string& k) { s.perception = perception(r, v, k); })}});
 
   if (s.name.empty()) s.name = std::filesystem::path(path).stem().string();
   if (robot.empty()) r.fail("robot", "is missing");
@@ -194,6 +244,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
   if (s.starts.size() > 1 && s.runs != 1 && s.runs != int(s.starts.size())) r.fail("runs", "must match the number of starts");
   if (s.starts.size() > 1) s.runs = int(s.starts.size());
   if (s.experimenter.every < 0) r.fail("experimenter.every", "must not be negative");
+  validatePerception(s.perception, path);
   for (std::size_t i = 0; i < s.goals.size(); ++i) {
     const Eigen::Vector2d& g = s.goals[i];
     if ((g.array() < s.map_min.array()).any() || (g.array() > s.map_max.array()).any())

@@ -26,6 +26,11 @@
 //   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra}
 //                                     # first_budget: before the first step, while the robot stands
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
+//   perception: overhead-camera       # optional: the planner sees through a simulated camera, or
+//   perception: {type: overhead-camera, size: [640, 480], camera_height: 4, distortion: [-0.05, 0.01],
+//                noise: 2, fps: 25, seed: 1, obstacle_height: 0.02, body: [0.18, 0.24, 1.1], morphology: [1, 1]}
+//                                     # body: the robot seen from above, half length, half width, height
+//                                     # morphology: opening and closing radii, pixels
 //
 // Paths are relative to the scenario file. Unknown keys, wrong types and impossible
 // values are refused with the file and the key.
@@ -58,6 +63,30 @@ struct Randomise {
   int keep_min = 0, keep_max = 0;  // moving obstacles kept per run (0: all)
 };
 
+// How the planner learns the world (thesis chapters 4 and 5). `none`: the simulator
+// hands it the truth. `overhead-camera`: a camera above the middle of the map, looking
+// straight down, sees coloured markers on the obstacles, the robot's backpack and
+// the goal (bench/overhead_camera_sim.h).
+struct PerceptionSettings {
+  std::string type = "none";  // none | overhead-camera
+  int width = 640, height = 480;
+  double camera_height = 4.0;  // metres above the floor
+  std::vector<double> distortion{-0.05, 0.01, 0, 0, 0};
+  double noise = 2.0;          // Gaussian, gray levels
+  double fps = 25;
+  unsigned seed = 1;
+  double obstacle_height = 0.02;  // what a tracked marker is taken to be, metres
+  double body_half_length = 0.18, body_half_width = 0.24, body_height = 1.1;  // backpack markers on top
+  // The masks' opening and closing radii. A bar only a few pixels wide needs no
+  // opening: 4:2:2 chroma, shared by pixel pairs, narrows it to two pixels where its
+  // edge crosses a pair, and an opening cuts it there.
+  int open_radius = 1, close_radius = 1;
+  bool active() const { return type != "none"; }
+};
+
+// Refuses an unknown type and impossible values, naming `source` and the field.
+void validatePerception(const PerceptionSettings& settings, const std::string& source);
+
 struct WalkScenario {
   std::string name, path;
   robots::RobotModel robot;
@@ -79,6 +108,7 @@ struct WalkScenario {
   std::optional<double> top_tread;  // success needs both feet at this height (stairs)
   planners::PlannerOptions planner;
   double first_budget = 0;  // planning budget before the first step (0: the same as every step's)
+  PerceptionSettings perception;
 };
 
 WalkScenario loadWalkScenario(const std::string& path);

@@ -63,38 +63,87 @@ maps::Polygon centreStrip(const Foothold& a, const Foothold& b) {
   return maps::transformed(maps::rectangle(std::max(length / 2, 0.005), 0.01), mid);
 }
 
-planners::PlannerOptions withBudget(planners::PlannerOptions options, double budget) {
+// The scenario's planner options, with `budget` if positive. A planner fed by
+// perception trusts its start (see PlannerOptions::trust_start).
+planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
+  planners::PlannerOptions options = s.planner;
   if (budget > 0) options.time_budget = budget;
+  options.trust_start = s.perception.active();
   return options;
+}
+
+// Whether newly perceived obstacles agree with those of the map in use: the same
+// tracks, every outline corner within 5 mm now and over the next 4 s. Then the map
+// is kept, and with it the plan made in it, rather than replanned for estimates that
+// moved by noise alone.
+bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obstacle>& used, double now) {
+  constexpr double kTolerance = 0.005, kHorizon = 4.0;
+  if (seen.size() != used.size()) return false;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const maps::Obstacle &a = seen[i], &b = used[i];
+    if (a.name != b.name || a.pieces.size() != b.pieces.size()) return false;
+    for (std::size_t k = 0; k < a.pieces.size(); ++k) {
+      const maps::Polygon &pa = a.pieces[k].outline, &pb = b.pieces[k].outline;
+      if (pa.size() != pb.size()) return false;
+      for (double t = now; t <= now + kHorizon; t += 0.5) {
+        const maps::Pose2 at = a.poseAt(t), bt = b.poseAt(t);
+        for (std::size_t v = 0; v < pa.size(); ++v)
+          if ((at.apply(pa[v]) - bt.apply(pb[v])).norm() > kTolerance) return false;
+      }
+    }
+  }
+  return true;
+}
+
+// The body seen from above: the feet's midpoint and mean heading.
+maps::Pose2 bodyOf(const planners::Stance& s) {
+  const maps::Pose2 &l = s.left.pose, &r = s.right.pose;
+  return {(l.x + r.x) / 2, (l.y + r.y) / 2, std::atan2(std::sin(l.yaw) + std::sin(r.yaw), std::cos(l.yaw) + std::cos(r.yaw))};
+}
+
+maps::Pose2 between(const maps::Pose2& a, const maps::Pose2& b, double s) {
+  return {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), maps::wrapAngle(a.yaw + s * maps::wrapAngle(b.yaw - a.yaw))};
 }
 
 class Simulation {
  public:
-  Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index)
-      : s_(s), terrain_(terrain), planner_(s.planner), first_planner_(withBudget(s.planner, s.first_budget)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
+  Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index, const PerceptionFactory& perception)
+      : s_(s), terrain_(terrain), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.first_budget)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
     run_.index = index;
     run_.start = s.starts[std::size_t(index) % s.starts.size()];
     obstacles_ = randomised(s, index);
     run_.obstacles = obstacles_;
-    stance_ = planners::Stance::standing(run_.start, s.robot.stance_width);
+    stance_ = estimate_ = planners::Stance::standing(run_.start, s.robot.stance_width);
+    body_before_ = body_after_ = bodyOf(stance_);
     rebuildTruth();
+    if (perception) perception_ = perception(obstacles_, world(0));
   }
 
   WalkRun run() {
     double t = 0;
     Plan previous;
     bool changed = false;  // the first plan is no replanning
+    double observed = -1.0;  // the camera watches for a second before the first plan
     while (t < s_.duration) {
       stance_.time = t;
       const maps::TimedMap* planning_map = truth_.get();
       std::unique_ptr<maps::TimedMap> seen;
-      if (!s_.velocities_known && !truth_->movingObstacles().empty()) {
+      planners::PlanningProblem problem;
+      problem.start = stance_;
+      problem.goal = currentGoal();
+      if (perception_) {
+        perception_->observe(observed, t, [this](double at) { return world(at); });
+        observed = t;
+        std::vector<maps::Obstacle> now_seen = perception_->obstacles(s_.velocities_known);
+        if (!perceived_ || !agree(now_seen, perceived_->obstacles(), t)) perceived_ = std::make_unique<maps::TimedMap>(terrain_, std::move(now_seen));
+        planning_map = perceived_.get();
+        problem.start = estimatedStance();
+        if (const auto g = perception_->goal()) problem.goal.position = *g;
+      } else if (!s_.velocities_known && !truth_->movingObstacles().empty()) {
         seen = std::make_unique<maps::TimedMap>(terrain_, believed(obstacles_, t, false));
         planning_map = seen.get();
       }
-      planners::PlanningProblem problem;
-      problem.map = planning_map, problem.robot = &s_.robot, problem.start = stance_;
-      problem.goal = currentGoal();
+      problem.map = planning_map, problem.robot = &s_.robot;
       const Plan plan = (run_.steps.empty() ? first_planner_ : planner_).replan(problem, previous);
       WalkStep record;
       record.time = t, record.planning_ms = plan.planning_ms, record.expansions = plan.expansions, record.status = plan.status;
@@ -128,7 +177,7 @@ class Simulation {
       previous.steps.erase(previous.steps.begin());
       finishStep(record);
       if (stopped()) break;
-      if (currentGoal().reachedBy(step.foothold, stance_.swingFoot()) && reachGoal()) {
+      if (currentGoal().reachedBy(record.foothold, stance_.swingFoot()) && reachGoal()) {
         if (done_) break;
         previous = {}, changed = true;
       } else if (s_.goal_moves && previous.steps.size() <= 2 && s_.goals.size() > 1) {
@@ -143,6 +192,7 @@ class Simulation {
     if (run_.outcome.empty()) run_.outcome = done_ ? "reached" : tour ? "walked " + std::to_string(int(run_.end_time)) + " s" : "time out";
     run_.success = run_.collisions == 0 && (tour ? run_.end_time >= s_.duration : done_ && topTreadOk());
     if (done_ && !topTreadOk()) run_.outcome = "reached, but not on the top tread";
+    if (perception_) run_.perception = perception_->accuracy();
     return std::move(run_);
   }
 
@@ -172,7 +222,37 @@ class Simulation {
     return std::abs(stance_.left.z - *s_.top_tread) < 0.01 && std::abs(stance_.right.z - *s_.top_tread) < 0.01;
   }
 
-  void execute(const planners::PlannedStep& step, double t, WalkStep& record) {
+  // The world as the camera sees it at time `at`: the body moves from the last stance
+  // to the new one over the step.
+  WorldView world(double at) const {
+    const double span = step_end_ - step_start_;
+    const double s = span > 0 ? std::clamp((at - step_start_) / span, 0.0, 1.0) : 1.0;
+    return {at, &obstacles_, between(body_before_, body_after_, s), goal()};
+  }
+
+  // Where the planner believes the feet are: placed by the perceived body and their
+  // true offsets from it (the robot's kinematics); while the robot is unseen, where
+  // the steps taken since put them.
+  planners::Stance estimatedStance() {
+    if (const auto seen = perception_->robot()) {
+      const maps::Pose2 body = bodyOf(stance_);
+      for (auto [estimated, truth] : {std::pair{&estimate_.left, &stance_.left}, std::pair{&estimate_.right, &stance_.right}})
+        *estimated = *truth, estimated->pose = seen->compose(body.relative(truth->pose));
+    }
+    estimate_.next_swing = stance_.next_swing, estimate_.time = stance_.time;
+    run_.stance_errors.push_back((estimate_.stanceFoot().pose.position() - stance_.stanceFoot().pose.position()).norm());
+    return estimate_;
+  }
+
+  void execute(const planners::PlannedStep& planned, double t, WalkStep& record) {
+    planners::PlannedStep step = planned;
+    if (perception_) {
+      // The step is taken relative to the real stance foot, as it was planned from the believed one.
+      const maps::Pose2 relative = estimate_.stanceFoot().pose.relative(planned.foothold.pose);
+      step.foothold.pose = stance_.stanceFoot().pose.compose(relative);
+      (estimate_.next_swing == robots::Foot::Left ? estimate_.left : estimate_.right) = planned.foothold;
+    }
+    body_before_ = bodyOf(stance_);
     const planners::StepChecker truth_check(s_.robot, *truth_);
     const Foothold stance = stance_.stanceFoot(), from = stance_.swingFoot();
     const auto v = truth_check.step(stance, from, step.foothold.pose, t);
@@ -184,6 +264,8 @@ class Simulation {
     record.cuts_corner = over_hull && !record.steps_over;
     (stance_.next_swing == robots::Foot::Left ? stance_.left : stance_.right) = record.foothold;
     stance_.next_swing = robots::other(stance_.next_swing);
+    body_after_ = bodyOf(stance_);
+    step_start_ = t, step_end_ = t + step.duration;
   }
 
   void finishStep(const WalkStep& record) {
@@ -216,6 +298,12 @@ class Simulation {
     maps::Obstacle& o = obstacles_[movable[std::uniform_int_distribution<std::size_t>(0, movable.size() - 1)(rng_)]];
     const maps::Pose2 before = o.pose;
     o.pose = {target.x(), target.y(), std::uniform_real_distribution<double>(-std::numbers::pi, std::numbers::pi)(rng_)};
+    if (perception_)  // never where the camera cannot see it: behind the robot's body
+      for (const maps::ObstaclePiece& piece : o.pieces)
+        if (perception_->hides(maps::transformed(piece.outline, o.pose), world(now))) {
+          o.pose = before;
+          return false;
+        }
     rebuildTruth();
     planners::PlanningProblem problem;
     problem.map = truth_.get(), problem.robot = &s_.robot, problem.start = stance_, problem.goal = currentGoal();
@@ -244,7 +332,11 @@ class Simulation {
   WalkRun run_;
   std::vector<maps::Obstacle> obstacles_;
   std::unique_ptr<maps::TimedMap> truth_;
-  planners::Stance stance_;
+  planners::Stance stance_, estimate_;  // the real feet and where the planner believes them
+  std::unique_ptr<WalkPerception> perception_;
+  std::unique_ptr<maps::TimedMap> perceived_;  // the map from perception the planner plans in
+  maps::Pose2 body_before_, body_after_;  // over the last step, for the camera
+  double step_start_ = 0, step_end_ = 0;
   std::size_t goal_index_ = 0;
   bool done_ = false;
 };
@@ -258,8 +350,8 @@ maps::GridMap flatTerrain(const WalkScenario& s) {
   return m;
 }
 
-WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index) {
-  return Simulation(scenario, terrain, index).run();
+WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception) {
+  return Simulation(scenario, terrain, index, perception).run();
 }
 
 }  // namespace sensable::bench

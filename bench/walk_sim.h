@@ -5,9 +5,13 @@
 // budget from the new stance, reusing the previous plan. Every step is checked
 // against the true world at its own times, so a plan made with wrong knowledge (say,
 // without velocities) shows up as collisions.
+#include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bench/walk_perception.h"
 #include "bench/walk_scenario.h"
 #include "engine/maps/grid_map.h"
 #include "planners/footstep/footstep_types.h"
@@ -44,13 +48,24 @@ struct WalkRun {
   // moving goal (a tour): walked the whole duration without collision.
   bool success = false;
   std::string outcome;  // "reached", "collision: why", "time out", "walked 600 s", ...
+  // With perception: what it saw against the truth, and per step cycle how far the
+  // stance foot the planner started from was from the real one (metres).
+  std::optional<PerceptionAccuracy> perception;
+  std::vector<double> stance_errors;
 };
+
+// Makes a run's perception, given the run's obstacles and the world at its start.
+using PerceptionFactory = std::function<std::unique_ptr<WalkPerception>(const std::vector<maps::Obstacle>&, const WorldView&)>;
 
 // Terrain for a scenario: a flat floor, or the height map of its terrain scene
 // (which needs a GPU context; see maps::renderHeightMap).
 maps::GridMap flatTerrain(const WalkScenario& scenario);
 
 // One run: `index` picks the start (with several starts) and seeds the randomisation.
-WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index);
+// With `perception`, the planner plans in what it perceives and starts each plan
+// from feet placed by the perceived robot pose (the thesis's kinematics relative to
+// the backpack markers; by the last steps taken while the robot is unseen), and each
+// step is taken relative to the real stance foot, as a walking robot takes it.
+WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception = {});
 
 }  // namespace sensable::bench

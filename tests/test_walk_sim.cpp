@@ -1,9 +1,12 @@
 // The closed walking loop: scenarios load strictly, runs avoid obstacles, the
-// experimenter and the moving goal act, and a planner blind to velocities is hit.
+// experimenter and the moving goal act, and a planner blind to velocities is hit;
+// through the simulated overhead camera, the same holds with what it sees.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
+#include "bench/overhead_camera_sim.h"
 #include "bench/walk_sim.h"
 #include "engine/core/error.h"
 #include "engine/maps/scene_height_map.h"
@@ -48,6 +51,22 @@ bench::WalkRun runScenario(const char* text, const std::string& name, bool veloc
   return bench::simulateWalk(s, bench::flatTerrain(s), 0);
 }
 
+// The scenario seen through the overhead camera.
+bench::WalkRun runWithCamera(const char* text, const std::string& name, const std::string& perception) {
+  bench::WalkScenario s = bench::loadWalkScenario(test::writeFile(name, std::string(text) + "perception: " + perception + "\n"));
+  REQUIRE(s.perception.active());
+  const bench::PerceptionFactory camera = [&](const std::vector<maps::Obstacle>& obstacles, const bench::WorldView& first) {
+    return bench::makeOverheadCameraSim(test::context(), s, obstacles, first);
+  };
+  return bench::simulateWalk(s, bench::flatTerrain(s), 0, camera);
+}
+
+double quantile(std::vector<double> v, double q) {
+  REQUIRE_FALSE(v.empty());
+  std::sort(v.begin(), v.end());
+  return v[std::size_t(q * double(v.size() - 1))];
+}
+
 }  // namespace
 
 TEST_CASE("a walk through a room with a pushing experimenter and a moving goal steps on nothing", "[walk]") {
@@ -86,6 +105,13 @@ TEST_CASE("scenario files are refused with the file and key", "[walk]") {
   CHECK_THROWS_WITH(load("budget.yaml", base + "goals: [[1, 1]]\nplanner: {budget: 0}\n"), Catch::Contains("budget.yaml: planner"));
   CHECK_THROWS_WITH(load("pose.yaml", base + "goals: [[1, 1]]\nobstacles: [{box: [1, 1], pose: [1, 1]}]\n"),
                     Catch::Contains("obstacles[0].pose: must be a list of 3 numbers"));
+  CHECK_THROWS_WITH(load("sonar.yaml", base + "goals: [[1, 1]]\nperception: sonar\n"), Catch::Contains("sonar.yaml: perception.type: must be"));
+  CHECK_THROWS_WITH(load("odd.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, size: [322, 240]}\n"),
+                    Catch::Contains("odd.yaml: perception.size: width must be a multiple of 4"));
+  CHECK_THROWS_WITH(load("low.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, camera_height: 1.0}\n"),
+                    Catch::Contains("low.yaml: perception.camera_height"));
+  CHECK_THROWS_WITH(load("lens.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, distortion: [0.1]}\n"),
+                    Catch::Contains("lens.yaml: perception.distortion: needs 4, 5 or 8"));
 }
 
 GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[walk][render]") {
@@ -105,4 +131,34 @@ GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[wa
     const double z = step.foothold.z;
     CHECK(std::abs(z - 0.15 * std::round(z / 0.15)) < 0.005);
   }
+}
+
+GPU_TEST_CASE("through the overhead camera, the room walk steps on nothing and sees its markers within 2 cm", "[walk][overhead][gpu]") {
+  const bench::WalkRun run = runWithCamera(kRoom, "room_camera.yaml", "{type: overhead-camera, size: [320, 240], camera_height: 3.5, fps: 12.5}");
+  INFO(run.outcome);
+  CHECK(run.collisions == 0);
+  CHECK(run.success);
+  CHECK(run.pushes > 0);
+  REQUIRE(run.perception);
+  const bench::PerceptionAccuracy& a = *run.perception;
+  CHECK(a.frames >= int(30 * 12.5));
+  CHECK(a.robot_unseen == 0);
+  CHECK(quantile(a.obstacle_errors, 0.5) < 0.01);
+  CHECK(quantile(a.obstacle_errors, 0.95) < 0.02);
+  CHECK(quantile(a.robot_errors, 0.95) < 0.02);
+  CHECK(quantile(run.stance_errors, 1.0) < 0.02);  // the feet, placed from the backpack markers
+  // The map covers the markers in full view (pushes aside), but for the triangle's
+  // acute tips: at 1.6 cm pixels the opening cuts them by more than the map's margin.
+  CHECK(quantile(a.outline_shortfalls, 0.5) == 0.0);
+  CHECK(quantile(a.outline_shortfalls, 0.99) < 0.05);
+}
+
+GPU_TEST_CASE("through the overhead camera, the blade's motion is learnt and it is crossed", "[walk][overhead][gpu]") {
+  const bench::WalkRun run = runWithCamera(kBlade, "blade_camera.yaml", "{type: overhead-camera, size: [640, 320], camera_height: 4, morphology: [0, 1]}");
+  INFO(run.outcome);
+  CHECK(run.success);
+  CHECK(run.collisions == 0);
+  REQUIRE(run.perception);
+  CHECK(quantile(run.perception->obstacle_errors, 0.95) < 0.02);
+  CHECK(run.perception->stray_tracks == 0);
 }

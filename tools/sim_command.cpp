@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "bench/bench_util.h"
+#include "bench/overhead_camera_sim.h"
 #include "bench/walk_picture.h"
 #include "bench/walk_sim.h"
 #include "engine/gpu/context.h"
@@ -18,17 +19,20 @@ namespace {
 
 using nlohmann::json;
 
-maps::GridMap terrainOf(const bench::WalkScenario& s, const std::string& device) {
-  if (s.terrain.scene.empty()) return bench::flatTerrain(s);
+std::unique_ptr<gpu::Context> gpuContext(const std::string& device) {
   gpu::ContextOptions options;
   options.device = device;
-  gpu::Context context(options);
+  return std::make_unique<gpu::Context>(options);
+}
+
+maps::GridMap terrainOf(const bench::WalkScenario& s, gpu::Context* context) {
+  if (s.terrain.scene.empty()) return bench::flatTerrain(s);
   const render::Scene scene = render::loadScene(s.terrain.scene);
   maps::SceneHeightOptions h;
   h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
   h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
   h.keepout = {s.terrain.keepout.begin(), s.terrain.keepout.end()};
-  return maps::renderHeightMap(context, scene, h);
+  return maps::renderHeightMap(*context, scene, h);
 }
 
 // Planning time per cycle, and after a change (a push, a goal move) the time to the
@@ -82,6 +86,32 @@ json stepJson(const bench::WalkStep& s) {
   return j;
 }
 
+// The p-th percentile (nearest rank) and the largest, 0 for none.
+std::pair<double, double> percentileAndMax(std::vector<double> v, double p) {
+  if (v.empty()) return {0, 0};
+  std::sort(v.begin(), v.end());
+  return {v[std::min(v.size() - 1, std::size_t(std::ceil(p * double(v.size()))) - (p > 0 ? 1 : 0))], v.back()};
+}
+
+json errorsJson(const std::vector<double>& v, double scale) {
+  const auto [p95, max] = percentileAndMax(v, 0.95);
+  return {{"count", v.size()}, {"median", scale * bench::median(v)}, {"p95", scale * p95}, {"max", scale * max}};
+}
+
+json perceptionJson(const bench::PerceptionAccuracy& a, const std::vector<double>& stance_errors) {
+  return {{"frames", a.frames},
+          {"seconds_per_frame_median", a.seconds_per_frame},
+          {"obstacle_error_cm", errorsJson(a.obstacle_errors, 100)},
+          {"outline_shortfall_cm", errorsJson(a.outline_shortfalls, 100)},
+          {"stray_track_frames", a.stray_tracks},
+          {"merged_track_frames", a.merged_tracks},
+          {"robot_error_cm", errorsJson(a.robot_errors, 100)},
+          {"robot_yaw_error_deg", errorsJson(a.robot_yaw_errors, 180 / M_PI)},
+          {"robot_unseen_frames", a.robot_unseen},
+          {"goal_error_cm", errorsJson(a.goal_errors, 100)},
+          {"stance_foot_error_cm", errorsJson(stance_errors, 100)}};
+}
+
 json runJson(const bench::WalkRun& r) {
   const PlanningStats p = planningStats(r.steps);
   int steps = 0, overs = 0, corners = 0, waits = 0;
@@ -103,6 +133,7 @@ json runJson(const bench::WalkRun& r) {
             {"goal_moves", r.goal_moves},
             {"pushes", r.pushes},
             {"planning", planningJson(p)}};
+  if (r.perception) j["perception"] = perceptionJson(*r.perception, r.stance_errors);
   j["log"] = json::array();
   for (const auto& s : r.steps) j["log"].push_back(stepJson(s));
   return j;
@@ -118,7 +149,8 @@ void addSimWalkOptions(CLI::App& app, SimWalkOptions& o) {
   app.add_option("--budget", o.budget, "planning budget per step, seconds (default: the scenario's)");
   app.add_option("--duration", o.duration, "simulated seconds per run at most (default: the scenario's)");
   app.add_option("--pictures", o.pictures, "PNG pictures for the first runs; failed runs always get one")->capture_default_str();
-  app.add_option("--device", o.device, "Vulkan device for a terrain scene's height map: index or name substring");
+  app.add_option("--device", o.device, "Vulkan device for a terrain scene's height map and perception: index or name substring");
+  app.add_option("--perception", o.perception, "what the planner sees through: none or overhead-camera (default: the scenario's)");
 }
 
 int runSimWalk(const SimWalkOptions& o) {
@@ -127,18 +159,31 @@ int runSimWalk(const SimWalkOptions& o) {
   if (o.velocities) s.velocities_known = *o.velocities;
   if (o.budget > 0) s.planner.time_budget = o.budget;
   if (o.duration > 0) s.duration = o.duration;
-  const maps::GridMap terrain = terrainOf(s, o.device);
+  if (!o.perception.empty()) {
+    s.perception.type = o.perception;
+    bench::validatePerception(s.perception, "--perception");
+  }
+  std::unique_ptr<gpu::Context> context;
+  if (!s.terrain.scene.empty() || s.perception.active()) context = gpuContext(o.device);
+  const maps::GridMap terrain = terrainOf(s, context.get());
+  bench::PerceptionFactory perception;
+  if (s.perception.active())
+    perception = [&](const std::vector<maps::Obstacle>& obstacles, const bench::WorldView& first) {
+      return bench::makeOverheadCameraSim(*context, s, obstacles, first);
+    };
   const std::filesystem::path out = o.out_dir.empty() ? "walk-" + s.name : o.out_dir;
   std::filesystem::create_directories(out);
 
   json report = {{"scenario", s.name}, {"file", s.path}, {"robot", s.robot.name}, {"velocities_known", s.velocities_known},
-                 {"planning_budget_s", s.planner.time_budget}, {"runs", json::array()}};
+                 {"planning_budget_s", s.planner.time_budget}, {"perception", s.perception.type}, {"runs", json::array()}};
   std::printf("%-4s %-34s %6s %5s %5s %5s %6s %10s %12s\n", "run", "outcome", "steps", "hits", "overs", "cuts", "goals",
               "plan med", "replan max");
   int successes = 0;
   std::vector<bench::WalkStep> every_step;
+  bench::PerceptionAccuracy all_seen;
+  std::vector<double> frame_seconds, stance_errors;
   for (int i = 0; i < s.runs; ++i) {
-    const bench::WalkRun run = bench::simulateWalk(s, terrain, i);
+    const bench::WalkRun run = bench::simulateWalk(s, terrain, i, perception);
     successes += run.success;
     json j = runJson(run);
     if (i < o.pictures || !run.success) {
@@ -150,6 +195,18 @@ int runSimWalk(const SimWalkOptions& o) {
                 run.collisions, int(j["step_overs"]), int(j["corner_cuts"]), run.goals_reached,
                 double(j["planning"]["median_ms"]), double(j["planning"]["after_change_first_plan_max_ms"]));
     every_step.insert(every_step.end(), run.steps.begin(), run.steps.end());
+    if (run.perception) {
+      const bench::PerceptionAccuracy& a = *run.perception;
+      all_seen.obstacle_errors.insert(all_seen.obstacle_errors.end(), a.obstacle_errors.begin(), a.obstacle_errors.end());
+      all_seen.robot_errors.insert(all_seen.robot_errors.end(), a.robot_errors.begin(), a.robot_errors.end());
+      all_seen.robot_yaw_errors.insert(all_seen.robot_yaw_errors.end(), a.robot_yaw_errors.begin(), a.robot_yaw_errors.end());
+      all_seen.goal_errors.insert(all_seen.goal_errors.end(), a.goal_errors.begin(), a.goal_errors.end());
+      all_seen.frames += a.frames, all_seen.stray_tracks += a.stray_tracks, all_seen.robot_unseen += a.robot_unseen;
+      all_seen.merged_tracks += a.merged_tracks;
+      all_seen.outline_shortfalls.insert(all_seen.outline_shortfalls.end(), a.outline_shortfalls.begin(), a.outline_shortfalls.end());
+      frame_seconds.push_back(a.seconds_per_frame);
+      stance_errors.insert(stance_errors.end(), run.stance_errors.begin(), run.stance_errors.end());
+    }
     report["runs"].push_back(std::move(j));
   }
   const PlanningStats p = planningStats(every_step);
@@ -161,6 +218,19 @@ int runSimWalk(const SimWalkOptions& o) {
               " (median %.1f ms; %d changes left without one when the budget ended)\n",
               successes, s.runs, 100.0 * successes / s.runs, p.median, p.after_change_max, p.after_change_median,
               p.after_change_unsolved);
+  if (s.perception.active()) {
+    all_seen.seconds_per_frame = bench::median(frame_seconds);
+    report["summary"]["perception"] = perceptionJson(all_seen, stance_errors);
+    const auto [obstacle_p95, obstacle_max] = percentileAndMax(all_seen.obstacle_errors, 0.95);
+    const double stance_max = percentileAndMax(stance_errors, 1.0).second;
+    const auto [short_p99, short_max] = percentileAndMax(all_seen.outline_shortfalls, 0.99);
+    std::printf("%s, %d frames, %.0f ms each: obstacle centroids within %.1f cm (median), %.1f cm (95 %%), %.1f cm (max);"
+                " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max); robot %.1f cm (median); stance foot %.1f cm"
+                " (median), %.1f cm (max); %d stray and %d merged track-frames\n",
+                s.perception.type.c_str(), all_seen.frames, 1000 * all_seen.seconds_per_frame, 100 * bench::median(all_seen.obstacle_errors),
+                100 * obstacle_p95, 100 * obstacle_max, 100 * short_p99, 100 * short_max, 100 * bench::median(all_seen.robot_errors),
+                100 * bench::median(stance_errors), 100 * stance_max, all_seen.stray_tracks, all_seen.merged_tracks);
+  }
   bench::writeJson(report, (out / "walk.json").string());
   return successes == s.runs ? 0 : 1;
 }

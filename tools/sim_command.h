@@ -1,7 +1,8 @@
 #pragma once
 // `sensable sim walk SCENARIO.yaml`: closed-loop walking runs (bench/walk_sim.h),
 // with a JSON log of every step and a top-down PNG per run, and a table of outcomes,
-// collisions, step-overs and planning times.
+// collisions, step-overs and planning times; with perception, how far what it saw
+// was from the truth.
 #include <CLI/CLI.hpp>
 
 #include <optional>
@@ -15,6 +16,7 @@ struct SimWalkOptions {
   std::optional<bool> velocities;      // override the scenario's velocities_known
   double budget = 0, duration = 0;     // 0: the scenario's own
   int pictures = 10;                   // PNGs for the first runs (failed runs always get one)
+  std::string perception;              // override the scenario's perception type
 };
 
 void addSimWalkOptions(CLI::App& app, SimWalkOptions& options);

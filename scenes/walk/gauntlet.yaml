@@ -4,7 +4,8 @@
 # the blades 1.4 m long, so there is no way round them. Each run keeps 2 to 4 of the
 # blades, with random speeds, directions and phases; the planner knows their
 # velocities (compare with --velocities false, which shows it where they are now,
-# standing still).
+# standing still). With --perception overhead-camera it learns them from a camera
+# 6 m up over the middle of the corridor.
 name: gauntlet
 robot: asimo
 map: {min: [0, 0.78], max: [8.4, 2.22], resolution: 0.01}
@@ -22,3 +23,4 @@ runs: 40
 stop_on_collision: true
 velocities_known: true
 planner: {budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2}
+perception: {type: none, size: [1024, 768], camera_height: 6, morphology: [0, 1]}  # blades 6 pixels wide: no opening

@@ -1,0 +1,65 @@
+#pragma once
+// What the walking loop's planner knows, when it does not get the simulator's truth:
+// a perception system watches the simulated world at its own frame rate and hands the
+// planner a map, the robot's pose and the goal (`perception:` in a walking scenario).
+// The simulator compares what was perceived with the truth at every frame.
+#include <Eigen/Core>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/maps/obstacle.h"
+
+namespace sensable::bench {
+
+// The simulated world at one instant, as a camera would see it.
+struct WorldView {
+  double time = 0;
+  const std::vector<maps::Obstacle>* obstacles = nullptr;  // the truth, with their motion
+  maps::Pose2 robot;        // the body: the feet's midpoint and mean heading
+  Eigen::Vector2d goal{0, 0};
+};
+
+// Perceived against true, over every frame of a run.
+struct PerceptionAccuracy {
+  // Metres: each confirmed track's reference point to its obstacle's, the centre of
+  // the true outline's extent along the track's axis.
+  std::vector<double> obstacle_errors;
+  // Metres: how far the true outline of each obstacle the map has reaches out of the
+  // map's outlines that meet it (0 when they cover it), per obstacle and frame in
+  // which it is in full view, but for the ten frames after the experimenter moved it.
+  std::vector<double> outline_shortfalls;
+  std::vector<double> robot_errors;     // metres, per frame the robot was seen
+  std::vector<double> robot_yaw_errors; // radians
+  std::vector<double> goal_errors;      // metres
+  int frames = 0;
+  int stray_tracks = 0;                 // track-frames over no obstacle (stale or false)
+  int merged_tracks = 0;                // track-frames over several (touching markers make one blob)
+  int robot_unseen = 0;                 // frames without both robot markers
+  double seconds_per_frame = 0;         // rendering and perception, median
+};
+
+class WalkPerception {
+ public:
+  virtual ~WalkPerception() = default;
+  // Watches the world over (from, to], a frame at each multiple of the frame period;
+  // `world(t)` gives the world at time t.
+  virtual void observe(double from, double to, const std::function<WorldView(double)>& world) = 0;
+  // The obstacles perceived now, on the simulation's clock (standing still when
+  // `velocities` is false).
+  virtual std::vector<maps::Obstacle> obstacles(bool velocities) const = 0;
+  virtual std::optional<maps::Pose2> robot() const = 0;  // the body, as last seen
+  virtual std::optional<Eigen::Vector2d> goal() const = 0;
+  virtual const PerceptionAccuracy& accuracy() const = 0;
+  // Whether the region of the floor is out of the sensor's sight in this world (the
+  // scripted experimenter only pushes obstacles where they can be seen).
+  virtual bool hides(const maps::Polygon& region, const WorldView& world) const = 0;
+};
+
+// How far the vertex of `outline` farthest out of every convex polygon of `covers`
+// lies out of the nearest (0 if each vertex lies in one).
+double shortfall(const maps::Polygon& outline, const std::vector<const maps::Polygon*>& covers);
+
+}  // namespace sensable::bench
