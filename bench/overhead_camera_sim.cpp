@@ -231,8 +231,8 @@ class OverheadCameraSim final : public WalkPerception {
   void score(const WorldView& w, const perception::OverheadObservation& seen) {
     PerceptionAccuracy& a = accuracy_;
     ++a.frames;
+    robot_ = seen.robot;  // only this frame's sighting: the simulator dead-reckons between
     if (seen.robot) {
-      robot_ = seen.robot;
       a.robot_errors.push_back((seen.robot->position() - w.robot.position()).norm());
       a.robot_yaw_errors.push_back(std::abs(maps::wrapAngle(seen.robot->yaw - w.robot.yaw)));
     } else {

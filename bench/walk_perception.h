@@ -50,8 +50,8 @@ class WalkPerception {
   // The obstacles perceived now, on the simulation's clock (standing still when
   // `velocities` is false).
   virtual std::vector<maps::Obstacle> obstacles(bool velocities) const = 0;
-  virtual std::optional<maps::Pose2> robot() const = 0;  // the body, as last seen
-  virtual std::optional<Eigen::Vector2d> goal() const = 0;
+  virtual std::optional<maps::Pose2> robot() const = 0;  // the body in the latest frame, if seen there
+  virtual std::optional<Eigen::Vector2d> goal() const = 0;  // the goal, as last seen
   virtual const PerceptionAccuracy& accuracy() const = 0;
   // Whether the region of the floor is out of the sensor's sight in this world (the
   // scripted experimenter only pushes obstacles where they can be seen).
