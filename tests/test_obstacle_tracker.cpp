@@ -206,8 +206,48 @@ TEST_CASE("a marker partly in the robot's shadow is tracked from what shows, and
   REQUIRE(tracker.obstacles().size() == 1);
   CHECK((tracker.tracks()[0].state.head<2>() - marker.position()).norm() < 0.02);
   // It comes back into the shadow: cut-off views keep its track where it is.
-  for (int frame = 30; frame < 55; ++frame) tracker.update(frame * kFrame, {cut()}, &shadow);
+  for (int frame = 30; frame < 130; ++frame) tracker.update(frame * kFrame, {cut()}, &shadow);
   REQUIRE(tracker.tracks().size() == 1);
   CHECK((tracker.tracks()[0].state.head<2>() - marker.position()).norm() < 0.02);
-  CHECK(tracker.tracks()[0].hits >= 50);
+  CHECK(tracker.tracks()[0].hits >= 125);
+  // Four seconds in the shadow leave it as sure of its place as it was: a marker
+  // dropped half a metre off is another marker, not this one moved.
+  ObstacleDetection dropped = seen({1.3, 1.5, 0.0}, rng);
+  dropped.outline = rectangle(0.4, 0.03);
+  tracker.update(130 * kFrame, {cut(), dropped}, &shadow);
+  REQUIRE(tracker.tracks().size() == 2);
+  CHECK((tracker.tracks()[0].state.head<2>() - marker.position()).norm() < 0.02);
+}
+
+TEST_CASE("a square marker's axis is noise: it keeps one track that neither turns nor moves", "[obstacles]") {
+  // Second moments of a square blob give an axis anywhere in the half turn, frame to
+  // frame; its half sides differ by pixel noise alone.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> any_axis(0, std::numbers::pi), side(0.098, 0.102);
+  std::normal_distribution<double> noise(0, 0.003);
+  const Eigen::Vector2d centre{1.2, 1.0};
+  const Polygon square = rectangle(0.1, 0.1);
+  ObstacleTracker tracker;
+  for (int frame = 0; frame < 125; ++frame) {
+    ObstacleDetection d;
+    d.position = centre + Eigen::Vector2d(noise(rng), noise(rng));
+    d.orientation = any_axis(rng);
+    d.half_length = side(rng), d.half_width = side(rng);
+    // The outline in the detection's frame: the square turned back by the axis.
+    d.outline = transformed(square, {0, 0, std::numbers::pi / 4 - d.orientation});
+    tracker.update(frame * kFrame, {d});
+  }
+  REQUIRE(tracker.tracks().size() == 1);
+  CHECK(tracker.tracks()[0].id == 1);
+  CHECK(tracker.tracks()[0].hits == 125);
+  const std::vector<Obstacle> obstacles = tracker.obstacles();
+  REQUIRE(obstacles.size() == 1);
+  CHECK_FALSE(obstacles[0].moving());
+  // Its outline is still the square, placed where it lies (corners within 2 cm).
+  const Polygon placed = transformed(obstacles[0].pieces[0].outline, obstacles[0].pose);
+  for (const Eigen::Vector2d& corner : transformed(square, {centre.x(), centre.y(), std::numbers::pi / 4})) {
+    double nearest = 1e9;
+    for (const Eigen::Vector2d& p : placed) nearest = std::min(nearest, (p - corner).norm());
+    CHECK(nearest < 0.02);
+  }
 }

@@ -44,6 +44,7 @@ ObstacleTracker::ObstacleTracker(ObstacleTrackerOptions options) : options_(opti
   requirePositive(o.initial_speed_sigma, "initial_speed_sigma");
   requirePositive(o.initial_yaw_rate_sigma, "initial_yaw_rate_sigma");
   requirePositive(o.orientation_period, "orientation_period");
+  if (!(o.min_anisotropy > 0 && o.min_anisotropy < 1)) throw InputError("obstacle tracker", "min_anisotropy", "must be in (0, 1)");
   requirePositive(o.gate, "gate");
   requirePositive(o.top, "top");
   requirePositive(o.still_gate, "still_gate");
@@ -74,31 +75,53 @@ void ObstacleTracker::predict(ObstacleTrack& t, double time) const {
   t.time = time;
 }
 
+constexpr double kHalfPi = 1.57079632679489661923;  // an unknown axis: anywhere in the half turn
+
+// An unoriented detection measures position only: no orientation innovation, and a
+// variance so large that the filter takes nothing from it.
+constexpr double kUnmeasured = 1e8;
+
 Eigen::Vector3d ObstacleTracker::innovation(const ObstacleTrack& t, const ObstacleDetection& d) const {
   return {d.position.x() - t.state(0), d.position.y() - t.state(1),
-          wrapPeriod(d.orientation - t.state(2), options_.orientation_period)};
+          oriented(d) ? wrapPeriod(d.orientation - t.state(2), options_.orientation_period) : 0.0};
 }
 
-Eigen::Matrix3d ObstacleTracker::measurementNoise() const {
+// A blob's major axis is only as sure as the blob is elongated: the axis angle of
+// the second moments moves with noise over the difference of their eigenvalues, so
+// its error grows as 1 / anisotropy, (L^2 - W^2) / (L^2 + W^2) of the box's half
+// sides. Below min_anisotropy the axis is noise (a square's turns anywhere frame to
+// frame) and carries no orientation: taken at face value it made standing square
+// markers spin, and lose their tracks every few frames.
+bool ObstacleTracker::oriented(const ObstacleDetection& d) const {
+  const double l2 = d.half_length * d.half_length, w2 = d.half_width * d.half_width;
+  return l2 + w2 > 0 && std::abs(l2 - w2) >= options_.min_anisotropy * (l2 + w2);
+}
+
+double ObstacleTracker::orientationSigma(const ObstacleDetection& d) const {
+  const double l2 = d.half_length * d.half_length, w2 = d.half_width * d.half_width;
+  return options_.orientation_sigma * (l2 + w2) / std::abs(l2 - w2);
+}
+
+Eigen::Matrix3d ObstacleTracker::measurementNoise(const ObstacleDetection& d) const {
   Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
   r(0, 0) = r(1, 1) = options_.position_sigma * options_.position_sigma;
-  r(2, 2) = options_.orientation_sigma * options_.orientation_sigma;
+  r(2, 2) = oriented(d) ? std::pow(orientationSigma(d), 2) : kUnmeasured;
   return r;
 }
 
-Eigen::Matrix3d ObstacleTracker::innovationCovariance(const ObstacleTrack& t) const {
+Eigen::Matrix3d ObstacleTracker::innovationCovariance(const ObstacleTrack& t, const ObstacleDetection& d) const {
   const Matrix36 h = measurementMatrix();
-  return h * t.covariance * h.transpose() + measurementNoise();
+  return h * t.covariance * h.transpose() + measurementNoise(d);
 }
 
 void ObstacleTracker::correct(ObstacleTrack& t, const ObstacleDetection& d) const {
   const Matrix36 h = measurementMatrix();
-  const Eigen::Matrix3d s = innovationCovariance(t);
+  const Eigen::Matrix3d s = innovationCovariance(t, d), r = measurementNoise(d);
   const Eigen::Matrix<double, 6, 3> gain = t.covariance * h.transpose() * s.inverse();
   t.state += gain * innovation(t, d);
   // Joseph form: stays symmetric and positive definite over long runs.
   const Matrix6 i_kh = Matrix6::Identity() - gain * h;
-  t.covariance = i_kh * t.covariance * i_kh.transpose() + gain * measurementNoise() * gain.transpose();
+  t.covariance = i_kh * t.covariance * i_kh.transpose() + gain * r * gain.transpose();
   t.state(2) = wrapAngle(t.state(2));
   // The box's size, smoothed: blobs of a partly hidden obstacle shrink for a frame.
   t.half_length += 0.3 * (d.half_length - t.half_length);
@@ -112,7 +135,8 @@ void ObstacleTracker::correctOrientation(ObstacleTrack& t, const ObstacleDetecti
   constexpr double kBar = 3;  // length over width
   if (d.half_length < kBar * d.half_width || t.half_length < kBar * t.half_width) return;
   const double innovation = wrapPeriod(d.orientation - t.state(2), options_.orientation_period);
-  const double r = options_.orientation_sigma * options_.orientation_sigma, s = t.covariance(2, 2) + r;
+  if (!oriented(d)) return;
+  const double r = std::pow(orientationSigma(d), 2), s = t.covariance(2, 2) + r;
   if (innovation * innovation > 6.63 * s) return;
   const Vector6 gain = t.covariance.col(2) / s;
   t.state += gain * innovation;
@@ -156,20 +180,18 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
       throw InputError("obstacle tracker", "detection " + std::to_string(i), "has a non-finite or negative value");
   }
   time_ = time;
-  std::vector<Vector6> last_seen;  // for tracks that turn out hidden
-  for (ObstacleTrack& t : tracks_) last_seen.push_back(t.state), predict(t, time);
+  std::vector<ObstacleTrack> last_seen;  // for tracks that turn out hidden
+  for (ObstacleTrack& t : tracks_) last_seen.push_back(t), predict(t, time);
   std::vector<bool> partial(detections.size(), false);
   for (std::size_t di = 0; di < detections.size(); ++di) partial[di] = hidden && intersects(*hidden, footprint(detections[di]));
 
   // Global nearest neighbour over the whole detections: all gated pairs, cheapest first.
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
-    const Eigen::Matrix3d s = innovationCovariance(tracks_[ti]);
-    const Eigen::LDLT<Eigen::Matrix3d> solver(s);
     for (std::size_t di = 0; di < detections.size(); ++di) {
       if (partial[di]) continue;
       const Eigen::Vector3d v = innovation(tracks_[ti], detections[di]);
-      const double distance = v.dot(solver.solve(v));
+      const double distance = v.dot(innovationCovariance(tracks_[ti], detections[di]).ldlt().solve(v));
       if (distance <= options_.gate) pairs.emplace_back(distance, ti, di);
     }
   }
@@ -201,6 +223,7 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
       track_taken[ti] = true;
       ++t.hits, t.misses = 0;
       t.confirmed = t.confirmed || t.hits >= options_.confirm_hits;
+      if (standsStill(last_seen[ti])) hold(t, last_seen[ti]);
       correctOrientation(t, detections[di]);
       if (standsStill(t) && t.outline.size() >= 3) {
         Polygon both = t.outline;
@@ -213,12 +236,12 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
   for (std::size_t ti = 0; ti < tracks_.size(); ++ti) {
     if (track_taken[ti]) continue;
     ObstacleTrack& t = tracks_[ti];
-    ObstacleTrack seen = t;
-    seen.state = last_seen[ti];
-    if (!hidden || !intersects(*hidden, seen.footprint()))
+    const ObstacleTrack& seen = last_seen[ti];
+    if (!hidden || !intersects(*hidden, seen.footprint())) {
       ++t.misses;
-    else if (standsStill(seen))
-      t.state.head<3>() = last_seen[ti].head<3>();  // where it was last seen, not where noise would drift it
+    } else if (standsStill(seen)) {
+      hold(t, seen);
+    }
   }
   std::erase_if(tracks_, [&](const ObstacleTrack& t) { return t.misses >= options_.drop_misses; });
 
@@ -230,6 +253,15 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
   }
 }
 
+// A standing obstacle that the robot's body hides, in part or whole, stays where it
+// was last seen, as sure as it was then: neither the noise in its velocity nor a
+// gate that grows while it is hidden should move it, or let it take a detection of
+// another obstacle far off (it took a marker dropped 90 cm away).
+void ObstacleTracker::hold(ObstacleTrack& t, const ObstacleTrack& last_seen) {
+  t.state.head<3>() = last_seen.state.head<3>();
+  t.covariance = last_seen.covariance;
+}
+
 // A new track: the pose as seen, the velocity unknown.
 ObstacleTrack ObstacleTracker::born(double time, const ObstacleDetection& d, int id) const {
   ObstacleTrack t;
@@ -238,7 +270,7 @@ ObstacleTrack ObstacleTracker::born(double time, const ObstacleDetection& d, int
   t.state << d.position.x(), d.position.y(), wrapAngle(d.orientation), 0, 0, 0;
   t.covariance.setZero();
   t.covariance.diagonal() << std::pow(options_.position_sigma, 2), std::pow(options_.position_sigma, 2),
-      std::pow(options_.orientation_sigma, 2), std::pow(options_.initial_speed_sigma, 2),
+      std::pow(oriented(d) ? std::min(orientationSigma(d), kHalfPi) : kHalfPi, 2), std::pow(options_.initial_speed_sigma, 2),
       std::pow(options_.initial_speed_sigma, 2), std::pow(options_.initial_yaw_rate_sigma, 2);
   t.half_length = d.half_length, t.half_width = d.half_width;
   t.outline = inTrackFrame(t, d);

@@ -7,7 +7,8 @@
 //   noise (the discretised Wiener process acceleration model).
 // - Measurements: a blob's centroid and orientation. A blob's major axis defines its
 //   orientation only up to `orientation_period` (pi for a bar or a rectangle), so the
-//   orientation innovation is wrapped to half that period either side.
+//   orientation innovation is wrapped to half that period either side. Its noise
+//   grows as the blob's elongation falls, and a square gives position only.
 // - Data association: global nearest neighbour. Detection-track pairs are taken in
 //   order of Mahalanobis distance, within a chi-square gate.
 // - Life cycle: a detection no track takes starts a tentative track. It is confirmed
@@ -25,7 +26,9 @@ namespace sensable::maps {
 struct ObstacleDetection {
   Eigen::Vector2d position{0, 0};  // centroid, world frame, metres
   double orientation = 0;          // major axis, radians (any multiple of the period is the same)
-  double half_length = 0.05, half_width = 0.05;  // of the oriented box the blob fills, metres
+  // Of the oriented box the blob fills, metres. Its elongation says how sure the
+  // orientation is: a square's (the default) gives none (see min_anisotropy).
+  double half_length = 0.05, half_width = 0.05;
   // The blob's outline (convex, counter-clockwise) in the detection's frame: origin at
   // the centroid, x along the orientation. Empty: the box above stands for it.
   Polygon outline;
@@ -33,12 +36,16 @@ struct ObstacleDetection {
 
 struct ObstacleTrackerOptions {
   double position_sigma = 0.01;        // measurement noise, metres
-  double orientation_sigma = 0.03;     // radians
+  double orientation_sigma = 0.03;     // radians, for a bar (see ObstacleDetection)
   double acceleration_sigma = 0.5;     // process noise, m/s^2
   double angular_acceleration_sigma = 0.3;  // rad/s^2 (blades and carts keep their rates)
   double initial_speed_sigma = 1.0;    // m/s, of a new track's unknown velocity
   double initial_yaw_rate_sigma = 3.0;  // rad/s
   double orientation_period = 3.14159265358979323846;  // blob orientation ambiguity
+  // A detection whose box is less elongated than this, (L^2 - W^2) / (L^2 + W^2) of
+  // its half sides (0.2: L / W under 1.22), gives no orientation: a square's axis is
+  // noise. Above it the orientation noise is orientation_sigma over that ratio.
+  double min_anisotropy = 0.2;
   double gate = 13.8;                  // chi-square, 3 DoF (99.7 %)
   int confirm_hits = 3;
   int drop_misses = 5;
@@ -104,8 +111,11 @@ class ObstacleTracker {
   void correctOrientation(ObstacleTrack& track, const ObstacleDetection& detection) const;
   // Innovation (position, wrapped orientation) and its covariance for a pair.
   Eigen::Vector3d innovation(const ObstacleTrack& track, const ObstacleDetection& detection) const;
-  Eigen::Matrix3d innovationCovariance(const ObstacleTrack& track) const;
-  Eigen::Matrix3d measurementNoise() const;
+  Eigen::Matrix3d innovationCovariance(const ObstacleTrack& track, const ObstacleDetection& detection) const;
+  Eigen::Matrix3d measurementNoise(const ObstacleDetection& detection) const;
+  bool oriented(const ObstacleDetection& detection) const;
+  double orientationSigma(const ObstacleDetection& detection) const;  // of an oriented one
+  static void hold(ObstacleTrack& track, const ObstacleTrack& last_seen);
   static Polygon inTrackFrame(const ObstacleTrack& track, const ObstacleDetection& detection);
   static Polygon footprint(const ObstacleDetection& detection);
   ObstacleTrack born(double time, const ObstacleDetection& detection, int id) const;
