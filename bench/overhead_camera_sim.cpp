@@ -261,7 +261,7 @@ class OverheadCameraSim final : public WalkPerception {
         std::vector<Eigen::Vector2d> outline;
         for (const maps::ObstaclePiece& piece : under[0]->pieces)
           for (const Eigen::Vector2d& p : maps::transformed(piece.outline, under[0]->poseAt(w.time))) outline.push_back(p);
-        a.obstacle_errors.push_back((maps::extentCentre(outline, t.state(2)) - t.state.head<2>()).norm());
+        a.obstacle_errors.push_back((maps::referencePoint(outline, t.state(2)) - t.state.head<2>()).norm());
       }
     }
     // Each true obstacle against the map's outlines that meet it: how far its corners

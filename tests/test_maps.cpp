@@ -97,6 +97,20 @@ TEST_CASE("polygon helpers: hull, containment, separation, triangulation", "[map
   CHECK_FALSE(contains(g, {1.2, 0}));
 }
 
+TEST_CASE("an obstacle's reference point: a bar's extent centre, anything stouter its area centroid", "[maps]") {
+  // A right triangle: its area centroid is its vertices' mean, a third of each leg in,
+  // and its extent centre along any axis lies elsewhere.
+  const Polygon triangle{{0, 0}, {0.3, 0}, {0, 0.25}};
+  CHECK((hullCentroid(triangle) - Eigen::Vector2d(0.1, 0.25 / 3)).norm() < 1e-12);
+  CHECK((referencePoint(triangle, 0.3) - Eigen::Vector2d(0.1, 0.25 / 3)).norm() < 1e-12);
+  // A bar whose pixels lost a corner: the extent along its axis still centres it.
+  const Polygon bar{{-0.7, -0.03}, {0.62, -0.03}, {0.7, 0.0}, {0.7, 0.03}, {-0.7, 0.03}};
+  CHECK(referencePoint(bar, 0).norm() < 1e-12);
+  CHECK(hullCentroid(bar).x() < -0.001);
+  // Points with no area: their mean.
+  CHECK((hullCentroid({{0, 0}, {1, 0}}) - Eigen::Vector2d(0.5, 0)).norm() < 1e-12);
+}
+
 TEST_CASE("footprint statistics and maxima match brute force over the cells", "[maps]") {
   std::mt19937 rng(11);
   GridMap m = flatMap(50, 60);

@@ -124,14 +124,50 @@ double signedArea(const std::vector<Eigen::Vector2d>& outline) {
   return area / 2;
 }
 
-Eigen::Vector2d extentCentre(const std::vector<Eigen::Vector2d>& outline, double angle) {
-  const Eigen::Vector2d u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+namespace {
+
+// The points' extent along the axis at `angle` (u) and across it (v).
+struct Extent {
+  Eigen::Vector2d u, v;
   double lo_u = 1e300, hi_u = -1e300, lo_v = 1e300, hi_v = -1e300;
+};
+
+Extent extentAlong(const std::vector<Eigen::Vector2d>& outline, double angle) {
+  Extent e;
+  e.u = {std::cos(angle), std::sin(angle)}, e.v = {-e.u.y(), e.u.x()};
   for (const Eigen::Vector2d& p : outline) {
-    lo_u = std::min(lo_u, p.dot(u)), hi_u = std::max(hi_u, p.dot(u));
-    lo_v = std::min(lo_v, p.dot(v)), hi_v = std::max(hi_v, p.dot(v));
+    e.lo_u = std::min(e.lo_u, p.dot(e.u)), e.hi_u = std::max(e.hi_u, p.dot(e.u));
+    e.lo_v = std::min(e.lo_v, p.dot(e.v)), e.hi_v = std::max(e.hi_v, p.dot(e.v));
   }
-  return (lo_u + hi_u) / 2 * u + (lo_v + hi_v) / 2 * v;
+  return e;
+}
+
+}  // namespace
+
+Eigen::Vector2d extentCentre(const std::vector<Eigen::Vector2d>& outline, double angle) {
+  const Extent e = extentAlong(outline, angle);
+  return (e.lo_u + e.hi_u) / 2 * e.u + (e.lo_v + e.hi_v) / 2 * e.v;
+}
+
+Eigen::Vector2d hullCentroid(const std::vector<Eigen::Vector2d>& outline) {
+  const Polygon hull = convexHull(outline);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double area = 0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {  // triangles fanned from the origin
+    const Eigen::Vector2d &a = hull[i], &b = hull[(i + 1) % hull.size()];
+    const double twice = cross(a, b);
+    area += twice, sum += twice * (a + b);
+  }
+  if (std::abs(area) > 1e-12) return sum / (3 * area);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : outline) mean += p;
+  return outline.empty() ? mean : Eigen::Vector2d(mean / double(outline.size()));
+}
+
+Eigen::Vector2d referencePoint(const std::vector<Eigen::Vector2d>& outline, double angle) {
+  constexpr double kBar = 3;  // length over width
+  const Extent e = extentAlong(outline, angle);
+  return e.hi_u - e.lo_u >= kBar * (e.hi_v - e.lo_v) ? extentCentre(outline, angle) : hullCentroid(outline);
 }
 
 std::vector<Polygon> triangulate(const std::vector<Eigen::Vector2d>& outline) {

@@ -41,5 +41,11 @@ std::vector<Polygon> triangulate(const std::vector<Eigen::Vector2d>& outline);
 double signedArea(const std::vector<Eigen::Vector2d>& outline);
 // The centre of the smallest box along `angle` (radians) that holds the points.
 Eigen::Vector2d extentCentre(const std::vector<Eigen::Vector2d>& outline, double angle);
+// The area centroid of the points' convex hull (their mean if it has no area).
+Eigen::Vector2d hullCentroid(const std::vector<Eigen::Vector2d>& outline);
+// An obstacle's centre as the overhead camera measures it (see OverheadLocaliser):
+// for a bar, at least three times as long along `angle` as it is wide, the centre of
+// its extent; else the area centroid of its hull.
+Eigen::Vector2d referencePoint(const std::vector<Eigen::Vector2d>& outline, double angle);
 
 }  // namespace sensable::maps

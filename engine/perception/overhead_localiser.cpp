@@ -72,12 +72,15 @@ maps::ObstacleDetection OverheadLocaliser::toWorld(const Blob& blob, bool on_mar
   std::vector<Eigen::Vector2d> hull;
   for (const Eigen::Vector2d& corner : blob.hull) hull.push_back(world(corner));
   hull = maps::convexHull(std::move(hull));
-  // An obstacle's reference point is the centre of its extent along and across its
-  // axis, not its pixels' centroid: a bar a few pixels wide loses an edge pixel along
-  // part of its length as it crosses the pixel grid, which moves the centroid (and
-  // the hull's area centre) along it by centimetres - 7 cm for a 1.4 m blade 6 pixels
-  // wide - but not its extent, which its end pixels make.
-  d.position = on_markers ? centre : maps::extentCentre(hull, d.orientation);
+  // An obstacle's reference point (maps::referencePoint): a bar's is the centre of its
+  // extent along and across its axis, not its pixels' centroid. A bar a few pixels
+  // wide loses an edge pixel along part of its length as it crosses the pixel grid,
+  // which moves the centroid (and the hull's area centre) along it by centimetres -
+  // 7 cm for a 1.4 m blade 6 pixels wide - but not its extent, which its end pixels
+  // make. Anything stouter keeps its hull's area centroid: the extent moves with an
+  // acute tip that the opening cuts (2 cm for a 40 degree tip at 1.6 cm pixels), and
+  // with the axis of a blob that is barely elongated.
+  d.position = on_markers ? centre : maps::referencePoint(hull, d.orientation);
   const maps::Pose2 frame{d.position.x(), d.position.y(), d.orientation};
   for (const Eigen::Vector2d& corner : hull) d.outline.push_back(frame.relative({corner.x(), corner.y(), 0}).position());
   // A hull that nearly fills its box along the axis (a bar, a rectangle) becomes the
