@@ -256,6 +256,37 @@ TEST_CASE("replanning keeps a valid plan and resumes after an invalidating chang
   for (const PlannedStep& s : resumed.steps) CHECK(occupiedUnder(changed.terrain(), transformed(robot.sole(), s.foothold.pose)) == 0);
 }
 
+TEST_CASE("a plan is checked for reuse in the problem's check map, and planned in its map", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const TimedMap open(floorMap(4, 2), {});
+  PlanningProblem problem = problemOn(open, robot, {0.3, 1, 0}, {3.5, 1});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 2;
+  const FootstepPlanner planner(options);
+  const Plan first = planner.plan(problem);
+  REQUIRE(first.status == PlanStatus::Reached);
+  REQUIRE(first.steps.size() > 8);
+  // A marker beside step 4's sole: its estimate grown by a margin covers the sole, the
+  // estimate itself does not.
+  const Pose2 beside = first.steps[4].foothold.pose.compose({0, 0.13, 0});
+  const TimedMap estimate(floorMap(4, 2), {Obstacle::box("marker", 0.1, 0.05, 0.01, beside)});
+  const TimedMap grown(floorMap(4, 2), {Obstacle::box("marker", 0.1, 0.05 + 0.04, 0.01, beside)});
+  problem.map = &grown;
+  problem.check_map = &estimate;
+  const Plan kept = planner.replan(problem, first);
+  CHECK(kept.reused);
+  CHECK(kept.steps.size() == first.steps.size());
+  // Without the check map the grown marker breaks the plan at that step, and the new
+  // plan keeps its soles off the grown marker.
+  problem.check_map = nullptr;
+  const Plan replanned = planner.replan(problem, first);
+  CHECK_FALSE(replanned.reused);
+  CHECK(replanned.reused_prefix == 4);
+  REQUIRE(replanned.status == PlanStatus::Reached);
+  for (const PlannedStep& s : replanned.steps) CHECK(occupiedUnder(grown.terrain(), transformed(robot.sole(), s.foothold.pose)) == 0);
+}
+
 TEST_CASE("steps are checked against moving obstacles at their own times", "[planner]") {
   const robots::RobotModel robot = testRobot();
   // A gate 1.2 m long turning clockwise about a pivot on the corridor's wall: it

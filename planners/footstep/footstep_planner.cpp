@@ -552,14 +552,18 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   const int root = search.addRoots();
   search.setWeight(options_.anytime ? options_.anytime_weight : options_.weight);
 
-  // Plan reuse (§4.4): follow the previous steps while they stay valid.
+  // Plan reuse (§4.4): follow the previous steps while they stay valid (in the
+  // problem's check_map, if it has one).
+  std::optional<StepChecker> check_map_checker;
+  if (problem.check_map && problem.check_map != problem.map) check_map_checker.emplace(*problem.robot, *problem.check_map);
+  const StepChecker& reuse_checker = check_map_checker ? *check_map_checker : search.checker();
   int tip = root, kept = 0;
   std::vector<int> prefix{root};  // queued only if the plan is not kept as it is
   for (const PlannedStep& step : previous.steps) {
     const Node stance = search.nodes()[std::size_t(tip)];
     const Foothold from = search.nodes()[std::size_t(stance.parent)].foothold;
     if (step.foothold.foot == stance.foothold.foot || step.action < 0 || std::size_t(step.action) >= problem.robot->actions.size()) break;
-    const StepVerdict v = search.checker().step(stance.foothold, from, step.foothold.pose, stance.landed);
+    const StepVerdict v = reuse_checker.step(stance.foothold, from, step.foothold.pose, stance.landed);
     if (!v.ok) break;
     const double cost = search.stepCost(stance.foothold, std::size_t(step.action), {step.foothold.foot, step.foothold.pose, v.z},
                                         stance.landed + v.duration);

@@ -44,6 +44,11 @@ struct PlannerOptions {
 
 struct PlanningProblem {
   const maps::TimedMap* map = nullptr;
+  // Where a previous plan is checked for reuse, if not in `map`: plan in a map whose
+  // obstacles are grown by a little more than their estimates move from frame to
+  // frame, check in the ungrown one, and a plan that only that noise would break is
+  // kept (hysteresis for maps from perception).
+  const maps::TimedMap* check_map = nullptr;
   const robots::RobotModel* robot = nullptr;
   Stance start;
   Goal goal;
