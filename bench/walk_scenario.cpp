@@ -114,6 +114,7 @@ PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const st
          {"fps", number(p.fps)},
          {"seed", Handler([&](const YAML::Node& v, const std::string& k) { p.seed = r.get<unsigned>(v, k); })},
          {"obstacle_height", number(p.obstacle_height)},
+         {"plan_margin", number(p.plan_margin)},
          {"body", Handler([&](const YAML::Node& v, const std::string& k) {
             const auto b = numbers(r, v, k, 3);
             p.body_half_length = b[0], p.body_half_width = b[1], p.body_height = b[2];
@@ -142,6 +143,7 @@ void validatePerception(const PerceptionSettings& p, const std::string& source) 
   if (!(p.obstacle_height > 0 && p.obstacle_height < 2)) fail("obstacle_height", "must be in (0, 2) m");
   if (!(p.body_half_length > 0 && p.body_half_width > 0 && p.body_height > 0) || p.body_height > 3)
     fail("body", "must be positive half length, half width and height (at most 3 m)");
+  if (!(p.plan_margin >= 0 && p.plan_margin <= 0.2)) fail("plan_margin", "must be in [0, 0.2] m");
 }
 
 WalkScenario loadWalkScenario(const std::string& path) {

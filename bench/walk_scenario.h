@@ -28,9 +28,11 @@
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
 //   perception: overhead-camera       # optional: the planner sees through a simulated camera, or
 //   perception: {type: overhead-camera, size: [640, 480], camera_height: 4, distortion: [-0.05, 0.01],
-//                noise: 2, fps: 25, seed: 1, obstacle_height: 0.02, body: [0.18, 0.24, 1.1], morphology: [1, 1]}
+//                noise: 2, fps: 25, seed: 1, obstacle_height: 0.02, body: [0.18, 0.24, 1.1], morphology: [1, 1],
+//                plan_margin: 0.02}
 //                                     # body: the robot seen from above, half length, half width, height
 //                                     # morphology: opening and closing radii, pixels
+//                                     # plan_margin: obstacles grown for planning, not for keeping a plan
 //
 // Paths are relative to the scenario file. Unknown keys, wrong types and impossible
 // values are refused with the file and the key.
@@ -81,6 +83,10 @@ struct PerceptionSettings {
   // opening: 4:2:2 chroma, shared by pixel pairs, narrows it to two pixels where its
   // edge crosses a pair, and an opening cuts it there.
   int open_radius = 1, close_radius = 1;
+  // The planner plans in the perceived obstacles grown by this, metres, and keeps a
+  // plan while it stays safe in the ungrown ones (PlanningProblem::check_map): from
+  // frame to frame estimates move by millimetres, which broke plans made beside them.
+  double plan_margin = 0.02;
   bool active() const { return type != "none"; }
 };
 

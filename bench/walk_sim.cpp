@@ -95,6 +95,24 @@ bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obst
   return true;
 }
 
+// The map to plan in from perceived obstacles: each outline grown by `margin`, and
+// the map's edge (a corridor's walls) moved in by as much, as flat keep-out strips.
+// A sole may come within the swing's sweep margin of the edge; the strips keep it
+// `margin` further in, as a step is taken from where the feet really are.
+std::vector<maps::Obstacle> grownBy(std::vector<maps::Obstacle> obstacles, double margin, const maps::GridMap& terrain) {
+  for (maps::Obstacle& o : obstacles)
+    for (maps::ObstaclePiece& piece : o.pieces) piece.outline = maps::grown(piece.outline, margin);
+  if (margin <= 0) return obstacles;
+  const Eigen::AlignedBox2d area(terrain.geometry().origin, terrain.geometry().extentMax());
+  const double band = margin + planners::kSweepMargin;
+  const Eigen::Vector2d size = area.sizes(), centre = area.center();
+  obstacles.push_back(maps::Obstacle::box("map edge, left", band / 2, size.y() / 2, 0, {area.min().x() + band / 2, centre.y(), 0}));
+  obstacles.push_back(maps::Obstacle::box("map edge, right", band / 2, size.y() / 2, 0, {area.max().x() - band / 2, centre.y(), 0}));
+  obstacles.push_back(maps::Obstacle::box("map edge, bottom", size.x() / 2, band / 2, 0, {centre.x(), area.min().y() + band / 2, 0}));
+  obstacles.push_back(maps::Obstacle::box("map edge, top", size.x() / 2, band / 2, 0, {centre.x(), area.max().y() - band / 2, 0}));
+  return obstacles;
+}
+
 // The body seen from above: the feet's midpoint and mean heading.
 maps::Pose2 bodyOf(const planners::Stance& s) {
   const maps::Pose2 &l = s.left.pose, &r = s.right.pose;
@@ -135,8 +153,11 @@ class Simulation {
         perception_->observe(observed, t, [this](double at) { return world(at); });
         observed = t;
         std::vector<maps::Obstacle> now_seen = perception_->obstacles(s_.velocities_known);
-        if (!perceived_ || !agree(now_seen, perceived_->obstacles(), t)) perceived_ = std::make_unique<maps::TimedMap>(terrain_, std::move(now_seen));
-        planning_map = perceived_.get();
+        if (!perceived_ || !agree(now_seen, perceived_->obstacles(), t)) {
+          grown_ = std::make_unique<maps::TimedMap>(terrain_, grownBy(now_seen, s_.perception.plan_margin, terrain_));
+          perceived_ = std::make_unique<maps::TimedMap>(terrain_, std::move(now_seen));
+        }
+        planning_map = grown_.get();
         problem.start = estimatedStance();
         if (const auto g = perception_->goal()) problem.goal.position = *g;
       } else if (!s_.velocities_known && !truth_->movingObstacles().empty()) {
@@ -144,7 +165,14 @@ class Simulation {
         planning_map = seen.get();
       }
       problem.map = planning_map, problem.robot = &s_.robot;
-      const Plan plan = (run_.steps.empty() ? first_planner_ : planner_).replan(problem, previous);
+      if (perception_) problem.check_map = perceived_.get();
+      const planners::FootstepPlanner& planner = run_.steps.empty() ? first_planner_ : planner_;
+      Plan plan = planner.replan(problem, previous);
+      if (perception_ && plan.steps.empty() && plan.status != PlanStatus::Reached) {
+        // The margin may close the only way out of where the robot stands: then plan in what is seen.
+        problem.map = perceived_.get(), problem.check_map = nullptr;
+        plan = planner.replan(problem, previous);
+      }
       WalkStep record;
       record.time = t, record.planning_ms = plan.planning_ms, record.expansions = plan.expansions, record.status = plan.status;
       record.first_solution_ms = plan.first_solution_ms;
@@ -230,14 +258,21 @@ class Simulation {
     return {at, &obstacles_, between(body_before_, body_after_, s), goal()};
   }
 
-  // Where the planner believes the feet are: placed by the perceived body and their
-  // true offsets from it (the robot's kinematics); while the robot is unseen, where
-  // the steps taken since put them.
+  // Where the planner believes the feet are: where the steps taken put them (the
+  // robot's odometry), unless the perceived body places them elsewhere - by its true
+  // offsets from the feet, the robot's kinematics - by more than the camera's own
+  // error. Taking every sighting at face value moved the feet by millimetres and
+  // their headings by a fraction of a degree each cycle, enough to snap the landings
+  // of a plan made beside a marker into another heading bin, onto the marker.
   planners::Stance estimatedStance() {
+    constexpr double kAgreeMetres = 0.01, kAgreeRadians = 0.0175;
     if (const auto seen = perception_->robot()) {
       const maps::Pose2 body = bodyOf(stance_);
-      for (auto [estimated, truth] : {std::pair{&estimate_.left, &stance_.left}, std::pair{&estimate_.right, &stance_.right}})
+      planners::Stance placed = estimate_;
+      for (auto [estimated, truth] : {std::pair{&placed.left, &stance_.left}, std::pair{&placed.right, &stance_.right}})
         *estimated = *truth, estimated->pose = seen->compose(body.relative(truth->pose));
+      const maps::Pose2 drift = bodyOf(estimate_).relative(bodyOf(placed));
+      if (run_.stance_errors.empty() || drift.position().norm() > kAgreeMetres || std::abs(drift.yaw) > kAgreeRadians) estimate_ = placed;
     }
     estimate_.next_swing = stance_.next_swing, estimate_.time = stance_.time;
     run_.stance_errors.push_back((estimate_.stanceFoot().pose.position() - stance_.stanceFoot().pose.position()).norm());
@@ -334,7 +369,9 @@ class Simulation {
   std::unique_ptr<maps::TimedMap> truth_;
   planners::Stance stance_, estimate_;  // the real feet and where the planner believes them
   std::unique_ptr<WalkPerception> perception_;
-  std::unique_ptr<maps::TimedMap> perceived_;  // the map from perception the planner plans in
+  // The map from perception, in which plans are kept while they stay safe, and the
+  // same grown by the plan margin, in which they are made.
+  std::unique_ptr<maps::TimedMap> perceived_, grown_;
   maps::Pose2 body_before_, body_after_;  // over the last step, for the camera
   double step_start_ = 0, step_end_ = 0;
   std::size_t goal_index_ = 0;

@@ -63,9 +63,10 @@ maps::GridMap flatTerrain(const WalkScenario& scenario);
 
 // One run: `index` picks the start (with several starts) and seeds the randomisation.
 // With `perception`, the planner plans in what it perceives and starts each plan
-// from feet placed by the perceived robot pose (the thesis's kinematics relative to
-// the backpack markers; by the last steps taken while the robot is unseen), and each
-// step is taken relative to the real stance foot, as a walking robot takes it.
+// from the feet where the steps taken put them, moved to where the perceived robot
+// pose places them (the thesis's kinematics relative to the backpack markers) when
+// the two differ by more than 1 cm or 1 degree; each step is taken relative to the
+// real stance foot, as a walking robot takes it.
 WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception = {});
 
 }  // namespace sensable::bench

@@ -112,6 +112,8 @@ TEST_CASE("scenario files are refused with the file and key", "[walk]") {
                     Catch::Contains("low.yaml: perception.camera_height"));
   CHECK_THROWS_WITH(load("lens.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, distortion: [0.1]}\n"),
                     Catch::Contains("lens.yaml: perception.distortion: needs 4, 5 or 8"));
+  CHECK_THROWS_WITH(load("margin.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, plan_margin: -0.01}\n"),
+                    Catch::Contains("margin.yaml: perception.plan_margin: must be in [0, 0.2] m"));
 }
 
 GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[walk][render]") {
@@ -134,7 +136,7 @@ GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[wa
 }
 
 GPU_TEST_CASE("through the overhead camera, the room walk steps on nothing and sees its markers within 2 cm", "[walk][overhead][gpu]") {
-  const bench::WalkRun run = runWithCamera(kRoom, "room_camera.yaml", "{type: overhead-camera, size: [320, 240], camera_height: 3.5, fps: 12.5}");
+  const bench::WalkRun run = runWithCamera(kRoom, "room_camera.yaml", "{type: overhead-camera, size: [320, 240], camera_height: 3.5, fps: 12.5, morphology: [0, 1]}");
   INFO(run.outcome);
   CHECK(run.collisions == 0);
   CHECK(run.success);
@@ -147,10 +149,10 @@ GPU_TEST_CASE("through the overhead camera, the room walk steps on nothing and s
   CHECK(quantile(a.obstacle_errors, 0.95) < 0.02);
   CHECK(quantile(a.robot_errors, 0.95) < 0.02);
   CHECK(quantile(run.stance_errors, 1.0) < 0.02);  // the feet, placed from the backpack markers
-  // The map covers the markers in full view (pushes aside), but for the triangle's
-  // acute tips: at 1.6 cm pixels the opening cuts them by more than the map's margin.
-  CHECK(quantile(a.outline_shortfalls, 0.5) == 0.0);
-  CHECK(quantile(a.outline_shortfalls, 0.99) < 0.05);
+  // The map covers the markers in full view (pushes aside), the triangle's acute tips
+  // too: the scenario has no opening, which at 1.6 cm pixels cut them by 3 cm.
+  CHECK(quantile(a.outline_shortfalls, 0.99) == 0.0);
+  CHECK(quantile(a.outline_shortfalls, 1.0) < 0.005);
 }
 
 GPU_TEST_CASE("through the overhead camera, the blade's motion is learnt and it is crossed", "[walk][overhead][gpu]") {

@@ -20,3 +20,7 @@ obstacles:   # cardboard markers: keep-out, 1 cm high (stepped over, never on)
   - {name: m8, box: [0.60, 0.10], height: 0.01, pose: [1.5, 3.4, 0]}
 experimenter: {every: 6, ahead: [3, 7], seed: 3, clearance: 0.45}
 planner: {budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra}
+# With --perception overhead-camera: a 640 x 480 camera 4 m up over the middle of the
+# room (8 mm pixels at the floor). No opening: it cuts the acute tips of the
+# triangular marker, and noise specks fall under the blob finder's minimum area anyway.
+perception: {type: none, size: [640, 480], camera_height: 4, morphology: [0, 1]}
