@@ -256,6 +256,42 @@ TEST_CASE("replanning keeps a valid plan and resumes after an invalidating chang
   for (const PlannedStep& s : resumed.steps) CHECK(occupiedUnder(changed.terrain(), transformed(robot.sole(), s.foothold.pose)) == 0);
 }
 
+TEST_CASE("plan reuse checks the steps within the reuse horizon and keeps later ones as planned", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const TimedMap open(floorMap(4, 2), {});
+  PlanningProblem problem = problemOn(open, robot, {0.3, 1, 0}, {3.5, 1});
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 2;
+  options.reuse_horizon = 2.0;
+  const FootstepPlanner planner(options);
+  const Plan first = planner.plan(problem);
+  REQUIRE(first.status == PlanStatus::Reached);
+  REQUIRE(first.steps.size() > 10);
+  auto blocking = [&](std::size_t i) {
+    const Pose2 at = first.steps[i].foothold.pose;
+    return TimedMap(floorMap(4, 2), {Obstacle::box("dropped", 0.12, 0.12, 0.5, {at.x, at.y, 0})});
+  };
+  // A box on a step that starts beyond 2 s is left for later: the plan is kept.
+  std::size_t late = 0;
+  while (first.steps[late].start_time - problem.start.time <= 2.0) ++late;
+  const TimedMap far = blocking(late + 1);
+  problem.map = &far;
+  CHECK(planner.replan(problem, first).reused);
+  // One on a step within 2 s breaks it there.
+  const TimedMap near = blocking(1);
+  problem.map = &near;
+  const Plan replanned = planner.replan(problem, first);
+  CHECK_FALSE(replanned.reused);
+  CHECK(replanned.reused_prefix == 1);
+  CHECK_THROWS_WITH(FootstepPlanner([] {
+                      PlannerOptions bad;
+                      bad.reuse_horizon = 0;
+                      return bad;
+                    }()),
+                    Catch::Contains("reuse_horizon"));
+}
+
 TEST_CASE("a plan is checked for reuse in the problem's check map, and planned in its map", "[planner]") {
   const robots::RobotModel robot = testRobot();
   const TimedMap open(floorMap(4, 2), {});

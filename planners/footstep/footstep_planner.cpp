@@ -467,6 +467,7 @@ FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(op
   if (!(o.time_resolution > 0) || !std::isfinite(o.time_resolution))
     throw InputError("footstep planner", "time_resolution", "must be positive");
   if (!(o.step_cost > 0)) throw InputError("footstep planner", "step_cost", "must be positive");
+  if (!(o.reuse_horizon > 0)) throw InputError("footstep planner", "reuse_horizon", "must be positive");
   if (!(o.distance_weight >= 0) || !(o.turn_weight >= 0)) throw InputError("footstep planner", "weights", "must not be negative");
   if (!(o.weight >= 1) || !(o.anytime_weight >= 1) || !(o.anytime_step > 0))
     throw InputError("footstep planner", "weight", "heuristic weights must be at least 1, the anytime step positive");
@@ -563,7 +564,13 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
     const Node stance = search.nodes()[std::size_t(tip)];
     const Foothold from = search.nodes()[std::size_t(stance.parent)].foothold;
     if (step.foothold.foot == stance.foothold.foot || step.action < 0 || std::size_t(step.action) >= problem.robot->actions.size()) break;
-    const StepVerdict v = reuse_checker.step(stance.foothold, from, step.foothold.pose, stance.landed);
+    StepVerdict v;
+    if (stance.landed - problem.start.time > options_.reuse_horizon) {  // beyond the horizon: as planned
+      v.ok = true, v.z = step.foothold.z, v.duration = step.duration, v.steps_over = step.steps_over;
+      v.apex = step.swing_knots.size() > 1 ? step.swing_knots[1].z() : step.foothold.z;
+    } else {
+      v = reuse_checker.step(stance.foothold, from, step.foothold.pose, stance.landed);
+    }
     if (!v.ok) break;
     const double cost = search.stepCost(stance.foothold, std::size_t(step.action), {step.foothold.foot, step.foothold.pose, v.z},
                                         stance.landed + v.duration);

@@ -7,6 +7,7 @@
 // re-searched); replanning keeps a still-valid plan and otherwise seeds the search
 // with its valid prefix (§4.4). Joystick mode picks the one safe step nearest a
 // commanded direction (§5.3).
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -40,6 +41,13 @@ struct PlannerOptions {
   // perception, whose edges move by millimetres from frame to frame while a foot
   // planned to land beside them does not.
   bool trust_start = false;
+  // Plan reuse checks a previous plan's steps that start within this many seconds of
+  // the start, and keeps later ones as they were planned. For moving obstacles known
+  // from perception: a blade's phase error grows with time ahead, so a plan checked
+  // to its end against every new estimate breaks far ahead, where the next estimates
+  // will differ again, and is replanned every step; a step is checked again as it
+  // comes within the horizon. Infinite: every step is checked.
+  double reuse_horizon = std::numeric_limits<double>::infinity();
 };
 
 struct PlanningProblem {
