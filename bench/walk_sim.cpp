@@ -63,12 +63,18 @@ maps::Polygon centreStrip(const Foothold& a, const Foothold& b) {
   return maps::transformed(maps::rectangle(std::max(length / 2, 0.005), 0.01), mid);
 }
 
+// How far ahead perceived motion is held to account: maps from perception are
+// compared, and plans rechecked, this many seconds ahead.
+constexpr double kPerceivedHorizon = 4.0;
+
 // The scenario's planner options, with `budget` if positive. A planner fed by
-// perception trusts its start (see PlannerOptions::trust_start).
+// perception trusts its start (see PlannerOptions::trust_start) and rechecks a kept
+// plan only over the perceived horizon (reuse_horizon).
 planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
   planners::PlannerOptions options = s.planner;
   if (budget > 0) options.time_budget = budget;
   options.trust_start = s.perception.active();
+  if (s.perception.active()) options.reuse_horizon = kPerceivedHorizon;
   return options;
 }
 
@@ -77,7 +83,7 @@ planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
 // is kept, and with it the plan made in it, rather than replanned for estimates that
 // moved by noise alone.
 bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obstacle>& used, double now) {
-  constexpr double kTolerance = 0.005, kHorizon = 4.0;
+  constexpr double kTolerance = 0.005, kHorizon = kPerceivedHorizon;
   if (seen.size() != used.size()) return false;
   for (std::size_t i = 0; i < seen.size(); ++i) {
     const maps::Obstacle &a = seen[i], &b = used[i];
