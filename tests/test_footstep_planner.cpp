@@ -217,18 +217,32 @@ TEST_CASE("the budget ends the search with the best partial plan", "[planner]") 
   CHECK(timed.planning_ms < 200);
 }
 
-TEST_CASE("replanning keeps a valid plan and resumes after an invalidating change", "[planner]") {
+// A plan along an open 4 m x 2 m floor by weighted A* (no anytime), to replan from.
+struct OpenFloorPlan {
+  explicit OpenFloorPlan(PlannerOptions options = {}) : planner([&] {
+    options.anytime = false;
+    options.weight = 2;
+    return options;
+  }()) {
+    problem = problemOn(open, robot, {0.3, 1, 0}, {3.5, 1});
+    first = planner.plan(problem);
+    INFO(name(first.status) << " " << first.reason << " expansions " << first.expansions << " in " << first.planning_ms << " ms, steps " << first.steps.size());
+    REQUIRE(first.status == PlanStatus::Reached);
+    REQUIRE(first.steps.size() > 10);
+  }
   const robots::RobotModel robot = testRobot();
-  const TimedMap map(floorMap(4, 2), {});
-  PlanningProblem problem = problemOn(map, robot, {0.3, 1, 0}, {3.5, 1});
-  PlannerOptions options;
-  options.anytime = false;
-  options.weight = 2;
-  const FootstepPlanner planner(options);
-  const Plan first = planner.plan(problem);
-  INFO(name(first.status) << " " << first.reason << " expansions " << first.expansions << " in " << first.planning_ms << " ms, steps " << first.steps.size());
-  REQUIRE(first.status == PlanStatus::Reached);
-  REQUIRE(first.steps.size() > 10);
+  const TimedMap open{floorMap(4, 2), {}};
+  PlanningProblem problem;
+  FootstepPlanner planner;
+  Plan first;
+};
+
+TEST_CASE("replanning keeps a valid plan and resumes after an invalidating change", "[planner]") {
+  const OpenFloorPlan floor;
+  const robots::RobotModel& robot = floor.robot;
+  const PlanningProblem& problem = floor.problem;
+  const FootstepPlanner& planner = floor.planner;
+  const Plan& first = floor.first;
 
   // Execute the first step, then replan on the same map: the rest is kept as it is.
   Plan rest = first;
@@ -257,17 +271,12 @@ TEST_CASE("replanning keeps a valid plan and resumes after an invalidating chang
 }
 
 TEST_CASE("plan reuse checks the steps within the reuse horizon and keeps later ones as planned", "[planner]") {
-  const robots::RobotModel robot = testRobot();
-  const TimedMap open(floorMap(4, 2), {});
-  PlanningProblem problem = problemOn(open, robot, {0.3, 1, 0}, {3.5, 1});
   PlannerOptions options;
-  options.anytime = false;
-  options.weight = 2;
   options.reuse_horizon = 2.0;
-  const FootstepPlanner planner(options);
-  const Plan first = planner.plan(problem);
-  REQUIRE(first.status == PlanStatus::Reached);
-  REQUIRE(first.steps.size() > 10);
+  OpenFloorPlan floor(options);
+  PlanningProblem& problem = floor.problem;
+  const FootstepPlanner& planner = floor.planner;
+  const Plan& first = floor.first;
   auto blocking = [&](std::size_t i) {
     const Pose2 at = first.steps[i].foothold.pose;
     return TimedMap(floorMap(4, 2), {Obstacle::box("dropped", 0.12, 0.12, 0.5, {at.x, at.y, 0})});
@@ -293,16 +302,11 @@ TEST_CASE("plan reuse checks the steps within the reuse horizon and keeps later 
 }
 
 TEST_CASE("a plan is checked for reuse in the problem's check map, and planned in its map", "[planner]") {
-  const robots::RobotModel robot = testRobot();
-  const TimedMap open(floorMap(4, 2), {});
-  PlanningProblem problem = problemOn(open, robot, {0.3, 1, 0}, {3.5, 1});
-  PlannerOptions options;
-  options.anytime = false;
-  options.weight = 2;
-  const FootstepPlanner planner(options);
-  const Plan first = planner.plan(problem);
-  REQUIRE(first.status == PlanStatus::Reached);
-  REQUIRE(first.steps.size() > 8);
+  OpenFloorPlan floor;
+  const robots::RobotModel& robot = floor.robot;
+  PlanningProblem& problem = floor.problem;
+  const FootstepPlanner& planner = floor.planner;
+  const Plan& first = floor.first;
   // A marker beside step 4's sole: its estimate grown by a margin covers the sole, the
   // estimate itself does not.
   const Pose2 beside = first.steps[4].foothold.pose.compose({0, 0.13, 0});
