@@ -22,5 +22,8 @@ randomise: {seed: 11, spin: [20, 45], reverse: true, phase: true, keep: [2, 4]}
 runs: 40
 stop_on_collision: true
 velocities_known: true
-planner: {budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2}
-perception: {type: none, size: [1024, 768], camera_height: 6, morphology: [0, 1]}  # blades 6 pixels wide: no opening
+# The robot stands at the start while it plans the whole crossing (2 s); then 0.5 s a step.
+planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2}
+# Blades 6 pixels wide: no opening. Seen blades are already twice as wide as they are
+# (pixel hull and outline margin), so plans keep only 5 mm more from them.
+perception: {type: none, size: [1024, 768], camera_height: 6, morphology: [0, 1], plan_margin: 0.005}
