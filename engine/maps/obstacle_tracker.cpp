@@ -133,9 +133,8 @@ void ObstacleTracker::correct(ObstacleTrack& t, const ObstacleDetection& d) cons
 // 99 %) for a bar-shaped track seen as a bar-shaped blob.
 void ObstacleTracker::correctOrientation(ObstacleTrack& t, const ObstacleDetection& d) const {
   constexpr double kBar = 3;  // length over width
-  if (d.half_length < kBar * d.half_width || t.half_length < kBar * t.half_width) return;
+  if (d.half_length < kBar * d.half_width || t.half_length < kBar * t.half_width || !oriented(d)) return;
   const double innovation = wrapPeriod(d.orientation - t.state(2), options_.orientation_period);
-  if (!oriented(d)) return;
   const double r = std::pow(orientationSigma(d), 2), s = t.covariance(2, 2) + r;
   if (innovation * innovation > 6.63 * s) return;
   const Vector6 gain = t.covariance.col(2) / s;
