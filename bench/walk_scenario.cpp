@@ -80,6 +80,7 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
           })},
          {"lattice", number(p.lattice)},
          {"time_resolution", number(p.time_resolution)},
+         {"moving_time_margin", number(p.moving_time_margin)},
          {"heuristic", Handler([&](const YAML::Node& v, const std::string& k) {
             const std::string h = r.get<std::string>(v, k);
             if (h != "dijkstra" && h != "euclidean") r.fail(k, "must be dijkstra or euclidean");

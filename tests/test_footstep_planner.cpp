@@ -363,6 +363,24 @@ TEST_CASE("steps are checked against moving obstacles at their own times", "[pla
   CHECK(unsafe);
 }
 
+TEST_CASE("a time margin keeps feet clear of a moving obstacle before and after they need the floor", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  // A box sliding along y = 1 at 1 m/s; its front edge reaches the sole's back edge
+  // at about t = 1.1 s.
+  Obstacle cart = Obstacle::box("cart", 0.1, 0.1, 0.3, {0.0, 1.0, 0});
+  cart.velocity = {1.0, 0.0};
+  const TimedMap map(floorMap(3, 2), {cart});
+  const Pose2 sole{1.2 + robot.foot_length / 2 + kMovingMargin, 1.0, 0};
+  // Standing there for the first second is safe; with 0.2 s of margin it is not.
+  CHECK(StepChecker(robot, map).foothold(sole, 0.0, 1.0).ok);
+  CHECK_FALSE(StepChecker(robot, map, nullptr, 0.2).foothold(sole, 0.0, 1.0).ok);
+  // Nor, with the margin, just after the cart has gone by (it leaves the sole at 0.44 s).
+  const Pose2 behind{0.2, 1.0, 0};
+  CHECK(StepChecker(robot, map).foothold(behind, 0.6, 1.0).ok);
+  CHECK_FALSE(StepChecker(robot, map, nullptr, 0.2).foothold(behind, 0.6, 1.0).ok);
+  CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, -0.1), Catch::Contains("time_margin"));
+}
+
 TEST_CASE("the anytime search reports a bound its cost keeps", "[planner]") {
   robots::RobotModel robot = testRobot();
   robot.actions = {{0.1, 0.2, 0}, {0.25, 0.2, 0}, {0, 0.28, 0}, {0.1, 0.2, 0.6}, {0.15, 0.2, -0.4}};

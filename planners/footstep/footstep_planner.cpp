@@ -90,7 +90,7 @@ class Search {
         robot_(*problem.robot),
         started_(Clock::now()),  // the heuristic's grid search counts as planning
         deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))),
-        checker_(*problem.robot, *problem.map, &memory.ground),
+        checker_(*problem.robot, *problem.map, &memory.ground, options_.moving_time_margin),
         nodes_(memory.nodes),
         index_(memory.index),
         open_(memory.open) {
@@ -468,6 +468,8 @@ FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(op
     throw InputError("footstep planner", "time_resolution", "must be positive");
   if (!(o.step_cost > 0)) throw InputError("footstep planner", "step_cost", "must be positive");
   if (!(o.reuse_horizon > 0)) throw InputError("footstep planner", "reuse_horizon", "must be positive");
+  if (!(o.moving_time_margin >= 0) || !std::isfinite(o.moving_time_margin))
+    throw InputError("footstep planner", "moving_time_margin", "must be finite and not negative");
   if (!(o.distance_weight >= 0) || !(o.turn_weight >= 0)) throw InputError("footstep planner", "weights", "must not be negative");
   if (!(o.weight >= 1) || !(o.anytime_weight >= 1) || !(o.anytime_step > 0))
     throw InputError("footstep planner", "weight", "heuristic weights must be at least 1, the anytime step positive");

@@ -48,6 +48,10 @@ struct PlannerOptions {
   // will differ again, and is replanned every step; a step is checked again as it
   // comes within the horizon. Infinite: every step is checked.
   double reuse_horizon = std::numeric_limits<double>::infinity();
+  // Moving obstacles must be clear of a foot or swing this many seconds either side
+  // of when it needs the floor (StepChecker's time margin). A kept plan is checked
+  // without it where the problem has a check map.
+  double moving_time_margin = 0;
 };
 
 struct PlanningProblem {

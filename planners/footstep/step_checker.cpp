@@ -7,6 +7,8 @@
 #include <numbers>
 #include <optional>
 
+#include "engine/core/error.h"
+
 namespace sensable::planners {
 namespace {
 
@@ -37,8 +39,9 @@ std::uint64_t StepChecker::PoseHash::operator()(const PoseKey& k) const {
          std::bit_cast<std::uint64_t>(k.yaw);
 }
 
-StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache)
-    : robot_(robot), map_(map), sole_(robot.sole()), ground_cache_(cache ? cache : &own_cache_) {
+StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache, double time_margin)
+    : robot_(robot), map_(map), sole_(robot.sole()), ground_cache_(cache ? cache : &own_cache_), time_margin_(time_margin) {
+  if (!(time_margin >= 0) || !std::isfinite(time_margin)) throw InputError("step checker", "time_margin", "must be finite and not negative");
   ground_cache_->clear();
   for (int index : map.movingObstacles()) {
     const maps::Obstacle& o = map.obstacles()[std::size_t(index)];
@@ -51,6 +54,7 @@ StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& 
 
 bool StepChecker::movingClear(const maps::Polygon& region, double t0, double t1, double above) const {
   if (movers_.empty()) return true;
+  t0 -= time_margin_, t1 += time_margin_;
   const maps::Polygon guarded = maps::grown(region, kMovingMargin);
   const Eigen::AlignedBox2d box = maps::bounds(guarded);
   const Eigen::Vector2d centre = box.center();

@@ -47,7 +47,10 @@ class StepChecker {
 
   // `cache`, if given, is cleared and used instead of the checker's own, so that a
   // planner can keep one table across searches.
-  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr);
+  // `time_margin`: a moving obstacle must also be clear of what is checked this many
+  // seconds before and after the interval it is needed for (robustness to errors in
+  // a perceived obstacle's phase, which grow with its speed, not its size).
+  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr, double time_margin = 0);
   StepChecker(const StepChecker&) = delete;  // points at its own cache
   StepChecker& operator=(const StepChecker&) = delete;
 
@@ -78,7 +81,7 @@ class StepChecker {
   StepVerdict ground(const maps::Pose2& pose) const;
   StepVerdict groundUncached(const maps::Pose2& pose) const;
   // No moving obstacle whose top exceeds `above` overlaps `region` at any time in
-  // [t0, t1] (see kMovingMargin).
+  // [t0, t1], widened by the time margin (see kMovingMargin).
   bool movingClear(const maps::Polygon& region, double t0, double t1, double above) const;
 
   const robots::RobotModel& robot_;
@@ -88,6 +91,7 @@ class StepChecker {
   mutable maps::Polygon scratch_;  // a placed piece; the checker belongs to one search
   GroundCache own_cache_{16};
   GroundCache* ground_cache_;
+  double time_margin_;
 };
 
 }  // namespace sensable::planners
