@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "bench/bench_util.h"
 #include "engine/core/error.h"
 #include "engine/perception/overhead_perception.h"
 #include "engine/render/camera_image.h"
@@ -117,10 +116,9 @@ class OverheadCameraSim final : public WalkPerception {
       const WorldView view = world(double(k) * period_);
       const perception::OverheadObservation seen = pipeline_->update(view.time, frame(view, nullptr));
       score(view, seen);
-      frame_seconds_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      accuracy_.frame_seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       now_ = view.time;
     }
-    accuracy_.seconds_per_frame = median(frame_seconds_);
   }
 
   std::vector<maps::Obstacle> obstacles(bool velocities) const override {
@@ -307,7 +305,6 @@ class OverheadCameraSim final : public WalkPerception {
   std::optional<Eigen::Vector2d> goal_;
   double now_ = 0;
   PerceptionAccuracy accuracy_;
-  std::vector<double> frame_seconds_;
   std::vector<double> jumped_at_;        // per true obstacle, when the experimenter last moved it
   std::vector<maps::Pose2> last_seen_;   // its pose (at time 0) in the last frame
 };

@@ -5,6 +5,14 @@
 
 namespace sensable::bench {
 
+void PerceptionAccuracy::merge(const PerceptionAccuracy& o) {
+  for (auto [to, from] : {std::pair{&obstacle_errors, &o.obstacle_errors}, std::pair{&outline_shortfalls, &o.outline_shortfalls},
+                          std::pair{&robot_errors, &o.robot_errors}, std::pair{&robot_yaw_errors, &o.robot_yaw_errors},
+                          std::pair{&goal_errors, &o.goal_errors}, std::pair{&frame_seconds, &o.frame_seconds}})
+    to->insert(to->end(), from->begin(), from->end());
+  frames += o.frames, stray_tracks += o.stray_tracks, merged_tracks += o.merged_tracks, robot_unseen += o.robot_unseen;
+}
+
 double shortfall(const maps::Polygon& outline, const std::vector<const maps::Polygon*>& covers) {
   double worst = 0;
   for (const Eigen::Vector2d& p : outline) {

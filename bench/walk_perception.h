@@ -24,8 +24,8 @@ struct WorldView {
 
 // Perceived against true, over every frame of a run.
 struct PerceptionAccuracy {
-  // Metres: each confirmed track's reference point to its obstacle's, the centre of
-  // the true outline's extent along the track's axis.
+  // Metres: each confirmed track's reference point to its obstacle's, the true
+  // outline's maps::referencePoint along the track's axis.
   std::vector<double> obstacle_errors;
   // Metres: how far the true outline of each obstacle the map has reaches out of the
   // map's outlines that meet it (0 when they cover it), per obstacle and frame in
@@ -38,7 +38,10 @@ struct PerceptionAccuracy {
   int stray_tracks = 0;                 // track-frames over no obstacle (stale or false)
   int merged_tracks = 0;                // track-frames over several (touching markers make one blob)
   int robot_unseen = 0;                 // frames without both robot markers
-  double seconds_per_frame = 0;         // rendering and perception, median
+  std::vector<double> frame_seconds;    // rendering and perception, per frame
+
+  // Appends another run's figures to these.
+  void merge(const PerceptionAccuracy& other);
 };
 
 class WalkPerception {

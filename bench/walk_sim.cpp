@@ -83,7 +83,7 @@ planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
 // is kept, and with it the plan made in it, rather than replanned for estimates that
 // moved by noise alone.
 bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obstacle>& used, double now) {
-  constexpr double kTolerance = 0.005, kHorizon = kPerceivedHorizon;
+  constexpr double kTolerance = 0.005;
   if (seen.size() != used.size()) return false;
   for (std::size_t i = 0; i < seen.size(); ++i) {
     const maps::Obstacle &a = seen[i], &b = used[i];
@@ -91,7 +91,7 @@ bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obst
     for (std::size_t k = 0; k < a.pieces.size(); ++k) {
       const maps::Polygon &pa = a.pieces[k].outline, &pb = b.pieces[k].outline;
       if (pa.size() != pb.size()) return false;
-      for (double t = now; t <= now + kHorizon; t += 0.5) {
+      for (double t = now; t <= now + kPerceivedHorizon; t += 0.5) {
         const maps::Pose2 at = a.poseAt(t), bt = b.poseAt(t);
         for (std::size_t v = 0; v < pa.size(); ++v)
           if ((at.apply(pa[v]) - bt.apply(pb[v])).norm() > kTolerance) return false;
@@ -105,17 +105,19 @@ bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obst
 // the map's edge (a corridor's walls) moved in by as much, as flat keep-out strips.
 // A sole may come within the swing's sweep margin of the edge; the strips keep it
 // `margin` further in, as a step is taken from where the feet really are.
-std::vector<maps::Obstacle> grownBy(std::vector<maps::Obstacle> obstacles, double margin, const maps::GridMap& terrain) {
+std::vector<maps::Obstacle> planningObstacles(std::vector<maps::Obstacle> obstacles, double margin, const maps::GridMap& terrain) {
   for (maps::Obstacle& o : obstacles)
     for (maps::ObstaclePiece& piece : o.pieces) piece.outline = maps::grown(piece.outline, margin);
   if (margin <= 0) return obstacles;
   const Eigen::AlignedBox2d area(terrain.geometry().origin, terrain.geometry().extentMax());
   const double band = margin + planners::kSweepMargin;
-  const Eigen::Vector2d size = area.sizes(), centre = area.center();
-  obstacles.push_back(maps::Obstacle::box("map edge, left", band / 2, size.y() / 2, 0, {area.min().x() + band / 2, centre.y(), 0}));
-  obstacles.push_back(maps::Obstacle::box("map edge, right", band / 2, size.y() / 2, 0, {area.max().x() - band / 2, centre.y(), 0}));
-  obstacles.push_back(maps::Obstacle::box("map edge, bottom", size.x() / 2, band / 2, 0, {centre.x(), area.min().y() + band / 2, 0}));
-  obstacles.push_back(maps::Obstacle::box("map edge, top", size.x() / 2, band / 2, 0, {centre.x(), area.max().y() - band / 2, 0}));
+  const Eigen::Vector2d half = area.sizes() / 2, centre = area.center();
+  for (int axis = 0; axis < 2; ++axis)  // a strip along each side: x = min and max, then y
+    for (const double side : {-1.0, 1.0}) {
+      Eigen::Vector2d strip_half = half, strip_centre = centre;
+      strip_half[axis] = band / 2, strip_centre[axis] += side * (half[axis] - band / 2);
+      obstacles.push_back(maps::Obstacle::box("map edge", strip_half.x(), strip_half.y(), 0, {strip_centre.x(), strip_centre.y(), 0}));
+    }
   return obstacles;
 }
 
@@ -160,7 +162,7 @@ class Simulation {
         observed = t;
         std::vector<maps::Obstacle> now_seen = perception_->obstacles(s_.velocities_known);
         if (!perceived_ || !agree(now_seen, perceived_->obstacles(), t)) {
-          grown_ = std::make_unique<maps::TimedMap>(terrain_, grownBy(now_seen, s_.perception.plan_margin, terrain_));
+          grown_ = std::make_unique<maps::TimedMap>(terrain_, planningObstacles(now_seen, s_.perception.plan_margin, terrain_));
           perceived_ = std::make_unique<maps::TimedMap>(terrain_, std::move(now_seen));
         }
         planning_map = grown_.get();

@@ -100,7 +100,7 @@ json errorsJson(const std::vector<double>& v, double scale) {
 
 json perceptionJson(const bench::PerceptionAccuracy& a, const std::vector<double>& stance_errors) {
   return {{"frames", a.frames},
-          {"seconds_per_frame_median", a.seconds_per_frame},
+          {"seconds_per_frame_median", bench::median(a.frame_seconds)},
           {"obstacle_error_cm", errorsJson(a.obstacle_errors, 100)},
           {"outline_shortfall_cm", errorsJson(a.outline_shortfalls, 100)},
           {"stray_track_frames", a.stray_tracks},
@@ -181,7 +181,7 @@ int runSimWalk(const SimWalkOptions& o) {
   int successes = 0;
   std::vector<bench::WalkStep> every_step;
   bench::PerceptionAccuracy all_seen;
-  std::vector<double> frame_seconds, stance_errors;
+  std::vector<double> stance_errors;
   for (int i = 0; i < s.runs; ++i) {
     const bench::WalkRun run = bench::simulateWalk(s, terrain, i, perception);
     successes += run.success;
@@ -196,15 +196,7 @@ int runSimWalk(const SimWalkOptions& o) {
                 double(j["planning"]["median_ms"]), double(j["planning"]["after_change_first_plan_max_ms"]));
     every_step.insert(every_step.end(), run.steps.begin(), run.steps.end());
     if (run.perception) {
-      const bench::PerceptionAccuracy& a = *run.perception;
-      all_seen.obstacle_errors.insert(all_seen.obstacle_errors.end(), a.obstacle_errors.begin(), a.obstacle_errors.end());
-      all_seen.robot_errors.insert(all_seen.robot_errors.end(), a.robot_errors.begin(), a.robot_errors.end());
-      all_seen.robot_yaw_errors.insert(all_seen.robot_yaw_errors.end(), a.robot_yaw_errors.begin(), a.robot_yaw_errors.end());
-      all_seen.goal_errors.insert(all_seen.goal_errors.end(), a.goal_errors.begin(), a.goal_errors.end());
-      all_seen.frames += a.frames, all_seen.stray_tracks += a.stray_tracks, all_seen.robot_unseen += a.robot_unseen;
-      all_seen.merged_tracks += a.merged_tracks;
-      all_seen.outline_shortfalls.insert(all_seen.outline_shortfalls.end(), a.outline_shortfalls.begin(), a.outline_shortfalls.end());
-      frame_seconds.push_back(a.seconds_per_frame);
+      all_seen.merge(*run.perception);
       stance_errors.insert(stance_errors.end(), run.stance_errors.begin(), run.stance_errors.end());
     }
     report["runs"].push_back(std::move(j));
@@ -219,7 +211,6 @@ int runSimWalk(const SimWalkOptions& o) {
               successes, s.runs, 100.0 * successes / s.runs, p.median, p.after_change_max, p.after_change_median,
               p.after_change_unsolved);
   if (s.perception.active()) {
-    all_seen.seconds_per_frame = bench::median(frame_seconds);
     report["summary"]["perception"] = perceptionJson(all_seen, stance_errors);
     const auto [obstacle_p95, obstacle_max] = percentileAndMax(all_seen.obstacle_errors, 0.95);
     const double stance_max = percentileAndMax(stance_errors, 1.0).second;
@@ -227,7 +218,7 @@ int runSimWalk(const SimWalkOptions& o) {
     std::printf("%s, %d frames, %.0f ms each: obstacle centroids within %.1f cm (median), %.1f cm (95 %%), %.1f cm (max);"
                 " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max); robot %.1f cm (median); stance foot %.1f cm"
                 " (median), %.1f cm (max); %d stray and %d merged track-frames\n",
-                s.perception.type.c_str(), all_seen.frames, 1000 * all_seen.seconds_per_frame, 100 * bench::median(all_seen.obstacle_errors),
+                s.perception.type.c_str(), all_seen.frames, 1000 * bench::median(all_seen.frame_seconds), 100 * bench::median(all_seen.obstacle_errors),
                 100 * obstacle_p95, 100 * obstacle_max, 100 * short_p99, 100 * short_max, 100 * bench::median(all_seen.robot_errors),
                 100 * bench::median(stance_errors), 100 * stance_max, all_seen.stray_tracks, all_seen.merged_tracks);
   }

@@ -151,15 +151,20 @@ Polygon ObstacleTracker::inTrackFrame(const ObstacleTrack& t, const ObstacleDete
   return transformed(d.outline, track.relative(seen));
 }
 
-Polygon ObstacleTracker::footprint(const ObstacleDetection& d) {
-  return transformed(d.outline.size() >= 3 ? d.outline : rectangle(std::max(d.half_length, 1e-3), std::max(d.half_width, 1e-3)),
-                     {d.position.x(), d.position.y(), d.orientation});
+namespace {
+
+// An outline placed at `pose`, or the box of the half sides where it has none.
+Polygon placedOutline(const Polygon& outline, double half_length, double half_width, const Pose2& pose) {
+  return transformed(outline.size() >= 3 ? outline : rectangle(std::max(half_length, 1e-3), std::max(half_width, 1e-3)), pose);
 }
 
-Polygon ObstacleTrack::footprint() const {
-  return transformed(outline.size() >= 3 ? outline : rectangle(std::max(half_length, 1e-3), std::max(half_width, 1e-3)),
-                     {state(0), state(1), state(2)});
+}  // namespace
+
+Polygon ObstacleTracker::footprint(const ObstacleDetection& d) {
+  return placedOutline(d.outline, d.half_length, d.half_width, {d.position.x(), d.position.y(), d.orientation});
 }
+
+Polygon ObstacleTrack::footprint() const { return placedOutline(outline, half_length, half_width, {state(0), state(1), state(2)}); }
 
 bool ObstacleTracker::translates(const ObstacleTrack& t) const {
   const Eigen::Vector2d v = t.state.segment<2>(3);

@@ -111,9 +111,7 @@ OverheadObservation OverheadLocaliser::update(double time, const MaskView& masks
   }
   if (const std::optional<Blob> goal = largest(blobsOf(c.goal))) out.goal = toWorld(*goal, false).position;
   for (const int k : c.obstacles)
-    for (const Blob& blob : blobsOf(k)) {
-      out.obstacles.push_back(toWorld(blob, false));
-    }
+    for (const Blob& blob : blobsOf(k)) out.obstacles.push_back(toWorld(blob, false));
   tracker_.update(time, out.obstacles, body_.empty() ? nullptr : &body_);
   return out;
 }
