@@ -83,6 +83,26 @@ TEST_CASE("polygon helpers: hull, containment, separation, triangulation", "[map
   CHECK(intersects(r, transformed(r, {1.9, 0, 0})));
   CHECK_FALSE(intersects(r, transformed(r, {2.1, 0, 0})));
   CHECK_FALSE(intersects(r, transformed(r, {1.8, 1.2, std::numbers::pi / 4})));
+  // The separating-axis gap: the distance for parallel faces, a lower bound on it
+  // (vertex to vertex) for others, and not positive exactly where they meet.
+  CHECK(separation(r, transformed(r, {2.3, 0, 0})) == Approx(0.3));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int i = 0; i < 500; ++i) {
+    const Polygon a = transformed(r, {u(rng), u(rng), u(rng)}), b = transformed(rectangle(0.3, 0.2), {u(rng), u(rng), u(rng)});
+    const double gap = separation(a, b);
+    CHECK((gap <= 0) == intersects(a, b));
+    if (gap <= 0) continue;
+    double distance = 1e9;  // between disjoint convex polygons: from a vertex of one to an edge of the other
+    for (const auto& [p, q] : {std::pair{&a, &b}, std::pair{&b, &a}})
+      for (const Eigen::Vector2d& v : *p)
+        for (std::size_t k = 0; k < q->size(); ++k) {
+          const Eigen::Vector2d e0 = (*q)[k], e = (*q)[(k + 1) % q->size()] - e0;
+          distance = std::min(distance, (e0 + std::clamp((v - e0).dot(e) / e.squaredNorm(), 0.0, 1.0) * e - v).norm());
+        }
+    CHECK(gap <= distance + 1e-12);
+    CHECK(gap >= distance / std::numbers::sqrt2 - 1e-12);  // two rectangles' vertices: within 45 degrees of a face normal
+  }
   CHECK(convexHull({{0, 0}, {1, 0}, {0.5, 0.2}, {1, 1}, {0, 1}}).size() == 4);
   const std::vector<Eigen::Vector2d> ell{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};  // an L, clockwise-agnostic
   double area = 0;

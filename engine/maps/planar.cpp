@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "engine/core/error.h"
@@ -31,6 +32,22 @@ bool separatedByEdgesOf(const Polygon& a, const Polygon& b) {
     if (ahi < blo || bhi < alo) return true;
   }
   return false;
+}
+
+// The widest gap between the polygons' projections on the normals of a's edges, in
+// metres (negative where every projection overlaps).
+double widestGapAlongEdgesOf(const Polygon& a, const Polygon& b) {
+  double widest = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Eigen::Vector2d edge = a[(i + 1) % a.size()] - a[i];
+    const double length = edge.norm();
+    if (length == 0) continue;
+    const Eigen::Vector2d axis = Eigen::Vector2d(-edge.y(), edge.x()) / length;
+    const auto [alo, ahi] = project(a, axis);
+    const auto [blo, bhi] = project(b, axis);
+    widest = std::max(widest, std::max(blo - ahi, alo - bhi));
+  }
+  return widest;
 }
 
 }  // namespace
@@ -116,6 +133,11 @@ bool contains(const Polygon& polygon, const Eigen::Vector2d& p) {
 bool intersects(const Polygon& a, const Polygon& b) {
   if (a.empty() || b.empty()) return false;
   return !separatedByEdgesOf(a, b) && !separatedByEdgesOf(b, a);
+}
+
+double separation(const Polygon& a, const Polygon& b) {
+  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
+  return std::max(widestGapAlongEdgesOf(a, b), widestGapAlongEdgesOf(b, a));
 }
 
 double signedArea(const std::vector<Eigen::Vector2d>& outline) {

@@ -35,6 +35,10 @@ Eigen::AlignedBox2d bounds(const Polygon& polygon);
 bool contains(const Polygon& polygon, const Eigen::Vector2d& p);
 // Separating-axis test: true when the closed polygons share a point.
 bool intersects(const Polygon& a, const Polygon& b);
+// The separating-axis gap: the widest gap between the polygons' projections on any
+// edge normal of either. Positive, it is a lower bound on their distance (equal to it
+// unless the nearest points are two vertices); zero or less, they share a point.
+double separation(const Polygon& a, const Polygon& b);
 // Splits a simple polygon (either winding) into counter-clockwise triangles by ear
 // clipping; refuses fewer than three vertices.
 std::vector<Polygon> triangulate(const std::vector<Eigen::Vector2d>& outline);
