@@ -363,6 +363,124 @@ TEST_CASE("steps are checked against moving obstacles at their own times", "[pla
   CHECK(unsafe);
 }
 
+TEST_CASE("moving-obstacle checks never pass a contact and refuse only within their margin", "[planner]") {
+  robots::RobotModel robot = testRobot();
+  robot.leg_clearance = 0.1;  // the swing clears the 2 cm bars; feet must not be under them
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int passed = 0, refused = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    // Two low bars, spinning, and one of them also sliding, on a 3 x 2 m floor.
+    Obstacle blade = Obstacle::box("blade", 0.6, 0.03 + 0.05 * unit(rng), 0.02, {1.5, 1.0, 6 * unit(rng)});
+    blade.angular_velocity = (unit(rng) < 0.5 ? -1 : 1) * (0.3 + 0.7 * unit(rng));
+    Obstacle slider = Obstacle::box("slider", 0.3, 0.05, 0.02, {0.5 + 2 * unit(rng), 0.3 + 1.4 * unit(rng), 6 * unit(rng)});
+    slider.velocity = {0.4 * (unit(rng) - 0.5), 0.4 * (unit(rng) - 0.5)}, slider.angular_velocity = unit(rng) - 0.5;
+    const TimedMap map(floorMap(3, 2), {blade, slider});
+    const double margin = trial % 3 == 0 ? 0.1 : 0.0;
+    const StepChecker checker(robot, map, nullptr, margin);
+    // Every action from one stance, as a search expands it (the stance's clearance is kept).
+    const Pose2 at{0.9 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng), 6 * unit(rng)};
+    const Foothold stance{robots::Foot::Right, at, 0};
+    const Foothold from{robots::Foot::Left, at.compose({0, robot.stance_width, 0}), 0};
+    const double start = 4 * unit(rng);
+    for (const robots::StepAction& action : robot.actions) {
+      const Pose2 landing = at.compose({action.x, action.y, action.yaw});
+      const StepVerdict v = checker.step(stance, from, landing, start);
+      // Contacts by dense sampling (1 ms: under 1 mm of travel), of the soles as they
+      // are and as grown by the checker's margin (and a millimetre).
+      auto contact = [&](const Pose2& sole, double t0, double t1, double grow) {
+        const Polygon region = grown(transformed(robot.sole(), sole), grow);
+        for (double t = t0 - margin; t <= t1 + margin; t += 0.001)
+          if (map.at(t).movingContact(region)) return true;
+        return false;
+      };
+      const double length = std::hypot(landing.x - from.pose.x, landing.y - from.pose.y);
+      const double arrival = start + robot.step_duration + robot.slow_per_metre * std::max(0.0, length - robot.nominal_step_length);
+      if (v.ok) {
+        ++passed;
+        REQUIRE(v.duration == Approx(arrival - start));
+        CHECK_FALSE(contact(at, start, arrival, 0));
+        CHECK_FALSE(contact(landing, arrival, arrival + robot.step_duration, 0));
+      } else if (std::string(v.reason).find("moving") != std::string::npos) {
+        ++refused;
+        INFO(v.reason);
+        CHECK((contact(at, start, arrival, kMovingMargin + 0.002) ||
+               contact(landing, arrival, arrival + robot.step_duration, kMovingMargin + 0.002)));
+      }
+    }
+  }
+  // Both verdicts are common, so both checks above were tried.
+  CHECK(passed > 100);
+  CHECK(refused > 100);
+}
+
+TEST_CASE("a trusted start steps on when a blade has just passed its stance foot", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  PlanningProblem problem;
+  problem.robot = &robot;
+  problem.start = Stance::standing({0.5, 1.0, 0}, robot.stance_width);  // the right foot stays down first
+  problem.goal.position = {2.5, 1.0}, problem.goal.tolerance = 0.1;
+  // A bar turning anticlockwise about (0.5, 0.45), its upper arm just past the right
+  // sole: 2 cm clear of it, inside the 4 cm the checks grow regions by, and moving away.
+  const Polygon sole = transformed(robot.sole(), problem.start.stanceFoot().pose);
+  double yaw = std::numbers::pi / 2;
+  while (separation(transformed(rectangle(0.6, 0.03), {0.5, 0.45, yaw}), sole) < 0.02) yaw += 0.001;
+  Obstacle bar = Obstacle::box("bar", 0.6, 0.03, 0.3, {0.5, 0.45, yaw});
+  bar.angular_velocity = 0.5;
+  const TimedMap map(floorMap(3, 2), {bar});
+  problem.map = &map;
+  PlannerOptions options;
+  options.time_budget = 2;
+  // Checked strictly, the start itself is refused.
+  const Plan strict = FootstepPlanner(options).plan(problem);
+  CHECK(strict.status == PlanStatus::Invalid);
+  CHECK_THAT(strict.reason, Catch::Contains("right foot is in a moving obstacle's way"));
+  // Trusted, as perceived starts are, the robot steps on, and the step is safe: the bar
+  // never meets the stance sole during it.
+  options.trust_start = true;
+  const Plan trusted = FootstepPlanner(options).plan(problem);
+  INFO(name(trusted.status) << ": " << trusted.reason);
+  REQUIRE_FALSE(trusted.steps.empty());
+  const PlannedStep& first = trusted.steps.front();
+  for (double t = 0; t <= first.duration; t += 0.001) REQUIRE_FALSE(map.at(t).movingContact(sole));
+}
+
+TEST_CASE("with no safe step left, the escape step lands where a blade comes last", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  PlanningProblem problem;
+  problem.robot = &robot;
+  problem.start = Stance::standing({1.0, 1.0, 0}, robot.stance_width);  // the left foot swings first
+  problem.goal.position = {2.5, 1.0}, problem.goal.tolerance = 0.1;
+  // A bar turning anticlockwise about a hub just right of the feet, its arm 0.3 rad
+  // short of them: it sweeps both feet within a second, and every landing within reach.
+  Obstacle bar = Obstacle::box("bar", 0.9, 0.04, 0.02, {1.0, 0.6, std::numbers::pi / 2 - 0.5});  // low: swung over
+  bar.angular_velocity = 1.0;
+  const TimedMap map(floorMap(3, 2), {bar});
+  problem.map = &map;
+  PlannerOptions options;
+  options.trust_start = true;
+  const FootstepPlanner planner(options);
+  const std::optional<PlannedStep> escape = planner.escape(problem);
+  REQUIRE(escape);
+  // Its landing stays clear longest of all the steps, by dense sampling (2 ms), and
+  // longer than the swing foot would where it stands.
+  auto clearFor = [&](const Pose2& pose, double from) {
+    const Polygon sole = grown(transformed(robot.sole(), pose), kMovingMargin);
+    double t = from;
+    while (t < from + 3 && !map.at(t).movingContact(sole)) t += 0.002;
+    return t - from;
+  };
+  const double escaped = clearFor(escape->foothold.pose, escape->start_time + escape->duration);
+  const StepChecker checker(robot, map);
+  for (const robots::StepAction& action : robot.actions) {
+    const Pose2 landing = planner.snap(problem.start.stanceFoot().pose.compose(action.forSwing(problem.start.next_swing)));
+    const StepVerdict v = checker.step(problem.start.stanceFoot(), problem.start.swingFoot(), landing, 0, {false, 0.0});
+    if (v.ok) CHECK(clearFor(landing, v.duration) <= escaped + 0.1);  // within the checker's sampling
+  }
+  CHECK(escaped > clearFor(problem.start.swingFoot().pose, 0) + 0.2);
+  CHECK_THROWS_WITH(planner.escape(problem, 0), Catch::Contains("horizon"));
+}
+
 TEST_CASE("a time margin keeps feet clear of a moving obstacle before and after they need the floor", "[planner]") {
   const robots::RobotModel robot = testRobot();
   // A box sliding along y = 1 at 1 m/s; its front edge reaches the sole's back edge

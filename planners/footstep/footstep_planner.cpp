@@ -262,7 +262,7 @@ class Search {
         skipped.emplace_back(a, landing);
         continue;
       }
-      const StepVerdict v = checker_.step(n.foothold, from, landing, n.landed);
+      const StepVerdict v = checker_.step(n.foothold, from, landing, n.landed, {checksStance(id)});
       if (!v.ok) {
         if (id == 1) ++root_refusals_[v.reason];
         continue;
@@ -271,9 +271,16 @@ class Search {
       any = true;
     }
     // A dead end only if no skipped step is safe either.
-    for (std::size_t i = 0; !any && i < skipped.size(); ++i) any = checker_.step(n.foothold, from, skipped[i].second, n.landed).ok;
+    for (std::size_t i = 0; !any && i < skipped.size(); ++i) any = checker_.step(n.foothold, from, skipped[i].second, n.landed, {checksStance(id)}).ok;
     return any;
   }
+
+  // Whether steps from the state check its stance foot against moving obstacles: not
+  // from a trusted start (PlannerOptions::trust_start). Its stance foot stays down
+  // whatever the robot does next, so refusing every step for it only left the robot
+  // standing, until the obstacle hit the other foot. A mover that a perceived start
+  // meets is mostly one whose trailing edge has just passed by.
+  bool checksStance(int id) const { return id != 1 || !options_.trust_start; }
 
   bool reachedAsCheaply(const Foothold& f, double g) const {
     const Indexed* state = index_.find(key(f, 0));
@@ -571,7 +578,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
       v.ok = true, v.z = step.foothold.z, v.duration = step.duration, v.steps_over = step.steps_over;
       v.apex = step.swing_knots.size() > 1 ? step.swing_knots[1].z() : step.foothold.z;
     } else {
-      v = reuse_checker.step(stance.foothold, from, step.foothold.pose, stance.landed);
+      v = reuse_checker.step(stance.foothold, from, step.foothold.pose, stance.landed, {search.checksStance(tip)});
     }
     if (!v.ok) break;
     const double cost = search.stepCost(stance.foothold, std::size_t(step.action), {step.foothold.foot, step.foothold.pose, v.z},
@@ -611,10 +618,29 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   return plan;
 }
 
+namespace {
+
+PlannedStep plannedStep(const Foothold& from, Foot swing, const maps::Pose2& landing, std::size_t action, double start, const StepVerdict& v) {
+  PlannedStep s;
+  s.foothold = {swing, landing, v.z};
+  s.action = int(action);
+  s.start_time = start;
+  s.duration = v.duration;
+  s.steps_over = v.steps_over;
+  s.swing_knots = swingKnots({from.pose.x, from.pose.y, from.z}, {landing.x, landing.y, v.z}, v.apex);
+  return s;
+}
+
+void requireMapAndRobot(const PlanningProblem& problem, const char* source) {
+  if (!problem.map || !problem.robot) throw InputError(source, "problem", "has no map or no robot");
+  problem.robot->validate("robot '" + problem.robot->name + "'");
+}
+
+}  // namespace
+
 std::optional<PlannedStep> FootstepPlanner::joystick(const PlanningProblem& problem, const maps::Pose2& command) const {
-  if (!problem.map || !problem.robot) throw InputError("joystick", "problem", "has no map or no robot");
+  requireMapAndRobot(problem, "joystick");
   const robots::RobotModel& robot = *problem.robot;
-  robot.validate("robot '" + robot.name + "'");
   const StepChecker checker(robot, *problem.map);
   const Foothold& stance = problem.start.stanceFoot();
   const Foothold& from = problem.start.swingFoot();
@@ -632,14 +658,30 @@ std::optional<PlannedStep> FootstepPlanner::joystick(const PlanningProblem& prob
     const StepVerdict v = checker.step(stance, from, landing, problem.start.time);
     if (!v.ok) continue;
     best_miss = miss;
-    PlannedStep s;
-    s.foothold = {swing, landing, v.z};
-    s.action = int(a);
-    s.start_time = problem.start.time;
-    s.duration = v.duration;
-    s.steps_over = v.steps_over;
-    s.swing_knots = swingKnots({from.pose.x, from.pose.y, from.z}, {landing.x, landing.y, v.z}, v.apex);
-    best = std::move(s);
+    best = plannedStep(from, swing, landing, a, problem.start.time, v);
+  }
+  return best;
+}
+
+std::optional<PlannedStep> FootstepPlanner::escape(const PlanningProblem& problem, double horizon) const {
+  requireMapAndRobot(problem, "escape");
+  if (!(horizon > 0) || !std::isfinite(horizon)) throw InputError("escape", "horizon", "must be positive and finite");
+  const StepChecker checker(*problem.robot, *problem.map);
+  const Foothold& stance = problem.start.stanceFoot();
+  const Foothold& from = problem.start.swingFoot();
+  const Foot swing = problem.start.next_swing;
+  const double start = problem.start.time;
+  std::optional<PlannedStep> best;
+  double longest = 0;
+  for (std::size_t a = 0; a < problem.robot->actions.size(); ++a) {
+    const maps::Pose2 landing = snap(stance.pose.compose(problem.robot->actions[a].forSwing(swing)));
+    // The ground as a plan needs it; of moving obstacles only the landing at its instant.
+    const StepVerdict v = checker.step(stance, from, landing, start, {false, 0.0});
+    if (!v.ok) continue;
+    const double clear = checker.clearance(landing, start + v.duration, horizon);
+    if (clear <= longest) continue;
+    longest = clear;
+    best = plannedStep(from, swing, landing, a, start, v);
   }
   return best;
 }

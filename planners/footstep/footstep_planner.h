@@ -82,6 +82,12 @@ class FootstepPlanner {
   // The safe step whose landing, relative to feet-together, is nearest `command`
   // (x forward, y left, yaw; in the stance foot's frame); nullopt if none is safe.
   std::optional<PlannedStep> joystick(const PlanningProblem& problem, const maps::Pose2& command) const;
+  // Where no sequence of safe steps is left (a perceived map moved under a plan that
+  // led between moving obstacles): the step whose landing stays clear of them longest,
+  // up to `horizon` seconds after it lands, of those the ground allows. The stance foot
+  // is not held to account: it stays down whatever the robot does. nullopt if every
+  // landing is met on arrival. Standing still is the action set's step in place.
+  std::optional<PlannedStep> escape(const PlanningProblem& problem, double horizon = 3.0) const;
 
   // The lattice point nearest a pose.
   maps::Pose2 snap(const maps::Pose2& pose) const;

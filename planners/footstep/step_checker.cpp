@@ -40,49 +40,80 @@ std::uint64_t StepChecker::PoseHash::operator()(const PoseKey& k) const {
 }
 
 StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache, double time_margin)
-    : robot_(robot), map_(map), sole_(robot.sole()), ground_cache_(cache ? cache : &own_cache_), time_margin_(time_margin) {
+    : robot_(robot), map_(map), sole_(robot.sole()), guarded_sole_(maps::grown(sole_, kMovingMargin)), ground_cache_(cache ? cache : &own_cache_), time_margin_(time_margin) {
   if (!(time_margin >= 0) || !std::isfinite(time_margin)) throw InputError("step checker", "time_margin", "must be finite and not negative");
   ground_cache_->clear();
   for (int index : map.movingObstacles()) {
     const maps::Obstacle& o = map.obstacles()[std::size_t(index)];
-    double radius = 0;
-    for (const auto& piece : o.pieces)
+    double radius = 0, top = -std::numeric_limits<double>::infinity();
+    for (const auto& piece : o.pieces) {
+      top = std::max(top, piece.top);
       for (const auto& v : piece.outline) radius = std::max(radius, v.norm());
-    movers_.push_back({&o, radius, o.velocity.norm() + std::abs(o.angular_velocity) * radius});
+    }
+    movers_.push_back({&o, radius, top});
+    tallest_mover_ = std::max(tallest_mover_, top);
   }
 }
 
-bool StepChecker::movingClear(const maps::Polygon& region, double t0, double t1, double above) const {
-  if (movers_.empty()) return true;
-  t0 -= time_margin_, t1 += time_margin_;
-  const maps::Polygon guarded = maps::grown(region, kMovingMargin);
+bool StepChecker::movingClear(const maps::Polygon& guarded, double t0, double t1, double above) const {
+  return movingClearUntil(guarded, t0, t1, above).clear >= t1;
+}
+
+StepChecker::Clearance StepChecker::movingClearUntil(const maps::Polygon& guarded, double t0, double t1, double above) const {
+  t0 -= time_margin_, t1 += time_margin_;  // widened; `clear` below is in these times
   const Eigen::AlignedBox2d box = maps::bounds(guarded);
   const Eigen::Vector2d centre = box.center();
   const double reach = (box.max() - centre).norm();
+  // The first sample of any obstacle that meets the region, and the last before which
+  // all samples of all of them were clear.
+  double met = std::numeric_limits<double>::infinity(), clear = t1;
   for (const Mover& m : movers_) {
+    if (m.top <= above) continue;
     const maps::Obstacle& o = *m.obstacle;
     const maps::Pose2 start = o.poseAt(t0);
+    const double travel = o.velocity.norm() * (t1 - t0);
     if (closestApproach(start.position(), o.velocity, t1 - t0, centre) > reach + m.radius) continue;
-    const int samples = std::max(2, int(std::ceil((t1 - t0) * m.speed / (2 * kMovingMargin))) + 1);
-    for (int i = 0; i < samples; ++i) {
-      const maps::Pose2 pose = o.poseAt(t0 + (t1 - t0) * i / (samples - 1));
-      if ((pose.position() - centre).norm() > reach + m.radius) continue;
-      for (const auto& piece : o.pieces) {
-        if (piece.top <= above) continue;
-        scratch_.clear();
-        for (const auto& v : piece.outline) scratch_.push_back(pose.apply(v));
-        if (maps::bounds(scratch_).intersects(box) && maps::intersects(scratch_, guarded)) return false;
+    // Only points this near the obstacle's origin can meet the region, so only they
+    // bound the speed: a foot near a blade's hub sees the hub's slow points.
+    const double lever = std::min(m.radius, (start.position() - centre).norm() + travel + reach);
+    const double speed = o.velocity.norm() + std::abs(o.angular_velocity) * lever;
+    // Conservative advancement: no point of the obstacle moves faster than `speed`, so
+    // one `gap` from the grown region cannot meet it for gap / speed seconds. Steps
+    // are at least 2 * kMovingMargin of travel: an overlap with the region between
+    // two samples is then within kMovingMargin of one of them, an overlap with the
+    // grown region there.
+    double previous = t0;
+    for (double t = t0;;) {
+      // The pose at t, as poseAt(t) without wrapping the angle: only its sine and cosine count.
+      const Eigen::Vector2d origin = o.pose.position() + o.velocity * t;
+      double gap = (origin - centre).norm() - reach - m.radius;
+      if (gap <= 0) {
+        gap = std::numeric_limits<double>::infinity();
+        const double yaw = o.pose.yaw + o.angular_velocity * t, c = std::cos(yaw), s = std::sin(yaw);
+        for (const auto& piece : o.pieces) {
+          if (piece.top <= above) continue;
+          scratch_.clear();
+          for (const auto& v : piece.outline) scratch_.emplace_back(origin.x() + c * v.x() - s * v.y(), origin.y() + s * v.x() + c * v.y());
+          gap = std::min(gap, maps::separation(scratch_, guarded));
+        }
+        if (gap <= 0) {
+          met = std::min(met, t), clear = std::min(clear, previous);
+          break;
+        }
       }
+      if (t >= t1 || speed == 0 || t >= met) break;
+      previous = t;
+      t = std::min(t1, t + std::max(gap, 2 * kMovingMargin) / speed);
     }
   }
-  return true;
+  // Back from the widened interval: an interval [t0, t] is widened to end at t + margin.
+  return {clear - time_margin_, met - time_margin_};
 }
 
 bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time) const {
   if (movers_.empty()) return true;
   // Grown as movingClear grows what it checks, so that a haven always passes it.
-  const maps::Polygon soles[2] = {maps::grown(maps::transformed(sole_, a), kMovingMargin),
-                                  maps::grown(maps::transformed(sole_, b), kMovingMargin)};
+  const maps::Polygon soles[2] = {maps::transformed(guarded_sole_, a), maps::transformed(guarded_sole_, b)};
   for (const Mover& m : movers_) {
     const maps::Obstacle& o = *m.obstacle;
     const Eigen::Vector2d centre = o.poseAt(time).position();
@@ -129,9 +160,22 @@ StepVerdict StepChecker::groundUncached(const maps::Pose2& pose) const {
   return v;
 }
 
+bool StepChecker::stanceClear(const maps::Pose2& pose, double start, double until) const {
+  StanceMemo& m = stance_memo_;
+  const bool same = m.valid && m.pose.x == pose.x && m.pose.y == pose.y && m.pose.yaw == pose.yaw && m.start == start;
+  if (!same || (std::isinf(m.clearance.met) && until > m.end)) {
+    // Half a step further than asked: the other steps from this stance take about as long.
+    const double end = std::max(until, start + 1.5 * robot_.step_duration);
+    m = {true, pose, start, end, movingClearUntil(maps::transformed(guarded_sole_, pose), start, end, -1)};
+  }
+  if (until <= m.clearance.clear) return true;
+  if (until >= m.clearance.met) return false;
+  return movingClear(maps::transformed(guarded_sole_, pose), start, until, -1);  // between the samples: look again
+}
+
 StepVerdict StepChecker::foothold(const maps::Pose2& pose, double time, double hold) const {
   StepVerdict v = ground(pose);
-  if (v.ok && !movingClear(maps::transformed(sole_, pose), time, time + hold, -1))
+  if (v.ok && !movers_.empty() && !movingClear(maps::transformed(guarded_sole_, pose), time, time + hold, -1))
     v.ok = false, v.reason = "in a moving obstacle's way";
   return v;
 }
@@ -142,7 +186,14 @@ maps::Polygon StepChecker::sweptRegion(const maps::Pose2& from, const maps::Pose
   return maps::grown(maps::convexHull(corners), margin);
 }
 
-StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start) const {
+double StepChecker::clearance(const maps::Pose2& pose, double time, double horizon) const {
+  if (movers_.empty()) return horizon;
+  const Clearance c = movingClearUntil(maps::transformed(guarded_sole_, pose), time, time + horizon, -1);
+  return std::isinf(c.met) ? horizon : std::max(0.0, c.clear - time);
+}
+
+StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start,
+                              MovingChecks moving) const {
   StepVerdict v = ground(landing);
   if (!v.ok) return v;
   const double dz = v.z - stance.z;
@@ -162,16 +213,19 @@ StepVerdict StepChecker::step(const Foothold& stance, const Foothold& from, cons
   const Eigen::Vector2d pad = Eigen::Vector2d::Constant(kSweepMargin * std::numbers::sqrt2);
   const maps::TimedMap::BoxStats box = map_.boxStats({reach.min() - pad, reach.max() + pad});
   const bool plain = !box.off_map && box.occupied == 0 && box.max_height <= higher;  // nothing to step over
+  // The swing passes over moving obstacles no taller than the leg clearance.
+  const bool tall_movers = tallest_mover_ > higher + robot_.leg_clearance;
   std::optional<maps::Polygon> swept;
-  if (!plain || !movers_.empty()) swept = sweptRegion(from.pose, landing);
+  if (!plain || tall_movers) swept = sweptRegion(from.pose, landing);
   const maps::FootprintStats under = plain ? maps::FootprintStats{} : map_.terrainFootprint(*swept);
   const double top = plain ? box.max_height : under.off_map ? std::numeric_limits<double>::infinity() : under.max_height;
   if (top - higher > robot_.leg_clearance) return v.ok = false, v.reason = "swing leg would hit an obstacle", v;
-  if (swept && !movingClear(*swept, start, arrival, higher + robot_.leg_clearance))
+  if (tall_movers && !movingClear(maps::grown(*swept, kMovingMargin), start, arrival, higher + robot_.leg_clearance))
     return v.ok = false, v.reason = "swing leg would hit a moving obstacle", v;
-  if (!movingClear(maps::transformed(sole_, stance.pose), start, arrival, -1))
+  if (moving.stance && !movers_.empty() && !stanceClear(stance.pose, start, arrival))
     return v.ok = false, v.reason = "stance foot in a moving obstacle's way", v;
-  if (!movingClear(maps::transformed(sole_, landing), arrival, arrival + robot_.step_duration, -1))
+  const double hold = moving.landing_hold < 0 ? robot_.step_duration : moving.landing_hold;
+  if (!movers_.empty() && !movingClear(maps::transformed(guarded_sole_, landing), arrival, arrival + hold, -1))
     return v.ok = false, v.reason = "in a moving obstacle's way", v;
   // Stepping over: the swing passes keep-out cells, or ground above both footholds.
   v.steps_over = !plain && (under.occupied > 0 || top > higher + 0.01);

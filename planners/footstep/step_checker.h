@@ -5,6 +5,7 @@
 // against moving obstacles, the landing foot, the stance foot and the swept region
 // clear at times sampled through the swing and the next stance.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine/core/flat_hash_map.h"
@@ -32,6 +33,14 @@ struct StepVerdict {
   bool steps_over = false;
 };
 
+// What StepChecker::step holds moving obstacles to account for; the defaults are a plan's.
+struct MovingChecks {
+  // The stance foot through the swing. Not at a trusted start: no step can move it,
+  // and standing keeps it there too.
+  bool stance = true;
+  double landing_hold = -1;  // the landing sole this long after it lands; negative: a step cycle
+};
+
 class StepChecker {
  public:
   // ground() verdicts by exact sole pose: searches test the same lattice footholds
@@ -57,7 +66,11 @@ class StepChecker {
   // Where the sole would stand (no swing) from `time` for `hold` seconds: starts.
   StepVerdict foothold(const maps::Pose2& pose, double time, double hold) const;
   // The swing foot leaves `from` while standing on `stance` at `start_time` and lands at `landing`.
-  StepVerdict step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start_time) const;
+  StepVerdict step(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double start_time,
+                   MovingChecks moving = {}) const;
+  // How long a sole put down at `pose` at `time` stays clear of moving obstacles, in
+  // seconds, up to `horizon`.
+  double clearance(const maps::Pose2& pose, double time, double horizon) const;
 
   // Whether the robot may stand on these two soles from `time` on: no moving obstacle
   // comes within reach of them for kHavenHorizon (a spinning blade: ever).
@@ -75,20 +88,39 @@ class StepChecker {
   struct Mover {
     const maps::Obstacle* obstacle;
     double radius;  // of the circle round its origin that holds every piece
-    double speed;   // of its fastest point
+    double top;     // of its highest piece
   };
   // The sole on the static ground: free, on the map, flat enough; sets z.
   StepVerdict ground(const maps::Pose2& pose) const;
   StepVerdict groundUncached(const maps::Pose2& pose) const;
-  // No moving obstacle whose top exceeds `above` overlaps `region` at any time in
-  // [t0, t1], widened by the time margin (see kMovingMargin).
-  bool movingClear(const maps::Polygon& region, double t0, double t1, double above) const;
+  // No moving obstacle whose top exceeds `above` overlaps `guarded` (a region grown
+  // by kMovingMargin) at any time in [t0, t1], widened by the time margin.
+  bool movingClear(const maps::Polygon& guarded, double t0, double t1, double above) const;
+  // The same over [t0, t1], as when it stops being known clear: `clear`, the last
+  // sample before the first that meets the region (t1 if none does), and `met`, that
+  // first sample (infinite if none). Clear over [t0, t] for t <= clear; not for t >= met.
+  struct Clearance {
+    double clear, met;
+  };
+  Clearance movingClearUntil(const maps::Polygon& guarded, double t0, double t1, double above) const;
+  // The stance foot at `pose` clear of moving obstacles from `start` until `until`:
+  // the same for every step from one stance but for how long the step takes, so the
+  // last stance's clearance is kept.
+  bool stanceClear(const maps::Pose2& pose, double start, double until) const;
 
   const robots::RobotModel& robot_;
   const maps::TimedMap& map_;
-  maps::Polygon sole_;
+  maps::Polygon sole_, guarded_sole_;  // the sole, and grown by kMovingMargin
   std::vector<Mover> movers_;
+  double tallest_mover_ = -std::numeric_limits<double>::infinity();
   mutable maps::Polygon scratch_;  // a placed piece; the checker belongs to one search
+  struct StanceMemo {
+    bool valid = false;
+    maps::Pose2 pose;
+    double start = 0, end = 0;
+    Clearance clearance{0, 0};
+  };
+  mutable StanceMemo stance_memo_;
   GroundCache own_cache_{16};
   GroundCache* ground_cache_;
   double time_margin_;
