@@ -188,6 +188,12 @@ class Simulation {
       record.plan_steps = int(plan.steps.size()), record.reused = plan.reused, record.reused_prefix = plan.reused_prefix;
       record.after_change = changed;
       changed = false;
+      if (plan.steps.empty() && plan.status != PlanStatus::Reached) {
+        // No safe sequence of steps: rather than stand where a mover will come, take
+        // the step that stays clear of the movers longest.
+        if (!problem.map->movingObstacles().empty())
+          if (const auto escape = planner.escape(problem)) plan.steps = {*escape}, record.escaped = true;
+      }
       run_.last_plan = plan.steps;
       if (plan.steps.empty()) {
         if (plan.status == PlanStatus::Reached && reachGoal()) {  // standing in the goal already

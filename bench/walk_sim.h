@@ -21,6 +21,7 @@ namespace sensable::bench {
 struct WalkStep {
   double time = 0;                   // when the swing started
   bool waited = false;               // no step: the robot stood through the cycle
+  bool escaped = false;              // no safe plan: the step that stays clear longest (FootstepPlanner::escape)
   planners::Foothold foothold;
   double planning_ms = 0;
   double first_solution_ms = -1;     // when the planner had a plan to the goal (-1: none)

@@ -80,6 +80,7 @@ json stepJson(const bench::WalkStep& s) {
     j["foothold"] = {s.foothold.pose.x, s.foothold.pose.y, s.foothold.pose.yaw, s.foothold.z};
     j["steps_over"] = s.steps_over;
     j["cuts_corner"] = s.cuts_corner;
+    if (s.escaped) j["escaped"] = true;
   }
   if (!s.collision.empty()) j["collision"] = s.collision;
   if (!s.reason.empty()) j["reason"] = s.reason;
@@ -145,12 +146,15 @@ void addSimWalkOptions(CLI::App& app, SimWalkOptions& o) {
   app.add_option("scenario", o.scenario, "the scenario file (YAML, see bench/walk_scenario.h)")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--out", o.out_dir, "where walk.json and the pictures go (default: walk-<name>)");
   app.add_option("--runs", o.runs, "runs to make (default: the scenario's)");
+  app.add_option("--first-run", o.first_run, "index of the first run: its obstacles, start and seeds (to repeat run N of a series)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--velocities", o.velocities, "whether the planner knows obstacle velocities (default: the scenario's)");
   app.add_option("--budget", o.budget, "planning budget per step, seconds (default: the scenario's)");
   app.add_option("--duration", o.duration, "simulated seconds per run at most (default: the scenario's)");
   app.add_option("--pictures", o.pictures, "PNG pictures for the first runs; failed runs always get one")->capture_default_str();
   app.add_option("--device", o.device, "Vulkan device for a terrain scene's height map and perception: index or name substring");
-  app.add_option("--perception", o.perception, "what the planner sees through: none or overhead-camera (default: the scenario's)");
+  app.add_option("--perception", o.perception, "what the planner sees through: none, overhead-camera, head-camera-homography or range-sensor (default: the scenario's)");
 }
 
 int runSimWalk(const SimWalkOptions& o) {
@@ -182,11 +186,11 @@ int runSimWalk(const SimWalkOptions& o) {
   std::vector<bench::WalkStep> every_step;
   bench::PerceptionAccuracy all_seen;
   std::vector<double> stance_errors;
-  for (int i = 0; i < s.runs; ++i) {
+  for (int i = o.first_run; i < o.first_run + s.runs; ++i) {
     const bench::WalkRun run = bench::simulateWalk(s, terrain, i, perception);
     successes += run.success;
     json j = runJson(run);
-    if (i < o.pictures || !run.success) {
+    if (i - o.first_run < o.pictures || !run.success) {
       const std::string picture = (out / ("run-" + std::to_string(i) + ".png")).string();
       bench::writeWalkPicture(picture, s, terrain, run);
       j["picture"] = picture;

@@ -13,6 +13,7 @@ namespace sensable::tools {
 struct SimWalkOptions {
   std::string scenario, out_dir, device;
   int runs = 0;                        // 0: the scenario's own
+  int first_run = 0;                   // index of the first run made (to repeat one of a series)
   std::optional<bool> velocities;      // override the scenario's velocities_known
   double budget = 0, duration = 0;     // 0: the scenario's own
   int pictures = 10;                   // PNGs for the first runs (failed runs always get one)
