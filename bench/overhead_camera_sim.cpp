@@ -7,10 +7,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "bench/sim_world.h"
 #include "engine/core/error.h"
 #include "engine/perception/overhead_perception.h"
 #include "engine/render/camera_image.h"
-#include "engine/render/procedural.h"
 #include "engine/render/renderer.h"
 #include "engine/render/shapes.h"
 
@@ -25,40 +25,6 @@ enum : std::uint32_t { kFloorId = 1, kBodyId = 2, kFrontId = 3, kBackId = 4, kGo
 enum : int { kFrontClass = 0, kBackClass = 1, kGoalClass = 2, kObstacleClass = 3 };
 
 constexpr double kMarkerOffset = 0.10, kMarkerRadius = 0.06, kGoalRadius = 0.10;
-
-render::Model singleMesh(render::Mesh mesh, const Eigen::Vector3f& rgb, const std::string& name, int texture = -1) {
-  render::Model m;
-  mesh.material = 0;
-  m.meshes.push_back(std::move(mesh));
-  m.materials.push_back({name, Eigen::Vector4f(rgb.x(), rgb.y(), rgb.z(), 1), texture});
-  m.nodes.push_back({name, -1, Eigen::Affine3f::Identity(), {0}, {}});
-  return m;
-}
-
-// An obstacle as a prism of its pieces, at least 4 mm high so its top is never level
-// with the floor.
-render::Model obstacleModel(const maps::Obstacle& o) {
-  render::Mesh mesh;
-  for (const maps::ObstaclePiece& piece : o.pieces) {
-    const float top = float(std::max(piece.top, 0.004));
-    std::vector<Eigen::Vector3f> cap;
-    for (const Eigen::Vector2d& p : piece.outline) cap.emplace_back(float(p.x()), float(p.y()), top);
-    render::appendPolygon(mesh, cap);
-    for (std::size_t i = 0; i < piece.outline.size(); ++i) {
-      const Eigen::Vector2d &a = piece.outline[i], &b = piece.outline[(i + 1) % piece.outline.size()];
-      render::appendPolygon(mesh, {{float(a.x()), float(a.y()), 0}, {float(b.x()), float(b.y()), 0},
-                                   {float(b.x()), float(b.y()), top}, {float(a.x()), float(a.y()), top}});
-    }
-  }
-  return singleMesh(std::move(mesh), {0.80f, 0.12f, 0.10f}, "marker " + o.name);
-}
-
-Eigen::Isometry3d placed(const maps::Pose2& p, double z = 0) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(p.x, p.y, z);
-  t.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return t;
-}
 
 // The camera over the middle of the map, image x along world x and image y against
 // world y, its focal length the largest that shows the whole map at the robot's
@@ -136,15 +102,7 @@ class OverheadCameraSim final : public WalkPerception {
 
  private:
   void addModels(const WalkScenario& s, const std::vector<maps::Obstacle>& obstacles) {
-    render::TextureSpec floor_texture;
-    floor_texture.type = "noise", floor_texture.colour = {0.56f, 0.55f, 0.53f}, floor_texture.colour2 = {0.44f, 0.44f, 0.43f};
-    const Eigen::Vector2f lo = (s.map_min.array() - 10.0).cast<float>(), hi = (s.map_max.array() + 10.0).cast<float>();
-    render::Mesh quad;
-    render::appendPolygon(quad, {{lo.x(), lo.y(), 0}, {hi.x(), lo.y(), 0}, {hi.x(), hi.y(), 0}, {lo.x(), hi.y(), 0}});
-    render::planarUvs(quad, 1.0f);
-    render::Model floor = singleMesh(std::move(quad), {1, 1, 1}, "floor", 0);
-    floor.textures.push_back(render::proceduralTexture(floor_texture, "floor"));
-    floor_model_ = renderer_.addModel(floor);
+    floor_model_ = renderer_.addModel(floorModel(s.map_min, s.map_max));
     const float top = float(settings_.body_height);
     body_model_ = renderer_.addModel(singleMesh(
         render::box({float(2 * settings_.body_half_length), float(2 * settings_.body_half_width), top}), {0.22f, 0.22f, 0.24f}, "body"));
@@ -178,13 +136,7 @@ class OverheadCameraSim final : public WalkPerception {
     cv::Mat image;
     cv::cvtColor(rgba, image, cv::COLOR_RGBA2BGR);
     if (warp_.active) cv::remap(image, image, warp_.map_x, warp_.map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    if (settings_.noise > 0) {
-      cv::Mat noise(image.size(), CV_16SC3);
-      rng_.fill(noise, cv::RNG::NORMAL, 0, settings_.noise);
-      cv::Mat sum;
-      cv::add(image, noise, sum, cv::noArray(), CV_16SC3);
-      sum.convertTo(image, CV_8UC3);
-    }
+    addSensorNoise(image, settings_.noise, rng_);
     if (ids) {
       cv::Mat id_image(pinhole_.height, pinhole_.width, CV_32F);
       for (int i = 0; i < id_image.rows * id_image.cols; ++i) id_image.at<float>(i) = float(r.ids[std::size_t(i)]);

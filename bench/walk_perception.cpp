@@ -8,9 +8,12 @@ namespace sensable::bench {
 void PerceptionAccuracy::merge(const PerceptionAccuracy& o) {
   for (auto [to, from] : {std::pair{&obstacle_errors, &o.obstacle_errors}, std::pair{&outline_shortfalls, &o.outline_shortfalls},
                           std::pair{&robot_errors, &o.robot_errors}, std::pair{&robot_yaw_errors, &o.robot_yaw_errors},
-                          std::pair{&goal_errors, &o.goal_errors}, std::pair{&frame_seconds, &o.frame_seconds}})
+                          std::pair{&goal_errors, &o.goal_errors}, std::pair{&frame_seconds, &o.frame_seconds},
+                          std::pair{&height_errors, &o.height_errors}})
     to->insert(to->end(), from->begin(), from->end());
   frames += o.frames, stray_tracks += o.stray_tracks, merged_tracks += o.merged_tracks, robot_unseen += o.robot_unseen;
+  obstacle_cells += o.obstacle_cells, obstacle_cells_missed += o.obstacle_cells_missed;
+  false_obstacle_cells += o.false_obstacle_cells, view_cells += o.view_cells;
 }
 
 double shortfall(const maps::Polygon& outline, const std::vector<const maps::Polygon*>& covers) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/maps/grid_map.h"
 #include "engine/maps/obstacle.h"
 
 namespace sensable::bench {
@@ -38,6 +39,13 @@ struct PerceptionAccuracy {
   int stray_tracks = 0;                 // track-frames over no obstacle (stale or false)
   int merged_tracks = 0;                // track-frames over several (touching markers make one blob)
   int robot_unseen = 0;                 // frames without both robot markers
+  // Sensors that map the floor (head camera, range sensor), at each planning cycle's
+  // last frame, over the floor cells in the sensor's view then: cells an obstacle
+  // covers by more than a cell's width, how many of them the map has not marked, and
+  // map cells marked more than a cell's width from every obstacle.
+  long obstacle_cells = 0, obstacle_cells_missed = 0, false_obstacle_cells = 0, view_cells = 0;
+  // Metres: a range sensor's height error per cell it has seen by a run's end.
+  std::vector<double> height_errors;
   std::vector<double> frame_seconds;    // rendering and perception, per frame
 
   // Appends another run's figures to these.
@@ -53,8 +61,14 @@ class WalkPerception {
   // The obstacles perceived now, on the simulation's clock (standing still when
   // `velocities` is false).
   virtual std::vector<maps::Obstacle> obstacles(bool velocities) const = 0;
-  virtual std::optional<maps::Pose2> robot() const = 0;  // the body in the latest frame, if seen there
-  virtual std::optional<Eigen::Vector2d> goal() const = 0;  // the goal, as last seen
+  // The floor as a sensor on the robot maps it, on the scenario's grid (height and
+  // occupancy layers), for the planner to plan on instead of the scenario's terrain;
+  // nullptr where the sensor tracks obstacles instead (obstacles()).
+  virtual const maps::GridMap* terrain() const { return nullptr; }
+  // The body in the latest frame, if seen there; nullopt also for sensors on the
+  // robot, whose pose comes from its odometry.
+  virtual std::optional<maps::Pose2> robot() const = 0;
+  virtual std::optional<Eigen::Vector2d> goal() const = 0;  // the goal, as last seen; nullopt: the scenario's
   virtual const PerceptionAccuracy& accuracy() const = 0;
   // Whether the region of the floor is out of the sensor's sight in this world (the
   // scripted experimenter only pushes obstacles where they can be seen).

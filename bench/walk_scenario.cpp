@@ -116,6 +116,10 @@ PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const st
          {"seed", Handler([&](const YAML::Node& v, const std::string& k) { p.seed = r.get<unsigned>(v, k); })},
          {"obstacle_height", number(p.obstacle_height)},
          {"plan_margin", number(p.plan_margin)},
+         {"field_of_view", number(p.field_of_view)},
+         {"pitch", number(p.pitch)},
+         {"depth_noise", number(p.depth_noise)},
+         {"max_range", number(p.max_range)},
          {"body", Handler([&](const YAML::Node& v, const std::string& k) {
             const auto b = numbers(r, v, k, 3);
             p.body_half_length = b[0], p.body_half_width = b[1], p.body_height = b[2];
@@ -133,9 +137,15 @@ PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const st
 
 void validatePerception(const PerceptionSettings& p, const std::string& source) {
   auto fail = [&](const std::string& field, const std::string& problem) { throw InputError(source, "perception." + field, problem); };
-  if (p.type != "none" && p.type != "overhead-camera") fail("type", "must be none or overhead-camera, not '" + p.type + "'");
+  if (p.type != "none" && p.type != "overhead-camera" && !p.onHead())
+    fail("type", "must be none, overhead-camera, head-camera-homography or range-sensor, not '" + p.type + "'");
   if (p.width % 4) fail("size", "width must be a multiple of 4 (UYVY frames, four mask bytes per word)");
-  if (!(p.camera_height > p.body_height) || !std::isfinite(p.camera_height)) fail("camera_height", "must be finite and above the robot's body");
+  if (!p.onHead() && (!(p.camera_height > p.body_height) || !std::isfinite(p.camera_height)))
+    fail("camera_height", "must be finite and above the robot's body");
+  if (!(p.field_of_view >= 10 && p.field_of_view <= 150)) fail("field_of_view", "must be in [10, 150] degrees");
+  if (!(p.pitch >= 0 && p.pitch <= 90)) fail("pitch", "must be in [0, 90] degrees below the horizon");
+  if (!(p.depth_noise >= 0 && p.depth_noise <= 0.1)) fail("depth_noise", "must be in [0, 0.1] m");
+  if (!(p.max_range > 0.2 && p.max_range <= 20)) fail("max_range", "must be in (0.2, 20] m");
   if (p.distortion.size() != 4 && p.distortion.size() != 5 && p.distortion.size() != 8) fail("distortion", "needs 4, 5 or 8 coefficients");
   for (double d : p.distortion)
     if (!std::isfinite(d)) fail("distortion", "must be finite");

@@ -35,6 +35,10 @@
 //                                     # body: the robot seen from above, half length, half width, height
 //                                     # morphology: opening and closing radii, pixels
 //                                     # plan_margin: obstacles grown for planning, not for keeping a plan
+//   perception: {type: head-camera-homography, size: [320, 240], fps: 10, field_of_view: 60, pitch: 45}
+//   perception: {type: range-sensor, size: [176, 144], fps: 10, field_of_view: 44, pitch: 40,
+//                depth_noise: 0.005, max_range: 5}
+//                                     # sensors on the robot's head, at its camera_height (head_sensor_sim.h)
 //
 // Paths are relative to the scenario file. Unknown keys, wrong types and impossible
 // values are refused with the file and the key.
@@ -72,7 +76,7 @@ struct Randomise {
 // straight down, sees coloured markers on the obstacles, the robot's backpack and
 // the goal (bench/overhead_camera_sim.h).
 struct PerceptionSettings {
-  std::string type = "none";  // none | overhead-camera
+  std::string type = "none";  // none | overhead-camera | head-camera-homography | range-sensor
   int width = 640, height = 480;
   double camera_height = 4.0;  // metres above the floor
   std::vector<double> distortion{-0.05, 0.01, 0, 0, 0};
@@ -89,7 +93,13 @@ struct PerceptionSettings {
   // plan while it stays safe in the ungrown ones (PlanningProblem::check_map): from
   // frame to frame estimates move by millimetres, which broke plans made beside them.
   double plan_margin = 0.02;
+  // Sensors on the robot's head (at the robot's camera_height): the horizontal field
+  // of view and the pitch below the horizon, degrees; a range sensor's noise (one
+  // sigma) and farthest return, metres.
+  double field_of_view = 60, pitch = 45;
+  double depth_noise = 0.005, max_range = 5;
   bool active() const { return type != "none"; }
+  bool onHead() const { return type == "head-camera-homography" || type == "range-sensor"; }
 };
 
 // Refuses an unknown type and impossible values, naming `source` and the field.

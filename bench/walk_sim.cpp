@@ -121,6 +121,27 @@ std::vector<maps::Obstacle> planningObstacles(std::vector<maps::Obstacle> obstac
   return obstacles;
 }
 
+// A perceived floor map with its occupied cells grown by `margin` (a square of whole
+// cells): planningObstacles' margin for maps of cells.
+maps::GridMap dilatedOccupancy(maps::GridMap map, double margin) {
+  const int k = int(std::ceil(margin / map.geometry().resolution - 1e-9));
+  if (k <= 0 || !map.has(maps::kOccupancy)) return map;
+  maps::GridMap::Layer& occupancy = map.layer(maps::kOccupancy);
+  const maps::GridMap::Layer original = occupancy;
+  maps::GridMap::Layer rows = original;  // separable: the maximum along rows, then along columns
+  for (Eigen::Index r = 0; r < original.rows(); ++r)
+    for (Eigen::Index c = 0; c < original.cols(); ++c) {
+      const Eigen::Index lo = std::max<Eigen::Index>(0, c - k), hi = std::min<Eigen::Index>(original.cols() - 1, c + k);
+      rows(r, c) = original.row(r).segment(lo, hi - lo + 1).maxCoeff();
+    }
+  for (Eigen::Index r = 0; r < original.rows(); ++r)
+    for (Eigen::Index c = 0; c < original.cols(); ++c) {
+      const Eigen::Index lo = std::max<Eigen::Index>(0, r - k), hi = std::min<Eigen::Index>(original.rows() - 1, r + k);
+      occupancy(r, c) = rows.col(c).segment(lo, hi - lo + 1).maxCoeff();
+    }
+  return map;
+}
+
 // The body seen from above: the feet's midpoint and mean heading.
 maps::Pose2 bodyOf(const planners::Stance& s) {
   const maps::Pose2 &l = s.left.pose, &r = s.right.pose;
@@ -161,7 +182,10 @@ class Simulation {
         perception_->observe(observed, t, [this](double at) { return world(at); });
         observed = t;
         std::vector<maps::Obstacle> now_seen = perception_->obstacles(s_.velocities_known);
-        if (!perceived_ || !agree(now_seen, perceived_->obstacles(), t)) {
+        if (const maps::GridMap* floor = perception_->terrain()) {  // a map of the floor instead of tracks
+          perceived_ = std::make_unique<maps::TimedMap>(*floor, std::vector<maps::Obstacle>{});
+          grown_ = std::make_unique<maps::TimedMap>(dilatedOccupancy(*floor, s_.perception.plan_margin), std::vector<maps::Obstacle>{});
+        } else if (!perceived_ || !agree(now_seen, perceived_->obstacles(), t)) {
           grown_ = std::make_unique<maps::TimedMap>(terrain_, planningObstacles(now_seen, s_.perception.plan_margin, terrain_));
           perceived_ = std::make_unique<maps::TimedMap>(terrain_, std::move(now_seen));
         }

@@ -4,8 +4,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
+#include "bench/head_sensor_sim.h"
 #include "bench/overhead_camera_sim.h"
 #include "bench/walk_sim.h"
 #include "engine/core/error.h"
@@ -61,6 +63,23 @@ bench::WalkRun runWithCamera(const char* text, const std::string& name, const st
   return bench::simulateWalk(s, bench::flatTerrain(s), 0, camera);
 }
 
+// The scenario seen through a sensor on the robot's head, on `terrain`.
+bench::WalkRun runWithHeadSensor(bench::WalkScenario& s, const maps::GridMap& terrain) {
+  REQUIRE(s.perception.onHead());
+  const bench::PerceptionFactory sensor = [&](const std::vector<maps::Obstacle>& obstacles, const bench::WorldView& first) {
+    return bench::makeHeadSensorSim(test::context(), s, obstacles, terrain, first);
+  };
+  return bench::simulateWalk(s, terrain, 0, sensor);
+}
+
+maps::GridMap stairsTerrain(const bench::WalkScenario& s) {
+  const render::Scene scene = render::loadScene(s.terrain.scene);
+  maps::SceneHeightOptions h;
+  h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
+  h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
+  return maps::renderHeightMap(test::context(), scene, h);
+}
+
 double quantile(std::vector<double> v, double q) {
   REQUIRE_FALSE(v.empty());
   std::sort(v.begin(), v.end());
@@ -105,24 +124,25 @@ TEST_CASE("scenario files are refused with the file and key", "[walk]") {
   CHECK_THROWS_WITH(load("budget.yaml", base + "goals: [[1, 1]]\nplanner: {budget: 0}\n"), Catch::Contains("budget.yaml: planner"));
   CHECK_THROWS_WITH(load("pose.yaml", base + "goals: [[1, 1]]\nobstacles: [{box: [1, 1], pose: [1, 1]}]\n"),
                     Catch::Contains("obstacles[0].pose: must be a list of 3 numbers"));
-  CHECK_THROWS_WITH(load("sonar.yaml", base + "goals: [[1, 1]]\nperception: sonar\n"), Catch::Contains("sonar.yaml: perception.type: must be"));
-  CHECK_THROWS_WITH(load("odd.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, size: [322, 240]}\n"),
-                    Catch::Contains("odd.yaml: perception.size: width must be a multiple of 4"));
-  CHECK_THROWS_WITH(load("low.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, camera_height: 1.0}\n"),
-                    Catch::Contains("low.yaml: perception.camera_height"));
-  CHECK_THROWS_WITH(load("lens.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, distortion: [0.1]}\n"),
-                    Catch::Contains("lens.yaml: perception.distortion: needs 4, 5 or 8"));
-  CHECK_THROWS_WITH(load("margin.yaml", base + "goals: [[1, 1]]\nperception: {type: overhead-camera, plan_margin: -0.01}\n"),
-                    Catch::Contains("margin.yaml: perception.plan_margin: must be in [0, 0.2] m"));
+  // Perception blocks: each file, its block and the message's start.
+  const std::vector<std::array<std::string, 3>> perception{
+      {"sonar.yaml", "sonar", "perception.type: must be"},
+      {"kind.yaml", "lidar", "perception.type: must be none, overhead-camera, head-camera-homography or range-sensor"},
+      {"odd.yaml", "{type: overhead-camera, size: [322, 240]}", "perception.size: width must be a multiple of 4"},
+      {"low.yaml", "{type: overhead-camera, camera_height: 1.0}", "perception.camera_height"},
+      {"lens.yaml", "{type: overhead-camera, distortion: [0.1]}", "perception.distortion: needs 4, 5 or 8"},
+      {"margin.yaml", "{type: overhead-camera, plan_margin: -0.01}", "perception.plan_margin: must be in [0, 0.2] m"},
+      {"pitch.yaml", "{type: head-camera-homography, pitch: 100}", "perception.pitch: must be in [0, 90] degrees below the horizon"},
+      {"tof.yaml", "{type: range-sensor, depth_noise: -1}", "perception.depth_noise"}};
+  for (const auto& [file, block, message] : perception)
+    CHECK_THROWS_WITH(load(file, base + "goals: [[1, 1]]\nperception: " + block + "\n"), Catch::Contains(file + ": " + message));
+  // A head sensor sits at the robot's camera height: no overhead camera height applies.
+  CHECK_NOTHROW(load("head.yaml", base + "goals: [[1, 1]]\nperception: {type: range-sensor, camera_height: 1.0}\n"));
 }
 
 GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[walk][render]") {
   bench::WalkScenario s = bench::loadWalkScenario(std::string(SENSABLE_SCENES_DIR) + "/walk/hrp2_stairs.yaml");
-  const render::Scene scene = render::loadScene(s.terrain.scene);
-  maps::SceneHeightOptions h;
-  h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
-  h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
-  const maps::GridMap terrain = maps::renderHeightMap(test::context(), scene, h);
+  const maps::GridMap terrain = stairsTerrain(s);
   const bench::WalkRun run = bench::simulateWalk(s, terrain, 0);  // straight on, 1 m away
   INFO(run.outcome);
   CHECK(run.success);
@@ -163,4 +183,37 @@ GPU_TEST_CASE("through the overhead camera, the blade's motion is learnt and it 
   REQUIRE(run.perception);
   CHECK(quantile(run.perception->obstacle_errors, 0.95) < 0.02);
   CHECK(run.perception->stray_tracks == 0);
+}
+
+GPU_TEST_CASE("through the head camera's floor mosaic, the room walk steps on nothing and maps its markers", "[walk][perception][gpu]") {
+  bench::WalkScenario s = bench::loadWalkScenario(test::writeFile(
+      "room_head.yaml", std::string(kRoom) + "perception: {type: head-camera-homography, size: [320, 240], fps: 10, pitch: 40}\n"));
+  const bench::WalkRun run = runWithHeadSensor(s, bench::flatTerrain(s));
+  INFO(run.outcome);
+  CHECK(run.collisions == 0);
+  CHECK(run.success);
+  CHECK(run.pushes > 0);
+  REQUIRE(run.perception);
+  const bench::PerceptionAccuracy& a = *run.perception;
+  CHECK(a.frames >= 290);
+  REQUIRE(a.obstacle_cells > 1000);  // markers were in view, and were scored
+  CHECK(double(a.obstacle_cells_missed) < 0.02 * double(a.obstacle_cells));
+  CHECK(double(a.false_obstacle_cells) < 0.002 * double(a.view_cells));
+}
+
+GPU_TEST_CASE("HRP-2 climbs the stairs on the height map its range sensor builds", "[walk][perception][gpu]") {
+  bench::WalkScenario s = bench::loadWalkScenario(std::string(SENSABLE_SCENES_DIR) + "/walk/hrp2_stairs.yaml");
+  s.perception.type = "range-sensor";
+  const maps::GridMap terrain = stairsTerrain(s);
+  const bench::WalkRun run = runWithHeadSensor(s, terrain);  // straight on, 1 m away
+  INFO(run.outcome);
+  CHECK(run.success);
+  CHECK(run.collisions == 0);
+  REQUIRE(run.perception);
+  const std::vector<double>& e = run.perception->height_errors;
+  REQUIRE(e.size() > 10000);
+  // A cell keeps its highest return (§5.2), and the highest of a cell's noisy returns
+  // lies above their mean: by about 1.5 sigma of the sensor's 5 mm for ten returns.
+  CHECK(quantile(e, 0.5) < 0.01);
+  CHECK(quantile(e, 0.95) < 0.015);
 }

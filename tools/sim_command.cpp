@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "bench/bench_util.h"
+#include "bench/head_sensor_sim.h"
 #include "bench/overhead_camera_sim.h"
 #include "bench/walk_picture.h"
 #include "bench/walk_sim.h"
@@ -110,7 +111,40 @@ json perceptionJson(const bench::PerceptionAccuracy& a, const std::vector<double
           {"robot_yaw_error_deg", errorsJson(a.robot_yaw_errors, 180 / M_PI)},
           {"robot_unseen_frames", a.robot_unseen},
           {"goal_error_cm", errorsJson(a.goal_errors, 100)},
-          {"stance_foot_error_cm", errorsJson(stance_errors, 100)}};
+          {"stance_foot_error_cm", errorsJson(stance_errors, 100)},
+          {"floor_cells_in_view", a.view_cells},
+          {"obstacle_cells_in_view", a.obstacle_cells},
+          {"obstacle_cells_missed", a.obstacle_cells_missed},
+          {"false_obstacle_cells", a.false_obstacle_cells},
+          {"height_error_cm", errorsJson(a.height_errors, 100)}};
+}
+
+// The summary line of what a perception mode saw, against the truth.
+void printPerception(const std::string& type, const bench::PerceptionAccuracy& a, const std::vector<double>& stance_errors) {
+  const double frame_ms = 1000 * bench::median(a.frame_seconds);
+  if (type == "head-camera-homography") {
+    std::printf("%s, %d frames, %.0f ms each: of the floor cells under obstacles in view, %.2f %% unmarked; %.3f %% of the cells in"
+                " view marked away from every obstacle\n",
+                type.c_str(), a.frames, frame_ms, 100.0 * double(a.obstacle_cells_missed) / double(std::max(1L, a.obstacle_cells)),
+                100.0 * double(a.false_obstacle_cells) / double(std::max(1L, a.view_cells)));
+    return;
+  }
+  if (type == "range-sensor") {
+    const auto [p95, max] = percentileAndMax(a.height_errors, 0.95);
+    std::printf("%s, %d frames, %.0f ms each: heights of the %zu cells seen within %.1f mm (median), %.1f mm (95 %%), %.1f mm (max),"
+                " beside no step of the terrain\n",
+                type.c_str(), a.frames, frame_ms, a.height_errors.size(), 1000 * bench::median(a.height_errors), 1000 * p95, 1000 * max);
+    return;
+  }
+  const auto [obstacle_p95, obstacle_max] = percentileAndMax(a.obstacle_errors, 0.95);
+  const double stance_max = percentileAndMax(stance_errors, 1.0).second;
+  const auto [short_p99, short_max] = percentileAndMax(a.outline_shortfalls, 0.99);
+  std::printf("%s, %d frames, %.0f ms each: obstacle centroids within %.1f cm (median), %.1f cm (95 %%), %.1f cm (max);"
+              " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max); robot %.1f cm (median); stance foot %.1f cm"
+              " (median), %.1f cm (max); %d stray and %d merged track-frames\n",
+              type.c_str(), a.frames, frame_ms, 100 * bench::median(a.obstacle_errors), 100 * obstacle_p95, 100 * obstacle_max,
+              100 * short_p99, 100 * short_max, 100 * bench::median(a.robot_errors), 100 * bench::median(stance_errors),
+              100 * stance_max, a.stray_tracks, a.merged_tracks);
 }
 
 json runJson(const bench::WalkRun& r) {
@@ -173,7 +207,8 @@ int runSimWalk(const SimWalkOptions& o) {
   bench::PerceptionFactory perception;
   if (s.perception.active())
     perception = [&](const std::vector<maps::Obstacle>& obstacles, const bench::WorldView& first) {
-      return bench::makeOverheadCameraSim(*context, s, obstacles, first);
+      return s.perception.onHead() ? bench::makeHeadSensorSim(*context, s, obstacles, terrain, first)
+                                   : bench::makeOverheadCameraSim(*context, s, obstacles, first);
     };
   const std::filesystem::path out = o.out_dir.empty() ? "walk-" + s.name : o.out_dir;
   std::filesystem::create_directories(out);
@@ -216,15 +251,7 @@ int runSimWalk(const SimWalkOptions& o) {
               p.after_change_unsolved);
   if (s.perception.active()) {
     report["summary"]["perception"] = perceptionJson(all_seen, stance_errors);
-    const auto [obstacle_p95, obstacle_max] = percentileAndMax(all_seen.obstacle_errors, 0.95);
-    const double stance_max = percentileAndMax(stance_errors, 1.0).second;
-    const auto [short_p99, short_max] = percentileAndMax(all_seen.outline_shortfalls, 0.99);
-    std::printf("%s, %d frames, %.0f ms each: obstacle centroids within %.1f cm (median), %.1f cm (95 %%), %.1f cm (max);"
-                " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max); robot %.1f cm (median); stance foot %.1f cm"
-                " (median), %.1f cm (max); %d stray and %d merged track-frames\n",
-                s.perception.type.c_str(), all_seen.frames, 1000 * bench::median(all_seen.frame_seconds), 100 * bench::median(all_seen.obstacle_errors),
-                100 * obstacle_p95, 100 * obstacle_max, 100 * short_p99, 100 * short_max, 100 * bench::median(all_seen.robot_errors),
-                100 * bench::median(stance_errors), 100 * stance_max, all_seen.stray_tracks, all_seen.merged_tracks);
+    printPerception(s.perception.type, all_seen, stance_errors);
   }
   bench::writeJson(report, (out / "walk.json").string());
   return successes == s.runs ? 0 : 1;

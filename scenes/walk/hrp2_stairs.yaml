@@ -29,3 +29,7 @@ goal_both_feet: true
 success: {top_tread: 0.45}
 duration: 60
 planner: {budget: 0.5, first_budget: 10, anytime: true, weight: 2.5, heuristic: dijkstra}
+# With --perception range-sensor: a time-of-flight sensor on the head (176 x 144,
+# 44 degrees across, as a SwissRanger SR4000), pitched 50 degrees down so that it sees
+# the floor from 0.6 m to 2.2 m ahead; the planner walks on the height map it builds.
+perception: {type: none, size: [176, 144], fps: 10, field_of_view: 44, pitch: 50, depth_noise: 0.005}
