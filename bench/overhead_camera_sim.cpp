@@ -67,6 +67,11 @@ class OverheadCameraSim final : public WalkPerception {
     l.body_half_length = settings_.body_half_length + 0.03, l.body_half_width = settings_.body_half_width + 0.03;
     l.body_height = settings_.body_height;
     l.tracker.top = settings_.obstacle_height;
+    // The simulated movers keep their rates, as the thesis's motor-driven blades do.
+    // The tracker's default (0.3 rad/s^2, for obstacles that may change pace) leaves
+    // 1-2 deg/s of noise on a blade's rate, 2-3 cm at its tip after the 4 s a plan is
+    // checked over; this leaves a quarter of it.
+    l.tracker.angular_acceleration_sigma = 0.05;
     // A blob's centroid is good to a fraction of a pixel; a pixel's size on the floor:
     const double pixel = settings_.camera_height / rig_.camera.fx;
     l.tracker.position_sigma = std::max(0.003, pixel);
@@ -88,7 +93,13 @@ class OverheadCameraSim final : public WalkPerception {
   }
 
   std::vector<maps::Obstacle> obstacles(bool velocities) const override {
-    std::vector<maps::Obstacle> obstacles = pipeline_->localiser().tracker().obstacles();
+    return standing(pipeline_->localiser().tracker().obstacles(), velocities);
+  }
+  std::vector<maps::Obstacle> seenObstacles(bool velocities) const override {
+    return standing(pipeline_->localiser().tracker().obstacles(0.0), velocities);
+  }
+  // Without `velocities`: every obstacle where it is now, standing still.
+  std::vector<maps::Obstacle> standing(std::vector<maps::Obstacle> obstacles, bool velocities) const {
     if (!velocities)
       for (maps::Obstacle& o : obstacles) o.pose = o.poseAt(now_), o.velocity.setZero(), o.angular_velocity = 0;
     return obstacles;

@@ -61,6 +61,9 @@ class WalkPerception {
   // The obstacles perceived now, on the simulation's clock (standing still when
   // `velocities` is false).
   virtual std::vector<maps::Obstacle> obstacles(bool velocities) const = 0;
+  // The same as the sensor saw them, without the margins it adds for what it may have
+  // missed: the planner's last resort when the margins leave no safe step.
+  virtual std::vector<maps::Obstacle> seenObstacles(bool velocities) const { return obstacles(velocities); }
   // The floor as a sensor on the robot maps it, on the scenario's grid (height and
   // occupancy layers), for the planner to plan on instead of the scenario's terrain;
   // nullptr where the sensor tracks obstacles instead (obstacles()).

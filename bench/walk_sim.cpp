@@ -102,7 +102,8 @@ bool agree(const std::vector<maps::Obstacle>& seen, const std::vector<maps::Obst
 }
 
 // The map to plan in from perceived obstacles: each outline grown by `margin`, and
-// the map's edge (a corridor's walls) moved in by as much, as flat keep-out strips.
+// the map's edge (a corridor's walls) moved in by as much (2 cm at least), as flat
+// keep-out strips.
 // A sole may come within the swing's sweep margin of the edge; the strips keep it
 // `margin` further in, as a step is taken from where the feet really are.
 std::vector<maps::Obstacle> planningObstacles(std::vector<maps::Obstacle> obstacles, double margin, const maps::GridMap& terrain) {
@@ -110,7 +111,11 @@ std::vector<maps::Obstacle> planningObstacles(std::vector<maps::Obstacle> obstac
     for (maps::ObstaclePiece& piece : o.pieces) piece.outline = maps::grown(piece.outline, margin);
   if (margin <= 0) return obstacles;
   const Eigen::AlignedBox2d area(terrain.geometry().origin, terrain.geometry().extentMax());
-  const double band = margin + planners::kSweepMargin;
+  // At least 2 cm in from the edge: the feet stand up to 1.3 cm from where the camera
+  // places them, and a gauntlet run whose 5 mm plan margin the inflated blades allow
+  // swung a sole over the corridor's wall.
+  constexpr double kEdgeMargin = 0.02;
+  const double band = std::max(margin, kEdgeMargin) + planners::kSweepMargin;
   const Eigen::Vector2d half = area.sizes() / 2, centre = area.center();
   for (int axis = 0; axis < 2; ++axis)  // a strip along each side: x = min and max, then y
     for (const double side : {-1.0, 1.0}) {
@@ -174,7 +179,7 @@ class Simulation {
     while (t < s_.duration) {
       stance_.time = t;
       const maps::TimedMap* planning_map = truth_.get();
-      std::unique_ptr<maps::TimedMap> seen;
+      std::unique_ptr<maps::TimedMap> seen, bare;
       planners::PlanningProblem problem;
       problem.start = stance_;
       problem.goal = currentGoal();
@@ -204,6 +209,14 @@ class Simulation {
         // The margin may close the only way out of where the robot stands: then plan in what is seen.
         problem.map = perceived_.get(), problem.check_map = nullptr;
         plan = planner.replan(problem, previous);
+        if (plan.steps.empty() && plan.status != PlanStatus::Reached && !perception_->terrain()) {
+          // Nor in it: then in the obstacles as seen, without the margin the sensor adds
+          // for what it may have missed - a perceived blade is twice as wide as it is,
+          // and inside its circle that can leave no safe step where there is one.
+          bare = std::make_unique<maps::TimedMap>(terrain_, perception_->seenObstacles(s_.velocities_known));
+          problem.map = bare.get();
+          plan = planner.replan(problem, previous);
+        }
       }
       WalkStep record;
       record.time = t, record.planning_ms = plan.planning_ms, record.expansions = plan.expansions, record.status = plan.status;

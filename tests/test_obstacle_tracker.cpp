@@ -120,6 +120,23 @@ TEST_CASE("the tracker refuses bad input by name", "[obstacles]") {
   ObstacleDetection nan;
   nan.position = {std::nan(""), 0};
   CHECK_THROWS_WITH(tracker.update(2.0, {nan}), Catch::Contains("detection 0"));
+  CHECK_THROWS_WITH(tracker.obstacles(-0.01), Catch::Contains("margin"));
+}
+
+TEST_CASE("the map's outlines grow by the outline margin, or by the margin asked for", "[obstacles]") {
+  ObstacleTrackerOptions options;
+  options.outline_margin = 0.03;
+  ObstacleTracker tracker(options);
+  std::mt19937 rng(4);
+  for (int frame = 0; frame <= 10; ++frame) {
+    ObstacleDetection d = seen({1.0, 1.0, 0.2}, rng);
+    d.outline = rectangle(d.half_length, d.half_width);
+    tracker.update(frame * kFrame, {d});
+  }
+  // The seen 80 x 6 cm rectangle, grown on every side: its area whatever its turn.
+  for (const double margin : {0.0, 0.01})
+    CHECK(signedArea(tracker.obstacles(margin).at(0).pieces.front().outline) == Approx((0.8 + 2 * margin) * (0.06 + 2 * margin)));
+  CHECK(signedArea(tracker.obstacles().at(0).pieces.front().outline) == Approx(0.86 * 0.12));
 }
 
 TEST_CASE("an obstacle hidden under the robot's body keeps its track", "[obstacles]") {

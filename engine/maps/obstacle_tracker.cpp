@@ -283,7 +283,8 @@ ObstacleTrack ObstacleTracker::born(double time, const ObstacleDetection& d, int
   return t;
 }
 
-std::vector<Obstacle> ObstacleTracker::obstacles() const {
+std::vector<Obstacle> ObstacleTracker::obstacles(double margin) const {
+  if (!(margin >= 0) || !std::isfinite(margin)) throw InputError("obstacle tracker", "margin", "must be finite and not negative");
   std::vector<Obstacle> out;
   for (const ObstacleTrack& t : tracks_) {
     if (!t.confirmed) continue;
@@ -293,7 +294,7 @@ std::vector<Obstacle> ObstacleTracker::obstacles() const {
     const double yaw_rate = turns(t) ? x(5) : 0.0;
     const Pose2 at_zero{x(0) - velocity.x() * t.time, x(1) - velocity.y() * t.time, wrapAngle(x(2) - yaw_rate * t.time)};
     const std::string name = "track " + std::to_string(t.id);
-    const double m = options_.outline_margin;
+    const double m = margin;
     Obstacle o = t.outline.size() >= 3 ? Obstacle::polygon(name, grown(t.outline, m), options_.top, at_zero)
                                        : Obstacle::box(name, std::max(t.half_length, 1e-3) + m, std::max(t.half_width, 1e-3) + m,
                                                        options_.top, at_zero);

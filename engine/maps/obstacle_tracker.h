@@ -100,7 +100,10 @@ class ObstacleTracker {
   // clock is the tracker's: each pose is moved back to time 0 along its estimated
   // motion, so poseAt(t) extrapolates it. A velocity or yaw rate not told from zero
   // (see still_gate) is zero.
-  std::vector<Obstacle> obstacles() const;
+  std::vector<Obstacle> obstacles() const { return obstacles(options_.outline_margin); }
+  // The same with outlines grown by `margin` instead (0: as seen), for a planner's
+  // last resort when the margin leaves it no safe step.
+  std::vector<Obstacle> obstacles(double margin) const;
   bool translates(const ObstacleTrack& track) const;
   bool turns(const ObstacleTrack& track) const;
   bool standsStill(const ObstacleTrack& track) const { return !translates(track) && !turns(track); }

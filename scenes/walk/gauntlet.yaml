@@ -23,7 +23,10 @@ runs: 40
 stop_on_collision: true
 velocities_known: true
 # The robot stands at the start while it plans the whole crossing (2 s); then 0.5 s a step.
-planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2}
+# A 2 cm lattice: at 1 cm the first plan through blades seen 13.6 cm wide did not reach
+# the goal in 2 s (104,000 expansions), and the walk followed partial plans into the
+# blades' circles; nothing in a corridor needs centimetre footholds.
+planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2, lattice: 0.02}
 # Blades 6 pixels wide: no opening. Seen blades are already twice as wide as they are
 # (pixel hull and outline margin), so plans keep only 5 mm more from them.
 perception: {type: none, size: [1024, 768], camera_height: 6, morphology: [0, 1], plan_margin: 0.005}
