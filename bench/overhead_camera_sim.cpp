@@ -98,12 +98,6 @@ class OverheadCameraSim final : public WalkPerception {
   std::vector<maps::Obstacle> seenObstacles(bool velocities) const override {
     return standing(pipeline_->localiser().tracker().obstacles(0.0), velocities);
   }
-  // Without `velocities`: every obstacle where it is now, standing still.
-  std::vector<maps::Obstacle> standing(std::vector<maps::Obstacle> obstacles, bool velocities) const {
-    if (!velocities)
-      for (maps::Obstacle& o : obstacles) o.pose = o.poseAt(now_), o.velocity.setZero(), o.angular_velocity = 0;
-    return obstacles;
-  }
   std::optional<maps::Pose2> robot() const override { return robot_; }
   std::optional<Eigen::Vector2d> goal() const override { return goal_; }
   const PerceptionAccuracy& accuracy() const override { return accuracy_; }
@@ -112,6 +106,13 @@ class OverheadCameraSim final : public WalkPerception {
   }
 
  private:
+  // Without `velocities`: every obstacle where it is now, standing still.
+  std::vector<maps::Obstacle> standing(std::vector<maps::Obstacle> obstacles, bool velocities) const {
+    if (!velocities)
+      for (maps::Obstacle& o : obstacles) o.pose = o.poseAt(now_), o.velocity.setZero(), o.angular_velocity = 0;
+    return obstacles;
+  }
+
   void addModels(const WalkScenario& s, const std::vector<maps::Obstacle>& obstacles) {
     floor_model_ = renderer_.addModel(floorModel(s.map_min, s.map_max));
     const float top = float(settings_.body_height);

@@ -80,6 +80,15 @@ maps::GridMap stairsTerrain(const bench::WalkScenario& s) {
   return maps::renderHeightMap(test::context(), scene, h);
 }
 
+// A room walk that reached its goals, stepped on nothing, was pushed into, and saw.
+void checkRoomWalk(const bench::WalkRun& run) {
+  INFO(run.outcome);
+  CHECK(run.collisions == 0);
+  CHECK(run.success);
+  CHECK(run.pushes > 0);
+  REQUIRE(run.perception);
+}
+
 double quantile(std::vector<double> v, double q) {
   REQUIRE_FALSE(v.empty());
   std::sort(v.begin(), v.end());
@@ -157,11 +166,7 @@ GPU_TEST_CASE("HRP-2 climbs the rendered stairs to stand on the top tread", "[wa
 
 GPU_TEST_CASE("through the overhead camera, the room walk steps on nothing and sees its markers within 2 cm", "[walk][overhead][gpu]") {
   const bench::WalkRun run = runWithCamera(kRoom, "room_camera.yaml", "{type: overhead-camera, size: [320, 240], camera_height: 3.5, fps: 12.5, morphology: [0, 1]}");
-  INFO(run.outcome);
-  CHECK(run.collisions == 0);
-  CHECK(run.success);
-  CHECK(run.pushes > 0);
-  REQUIRE(run.perception);
+  checkRoomWalk(run);
   const bench::PerceptionAccuracy& a = *run.perception;
   CHECK(a.frames >= int(30 * 12.5));
   CHECK(a.robot_unseen == 0);
@@ -189,11 +194,7 @@ GPU_TEST_CASE("through the head camera's floor mosaic, the room walk steps on no
   bench::WalkScenario s = bench::loadWalkScenario(test::writeFile(
       "room_head.yaml", std::string(kRoom) + "perception: {type: head-camera-homography, size: [320, 240], fps: 10, pitch: 40}\n"));
   const bench::WalkRun run = runWithHeadSensor(s, bench::flatTerrain(s));
-  INFO(run.outcome);
-  CHECK(run.collisions == 0);
-  CHECK(run.success);
-  CHECK(run.pushes > 0);
-  REQUIRE(run.perception);
+  checkRoomWalk(run);
   const bench::PerceptionAccuracy& a = *run.perception;
   CHECK(a.frames >= 290);
   REQUIRE(a.obstacle_cells > 1000);  // markers were in view, and were scored
