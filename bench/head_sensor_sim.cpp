@@ -47,20 +47,13 @@ HeadRig headRig(const WalkScenario& s) {
   return rig;
 }
 
-// The floor cells whose centres the camera sees from `camera_to_world`: the floor
-// homography K [r1 r2 t] of the world-to-camera map, cell centres in front of the camera.
-cv::Mat cellsInView(const maps::GridGeometry& g, const geometry::CameraModel& k, const Eigen::Isometry3d& camera_to_world) {
-  const Eigen::Isometry3d w2c = camera_to_world.inverse();
-  Eigen::Matrix3d h;
-  h.col(0) = w2c.linear().col(0), h.col(1) = w2c.linear().col(1), h.col(2) = w2c.translation();
-  Eigen::Matrix3d intrinsics;
-  intrinsics << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1;
-  h = intrinsics * h;
+// The mosaic cells the latest view covered, by the mosaic's own cell-to-pixel map
+// (as floor_warp decides it: in front of the camera, inside the frame).
+cv::Mat cellsInView(const maps::GridGeometry& g, const geometry::CameraModel& k, const Eigen::Matrix3d& cell_to_pixel) {
   cv::Mat view(g.rows, g.cols, CV_8U, cv::Scalar(0));
   for (int r = 0; r < g.rows; ++r)
     for (int c = 0; c < g.cols; ++c) {
-      const Eigen::Vector2d centre = g.centre({r, c});
-      const Eigen::Vector3d p = h * Eigen::Vector3d(centre.x(), centre.y(), 1);
+      const Eigen::Vector3d p = cell_to_pixel * Eigen::Vector3d(c, r, 1);
       if (p.z() <= 0) continue;
       const double u = p.x() / p.z(), v = p.y() / p.z();
       if (u >= 0 && v >= 0 && u <= k.width - 1 && v <= k.height - 1) view.at<std::uint8_t>(r, c) = 255;
@@ -161,7 +154,7 @@ class HeadCameraSim final : public HeadSensorSim {
  public:
   HeadCameraSim(gpu::Context& context, const WalkScenario& s, const std::vector<maps::Obstacle>& obstacles, const maps::GridGeometry& grid,
                 const WorldView& first)
-      : HeadSensorSim(context, s, obstacles, grid, render::kRenderColour | render::kRenderObjectId) {
+      : HeadSensorSim(context, s, obstacles, grid, render::kRenderColour) {
     view_ = rig_.cameraToWorld(first.robot);
     mosaic_.emplace(context, grid_, rig_.camera, floorRange(first));
   }
@@ -175,16 +168,27 @@ class HeadCameraSim final : public HeadSensorSim {
     return g;
   }
 
-  // The floor's gray levels in the first view (by the renderer's object ids), widened
-  // by three noise sigmas: what the mosaic takes for floor, as the overhead camera's
-  // colour classes are sampled a priori.
+  // The floor's gray levels in the first view, widened by three noise sigmas: what
+  // the mosaic takes for floor, as the overhead camera's colour classes are sampled a
+  // priori. Floor pixels are those whose ray meets the floor 2 cm or more outside
+  // every obstacle (edges blend), from the known pose: no object-id image to read
+  // back every frame for the one that needs it.
   perception::FloorObstacleOptions floorRange(const WorldView& first) {
-    const render::RenderResult r = render(first);
-    const cv::Mat g = gray(r);
+    const cv::Mat g = gray(render(first));
+    std::vector<maps::Polygon> obstacles;
+    for (const maps::Obstacle& o : *first.obstacles)
+      for (const maps::ObstaclePiece& piece : o.pieces) obstacles.push_back(maps::grown(maps::transformed(piece.outline, o.poseAt(first.time)), 0.02));
+    const geometry::CameraModel& k = rig_.camera;
+    const Eigen::Vector3d centre = view_.translation();
     std::vector<int> floor;
-    for (int i = 0; i < r.width * r.height; ++i)
-      if (r.ids[std::size_t(i)] == kFloorId || (r.ids[std::size_t(i)] >= kSceneId && r.ids[std::size_t(i)] < kObstacleId))
-        floor.push_back(g.at<std::uint8_t>(i));
+    for (int v = 0; v < k.height; ++v)
+      for (int u = 0; u < k.width; ++u) {
+        const Eigen::Vector3d ray = view_.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1);
+        if (ray.z() >= 0) continue;  // at or above the horizon
+        const Eigen::Vector2d p = (centre + ray * (-centre.z() / ray.z())).head<2>();
+        if (std::none_of(obstacles.begin(), obstacles.end(), [&](const maps::Polygon& o) { return maps::contains(o, p); }))
+          floor.push_back(g.at<std::uint8_t>(v, u));
+      }
     if (floor.size() < 100) throw InputError("head camera", "floor", "shows fewer than 100 floor pixels in the first view; is it pitched down?");
     std::sort(floor.begin(), floor.end());
     const double spread = 3 * settings_.noise;
@@ -217,7 +221,7 @@ class HeadCameraSim final : public HeadSensorSim {
     cv::Mat inside, near;
     cv::erode(truth, inside, cv::Mat());
     cv::dilate(truth, near, cv::Mat());
-    const cv::Mat view = cellsInView(grid_, rig_.camera, view_);
+    const cv::Mat view = cellsInView(grid_, rig_.camera, mosaic_->cellToPixel());
     const perception::MaskView marked = mosaic_->obstacles();
     PerceptionAccuracy& a = accuracy_;
     for (int r = 0; r < grid_.rows; ++r)
