@@ -245,11 +245,11 @@ class OverheadCameraSim final : public WalkPerception {
       for (const maps::ObstaclePiece& piece : o.pieces) {
         const maps::Polygon truth = maps::transformed(piece.outline, o.poseAt(w.time));
         const maps::Polygon& hidden = pipeline_->localiser().body();
-        if (!hidden.empty() && maps::intersects(hidden, truth)) continue;  // not in full view
+        const bool in_view = hidden.empty() || !maps::intersects(hidden, truth);
         std::vector<const maps::Polygon*> meeting;
         for (const maps::Polygon& c : covers)
           if (maps::intersects(c, truth)) meeting.push_back(&c);
-        if (!meeting.empty()) a.outline_shortfalls.push_back(shortfall(truth, meeting));
+        if (!meeting.empty()) (in_view ? a.outline_shortfalls : a.hidden_outline_shortfalls).push_back(shortfall(truth, meeting));
       }
     }
   }

@@ -7,6 +7,7 @@ namespace sensable::bench {
 
 void PerceptionAccuracy::merge(const PerceptionAccuracy& o) {
   for (auto [to, from] : {std::pair{&obstacle_errors, &o.obstacle_errors}, std::pair{&outline_shortfalls, &o.outline_shortfalls},
+                          std::pair{&hidden_outline_shortfalls, &o.hidden_outline_shortfalls},
                           std::pair{&robot_errors, &o.robot_errors}, std::pair{&robot_yaw_errors, &o.robot_yaw_errors},
                           std::pair{&goal_errors, &o.goal_errors}, std::pair{&frame_seconds, &o.frame_seconds},
                           std::pair{&height_errors, &o.height_errors}})

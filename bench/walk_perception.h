@@ -32,6 +32,9 @@ struct PerceptionAccuracy {
   // map's outlines that meet it (0 when they cover it), per obstacle and frame in
   // which it is in full view, but for the ten frames after the experimenter moved it.
   std::vector<double> outline_shortfalls;
+  // The same for obstacles partly under the robot's body, which hides them from the
+  // camera: there the tracker predicts, and there the feet are.
+  std::vector<double> hidden_outline_shortfalls;
   std::vector<double> robot_errors;     // metres, per frame the robot was seen
   std::vector<double> robot_yaw_errors; // radians
   std::vector<double> goal_errors;      // metres

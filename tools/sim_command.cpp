@@ -82,6 +82,7 @@ json stepJson(const bench::WalkStep& s) {
     j["steps_over"] = s.steps_over;
     j["cuts_corner"] = s.cuts_corner;
     if (s.escaped) j["escaped"] = true;
+    if (s.thought) j["thought"] = true;
   }
   if (!s.collision.empty()) j["collision"] = s.collision;
   if (!s.reason.empty()) j["reason"] = s.reason;
@@ -105,6 +106,7 @@ json perceptionJson(const bench::PerceptionAccuracy& a, const std::vector<double
           {"seconds_per_frame_median", bench::median(a.frame_seconds)},
           {"obstacle_error_cm", errorsJson(a.obstacle_errors, 100)},
           {"outline_shortfall_cm", errorsJson(a.outline_shortfalls, 100)},
+          {"hidden_outline_shortfall_cm", errorsJson(a.hidden_outline_shortfalls, 100)},
           {"stray_track_frames", a.stray_tracks},
           {"merged_track_frames", a.merged_tracks},
           {"robot_error_cm", errorsJson(a.robot_errors, 100)},
@@ -139,11 +141,12 @@ void printPerception(const std::string& type, const bench::PerceptionAccuracy& a
   const auto [obstacle_p95, obstacle_max] = percentileAndMax(a.obstacle_errors, 0.95);
   const double stance_max = percentileAndMax(stance_errors, 1.0).second;
   const auto [short_p99, short_max] = percentileAndMax(a.outline_shortfalls, 0.99);
+  const auto [hidden_p99, hidden_max] = percentileAndMax(a.hidden_outline_shortfalls, 0.99);
   std::printf("%s, %d frames, %.0f ms each: obstacle centroids within %.1f cm (median), %.1f cm (95 %%), %.1f cm (max);"
-              " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max); robot %.1f cm (median); stance foot %.1f cm"
-              " (median), %.1f cm (max); %d stray and %d merged track-frames\n",
+              " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max), partly under the body %.1f cm (99 %%), %.1f cm (max);"
+              " robot %.1f cm (median); stance foot %.1f cm (median), %.1f cm (max); %d stray and %d merged track-frames\n",
               type.c_str(), a.frames, frame_ms, 100 * bench::median(a.obstacle_errors), 100 * obstacle_p95, 100 * obstacle_max,
-              100 * short_p99, 100 * short_max, 100 * bench::median(a.robot_errors), 100 * bench::median(stance_errors),
+              100 * short_p99, 100 * short_max, 100 * hidden_p99, 100 * hidden_max, 100 * bench::median(a.robot_errors), 100 * bench::median(stance_errors),
               100 * stance_max, a.stray_tracks, a.merged_tracks);
 }
 
