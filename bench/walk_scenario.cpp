@@ -69,11 +69,13 @@ maps::Obstacle obstacle(const YamlReader& r, const YAML::Node& n, const std::str
   return o;
 }
 
-void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p, double& first_budget) {
+void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p, double& first_budget,
+                    double& think_budget) {
   auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<double>(v, k); }); };
   r.map(n, f,
         {{"budget", number(p.time_budget)},
          {"first_budget", number(first_budget)},
+         {"think_budget", number(think_budget)},
          {"anytime", Handler([&](const YAML::Node& v, const std::string& k) { p.anytime = r.get<bool>(v, k); })},
          {"weight", Handler([&](const YAML::Node& v, const std::string& k) {
             p.weight = p.anytime_weight = r.get<double>(v, k);
@@ -92,6 +94,7 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
     r.fail(f, e.what());
   }
   if (!(first_budget >= 0) || !std::isfinite(first_budget)) r.fail(f + ".first_budget", "must be finite and not negative");
+  if (!(think_budget >= 0) || !std::isfinite(think_budget)) r.fail(f + ".think_budget", "must be finite and not negative");
 }
 
 PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const std::string& f) {
@@ -240,7 +243,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
          {"success", Handler([&](const YAML::Node& v, const std::string& k) {
             r.map(v, k, {{"top_tread", Handler([&](const YAML::Node& m, const std::string& f) { s.top_tread = r.get<double>(m, f); })}});
           })},
-         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.first_budget); })},
+         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.first_budget, s.think_budget); })},
          {"perception", Handler([&](const YAML::Node& v, const std::string& k) { s.perception = perception(r, v, k); })}});
 
   if (s.name.empty()) s.name = std::filesystem::path(path).stem().string();

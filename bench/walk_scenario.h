@@ -26,6 +26,8 @@
 //   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra,
 //             moving_time_margin: 0}
 //                                     # first_budget: before the first step, while the robot stands
+//                                     # think_budget: how long the robot may stand and plan where no
+//                                     # mover can reach it, when a step's budget found no way (0: never)
 //                                     # moving_time_margin: s either side a foot must be clear of movers
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
 //   perception: overhead-camera       # optional: the planner sees through a simulated camera, or
@@ -126,6 +128,7 @@ struct WalkScenario {
   std::optional<double> top_tread;  // success needs both feet at this height (stairs)
   planners::PlannerOptions planner;
   double first_budget = 0;  // planning budget before the first step (0: the same as every step's)
+  double think_budget = 0;  // standing where no mover comes, after a partial plan (0: never)
   PerceptionSettings perception;
 };
 

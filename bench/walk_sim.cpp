@@ -160,7 +160,8 @@ maps::Pose2 between(const maps::Pose2& a, const maps::Pose2& b, double s) {
 class Simulation {
  public:
   Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index, const PerceptionFactory& perception)
-      : s_(s), terrain_(terrain), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.first_budget)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
+      : s_(s), terrain_(terrain), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.first_budget)),
+        think_planner_(optionsFor(s, s.think_budget)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
     run_.index = index;
     run_.start = s.starts[std::size_t(index) % s.starts.size()];
     obstacles_ = randomised(s, index);
@@ -231,6 +232,23 @@ class Simulation {
         if (!problem.map->movingObstacles().empty())
           if (const auto escape = planner.escape(problem)) plan.steps = {*escape}, record.escaped = true;
       }
+      if (!thought_ && plan.status == PlanStatus::Partial && mayStandAndThink(problem)) {
+        // A partial plan among movers, from where none can reach the feet: the step's
+        // budget found no window through them. Standing there is safe, so the robot
+        // stands through the think budget and plans from its end with it. A gauntlet
+        // run whose 2 s first plan fell short of the goal dithered at a blade's circle
+        // for its 120 s on 0.5 s plans.
+        problem.start.time = t + s_.think_budget;
+        previous = think_planner_.replan(problem, {});
+        record.thought = true, record.planning_ms = previous.planning_ms, record.expansions = previous.expansions;
+        record.status = previous.status, record.reason = previous.reason, record.plan_steps = int(previous.steps.size());
+        run_.last_plan = previous.steps;
+        thought_ = true;
+        t = stand(record, t, s_.think_budget);
+        if (stopped()) break;
+        continue;
+      }
+      thought_ = false;
       run_.last_plan = plan.steps;
       if (plan.steps.empty()) {
         if (plan.status == PlanStatus::Reached && reachGoal()) {  // standing in the goal already
@@ -238,13 +256,8 @@ class Simulation {
           previous = {}, changed = true;
           continue;
         }
-        // No step to take: stand through one cycle, and see whether anything hits the feet.
-        record.waited = true;
-        const planners::StepChecker truth_check(s_.robot, *truth_);
-        for (const Foothold* f : {&stance_.left, &stance_.right})
-          if (const auto v = truth_check.foothold(f->pose, t, s_.robot.step_duration); !v.ok && record.collision.empty()) record.collision = v.reason;
-        t += s_.robot.step_duration;
-        finishStep(record);
+        // No step to take: stand through one cycle.
+        t = stand(record, t, s_.robot.step_duration);
         previous = {};
         if (stopped()) break;
         continue;
@@ -354,6 +367,25 @@ class Simulation {
     step_start_ = t, step_end_ = t + step.duration;
   }
 
+  // Whether the robot may stand and plan for longer: among moving obstacles, none of
+  // which can reach its feet (believed where the planner believes them).
+  bool mayStandAndThink(const planners::PlanningProblem& problem) const {
+    if (problem.map->movingObstacles().empty() || !(s_.think_budget > planner_.options().time_budget)) return false;
+    const planners::StepChecker checker(s_.robot, *problem.map);
+    return checker.haven(problem.start.left.pose, problem.start.right.pose, problem.start.time);
+  }
+
+  // The robot stands from t for `duration`; whatever hits its feet in the true world
+  // meanwhile is the record's collision. Returns the time it is done.
+  double stand(WalkStep& record, double t, double duration) {
+    record.waited = true;
+    const planners::StepChecker truth_check(s_.robot, *truth_);
+    for (const Foothold* f : {&stance_.left, &stance_.right})
+      if (const auto v = truth_check.foothold(f->pose, t, duration); !v.ok && record.collision.empty()) record.collision = v.reason;
+    finishStep(record);
+    return t + duration;
+  }
+
   void finishStep(const WalkStep& record) {
     if (!record.collision.empty()) ++run_.collisions;
     run_.steps.push_back(record);
@@ -413,7 +445,7 @@ class Simulation {
 
   const WalkScenario& s_;
   const maps::GridMap& terrain_;
-  planners::FootstepPlanner planner_, first_planner_;
+  planners::FootstepPlanner planner_, first_planner_, think_planner_;
   std::mt19937 rng_;
   WalkRun run_;
   std::vector<maps::Obstacle> obstacles_;
@@ -427,6 +459,7 @@ class Simulation {
   double step_start_ = 0, step_end_ = 0;
   std::size_t goal_index_ = 0;
   bool done_ = false;
+  bool thought_ = false;  // the last cycle stood and planned with the think budget
 };
 
 }  // namespace

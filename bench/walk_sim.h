@@ -22,6 +22,7 @@ struct WalkStep {
   double time = 0;                   // when the swing started
   bool waited = false;               // no step: the robot stood through the cycle
   bool escaped = false;              // no safe plan: the step that stays clear longest (FootstepPlanner::escape)
+  bool thought = false;              // a partial plan among movers: stood where none can come and planned longer
   planners::Foothold foothold;
   double planning_ms = 0;
   double first_solution_ms = -1;     // when the planner had a plan to the goal (-1: none)

@@ -119,6 +119,33 @@ TEST_CASE("a spinning blade is crossed when its velocity is known, and hits a pl
   CHECK(blind.collisions > 0);
 }
 
+TEST_CASE("short of a window through a blade, the robot stands where it cannot reach and plans longer", "[walk]") {
+  // Steps planned in 1 ms find no way through the blade; a second's thought does.
+  std::string text = kBlade;
+  text.replace(text.find("planner: {budget: 0.3}"), 22, "planner: {budget: 0.001, think_budget: 1}");
+  bench::WalkScenario s = bench::loadWalkScenario(test::writeFile("blade_think.yaml", text));
+  const bench::WalkRun run = bench::simulateWalk(s, bench::flatTerrain(s), 0);
+  INFO(run.outcome);
+  CHECK(run.success);
+  CHECK(run.collisions == 0);
+  const Eigen::Vector2d hub(1.6, 1.5);
+  const double blade_reach = std::hypot(0.7, 0.03);
+  planners::Stance feet = planners::Stance::standing(run.start, s.robot.stance_width);
+  int thoughts = 0;
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    const bench::WalkStep& step = run.steps[i];
+    if (step.thought) {
+      ++thoughts;
+      CHECK(step.waited);
+      for (const planners::Foothold* f : {&feet.left, &feet.right}) CHECK((f->pose.position() - hub).norm() > blade_reach);
+      if (i + 1 < run.steps.size()) CHECK(run.steps[i + 1].time == Approx(step.time + 1.0));
+      if (i > 0) CHECK_FALSE(run.steps[i - 1].thought);  // never twice in a row
+    }
+    if (!step.waited) (step.foothold.foot == robots::Foot::Left ? feet.left : feet.right) = step.foothold;
+  }
+  CHECK(thoughts >= 1);
+}
+
 TEST_CASE("scenario files are refused with the file and key", "[walk]") {
   auto load = [](const std::string& name, const std::string& text) { return bench::loadWalkScenario(test::writeFile(name, text)); };
   const std::string base = "robot: asimo\nmap: {min: [0, 0], max: [2, 2]}\nstart: [0.5, 0.5, 0]\n";

@@ -26,7 +26,10 @@ velocities_known: true
 # A 2 cm lattice: at 1 cm the first plan through blades seen 13.6 cm wide did not reach
 # the goal in 2 s (104,000 expansions), and the walk followed partial plans into the
 # blades' circles; nothing in a corridor needs centimetre footholds.
-planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2, lattice: 0.02}
+# Where a step's 0.5 s finds no way on and no blade can reach the feet, the robot stands
+# and thinks for 2 s (think_budget): through the camera's wider blades a run's 2 s first
+# plan fell short of the goal, and 0.5 s plans then dithered at blade 1 for 120 s.
+planner: {budget: 0.5, first_budget: 2, think_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2, lattice: 0.02}
 # Blades 6 pixels wide: no opening. Seen blades are already twice as wide as they are
 # (pixel hull and outline margin), so plans keep only 5 mm more from them.
 perception: {type: none, size: [1024, 768], camera_height: 6, morphology: [0, 1], plan_margin: 0.005}
