@@ -83,6 +83,11 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
          {"lattice", number(p.lattice)},
          {"time_resolution", number(p.time_resolution)},
          {"moving_time_margin", number(p.moving_time_margin)},
+         {"moving_spread", Handler([&](const YAML::Node& v, const std::string& k) {
+            const auto pair = r.get<std::vector<double>>(v, k);
+            if (pair.size() != 2) r.fail(k, "must be [metres a second, most metres]");
+            p.moving_spread_rate = pair[0], p.moving_spread_max = pair[1];
+          })},
          {"heuristic", Handler([&](const YAML::Node& v, const std::string& k) {
             const std::string h = r.get<std::string>(v, k);
             if (h != "dijkstra" && h != "euclidean") r.fail(k, "must be dijkstra or euclidean");

@@ -24,11 +24,12 @@
 //   velocities_known: true            # false: the planner sees obstacles where they are, standing still
 //   stop_on_collision: true
 //   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra,
-//             moving_time_margin: 0}
+//             moving_time_margin: 0, moving_spread: [0, 0]}
 //                                     # first_budget: before the first step, while the robot stands
 //                                     # think_budget: how long the robot may stand and plan where no
 //                                     # mover can reach it, when a step's budget found no way (0: never)
 //                                     # moving_time_margin: s either side a foot must be clear of movers
+//                                     # moving_spread: [m/s, most m] further, by how far ahead predicted
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
 //   perception: overhead-camera       # optional: the planner sees through a simulated camera, or
 //   perception: {type: overhead-camera, size: [640, 480], camera_height: 4, distortion: [-0.05, 0.01],

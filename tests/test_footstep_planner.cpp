@@ -376,8 +376,10 @@ TEST_CASE("moving-obstacle checks never pass a contact and refuse only within th
     Obstacle slider = Obstacle::box("slider", 0.3, 0.05, 0.02, {0.5 + 2 * unit(rng), 0.3 + 1.4 * unit(rng), 6 * unit(rng)});
     slider.velocity = {0.4 * (unit(rng) - 0.5), 0.4 * (unit(rng) - 0.5)}, slider.angular_velocity = unit(rng) - 0.5;
     const TimedMap map(floorMap(3, 2), {blade, slider});
+    // A time margin in a third of the trials, a spread growing from t = 1 s in another.
     const double margin = trial % 3 == 0 ? 0.1 : 0.0;
-    const StepChecker checker(robot, map, nullptr, margin);
+    const MovingMargins margins{margin, trial % 3 == 1 ? 0.01 : 0.0, 0.03, 1.0};
+    const StepChecker checker(robot, map, nullptr, margins);
     // Every action from one stance, as a search expands it (the stance's clearance is kept).
     const Pose2 at{0.9 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng), 6 * unit(rng)};
     const Foothold stance{robots::Foot::Right, at, 0};
@@ -387,25 +389,28 @@ TEST_CASE("moving-obstacle checks never pass a contact and refuse only within th
       const Pose2 landing = at.compose({action.x, action.y, action.yaw});
       const StepVerdict v = checker.step(stance, from, landing, start);
       // Contacts by dense sampling (1 ms: under 1 mm of travel), of the soles as they
-      // are and as grown by the checker's margin (and a millimetre).
-      auto contact = [&](const Pose2& sole, double t0, double t1, double grow) {
-        const Polygon region = grown(transformed(robot.sole(), sole), grow);
+      // are and as grown by the checker's margin (and a millimetre), and by the
+      // spread then: all of it for a refusal, for a pass what the grown sole's sharp
+      // corners (sqrt 2 further out) cannot overstate.
+      auto contact = [&](const Pose2& sole, double t0, double t1, double grow, double spread_share) {
+        const Polygon placed = transformed(robot.sole(), sole);
         for (double t = t0 - margin; t <= t1 + margin; t += 0.001)
-          if (map.at(t).movingContact(region)) return true;
+          if (map.at(t).movingContact(grown(placed, grow + spread_share * margins.spreadAt(t)))) return true;
         return false;
       };
+      const double pass_share = 1 / std::numbers::sqrt2;
       const double length = std::hypot(landing.x - from.pose.x, landing.y - from.pose.y);
       const double arrival = start + robot.step_duration + robot.slow_per_metre * std::max(0.0, length - robot.nominal_step_length);
       if (v.ok) {
         ++passed;
         REQUIRE(v.duration == Approx(arrival - start));
-        CHECK_FALSE(contact(at, start, arrival, 0));
-        CHECK_FALSE(contact(landing, arrival, arrival + robot.step_duration, 0));
+        CHECK_FALSE(contact(at, start, arrival, 0, pass_share));
+        CHECK_FALSE(contact(landing, arrival, arrival + robot.step_duration, 0, pass_share));
       } else if (std::string(v.reason).find("moving") != std::string::npos) {
         ++refused;
         INFO(v.reason);
-        CHECK((contact(at, start, arrival, kMovingMargin + 0.002) ||
-               contact(landing, arrival, arrival + robot.step_duration, kMovingMargin + 0.002)));
+        CHECK((contact(at, start, arrival, kMovingMargin + 0.002, 1) ||
+               contact(landing, arrival, arrival + robot.step_duration, kMovingMargin + 0.002, 1)));
       }
     }
   }
@@ -491,12 +496,37 @@ TEST_CASE("a time margin keeps feet clear of a moving obstacle before and after 
   const Pose2 sole{1.2 + robot.foot_length / 2 + kMovingMargin, 1.0, 0};
   // Standing there for the first second is safe; with 0.2 s of margin it is not.
   CHECK(StepChecker(robot, map).foothold(sole, 0.0, 1.0).ok);
-  CHECK_FALSE(StepChecker(robot, map, nullptr, 0.2).foothold(sole, 0.0, 1.0).ok);
+  CHECK_FALSE(StepChecker(robot, map, nullptr, {.time = 0.2}).foothold(sole, 0.0, 1.0).ok);
   // Nor, with the margin, just after the cart has gone by (it leaves the sole at 0.44 s).
   const Pose2 behind{0.2, 1.0, 0};
   CHECK(StepChecker(robot, map).foothold(behind, 0.6, 1.0).ok);
-  CHECK_FALSE(StepChecker(robot, map, nullptr, 0.2).foothold(behind, 0.6, 1.0).ok);
-  CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, -0.1), Catch::Contains("time_margin"));
+  CHECK_FALSE(StepChecker(robot, map, nullptr, {.time = 0.2}).foothold(behind, 0.6, 1.0).ok);
+  CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, {.time = -0.1}), Catch::Contains("time_margin"));
+}
+
+TEST_CASE("a spread keeps feet further from moving obstacles the further ahead they are predicted", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  // The cart of the time margin's case passes 3 cm beside a sole, past the 4 cm the
+  // checks grow it by, from about t = 0.95 s to t = 1.45 s.
+  Obstacle cart = Obstacle::box("cart", 0.1, 0.1, 0.3, {0.0, 1.0, 0});
+  cart.velocity = {1.0, 0.0};
+  const TimedMap map(floorMap(3, 2), {cart});
+  const Pose2 sole{1.2, 1.0 + 0.1 + robot.foot_width / 2 + kMovingMargin + 0.03, 0};
+  CHECK(StepChecker(robot, map).foothold(sole, 0.0, 3.0).ok);
+  // 4 cm a second from t = 0: 3.8 cm when the cart comes.
+  CHECK_FALSE(StepChecker(robot, map, nullptr, {.spread_rate = 0.04, .spread_max = 0.1}).foothold(sole, 0.0, 3.0).ok);
+  // Capped at 2 cm, or predicted from t = 1 s (under 2 cm until it has gone), it stays clear.
+  CHECK(StepChecker(robot, map, nullptr, {.spread_rate = 0.04, .spread_max = 0.02}).foothold(sole, 0.0, 3.0).ok);
+  CHECK(StepChecker(robot, map, nullptr, {.spread_rate = 0.04, .spread_max = 0.1, .from = 1.0}).foothold(sole, 0.0, 3.0).ok);
+  // A haven keeps clear of the most the spread can grow to.
+  Obstacle blade = Obstacle::box("blade", 0.5, 0.03, 0.02, {1.0, 1.0, 0});
+  blade.angular_velocity = 1.0;
+  const TimedMap spinning(floorMap(3, 2), {blade});
+  const Pose2 left{1.0, 1.0 + 0.5 + robot.foot_width / 2 + kMovingMargin + 0.03, 0}, right{1.0, left.y + robot.stance_width, 0};
+  CHECK(StepChecker(robot, spinning).haven(left, right, 0.0));
+  CHECK_FALSE(StepChecker(robot, spinning, nullptr, {.spread_rate = 0.01, .spread_max = 0.04}).haven(left, right, 0.0));
+  CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, {.spread_rate = -1}), Catch::Contains("spread_rate"));
+  CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, {.spread_max = NAN}), Catch::Contains("spread_max"));
 }
 
 TEST_CASE("the anytime search reports a bound its cost keeps", "[planner]") {

@@ -90,7 +90,8 @@ class Search {
         robot_(*problem.robot),
         started_(Clock::now()),  // the heuristic's grid search counts as planning
         deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))),
-        checker_(*problem.robot, *problem.map, &memory.ground, options_.moving_time_margin),
+        checker_(*problem.robot, *problem.map, &memory.ground,
+                 {options_.moving_time_margin, options_.moving_spread_rate, options_.moving_spread_max, problem.start.time}),
         nodes_(memory.nodes),
         index_(memory.index),
         open_(memory.open) {
@@ -477,6 +478,8 @@ FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(op
   if (!(o.reuse_horizon > 0)) throw InputError("footstep planner", "reuse_horizon", "must be positive");
   if (!(o.moving_time_margin >= 0) || !std::isfinite(o.moving_time_margin))
     throw InputError("footstep planner", "moving_time_margin", "must be finite and not negative");
+  if (!(o.moving_spread_rate >= 0) || !std::isfinite(o.moving_spread_rate) || !(o.moving_spread_max >= 0) || !std::isfinite(o.moving_spread_max))
+    throw InputError("footstep planner", "moving_spread", "rate and most must be finite and not negative");
   if (!(o.distance_weight >= 0) || !(o.turn_weight >= 0)) throw InputError("footstep planner", "weights", "must not be negative");
   if (!(o.weight >= 1) || !(o.anytime_weight >= 1) || !(o.anytime_step > 0))
     throw InputError("footstep planner", "weight", "heuristic weights must be at least 1, the anytime step positive");

@@ -52,6 +52,12 @@ struct PlannerOptions {
   // of when it needs the floor (StepChecker's time margin). A kept plan is checked
   // without it where the problem has a check map.
   double moving_time_margin = 0;
+  // And by a distance that grows with how far ahead of the start they are predicted:
+  // moving_spread_rate metres a second, up to moving_spread_max (StepChecker's
+  // spread). A kept plan is checked without it where the problem has a check map:
+  // plans keep further from where estimates of far-off motion put obstacles, so the
+  // next estimates do not break them, and are held to the estimates as they come.
+  double moving_spread_rate = 0, moving_spread_max = 0;
 };
 
 struct PlanningProblem {

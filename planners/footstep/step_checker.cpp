@@ -39,9 +39,12 @@ std::uint64_t StepChecker::PoseHash::operator()(const PoseKey& k) const {
          std::bit_cast<std::uint64_t>(k.yaw);
 }
 
-StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache, double time_margin)
-    : robot_(robot), map_(map), sole_(robot.sole()), guarded_sole_(maps::grown(sole_, kMovingMargin)), ground_cache_(cache ? cache : &own_cache_), time_margin_(time_margin) {
-  if (!(time_margin >= 0) || !std::isfinite(time_margin)) throw InputError("step checker", "time_margin", "must be finite and not negative");
+StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache, MovingMargins margins)
+    : robot_(robot), map_(map), sole_(robot.sole()), guarded_sole_(maps::grown(sole_, kMovingMargin)), ground_cache_(cache ? cache : &own_cache_), margins_(margins) {
+  for (const auto& [value, name] : {std::pair{margins.time, "time_margin"}, std::pair{margins.spread_rate, "spread_rate"},
+                                    std::pair{margins.spread_max, "spread_max"}})
+    if (!(value >= 0) || !std::isfinite(value)) throw InputError("step checker", name, "must be finite and not negative");
+  if (!std::isfinite(margins.from)) throw InputError("step checker", "from", "must be finite");
   ground_cache_->clear();
   for (int index : map.movingObstacles()) {
     const maps::Obstacle& o = map.obstacles()[std::size_t(index)];
@@ -60,7 +63,8 @@ bool StepChecker::movingClear(const maps::Polygon& guarded, double t0, double t1
 }
 
 StepChecker::Clearance StepChecker::movingClearUntil(const maps::Polygon& guarded, double t0, double t1, double above) const {
-  t0 -= time_margin_, t1 += time_margin_;  // widened; `clear` below is in these times
+  const double time_margin = margins_.time;
+  t0 -= time_margin, t1 += time_margin;  // widened; `clear` below is in these times
   const Eigen::AlignedBox2d box = maps::bounds(guarded);
   const Eigen::Vector2d centre = box.center();
   const double reach = (box.max() - centre).norm();
@@ -72,11 +76,12 @@ StepChecker::Clearance StepChecker::movingClearUntil(const maps::Polygon& guarde
     const maps::Obstacle& o = *m.obstacle;
     const maps::Pose2 start = o.poseAt(t0);
     const double travel = o.velocity.norm() * (t1 - t0);
-    if (closestApproach(start.position(), o.velocity, t1 - t0, centre) > reach + m.radius) continue;
+    if (closestApproach(start.position(), o.velocity, t1 - t0, centre) > reach + m.radius + margins_.spreadAt(t1)) continue;
     // Only points this near the obstacle's origin can meet the region, so only they
     // bound the speed: a foot near a blade's hub sees the hub's slow points.
     const double lever = std::min(m.radius, (start.position() - centre).norm() + travel + reach);
-    const double speed = o.velocity.norm() + std::abs(o.angular_velocity) * lever;
+    // The spread grows the obstacle's outline: its edge moves out that much faster.
+    const double speed = o.velocity.norm() + std::abs(o.angular_velocity) * lever + margins_.spread_rate;
     // Conservative advancement: no point of the obstacle moves faster than `speed`, so
     // one `gap` from the grown region cannot meet it for gap / speed seconds. Steps
     // are at least 2 * kMovingMargin of travel: an overlap with the region between
@@ -86,7 +91,8 @@ StepChecker::Clearance StepChecker::movingClearUntil(const maps::Polygon& guarde
     for (double t = t0;;) {
       // The pose at t, as poseAt(t) without wrapping the angle: only its sine and cosine count.
       const Eigen::Vector2d origin = o.pose.position() + o.velocity * t;
-      double gap = (origin - centre).norm() - reach - m.radius;
+      const double spread = margins_.spreadAt(t);
+      double gap = (origin - centre).norm() - reach - m.radius - spread;
       if (gap <= 0) {
         gap = std::numeric_limits<double>::infinity();
         const double yaw = o.pose.yaw + o.angular_velocity * t, c = std::cos(yaw), s = std::sin(yaw);
@@ -94,7 +100,7 @@ StepChecker::Clearance StepChecker::movingClearUntil(const maps::Polygon& guarde
           if (piece.top <= above) continue;
           scratch_.clear();
           for (const auto& v : piece.outline) scratch_.emplace_back(origin.x() + c * v.x() - s * v.y(), origin.y() + s * v.x() + c * v.y());
-          gap = std::min(gap, maps::separation(scratch_, guarded));
+          gap = std::min(gap, maps::separation(scratch_, guarded) - spread);
         }
         if (gap <= 0) {
           met = std::min(met, t), clear = std::min(clear, previous);
@@ -107,7 +113,7 @@ StepChecker::Clearance StepChecker::movingClearUntil(const maps::Polygon& guarde
     }
   }
   // Back from the widened interval: an interval [t0, t] is widened to end at t + margin.
-  return {clear - time_margin_, met - time_margin_};
+  return {clear - time_margin, met - time_margin};
 }
 
 bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time) const {
@@ -117,16 +123,17 @@ bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time)
   for (const Mover& m : movers_) {
     const maps::Obstacle& o = *m.obstacle;
     const Eigen::Vector2d centre = o.poseAt(time).position();
+    const double radius = m.radius + margins_.spread_max;
     for (const maps::Polygon& sole : soles) {
       // A mover that only turns sweeps its circle for ever; one that also travels,
       // its circle along the line for the horizon (the sole's own circle stands in
       // for the sole then).
       if (o.velocity.squaredNorm() == 0) {
-        if (distanceTo(sole, centre) <= m.radius) return false;
+        if (distanceTo(sole, centre) <= radius) return false;
       } else {
         const Eigen::AlignedBox2d box = maps::bounds(sole);
         const double reach = (box.max() - box.center()).norm();
-        if (closestApproach(centre, o.velocity, kHavenHorizon, box.center()) <= reach + m.radius) return false;
+        if (closestApproach(centre, o.velocity, kHavenHorizon, box.center()) <= reach + radius) return false;
       }
     }
   }

@@ -41,6 +41,19 @@ struct MovingChecks {
   double landing_hold = -1;  // the landing sole this long after it lands; negative: a step cycle
 };
 
+// How a checker hedges its predictions of moving obstacles.
+struct MovingMargins {
+  // A moving obstacle must also be clear of what is checked this many seconds before
+  // and after the interval it is needed for (robustness to errors in a perceived
+  // obstacle's phase, which grow with its speed, not its size).
+  double time = 0;
+  // And by this distance, which grows with how far past `from` it is predicted:
+  // `spread_rate` metres a second, up to `spread_max` (an estimated blade's tip
+  // drifts with the error in its turn rate, from one estimate to the next).
+  double spread_rate = 0, spread_max = 0, from = 0;
+  double spreadAt(double t) const { return std::min(spread_max, spread_rate * std::max(0.0, t - from)); }
+};
+
 class StepChecker {
  public:
   // ground() verdicts by exact sole pose: searches test the same lattice footholds
@@ -56,10 +69,7 @@ class StepChecker {
 
   // `cache`, if given, is cleared and used instead of the checker's own, so that a
   // planner can keep one table across searches.
-  // `time_margin`: a moving obstacle must also be clear of what is checked this many
-  // seconds before and after the interval it is needed for (robustness to errors in
-  // a perceived obstacle's phase, which grow with its speed, not its size).
-  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr, double time_margin = 0);
+  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr, MovingMargins margins = {});
   StepChecker(const StepChecker&) = delete;  // points at its own cache
   StepChecker& operator=(const StepChecker&) = delete;
 
@@ -73,7 +83,8 @@ class StepChecker {
   double clearance(const maps::Pose2& pose, double time, double horizon) const;
 
   // Whether the robot may stand on these two soles from `time` on: no moving obstacle
-  // comes within reach of them for kHavenHorizon (a spinning blade: ever).
+  // comes within reach of them (and the spread's most) for kHavenHorizon (a spinning
+  // blade: ever).
   bool haven(const maps::Pose2& a, const maps::Pose2& b, double time) const;
 
   // The swing's swept region: both soles' hull, grown by `margin` (by default for the
@@ -94,7 +105,7 @@ class StepChecker {
   StepVerdict ground(const maps::Pose2& pose) const;
   StepVerdict groundUncached(const maps::Pose2& pose) const;
   // No moving obstacle whose top exceeds `above` overlaps `guarded` (a region grown
-  // by kMovingMargin) at any time in [t0, t1], widened by the time margin.
+  // by kMovingMargin) at any time in [t0, t1], widened by the margins.
   bool movingClear(const maps::Polygon& guarded, double t0, double t1, double above) const;
   // The same over [t0, t1], as when it stops being known clear: `clear`, the last
   // sample before the first that meets the region (t1 if none does), and `met`, that
@@ -123,7 +134,7 @@ class StepChecker {
   mutable StanceMemo stance_memo_;
   GroundCache own_cache_{16};
   GroundCache* ground_cache_;
-  double time_margin_;
+  MovingMargins margins_;
 };
 
 }  // namespace sensable::planners
