@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <random>
+#include <string_view>
 
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/footstep_planner.h"
@@ -69,12 +71,14 @@ constexpr double kPerceivedHorizon = 4.0;
 
 // The scenario's planner options, with `budget` if positive. A planner fed by
 // perception trusts its start (see PlannerOptions::trust_start) and rechecks a kept
-// plan only over the perceived horizon (reuse_horizon).
+// plan only over the perceived horizon (reuse_horizon); one fed the truth has exact
+// predictions, and no spread to hedge them by.
 planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
   planners::PlannerOptions options = s.planner;
   if (budget > 0) options.time_budget = budget;
   options.trust_start = s.perception.active();
   if (s.perception.active()) options.reuse_horizon = kPerceivedHorizon;
+  if (!s.perception.active()) options.moving_spread_rate = options.moving_spread_max = 0;
   return options;
 }
 
@@ -355,9 +359,10 @@ class Simulation {
     const planners::StepChecker truth_check(s_.robot, *truth_);
     const Foothold stance = stance_.stanceFoot(), from = stance_.swingFoot();
     const auto v = truth_check.step(stance, from, step.foothold.pose, t);
-    if (!v.ok) record.collision = v.reason;
+    double z = v.z;
+    if (!v.ok) record.collision = v.reason, z = judgeMovingRefusal(stance, from, step.foothold.pose, t, record);
     record.foothold = step.foothold;
-    if (v.ok) record.foothold.z = v.z;
+    if (record.collision.empty()) record.foothold.z = z;
     const bool over_hull = truth_->terrainOccupied(truth_check.sweptRegion(from.pose, step.foothold.pose, 0)) > 0;
     record.steps_over = truth_->terrainOccupied(centreStrip(from, step.foothold)) > 0;
     record.cuts_corner = over_hull && !record.steps_over;
@@ -379,15 +384,49 @@ class Simulation {
   // meanwhile is the record's collision. Returns the time it is done.
   double stand(WalkStep& record, double t, double duration) {
     record.waited = true;
-    const planners::StepChecker truth_check(s_.robot, *truth_);
     for (const Foothold* f : {&stance_.left, &stance_.right})
-      if (const auto v = truth_check.foothold(f->pose, t, duration); !v.ok && record.collision.empty()) record.collision = v.reason;
+      if (record.collision.empty() && touched(maps::transformed(s_.robot.sole(), f->pose), t, t + duration, -1))
+        record.collision = "a moving obstacle hit a standing foot";
     finishStep(record);
     return t + duration;
   }
 
+  // Whether a moving obstacle taller than `above` overlaps `region` in the true world
+  // during [t0, t1], sampled every millisecond (a 0.7 m blade at 45 deg/s: its tip
+  // moves half a millimetre).
+  bool touched(const maps::Polygon& region, double t0, double t1, double above) const {
+    const Eigen::AlignedBox2d box = maps::bounds(region);
+    for (double t = t0; t <= t1 + 1e-9; t += 0.001) {
+      const maps::MapAtTime at = truth_->at(t);
+      for (const maps::PlacedPiece& p : at.movingPieces())
+        if (p.top > above && box.intersects(p.box) && maps::intersects(p.outline, region)) return true;
+    }
+    return false;
+  }
+
+  // A step the true world's checker refuses for a moving obstacle is one it samples
+  // with the feet grown by 4 cm (StepChecker's sampling margin): a hit if a mover
+  // really meets the stance sole during the swing, the landing sole through the next
+  // step's swing or the swing (movers over the leg's clearance); else a near miss.
+  // Returns the landing's height where the step stands.
+  double judgeMovingRefusal(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double t, WalkStep& record) {
+    if (std::string_view(record.collision).find("moving") == std::string_view::npos) return 0;
+    const planners::StepChecker static_check(s_.robot, *truth_static_);
+    const planners::StepVerdict v = static_check.step(stance, from, landing, t);
+    if (!v.ok) return record.collision = v.reason, 0;
+    const double arrival = t + v.duration, higher = std::max(v.z, from.z);
+    const maps::Polygon sole = s_.robot.sole();
+    if (touched(maps::transformed(sole, stance.pose), t, arrival, -1)) record.collision = "a moving obstacle hit the stance foot";
+    else if (touched(maps::transformed(sole, landing), arrival, arrival + s_.robot.step_duration, -1)) record.collision = "landed in a moving obstacle's way";
+    else if (touched(static_check.sweptRegion(from.pose, landing, 0), t, arrival, higher + s_.robot.leg_clearance))
+      record.collision = "a moving obstacle hit the swing leg";
+    else record.collision.clear(), record.near_miss = true;
+    return v.z;
+  }
+
   void finishStep(const WalkStep& record) {
     if (!record.collision.empty()) ++run_.collisions;
+    run_.near_misses += record.near_miss;
     run_.steps.push_back(record);
   }
 
@@ -441,7 +480,12 @@ class Simulation {
            (p - stance_.right.pose.position()).norm() > s_.experimenter.clearance;
   }
 
-  void rebuildTruth() { truth_ = std::make_unique<maps::TimedMap>(terrain_, obstacles_); }
+  void rebuildTruth() {
+    truth_ = std::make_unique<maps::TimedMap>(terrain_, obstacles_);
+    std::vector<maps::Obstacle> standing;
+    std::copy_if(obstacles_.begin(), obstacles_.end(), std::back_inserter(standing), [](const maps::Obstacle& o) { return !o.moving(); });
+    truth_static_ = std::make_unique<maps::TimedMap>(terrain_, std::move(standing));
+  }
 
   const WalkScenario& s_;
   const maps::GridMap& terrain_;
@@ -449,7 +493,7 @@ class Simulation {
   std::mt19937 rng_;
   WalkRun run_;
   std::vector<maps::Obstacle> obstacles_;
-  std::unique_ptr<maps::TimedMap> truth_;
+  std::unique_ptr<maps::TimedMap> truth_, truth_static_;  // the true world, and without its movers
   planners::Stance stance_, estimate_;  // the real feet and where the planner believes them
   std::unique_ptr<WalkPerception> perception_;
   // The map from perception, in which plans are kept while they stay safe, and the

@@ -35,6 +35,7 @@ struct WalkStep {
   bool steps_over = false;           // the swing crossed an obstacle between the feet
   bool cuts_corner = false;          // the swing passed over the corner of an obstacle
   std::string collision;             // why the step was unsafe in the true world, or empty
+  bool near_miss = false;            // a mover came within the checks' 4 cm of a foot, not onto it
 };
 
 struct WalkRun {
@@ -45,7 +46,7 @@ struct WalkRun {
   std::vector<planners::PlannedStep> last_plan;
   std::vector<Eigen::Vector2d> goals_visited;
   double end_time = 0;
-  int goals_reached = 0, goal_moves = 0, pushes = 0, collisions = 0;
+  int goals_reached = 0, goal_moves = 0, pushes = 0, collisions = 0, near_misses = 0;
   // A single goal: reached without collision (and on the top tread, if asked). A
   // moving goal (a tour): walked the whole duration without collision.
   bool success = false;

@@ -116,7 +116,23 @@ TEST_CASE("a spinning blade is crossed when its velocity is known, and hits a pl
   const bench::WalkRun blind = runScenario(kBlade, "blade.yaml", false);
   INFO(blind.outcome);
   CHECK_FALSE(blind.success);
-  CHECK(blind.collisions > 0);
+  REQUIRE(blind.collisions > 0);
+  // The hit is a real contact, not the checks' 4 cm margin: the blade meets one of
+  // the feet's true soles (the stance foot from the swing's start, or the landed
+  // one) within the step and the next.
+  const bench::WalkStep& hit = blind.steps.back();
+  REQUIRE_FALSE(hit.collision.empty());
+  const bench::WalkScenario s = bench::loadWalkScenario(test::writeFile("blade.yaml", kBlade));
+  const maps::TimedMap world(bench::flatTerrain(s), blind.obstacles);
+  planners::Stance feet = planners::Stance::standing(blind.start, s.robot.stance_width);
+  for (std::size_t i = 0; i + 1 < blind.steps.size(); ++i)
+    if (!blind.steps[i].waited) (blind.steps[i].foothold.foot == robots::Foot::Left ? feet.left : feet.right) = blind.steps[i].foothold;
+  const maps::Polygon sole = s.robot.sole();
+  bool contact = false;
+  for (double t = hit.time; t <= hit.time + 2.0 && !contact; t += 0.001)
+    for (const planners::Foothold* f : std::array<const planners::Foothold*, 3>{&feet.left, &feet.right, &hit.foothold})
+      contact = contact || world.at(t).movingContact(maps::transformed(sole, f->pose));
+  CHECK(contact);
 }
 
 TEST_CASE("short of a window through a blade, the robot stands where it cannot reach and plans longer", "[walk]") {

@@ -165,6 +165,7 @@ json runJson(const bench::WalkRun& r) {
             {"steps", steps},
             {"waits", waits},
             {"collisions", r.collisions},
+            {"near_misses", r.near_misses},
             {"step_overs", overs},
             {"corner_cuts", corners},
             {"goals_reached", r.goals_reached},
@@ -218,7 +219,7 @@ int runSimWalk(const SimWalkOptions& o) {
 
   json report = {{"scenario", s.name}, {"file", s.path}, {"robot", s.robot.name}, {"velocities_known", s.velocities_known},
                  {"planning_budget_s", s.planner.time_budget}, {"perception", s.perception.type}, {"runs", json::array()}};
-  std::printf("%-4s %-34s %6s %5s %5s %5s %6s %10s %12s\n", "run", "outcome", "steps", "hits", "overs", "cuts", "goals",
+  std::printf("%-4s %-34s %6s %5s %5s %5s %5s %6s %10s %12s\n", "run", "outcome", "steps", "hits", "near", "overs", "cuts", "goals",
               "plan med", "replan max");
   int successes = 0;
   std::vector<bench::WalkStep> every_step;
@@ -233,8 +234,8 @@ int runSimWalk(const SimWalkOptions& o) {
       bench::writeWalkPicture(picture, s, terrain, run);
       j["picture"] = picture;
     }
-    std::printf("%-4d %-34s %6d %5d %5d %5d %6d %7.1f ms %9.1f ms\n", i, run.outcome.substr(0, 34).c_str(), int(j["steps"]),
-                run.collisions, int(j["step_overs"]), int(j["corner_cuts"]), run.goals_reached,
+    std::printf("%-4d %-34s %6d %5d %5d %5d %5d %6d %7.1f ms %9.1f ms\n", i, run.outcome.substr(0, 34).c_str(), int(j["steps"]),
+                run.collisions, run.near_misses, int(j["step_overs"]), int(j["corner_cuts"]), run.goals_reached,
                 double(j["planning"]["median_ms"]), double(j["planning"]["after_change_first_plan_max_ms"]));
     every_step.insert(every_step.end(), run.steps.begin(), run.steps.end());
     if (run.perception) {
