@@ -29,7 +29,12 @@ velocities_known: true
 # Where a step's 0.5 s finds no way on and no blade can reach the feet, the robot stands
 # and thinks for 2 s (think_budget): through the camera's wider blades a run's 2 s first
 # plan fell short of the goal, and 0.5 s plans then dithered at blade 1 for 120 s.
-planner: {budget: 0.5, first_budget: 2, think_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2, lattice: 0.02}
+# Through the camera, plans keep 3 mm further from the blades for each second ahead
+# they are predicted, up to 12 mm (moving_spread), and are kept while they clear the
+# blades as estimated: plans to the goal made with 5 mm to spare broke within 2-5
+# steps, as the next estimates of the blades' turn rates moved their tips by more.
+planner: {budget: 0.5, first_budget: 2, think_budget: 2, anytime: true, weight: 2.5, heuristic: dijkstra, time_resolution: 0.2, lattice: 0.02,
+          moving_spread: [0.003, 0.012]}
 # Blades 6 pixels wide: no opening. Seen blades are already twice as wide as they are
 # (pixel hull and outline margin), so plans keep only 5 mm more from them.
 perception: {type: none, size: [1024, 768], camera_height: 6, morphology: [0, 1], plan_margin: 0.005}
