@@ -76,13 +76,14 @@ json stepJson(const bench::WalkStep& s) {
             {"plan_steps", s.plan_steps}, {"reused", s.reused}, {"reused_prefix", s.reused_prefix}, {"after_change", s.after_change}};
   if (s.waited) {
     j["waited"] = true;
+    if (s.thought) j["thought"] = true;
   } else {
     j["foot"] = robots::name(s.foothold.foot);
     j["foothold"] = {s.foothold.pose.x, s.foothold.pose.y, s.foothold.pose.yaw, s.foothold.z};
     j["steps_over"] = s.steps_over;
     j["cuts_corner"] = s.cuts_corner;
     if (s.escaped) j["escaped"] = true;
-    if (s.thought) j["thought"] = true;
+    if (s.near_miss) j["near_miss"] = true;
   }
   if (!s.collision.empty()) j["collision"] = s.collision;
   if (!s.reason.empty()) j["reason"] = s.reason;
