@@ -5,7 +5,6 @@
 #include <iterator>
 #include <numbers>
 #include <random>
-#include <string_view>
 
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/footstep_planner.h"
@@ -408,9 +407,9 @@ class Simulation {
   // with the feet grown by 4 cm (StepChecker's sampling margin): a hit if a mover
   // really meets the stance sole during the swing, the landing sole through the next
   // step's swing or the swing (movers over the leg's clearance); else a near miss.
+  // A refusal for the ground or a standing obstacle is refused again without movers.
   // Returns the landing's height where the step stands.
   double judgeMovingRefusal(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double t, WalkStep& record) {
-    if (std::string_view(record.collision).find("moving") == std::string_view::npos) return 0;
     const planners::StepChecker static_check(s_.robot, *truth_static_);
     const planners::StepVerdict v = static_check.step(stance, from, landing, t);
     if (!v.ok) return record.collision = v.reason, 0;
