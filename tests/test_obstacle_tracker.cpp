@@ -268,3 +268,47 @@ TEST_CASE("a square marker's axis is noise: it keeps one track that neither turn
     CHECK(nearest < 0.02);
   }
 }
+
+TEST_CASE("a spinning blade under the body turns on where it was seen, whatever noise its centre's velocity holds", "[obstacles]") {
+  // The overhead camera's blades: a blob's extent jumps by a centimetre at some
+  // angles, for a few frames, which the filter reads as a centre velocity of some
+  // cm/s. Right after one, the robot's body covers the hub for 2 s and only the tips
+  // show, cut off. The track must not coast on that velocity (the map does not move a
+  // blade's centre either), nor lose the blade and start a second track.
+  std::mt19937 rng(41);
+  const Eigen::Vector2d hub{2.0, 1.0};
+  const double rate = 0.63, half_length = 0.7;
+  auto blade = [&](double t, double offset) {
+    ObstacleDetection d = seen({hub.x() + offset, hub.y(), 0.2 + rate * t}, rng, 0.002, 0.003);
+    d.half_length = half_length, d.outline = rectangle(half_length, 0.03);
+    return d;
+  };
+  ObstacleTracker tracker;
+  int frame = 0;
+  for (; frame < 100; ++frame) tracker.update(frame * kFrame, {blade(frame * kFrame, 0)});
+  for (const int end = frame + 6; frame < end; ++frame) tracker.update(frame * kFrame, {blade(frame * kFrame, 0.01)});
+  REQUIRE(tracker.tracks().size() == 1);
+  const ObstacleTrack before = tracker.tracks()[0];
+  REQUIRE_FALSE(tracker.translates(before));
+  REQUIRE(std::hypot(before.state(3), before.state(4)) > 0.01);  // the glitch left a velocity
+  const Polygon body = transformed(rectangle(0.3, 0.3), {hub.x(), hub.y(), 0.0});
+  for (const int end = frame + 50; frame < end; ++frame) {
+    // The tips beyond the body: from 0.25 m out (inside it at any angle) to the end.
+    const double t = frame * kFrame, yaw = 0.2 + rate * t, middle = (0.25 + half_length) / 2, half = (half_length - 0.25) / 2;
+    std::vector<ObstacleDetection> tips;
+    for (const double side : {1.0, -1.0}) {
+      ObstacleDetection d = blade(t, 0);
+      d.position = hub + side * middle * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+      d.half_length = half, d.outline = rectangle(half, 0.03);
+      tips.push_back(d);
+    }
+    tracker.update(t, tips, &body);
+  }
+  REQUIRE(tracker.tracks().size() == 1);
+  const ObstacleTrack& track = tracker.tracks()[0];
+  CHECK(track.id == before.id);
+  CHECK((track.state.head<2>() - before.state.head<2>()).norm() < 1e-9);
+  CHECK((track.state.head<2>() - hub).norm() < 0.02);  // the glitch's centimetre, no more
+  const double truth = 0.2 + rate * (frame - 1) * kFrame;
+  CHECK(std::abs(std::remainder(track.state(2) - truth, std::numbers::pi)) < 0.01);
+}

@@ -227,7 +227,7 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
       track_taken[ti] = true;
       ++t.hits, t.misses = 0;
       t.confirmed = t.confirmed || t.hits >= options_.confirm_hits;
-      if (standsStill(last_seen[ti])) hold(t, last_seen[ti]);
+      keepStill(t, last_seen[ti]);
       correctOrientation(t, detections[di]);
       if (standsStill(t) && t.outline.size() >= 3) {
         Polygon both = t.outline;
@@ -243,8 +243,8 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
     const ObstacleTrack& seen = last_seen[ti];
     if (!hidden || !intersects(*hidden, seen.footprint())) {
       ++t.misses;
-    } else if (standsStill(seen)) {
-      hold(t, seen);
+    } else {
+      keepStill(t, seen);
     }
   }
   std::erase_if(tracks_, [&](const ObstacleTrack& t) { return t.misses >= options_.drop_misses; });
@@ -264,6 +264,17 @@ void ObstacleTracker::update(double time, const std::vector<ObstacleDetection>& 
 void ObstacleTracker::hold(ObstacleTrack& t, const ObstacleTrack& last_seen) {
   t.state.head<3>() = last_seen.state.head<3>();
   t.covariance = last_seen.covariance;
+}
+
+// A hidden track moves only as the map moves it (see still_gate). A spinning blade's
+// centre velocity is noise about zero - its pixel extent jumps by a centimetre at
+// some angles, which the filter reads as 2 cm/s for a few frames - and predicted
+// with it through 2 s under the body, the blade drifted 6 cm from where the camera
+// saw it come out, far enough for its cut-off blob to start a second, standing track.
+void ObstacleTracker::keepStill(ObstacleTrack& t, const ObstacleTrack& last_seen) const {
+  if (standsStill(last_seen)) return hold(t, last_seen);
+  if (!translates(last_seen)) t.state.head<2>() = last_seen.state.head<2>();
+  if (!turns(last_seen)) t.state(2) = last_seen.state(2);
 }
 
 // A new track: the pose as seen, the velocity unknown.

@@ -87,7 +87,9 @@ class ObstacleTracker {
   // One frame's detections at `time` (seconds, increasing). `hidden` is the floor the
   // robot's body hides from the camera (obstacle permanence, §4.3):
   // - tracks whose footprint meets it are not missed: a standing one keeps its last
-  //   estimate, a moving one goes on as predicted, until it comes out;
+  //   estimate, a moving one goes on as predicted, until it comes out, but only in
+  //   the motion its map obstacle has (a velocity or yaw rate not told from zero,
+  //   see still_gate, moves it not at all);
   // - detections that meet it are cut off, so they correct no position. One over a
   //   track keeps it alive, corrects its orientation if both are bars (a cut-off bar
   //   still shows its axis) and widens a standing track's outline to cover what it
@@ -119,6 +121,7 @@ class ObstacleTracker {
   bool oriented(const ObstacleDetection& detection) const;
   double orientationSigma(const ObstacleDetection& detection) const;  // of an oriented one
   static void hold(ObstacleTrack& track, const ObstacleTrack& last_seen);
+  void keepStill(ObstacleTrack& track, const ObstacleTrack& last_seen) const;
   static Polygon inTrackFrame(const ObstacleTrack& track, const ObstacleDetection& detection);
   static Polygon footprint(const ObstacleDetection& detection);
   ObstacleTrack born(double time, const ObstacleDetection& detection, int id) const;
