@@ -394,12 +394,8 @@ class Simulation {
   // during [t0, t1], sampled every millisecond (a 0.7 m blade at 45 deg/s: its tip
   // moves half a millimetre).
   bool touched(const maps::Polygon& region, double t0, double t1, double above) const {
-    const Eigen::AlignedBox2d box = maps::bounds(region);
-    for (double t = t0; t <= t1 + 1e-9; t += 0.001) {
-      const maps::MapAtTime at = truth_->at(t);
-      for (const maps::PlacedPiece& p : at.movingPieces())
-        if (p.top > above && box.intersects(p.box) && maps::intersects(p.outline, region)) return true;
-    }
+    for (double t = t0; t <= t1 + 1e-9; t += 0.001)
+      if (truth_->at(t).movingContact(region, above)) return true;
     return false;
   }
 

@@ -140,9 +140,9 @@ MapAtTime::MapAtTime(const TimedMap& map, double t) : map_(&map), time_(t) {
   }
 }
 
-bool MapAtTime::movingContact(const Polygon& region) const {
+bool MapAtTime::movingContact(const Polygon& region, double above) const {
   const Eigen::AlignedBox2d box = bounds(region);
-  return std::any_of(pieces_.begin(), pieces_.end(), [&](const PlacedPiece& p) { return overlaps(p, box, region); });
+  return std::any_of(pieces_.begin(), pieces_.end(), [&](const PlacedPiece& p) { return p.top > above && overlaps(p, box, region); });
 }
 
 bool TimedMap::openFloor(const Eigen::AlignedBox2d& box, double& height) const {

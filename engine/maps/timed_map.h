@@ -4,6 +4,7 @@
 // moving obstacles' few convex pieces, so it is cheap per footstep; static cells are
 // answered from per-row prefix sums and range-max tables.
 #include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -47,7 +48,8 @@ class MapAtTime {
   double maxHeight(const Polygon& region) const;
   // The mean of a terrain layer over the cells a polygon covers (0 if none).
   double meanOf(const std::string& layer, const Polygon& region) const;
-  bool movingContact(const Polygon& region) const;
+  // Whether a moving piece whose top is over `above` meets the region (by default any).
+  bool movingContact(const Polygon& region, double above = -std::numeric_limits<double>::infinity()) const;
   // Terrain height at a point, raised by any moving obstacle covering it.
   double heightAt(const Eigen::Vector2d& p) const;
   // The terrain with the moving obstacles burned in, for pictures and heuristics.
