@@ -235,12 +235,12 @@ class Simulation {
         if (!problem.map->movingObstacles().empty())
           if (const auto escape = planner.escape(problem)) plan.steps = {*escape}, record.escaped = true;
       }
-      if (!thought_ && plan.status == PlanStatus::Partial && mayStandAndThink(problem)) {
-        // A partial plan among movers, from where none can reach the feet: the step's
-        // budget found no window through them. Standing there is safe, so the robot
-        // stands through the think budget and plans from its end with it. A gauntlet
-        // run whose 2 s first plan fell short of the goal dithered at a blade's circle
-        // for its 120 s on 0.5 s plans.
+      if (!thought_ && plan.status == PlanStatus::Partial && mayStandAndThink(problem, plan)) {
+        // A partial plan among movers, from where none can reach the feet, that keeps
+        // to where none can: the step's budget found no window through them. Standing
+        // there is safe, so the robot stands through the think budget and plans from
+        // its end with it. A gauntlet run whose 2 s first plan fell short of the goal
+        // dithered at a blade's circle for its 120 s on 0.5 s plans.
         problem.start.time = t + s_.think_budget;
         previous = think_planner_.replan(problem, {});
         record.thought = true, record.planning_ms = previous.planning_ms, record.expansions = previous.expansions;
@@ -373,10 +373,13 @@ class Simulation {
 
   // Whether the robot may stand and plan for longer: among moving obstacles, none of
   // which can reach its feet (believed where the planner believes them).
-  bool mayStandAndThink(const planners::PlanningProblem& problem) const {
+  // A plan that takes a window through the movers to a haven beyond (partial plans
+  // end in havens) is followed instead: a gauntlet run that thought after each step
+  // of such a plan threw it away each time, planning from 2 s later, and stood at the
+  // first blade for 80 s.
+  bool mayStandAndThink(const planners::PlanningProblem& problem, const planners::Plan& plan) const {
     if (problem.map->movingObstacles().empty() || !(s_.think_budget > planner_.options().time_budget)) return false;
-    const planners::StepChecker checker(s_.robot, *problem.map);
-    return checker.haven(problem.start.left.pose, problem.start.right.pose, problem.start.time);
+    return planners::StepChecker(s_.robot, *problem.map).keepsToHavens(problem.start, plan.steps);
   }
 
   // The robot stands from t for `duration`; whatever hits its feet in the true world

@@ -525,6 +525,16 @@ TEST_CASE("a spread keeps feet further from moving obstacles the further ahead t
   const Pose2 left{1.0, 1.0 + 0.5 + robot.foot_width / 2 + kMovingMargin + 0.03, 0}, right{1.0, left.y + robot.stance_width, 0};
   CHECK(StepChecker(robot, spinning).haven(left, right, 0.0));
   CHECK_FALSE(StepChecker(robot, spinning, nullptr, {.spread_rate = 0.01, .spread_max = 0.04}).haven(left, right, 0.0));
+  // A plan that keeps to havens: a step along beside the blade's circle does; one
+  // into the circle, or any plan from inside it, does not.
+  const StepChecker checker(robot, spinning);
+  const Stance beside{{Foot::Left, left}, {Foot::Right, right}, Foot::Left, 0.0};
+  auto stepTo = [](Foot foot, const Pose2& pose, double start) { return PlannedStep{{foot, pose}, 0, start, 0.8, {}}; };
+  CHECK(checker.keepsToHavens(beside, {stepTo(Foot::Left, {left.x + 0.2, left.y, 0}, 0.0), stepTo(Foot::Right, {right.x + 0.2, right.y, 0}, 0.8)}));
+  CHECK_FALSE(checker.keepsToHavens(beside, {stepTo(Foot::Left, {left.x + 0.2, left.y - 0.1, 0}, 0.0)}));
+  Stance inside = beside;
+  inside.left.pose.y -= 0.1;
+  CHECK_FALSE(checker.keepsToHavens(inside, {}));
   CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, {.spread_rate = -1}), Catch::Contains("spread_rate"));
   CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, {.spread_max = NAN}), Catch::Contains("spread_max"));
 }

@@ -140,6 +140,16 @@ bool StepChecker::haven(const maps::Pose2& a, const maps::Pose2& b, double time)
   return true;
 }
 
+bool StepChecker::keepsToHavens(const Stance& start, const std::vector<PlannedStep>& steps) const {
+  Foothold left = start.left, right = start.right;
+  if (!haven(left.pose, right.pose, start.time)) return false;
+  for (const PlannedStep& step : steps) {
+    (step.foothold.foot == Foot::Left ? left : right) = step.foothold;
+    if (!haven(left.pose, right.pose, step.start_time + step.duration)) return false;
+  }
+  return true;
+}
+
 StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
   // Open floor is settled without the cache, whose misses would cost more.
   StepVerdict v;

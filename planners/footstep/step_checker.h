@@ -86,6 +86,9 @@ class StepChecker {
   // comes within reach of them (and the spread's most) for kHavenHorizon (a spinning
   // blade: ever).
   bool haven(const maps::Pose2& a, const maps::Pose2& b, double time) const;
+  // Whether the robot stands in havens at the start and after every step of a plan
+  // from it: a plan that takes no window through the moving obstacles.
+  bool keepsToHavens(const Stance& start, const std::vector<PlannedStep>& steps) const;
 
   // The swing's swept region: both soles' hull, grown by `margin` (by default for the
   // turn of the sole; 0 gives the hull itself).
