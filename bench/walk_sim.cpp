@@ -372,11 +372,11 @@ class Simulation {
   }
 
   // Whether the robot may stand and plan for longer: among moving obstacles, none of
-  // which can reach its feet (believed where the planner believes them).
-  // A plan that takes a window through the movers to a haven beyond (partial plans
-  // end in havens) is followed instead: a gauntlet run that thought after each step
-  // of such a plan threw it away each time, planning from 2 s later, and stood at the
-  // first blade for 80 s.
+  // which can reach its feet (believed where the planner believes them) at the start
+  // or anywhere along the plan. A plan that takes a window through the movers to a
+  // haven beyond (partial plans end in havens) is followed instead: a gauntlet run
+  // that thought after each step of such a plan threw it away each time, planning
+  // from 2 s later, and stood at the first blade for 80 s.
   bool mayStandAndThink(const planners::PlanningProblem& problem, const planners::Plan& plan) const {
     if (problem.map->movingObstacles().empty() || !(s_.think_budget > planner_.options().time_budget)) return false;
     return planners::StepChecker(s_.robot, *problem.map).keepsToHavens(problem.start, plan.steps);
