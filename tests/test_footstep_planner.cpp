@@ -93,7 +93,7 @@ TEST_CASE("footholds never touch obstacles and swing legs clear them on random m
     const TimedMap map(floorMap(3, 3), obstacles);
     PlanningProblem problem = problemOn(map, robot, {0.25, 1.5, 0}, {2.75, 1.5});
     PlannerOptions options;
-    options.time_budget = 2.0;
+    options.termination = Termination::expansionCount(2'000'000);
     options.anytime = false;
     options.weight = 2.5;
     const Plan plan = FootstepPlanner(options).plan(problem);
@@ -131,7 +131,7 @@ TEST_CASE("A* finds the optimal plan that exhaustive search finds", "[planner]")
   options.anytime = false;
   options.weight = 1;
   options.heuristic.kind = kind;
-  options.time_budget = 10;
+  options.termination = Termination::expansionCount(5'000'000);
   const FootstepPlanner planner(options);
   const Plan plan = planner.plan(problem);
   INFO("heuristic " << (kind == HeuristicKind::Dijkstra ? "dijkstra" : "euclidean") << ", both feet " << both_feet);
@@ -202,19 +202,22 @@ TEST_CASE("the budget ends the search with the best partial plan", "[planner]") 
   const TimedMap map(floorMap(8, 8, 0.02), {Obstacle::box("wall", 0.05, 2.5, 1.0, {4, 4, 0})});
   PlanningProblem problem = problemOn(map, robot, {0.5, 4, 0}, {7.5, 4});
   PlannerOptions options;
-  options.max_expansions = 200;
+  options.termination = Termination::expansionCount(200);
   const Plan plan = FootstepPlanner(options).plan(problem);
   REQUIRE(plan.status == PlanStatus::Partial);
-  CHECK(plan.reason.find("budget") != std::string::npos);
+  CHECK(plan.expansions == 200);
+  CHECK(plan.reason == "the budget (200 expansions) ended before the goal was reached");
   REQUIRE_FALSE(plan.steps.empty());
   const double start_distance = (problem.start.stanceFoot().pose.position() - problem.goal.position).norm();
   CHECK((plan.steps.back().foothold.pose.position() - problem.goal.position).norm() < start_distance - 0.3);
 
-  options.max_expansions = 5'000'000;
-  options.time_budget = 0.002;
+  // A wall clock that has run out by the first look at it (every 16th expansion):
+  // whatever the machine's load, the search stops there.
+  options.termination = Termination::either(1e-9, 5'000'000);
   const Plan timed = FootstepPlanner(options).plan(problem);
   CHECK(timed.status == PlanStatus::Partial);
-  CHECK(timed.planning_ms < 200);
+  CHECK(timed.expansions == 15);
+  CHECK_THAT(timed.reason, Catch::Contains("1e-09 s of wall clock or 5000000 expansions"));
 }
 
 // A plan along an open 4 m x 2 m floor by weighted A* (no anytime), to replan from.
@@ -339,7 +342,7 @@ TEST_CASE("steps are checked against moving obstacles at their own times", "[pla
   PlannerOptions options;
   options.anytime = false;
   options.weight = 2;
-  options.time_budget = 5.0;
+  options.termination = Termination::expansionCount(2'000'000);
   const Plan plan = FootstepPlanner(options).plan(problem);
   INFO(name(plan.status) << ": " << plan.reason << ", " << plan.expansions << " expansions, " << plan.steps.size() << " steps");
   REQUIRE(plan.status == PlanStatus::Reached);
@@ -435,7 +438,7 @@ TEST_CASE("a trusted start steps on when a blade has just passed its stance foot
   const TimedMap map(floorMap(3, 2), {bar});
   problem.map = &map;
   PlannerOptions options;
-  options.time_budget = 2;
+  options.termination = Termination::expansionCount(2'000'000);
   // Checked strictly, the start itself is refused.
   const Plan strict = FootstepPlanner(options).plan(problem);
   CHECK(strict.status == PlanStatus::Invalid);
@@ -549,7 +552,7 @@ TEST_CASE("the anytime search reports a bound its cost keeps", "[planner]") {
   options.weight = 1;
   options.lattice = 0.04;  // coarse, so that plain A* finishes quickly
   options.heuristic.kind = HeuristicKind::Euclidean;
-  options.time_budget = 20;
+  options.termination = Termination::expansionCount(5'000'000);
   const Plan optimal = FootstepPlanner(options).plan(problem);
   REQUIRE(optimal.status == PlanStatus::Reached);
   options.anytime = true;
@@ -559,7 +562,7 @@ TEST_CASE("the anytime search reports a bound its cost keeps", "[planner]") {
   // Validity depends a little on the path (the swing starts where the foot was), so
   // searches in another order may differ by a hair.
   CHECK(anytime.cost == Approx(optimal.cost).epsilon(0.01));
-  options.time_budget = 0.05;
+  options.termination = Termination::expansionCount(2'000);
   const Plan rushed = FootstepPlanner(options).plan(problem);
   if (rushed.status == PlanStatus::Reached) CHECK(rushed.cost <= rushed.suboptimality_bound * optimal.cost + 1e-9);
 }
@@ -616,8 +619,11 @@ TEST_CASE("bad problems get a reason, never a silent empty plan", "[planner]") {
   p.robot = &legless;
   CHECK_THROWS_WITH(planner.plan(p), Catch::Contains("actions: is empty"));
   PlannerOptions no_time;
-  no_time.time_budget = 0;
-  CHECK_THROWS_WITH(FootstepPlanner(no_time), Catch::Contains("time_budget"));
+  no_time.termination.seconds = 0;
+  CHECK_THROWS_WITH(FootstepPlanner(no_time), Catch::Contains("footstep planner: termination: the wall-clock budget must be positive"));
+  PlannerOptions unbounded;
+  unbounded.termination = {Termination::kNoClock, Termination::kNoCount};
+  CHECK_THROWS_WITH(FootstepPlanner(unbounded), Catch::Contains("needs a wall-clock budget, an expansion count or both"));
 }
 
 TEST_CASE("cost terms steer the plan: a costly map layer is walked around", "[planner]") {
@@ -631,7 +637,7 @@ TEST_CASE("cost terms steer the plan: a costly map layer is walked around", "[pl
   PlannerOptions options;
   options.anytime = false;
   options.weight = 1.5;
-  options.time_budget = 5;
+  options.termination = Termination::expansionCount(2'000'000);
   auto inMud = [&](const Plan& plan) {  // soles' worth of mud stepped on
     double mud_steps = 0;
     for (const PlannedStep& s : plan.steps) mud_steps += map.at(0).meanOf("mud", transformed(robot.sole(), s.foothold.pose));

@@ -89,7 +89,9 @@ class Search {
         problem_(problem),
         robot_(*problem.robot),
         started_(Clock::now()),  // the heuristic's grid search counts as planning
-        deadline_(started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.time_budget))),
+        deadline_(options_.termination.usesClock()
+                      ? started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.termination.seconds))
+                      : Clock::time_point::max()),
         checker_(*problem.robot, *problem.map, &memory.ground,
                  {options_.moving_time_margin, options_.moving_spread_rate, options_.moving_spread_max, problem.start.time}),
         nodes_(memory.nodes),
@@ -205,8 +207,9 @@ class Search {
         continue;
       }
       if (best_goal_ >= 0 && nodes_[std::size_t(best_goal_)].g <= top.key) return true;
-      if ((++expansions_ & 15) == 0 && Clock::now() > deadline_) return false;
-      if (expansions_ >= options_.max_expansions) return false;
+      if (expansions_ >= options_.termination.expansions) return false;
+      if ((expansions_ & 15) == 15 && Clock::now() > deadline_) return false;  // the clock every 16th
+      ++expansions_;
       popOpen();
       n.open = false, n.closed = true;
       if (expand(top.id)) notePartial(top.id);
@@ -390,7 +393,7 @@ class Search {
     return total == int(robot_.actions.size()) ? "every step from the start is refused: " + parts : "";
   }
   double elapsedMs() const { return std::chrono::duration<double, std::milli>(Clock::now() - started_).count(); }
-  bool timeLeft() const { return Clock::now() < deadline_ && expansions_ < options_.max_expansions; }
+  bool timeLeft() const { return expansions_ < options_.termination.expansions && Clock::now() < deadline_; }
 
  private:
   const FootstepPlanner& planner_;
@@ -469,7 +472,7 @@ Stance Stance::standing(const maps::Pose2& centre, double stance_width, Foot nex
 
 FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(options)), memory_(std::make_shared<SearchMemory>()) {
   const PlannerOptions& o = options_;
-  if (!(o.time_budget > 0) || !std::isfinite(o.time_budget)) throw InputError("footstep planner", "time_budget", "must be positive");
+  o.termination.validate("footstep planner");
   if (!(o.lattice > 0) || o.lattice > 0.1) throw InputError("footstep planner", "lattice", "must be in (0, 0.1] m");
   if (o.yaw_bins < 4 || o.yaw_bins > 720) throw InputError("footstep planner", "yaw_bins", "must be in [4, 720]");
   if (!(o.time_resolution > 0) || !std::isfinite(o.time_resolution))
@@ -612,7 +615,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
     }
   }
   Plan plan = search.bestGoal() >= 0 ? search.result(PlanStatus::Reached, "")
-              : !finished            ? search.result(PlanStatus::Partial, "the time budget ended before the goal was reached")
+              : !finished            ? search.result(PlanStatus::Partial, "the budget (" + options_.termination.describe() + ") ended before the goal was reached")
                                      : search.result(PlanStatus::Unreachable, unreachable(search.rootRefusals()));
   plan.weight = finished_weight;
   plan.suboptimality_bound = std::isfinite(bound) ? bound : 1.0;
