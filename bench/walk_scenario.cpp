@@ -69,13 +69,18 @@ maps::Obstacle obstacle(const YamlReader& r, const YAML::Node& n, const std::str
   return o;
 }
 
-void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p, double& first_budget,
-                    double& think_budget) {
+void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string& f, planners::PlannerOptions& p, PlanningBudget& budget) {
   auto number = [&r](double& out) { return Handler([&r, &out](const YAML::Node& v, const std::string& k) { out = r.get<double>(v, k); }); };
   r.map(n, f,
-        {{"budget", number(p.time_budget)},
-         {"first_budget", number(first_budget)},
-         {"think_budget", number(think_budget)},
+        {{"budget", number(budget.step)},
+         {"first_budget", number(budget.first)},
+         {"think_budget", number(budget.think)},
+         {"clock", Handler([&](const YAML::Node& v, const std::string& k) {
+            const std::string c = r.get<std::string>(v, k);
+            if (c != "wall" && c != "simulated") r.fail(k, "must be wall or simulated");
+            budget.clock = c == "wall" ? PlanningBudget::Clock::Wall : PlanningBudget::Clock::Simulated;
+          })},
+         {"expansion_rate", number(budget.expansion_rate)},
          {"anytime", Handler([&](const YAML::Node& v, const std::string& k) { p.anytime = r.get<bool>(v, k); })},
          {"weight", Handler([&](const YAML::Node& v, const std::string& k) {
             p.weight = p.anytime_weight = r.get<double>(v, k);
@@ -93,13 +98,17 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
             if (h != "dijkstra" && h != "euclidean") r.fail(k, "must be dijkstra or euclidean");
             p.heuristic.kind = h == "dijkstra" ? planners::HeuristicKind::Dijkstra : planners::HeuristicKind::Euclidean;
           })}});
+  if (!(budget.step > 0) || !std::isfinite(budget.step)) r.fail(f + ".budget", "must be positive seconds");
+  if (!(budget.first >= 0) || !std::isfinite(budget.first)) r.fail(f + ".first_budget", "must be finite and not negative");
+  if (!(budget.think >= 0) || !std::isfinite(budget.think)) r.fail(f + ".think_budget", "must be finite and not negative");
+  if (!(budget.expansion_rate >= 1) || !std::isfinite(budget.expansion_rate))
+    r.fail(f + ".expansion_rate", "must be at least 1 expansion a second");
   try {
+    p.termination = budget.termination(budget.step);
     planners::FootstepPlanner check(p);
   } catch (const InputError& e) {
     r.fail(f, e.what());
   }
-  if (!(first_budget >= 0) || !std::isfinite(first_budget)) r.fail(f + ".first_budget", "must be finite and not negative");
-  if (!(think_budget >= 0) || !std::isfinite(think_budget)) r.fail(f + ".think_budget", "must be finite and not negative");
 }
 
 PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const std::string& f) {
@@ -163,6 +172,11 @@ void validatePerception(const PerceptionSettings& p, const std::string& source) 
   if (!(p.body_half_length > 0 && p.body_half_width > 0 && p.body_height > 0) || p.body_height > 3)
     fail("body", "must be positive half length, half width and height (at most 3 m)");
   if (!(p.plan_margin >= 0 && p.plan_margin <= 0.2)) fail("plan_margin", "must be in [0, 0.2] m");
+}
+
+planners::Termination PlanningBudget::termination(double seconds) const {
+  if (clock == Clock::Wall) return planners::Termination::wallClock(seconds);
+  return planners::Termination::expansionCount(std::max(1L, std::lround(seconds * expansion_rate)));
 }
 
 WalkScenario loadWalkScenario(const std::string& path) {
@@ -248,7 +262,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
          {"success", Handler([&](const YAML::Node& v, const std::string& k) {
             r.map(v, k, {{"top_tread", Handler([&](const YAML::Node& m, const std::string& f) { s.top_tread = r.get<double>(m, f); })}});
           })},
-         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.first_budget, s.think_budget); })},
+         {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.budget); })},
          {"perception", Handler([&](const YAML::Node& v, const std::string& k) { s.perception = perception(r, v, k); })}});
 
   if (s.name.empty()) s.name = std::filesystem::path(path).stem().string();

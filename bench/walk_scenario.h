@@ -24,7 +24,10 @@
 //   velocities_known: true            # false: the planner sees obstacles where they are, standing still
 //   stop_on_collision: true
 //   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra,
-//             moving_time_margin: 0, moving_spread: [0, 0]}
+//             moving_time_margin: 0, moving_spread: [0, 0], clock: wall, expansion_rate: 50000}
+//                                     # budgets are seconds; clock: wall plans against the clock;
+//                                     # simulated charges expansion_rate expansions a second instead,
+//                                     # so that a run is the same on any machine under any load
 //                                     # first_budget: before the first step, while the robot stands
 //                                     # think_budget: how long the robot may stand and plan where no
 //                                     # mover can reach it, when a step's budget found no way (0: never)
@@ -108,6 +111,19 @@ struct PerceptionSettings {
 // Refuses an unknown type and impossible values, naming `source` and the field.
 void validatePerception(const PerceptionSettings& settings, const std::string& source);
 
+// How long the robot plans, in simulated seconds, and how that is charged.
+struct PlanningBudget {
+  enum class Clock { Wall, Simulated };
+  double step = 0.5;   // each plan, made while the last step is taken
+  double first = 0;    // before the first step (0: the same as every step's)
+  double think = 0;    // standing where no mover comes, after a partial plan (0: never)
+  Clock clock = Clock::Wall;
+  double expansion_rate = 50'000;  // expansions charged as a second of simulated planning
+
+  // The planner's termination for `seconds` of planning on this clock.
+  planners::Termination termination(double seconds) const;
+};
+
 struct WalkScenario {
   std::string name, path;
   robots::RobotModel robot;
@@ -127,9 +143,8 @@ struct WalkScenario {
   bool velocities_known = true;
   bool stop_on_collision = false;
   std::optional<double> top_tread;  // success needs both feet at this height (stairs)
-  planners::PlannerOptions planner;
-  double first_budget = 0;  // planning budget before the first step (0: the same as every step's)
-  double think_budget = 0;  // standing where no mover comes, after a partial plan (0: never)
+  planners::PlannerOptions planner;  // its termination is set from `budget` for each plan
+  PlanningBudget budget;
   PerceptionSettings perception;
 };
 

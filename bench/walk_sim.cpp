@@ -74,7 +74,7 @@ constexpr double kPerceivedHorizon = 4.0;
 // predictions, and no spread to hedge them by.
 planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
   planners::PlannerOptions options = s.planner;
-  if (budget > 0) options.time_budget = budget;
+  options.termination = s.budget.termination(budget > 0 ? budget : s.budget.step);
   options.trust_start = s.perception.active();
   if (s.perception.active()) options.reuse_horizon = kPerceivedHorizon;
   if (!s.perception.active()) options.moving_spread_rate = options.moving_spread_max = 0;
@@ -163,8 +163,8 @@ maps::Pose2 between(const maps::Pose2& a, const maps::Pose2& b, double s) {
 class Simulation {
  public:
   Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index, const PerceptionFactory& perception)
-      : s_(s), terrain_(terrain), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.first_budget)),
-        think_planner_(optionsFor(s, s.think_budget)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
+      : s_(s), terrain_(terrain), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.budget.first)),
+        think_planner_(optionsFor(s, s.budget.think)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
     run_.index = index;
     run_.start = s.starts[std::size_t(index) % s.starts.size()];
     obstacles_ = randomised(s, index);
@@ -241,13 +241,13 @@ class Simulation {
         // there is safe, so the robot stands through the think budget and plans from
         // its end with it. A gauntlet run whose 2 s first plan fell short of the goal
         // dithered at a blade's circle for its 120 s on 0.5 s plans.
-        problem.start.time = t + s_.think_budget;
+        problem.start.time = t + s_.budget.think;
         previous = think_planner_.replan(problem, {});
         record.thought = true, record.planning_ms = previous.planning_ms, record.expansions = previous.expansions;
         record.status = previous.status, record.reason = previous.reason, record.plan_steps = int(previous.steps.size());
         run_.last_plan = previous.steps;
         thought_ = true;
-        t = stand(record, t, s_.think_budget);
+        t = stand(record, t, s_.budget.think);
         if (stopped()) break;
         continue;
       }
@@ -378,7 +378,7 @@ class Simulation {
   // that thought after each step of such a plan threw it away each time, planning
   // from 2 s later, and stood at the first blade for 80 s.
   bool mayStandAndThink(const planners::PlanningProblem& problem, const planners::Plan& plan) const {
-    if (problem.map->movingObstacles().empty() || !(s_.think_budget > planner_.options().time_budget)) return false;
+    if (problem.map->movingObstacles().empty() || !(s_.budget.think > s_.budget.step)) return false;
     return planners::StepChecker(s_.robot, *problem.map).keepsToHavens(problem.start, plan.steps);
   }
 

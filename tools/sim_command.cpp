@@ -1,3 +1,4 @@
+#include "tools/cli_errors.h"
 #include "tools/sim_command.h"
 
 #include <nlohmann/json.hpp>
@@ -182,25 +183,32 @@ json runJson(const bench::WalkRun& r) {
 }  // namespace
 
 void addSimWalkOptions(CLI::App& app, SimWalkOptions& o) {
-  app.add_option("scenario", o.scenario, "the scenario file (YAML, see bench/walk_scenario.h)")->required()->check(CLI::ExistingFile);
+  app.add_option("scenario", o.scenario, "the scenario file (YAML, see bench/walk_scenario.h)")->required()->check(existingFile());
   app.add_option("-o,--out", o.out_dir, "where walk.json and the pictures go (default: walk-<name>)");
-  app.add_option("--runs", o.runs, "runs to make (default: the scenario's)");
+  app.add_option("--runs", o.runs, "runs to make (default: the scenario's)")->check(atLeast(1));
   app.add_option("--first-run", o.first_run, "index of the first run: its obstacles, start and seeds (to repeat run N of a series)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(atLeast(0))
       ->capture_default_str();
   app.add_option("--velocities", o.velocities, "whether the planner knows obstacle velocities (default: the scenario's)");
-  app.add_option("--budget", o.budget, "planning budget per step, seconds (default: the scenario's)");
-  app.add_option("--duration", o.duration, "simulated seconds per run at most (default: the scenario's)");
-  app.add_option("--pictures", o.pictures, "PNG pictures for the first runs; failed runs always get one")->capture_default_str();
+  app.add_option("--budget", o.budget, "planning budget per step, seconds (default: the scenario's)")->check(positive());
+  app.add_option("--planning-clock", o.clock, "wall: plan against the clock; simulated: charge --expansion-rate expansions a second, "
+                                              "the same on any machine (default: the scenario's)")
+      ->check(oneOf({"wall", "simulated"}));
+  app.add_option("--expansion-rate", o.expansion_rate, "expansions charged as a second of planning on the simulated clock")
+      ->check(inRange(1, 1e9));
+  app.add_option("--duration", o.duration, "simulated seconds per run at most (default: the scenario's)")->check(positive());
+  app.add_option("--pictures", o.pictures, "PNG pictures for the first runs->check(atLeast(0)); failed runs always get one")->capture_default_str();
   app.add_option("--device", o.device, "Vulkan device for a terrain scene's height map and perception: index or name substring");
-  app.add_option("--perception", o.perception, "what the planner sees through: none, overhead-camera, head-camera-homography or range-sensor (default: the scenario's)");
+  app.add_option("--perception", o.perception, "what the planner sees through: none, overhead-camera, head-camera-homography or range-sensor (default: the scenario's)")->check(oneOf({"none", "overhead-camera", "head-camera-homography", "range-sensor"}));
 }
 
 int runSimWalk(const SimWalkOptions& o) {
   bench::WalkScenario s = bench::loadWalkScenario(o.scenario);
   if (o.runs > 0) s.runs = s.starts.size() > 1 ? std::min(o.runs, int(s.starts.size())) : o.runs;
   if (o.velocities) s.velocities_known = *o.velocities;
-  if (o.budget > 0) s.planner.time_budget = o.budget;
+  if (o.budget > 0) s.budget.step = o.budget;
+  if (!o.clock.empty()) s.budget.clock = o.clock == "wall" ? bench::PlanningBudget::Clock::Wall : bench::PlanningBudget::Clock::Simulated;
+  if (o.expansion_rate > 0) s.budget.expansion_rate = o.expansion_rate;
   if (o.duration > 0) s.duration = o.duration;
   if (!o.perception.empty()) {
     s.perception.type = o.perception;
@@ -219,7 +227,9 @@ int runSimWalk(const SimWalkOptions& o) {
   std::filesystem::create_directories(out);
 
   json report = {{"scenario", s.name}, {"file", s.path}, {"robot", s.robot.name}, {"velocities_known", s.velocities_known},
-                 {"planning_budget_s", s.planner.time_budget}, {"perception", s.perception.type}, {"runs", json::array()}};
+                 {"planning_budget_s", s.budget.step},
+                 {"planning_clock", s.budget.clock == bench::PlanningBudget::Clock::Wall ? "wall" : "simulated"},
+                 {"expansion_rate", s.budget.expansion_rate}, {"perception", s.perception.type}, {"runs", json::array()}};
   std::printf("%-4s %-34s %6s %5s %5s %5s %5s %6s %10s %12s\n", "run", "outcome", "steps", "hits", "near", "overs", "cuts", "goals",
               "plan med", "replan max");
   int successes = 0;

@@ -18,6 +18,8 @@ struct SimWalkOptions {
   double budget = 0, duration = 0;     // 0: the scenario's own
   int pictures = 10;                   // PNGs for the first runs (failed runs always get one)
   std::string perception;              // override the scenario's perception type
+  std::string clock;                   // wall or simulated; empty: the scenario's
+  double expansion_rate = 0;           // expansions a simulated second; 0: the scenario's
 };
 
 void addSimWalkOptions(CLI::App& app, SimWalkOptions& options);
