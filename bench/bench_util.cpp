@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "engine/core/error.h"
+#include "engine/core/host_info.h"
 
 namespace sensable::bench {
 
@@ -22,6 +23,19 @@ void writeJson(const nlohmann::json& json, const std::string& path) {
   if (!out) throw InputError(path, "--json", "cannot be written");
   out << json.dump(2) << "\n";
   std::printf("wrote %s\n", path.c_str());
+}
+
+std::string machineLine(const std::string& device, const std::string& driver) {
+  std::string line = "CPU: " + hostInfo().describe();
+  if (!device.empty()) line += "; Vulkan device: " + device + " (" + driver + ")";
+  return line;
+}
+
+nlohmann::json machineJson(const std::string& device, const std::string& driver) {
+  const HostInfo& h = hostInfo();
+  nlohmann::json j = {{"cpu", h.cpu_model}, {"threads", h.threads}, {"avx2", h.avx2}, {"avx512", h.avx512}};
+  if (!device.empty()) j["device"] = device, j["driver"] = driver;
+  return j;
 }
 
 }  // namespace sensable::bench

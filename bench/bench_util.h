@@ -11,4 +11,10 @@ double median(std::vector<double> values);  // 0 for none; the mean of the middl
 // Writes `json` to `path` and says so on stdout; InputError naming --json if it cannot.
 void writeJson(const nlohmann::json& json, const std::string& path);
 
+// What every bench names beside its figures, printed first and kept as its JSON's
+// "machine": the CPU (model, threads, AVX2, AVX-512) and, for the GPU benches, the
+// Vulkan device and its driver (with the Mesa version for lavapipe).
+std::string machineLine(const std::string& device = "", const std::string& driver = "");
+nlohmann::json machineJson(const std::string& device = "", const std::string& driver = "");
+
 }  // namespace sensable::bench

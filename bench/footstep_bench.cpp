@@ -88,12 +88,12 @@ StartResult benchStart(const Case& c, const maps::Pose2& start, const FootstepBe
   optimal_options.anytime = false;
   optimal_options.weight = 1;
   optimal_options.heuristic.kind = planners::HeuristicKind::Euclidean;
-  optimal_options.time_budget = o.optimal_budget;
+  optimal_options.termination.seconds = o.optimal_budget;
   optimal_options.lattice = o.lattice, optimal_options.yaw_bins = o.yaw_bins;
   const planners::Plan optimal = planners::FootstepPlanner(optimal_options).plan(problem);
 
   planners::PlannerOptions ours;
-  ours.time_budget = o.budget;
+  ours.termination.seconds = o.budget;
   ours.lattice = o.lattice, ours.yaw_bins = o.yaw_bins;
   if (o.euclidean) ours.heuristic.kind = planners::HeuristicKind::Euclidean;
   if (o.weight > 0) ours.anytime = false, ours.weight = o.weight;
@@ -188,11 +188,12 @@ int runFootstepBench(const FootstepBenchOptions& o) {
     std::snprintf(search, sizeof search, "weighted A* (weight %.2f)", o.weight);
   else
     std::snprintf(search, sizeof search, "anytime (ARA*, weight %.2f down by %.2f to 1)", first_weight, step);
-  std::printf("footstep planning: %s, %s heuristic, %.0f ms budget, %d runs per start; optimal: plain A*, Euclidean bounds\n\n",
-              search, o.euclidean ? "Euclidean" : "grid (Dijkstra)", o.budget * 1000, o.runs);
+  std::printf("%s\nfootstep planning: %s, %s heuristic, %.0f ms budget, %d runs per start; optimal: plain A*, Euclidean bounds\n\n",
+              machineLine().c_str(), search, o.euclidean ? "Euclidean" : "grid (Dijkstra)", o.budget * 1000, o.runs);
   std::printf("%-28s %5s %9s %9s %10s %8s %8s %7s %9s\n", "case", "steps", "first ms", "total ms", "exp/s", "cost", "optimal",
               "ratio", "A* ms");
   json report;
+  report["machine"] = machineJson();
   report["budget_s"] = o.budget;
   report["cases"].push_back(benchCase(roomCase(), o));
   for (const Case& c : stairsCases(o.device)) report["cases"].push_back(benchCase(c, o));

@@ -113,8 +113,8 @@ int runFrontendBench(const FrontendBenchOptions& o) {
   gpu::ContextOptions copt;
   copt.device = o.device;
   gpu::Context ctx(copt);
-  std::printf("device: %s (%s)\nOpenCV %s, %d threads; %d timed frames per case; sigma %.2f, thresholds %.0f/%.0f, %s input\n\n",
-              ctx.deviceInfo().name.c_str(), ctx.deviceInfo().driver.c_str(), CV_VERSION, cv::getNumThreads(), o.frames,
+  std::printf("%s\nOpenCV %s, %d threads; %d timed frames per case; sigma %.2f, thresholds %.0f/%.0f, %s input\n\n",
+              machineLine(ctx.deviceInfo().name, ctx.deviceInfo().driver).c_str(), CV_VERSION, cv::getNumThreads(), o.frames,
               o.sigma, o.low, o.high, o.format.c_str());
 
   std::vector<CaseResult> results;
@@ -214,8 +214,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
   }
 
   nlohmann::json json;
-  json["device"] = ctx.deviceInfo().name;
-  json["driver"] = ctx.deviceInfo().driver;
+  json["machine"] = machineJson(ctx.deviceInfo().name, ctx.deviceInfo().driver);
   json["opencv_version"] = CV_VERSION;
   json["opencv_threads"] = cv::getNumThreads();
   json["frames"] = o.frames;

@@ -153,11 +153,10 @@ int runInitBench(const InitBenchOptions& o) {
   gpu::ContextOptions context_options;
   context_options.device = o.device;
   gpu::Context context(context_options);
-  std::printf("device: %s (%s); OpenCV %s, %d threads; image %s\n\n", context.deviceInfo().name.c_str(),
-              context.deviceInfo().driver.c_str(), CV_VERSION, cv::getNumThreads(), path.c_str());
+  std::printf("%s\nOpenCV %s, %d threads; image %s\n\n", machineLine(context.deviceInfo().name, context.deviceInfo().driver).c_str(),
+              CV_VERSION, cv::getNumThreads(), path.c_str());
   nlohmann::json json;
-  json["device"] = context.deviceInfo().name;
-  json["driver"] = context.deviceInfo().driver;
+  json["machine"] = machineJson(context.deviceInfo().name, context.deviceInfo().driver);
   json["opencv_version"] = CV_VERSION;
   json["opencv_threads"] = cv::getNumThreads();
   json["image"] = path;

@@ -69,9 +69,11 @@ int runOverheadBench(const OverheadBenchOptions& o) {
   context_options.device = o.device;
   gpu::Context context(context_options);
   const std::vector<perception::ColourClass> classes = syntheticMarkerClasses();
-  std::printf("overhead camera: %zu colour classes, opening %d, closing %d; %d frames per size; device %s; OpenCV threads %d\n\n",
-              classes.size(), o.open_radius, o.close_radius, o.frames, context.deviceInfo().name.c_str(), cv::getNumThreads());
+  std::printf("%s\noverhead camera: %zu colour classes, opening %d, closing %d; %d frames per size; OpenCV threads %d\n\n",
+              machineLine(context.deviceInfo().name, context.deviceInfo().driver).c_str(), classes.size(), o.open_radius, o.close_radius,
+              o.frames, cv::getNumThreads());
   nlohmann::json report;
+  report["machine"] = machineJson(context.deviceInfo().name, context.deviceInfo().driver);
   for (const auto& [width, height] : o.sizes) {
     const OverheadFrame frame = syntheticOverheadFrame(width, height, 3);
     perception::OverheadSegmenter segmenter(context, {width, height, classes, o.open_radius, o.close_radius});

@@ -48,12 +48,12 @@ int runRenderBench(const RenderBenchOptions& o) {
     for (const auto& p : renderer.timings().passes) passes[p.name].push_back(p.gpu_ms);
   }
   const auto& device = context.deviceInfo();
-  std::printf("device: %s (%s)\nscene %s: %zu objects, %zu triangles, %dx%d textured colour + depth, %d frames\n\n",
-              device.name.c_str(), device.driver.c_str(), scene.source.c_str(), scene.objects.size(), triangles, o.width,
+  std::printf("%s\nscene %s: %zu objects, %zu triangles, %dx%d textured colour + depth, %d frames\n\n",
+              machineLine(device.name, device.driver).c_str(), scene.source.c_str(), scene.objects.size(), triangles, o.width,
               o.height, o.frames);
   std::printf("  %-22s %12s\n", "pass", "median ms");
   nlohmann::json json;
-  json["device"] = device.name;
+  json["machine"] = machineJson(device.name, device.driver);
   json["scene"] = scene.source;
   json["width"] = o.width;
   json["height"] = o.height;

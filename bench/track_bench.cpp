@@ -341,8 +341,8 @@ int runTrackBench(const TrackBenchOptions& o) {
   context_options.device = o.device;
   gpu::Context context(context_options);
   nlohmann::json json;
-  json["device"] = context.deviceInfo().name;
-  std::printf("device: %s (%s), 2 outer iterations\n\n", context.deviceInfo().name.c_str(), context.deviceInfo().driver.c_str());
+  json["machine"] = machineJson(context.deviceInfo().name, context.deviceInfo().driver);
+  std::printf("%s\n2 outer iterations\n\n", machineLine(context.deviceInfo().name, context.deviceInfo().driver).c_str());
   for (const auto& [w, h] : o.sizes) json["cases"].push_back(benchStairs(context, o, w, h));
   if (o.visp_cube) json["cases"].push_back(benchCube(context));
   writeJson(json, o.json_path);

@@ -6,6 +6,7 @@ add_library(sensable_core STATIC
   core/cache_dir.cpp
   core/error.cpp
   core/file_pattern.cpp
+  core/host_info.cpp
 )
 target_include_directories(sensable_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_core PRIVATE sensable_warnings)

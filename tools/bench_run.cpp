@@ -30,6 +30,7 @@
 #include "engine/core/cache_dir.h"
 #include "engine/core/error.h"
 #include "engine/core/file_pattern.h"
+#include "engine/core/host_info.h"
 #include "engine/eval/pose_metrics.h"
 #include "engine/eval/reference_poses.h"
 #include "engine/gpu/context.h"
@@ -121,6 +122,9 @@ json machineJson(const gpu::Context& context) {
   return {{"host", host},
           {"os", std::string(u.sysname) + " " + u.release + " " + u.machine},
           {"cpus", std::thread::hardware_concurrency()},
+          {"cpu", hostInfo().cpu_model},
+          {"avx2", hostInfo().avx2},
+          {"avx512", hostInfo().avx512},
           {"device", context.deviceInfo().name},
           {"driver", context.deviceInfo().driver}};
 }
@@ -392,7 +396,8 @@ json sequenceJson(const bench::SuiteSequence& s, const SequenceRun& run, const T
                                   {"posed", run.ours[k][f].posed},
                                   {"nodes", run.nodes[k][f]},
                                   {"inliers", run.inliers[k][f]}});
-    if (f < run.baselines[0].poses.size()) frame["baseline_pose"] = poseJson(run.baselines[0].poses[f].cam_T_obj);
+    for (const BaselineRun& base : run.baselines)
+      if (f < base.poses.size()) frame[base.key + "_pose"] = poseJson(base.poses[f].cam_T_obj);
     j["per_frame"].push_back(frame);
   }
   return j;
@@ -457,8 +462,9 @@ std::string modelLabel(const json& model) {
 
 std::string summaryOf(const json& report) {
   std::string md = "# Benchmark suite `" + report["suite"].get<std::string>() + "`\n\n";
-  md += report["started"].get<std::string>() + " on " + report["machine"]["device"].get<std::string>() + ", " +
-        std::to_string(report["machine"]["cpus"].get<int>()) + " CPUs (" + report["machine"]["host"].get<std::string>() + ")\n\n";
+  const json& m = report["machine"];
+  md += report["started"].get<std::string>() + " on " + m["device"].get<std::string>() + " (" + m["driver"].get<std::string>() + "), " +
+        m.value("cpu", std::string("unknown CPU")) + ", " + std::to_string(m["cpus"].get<int>()) + " CPUs (" + m["host"].get<std::string>() + ")\n\n";
   md += "| sequence | frames | ours ms | ViSP edge ms | ours / edge | ViSP edge+KLT ms | ours / edge+KLT | lost frames | "
         "error mm (mean) | error deg (mean) | success 5 cm 5 deg | AUC (ADD) | edge error mm | edge+KLT error mm | agreement mm (median) |\n";
   md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
