@@ -1,6 +1,7 @@
 // Stand-alone form of `sensable bench frontend`.
 #include <spdlog/spdlog.h>
 
+#include "tools/cli_errors.h"
 #include "tools/cli_options.h"
 
 int main(int argc, char** argv) {
@@ -8,6 +9,6 @@ int main(int argc, char** argv) {
   CLI::App app{"GPU image front end against the OpenCV CPU pipeline"};
   sensable::bench::FrontendBenchOptions options;
   sensable::tools::addFrontendBenchOptions(app, options);
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = sensable::tools::parseCommandLine(app, argc, argv, "bench_frontend"); status >= 0) return status;
   return sensable::tools::runGuarded("bench_frontend", [&] { return sensable::bench::runFrontendBench(options); });
 }

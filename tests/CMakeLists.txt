@@ -15,6 +15,7 @@ add_executable(sensable_tests
   support/images.cpp
   test_acquisition.cpp
   test_bench_run.cpp
+  test_cli_errors.cpp
   test_edge_model.cpp
   test_edge_search.cpp
   test_eval.cpp
@@ -50,8 +51,9 @@ add_executable(sensable_tests
 )
 target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_planners sensable_robots sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
+add_dependencies(sensable_tests sensable)  # the CLI tests run it
 target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}"
+target_compile_definitions(sensable_tests PRIVATE SENSABLE_SCENES_DIR="${SENSABLE_SCENES_DIR}" SENSABLE_CLI="$<TARGET_FILE:sensable>"
                                                  SENSABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Validation on for every test; results of one test never depend on another's cache.
 set(SENSABLE_TEST_ENV "SENSABLE_VALIDATION=1;XDG_RUNTIME_DIR=/tmp")
@@ -67,8 +69,6 @@ function(sensable_cli_test name exit expect)
 endfunction()
 sensable_cli_test(devices zero "the device Sensable would use" devices)
 sensable_cli_test(unknown_device nonzero "no Vulkan device matches 'no-such-gpu'" devices --device no-such-gpu)
-sensable_cli_test(unknown_format nonzero "unknown pixel format 'yuv444'" bench frontend --format yuv444)
-sensable_cli_test(bad_size nonzero "expected WIDTHxHEIGHT" bench frontend --sizes 640by480)
 sensable_cli_test(odd_i420 nonzero "even width and height" bench frontend --sizes 641x480 --frames 1)
 sensable_cli_test(missing_frames nonzero "cannot be read" bench frontend --cube-dir /nonexistent --frames 1)
 sensable_cli_test(sequence_unknown_trajectory nonzero "unknown trajectory 'orbit'" render-sequence
@@ -152,3 +152,8 @@ sensable_cli_test(bench_run_jobs zero "| cube-b | 5 |" bench run ${CMAKE_CURRENT
                   -o ${CMAKE_CURRENT_BINARY_DIR}/bench_run_jobs)
 sensable_cli_test(bench_run_only nonzero "has no sequence named 'cube-c'" bench run ${CMAKE_CURRENT_BINARY_DIR}/two_cubes.yaml
                   --only cube-c -o ${CMAKE_CURRENT_BINARY_DIR}/never)
+# The check above matches whole phrases: "0 frames lost" is not found in "10 frames lost".
+add_test(NAME cli.expect_whole_phrase
+         COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${CMAKE_COMMAND};-E;echo;tracked, 10 frames lost" -DEXIT=zero "-DEXPECT=0 frames lost"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+set_tests_properties(cli.expect_whole_phrase PROPERTIES WILL_FAIL TRUE)

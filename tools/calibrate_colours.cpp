@@ -1,3 +1,4 @@
+#include "tools/cli_errors.h"
 #include "tools/calibrate_colours.h"
 
 #include <array>
@@ -12,10 +13,10 @@
 namespace sensable::tools {
 
 void addCalibrateColoursOptions(CLI::App& app, CalibrateColoursOptions& o) {
-  app.add_option("frame", o.frame, "a raw UYVY frame (width * height * 2 bytes)")->required()->check(CLI::ExistingFile);
-  app.add_option("--size", o.size, "the frame's size, WIDTHxHEIGHT")->required();
+  app.add_option("frame", o.frame, "a raw UYVY frame (width * height * 2 bytes)")->required()->check(existingFile());
+  app.add_option("--size", o.size, "the frame's size, WIDTHxHEIGHT")->required()->check(frameSize());
   app.add_option("--class", o.classes, "NAME=X,Y,W,H: a rectangle showing only that marker (repeat per class)")->required();
-  app.add_option("--margin", o.margin, "sigmas each channel's box grows by beyond the samples")->capture_default_str();
+  app.add_option("--margin", o.margin, "sigmas each channel's box grows by beyond the samples")->capture_default_str()->check(inRange(0, 20));
   app.add_option("-o,--out", o.out, "the colour class file to write")->capture_default_str();
 }
 

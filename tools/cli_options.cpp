@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "engine/core/error.h"
+#include "tools/cli_errors.h"
 
 namespace sensable::tools {
 
@@ -15,23 +16,28 @@ std::pair<int, int> parseSize(const std::string& text, const std::string& option
   return {w, h};
 }
 
-void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
-  app.add_option_function<std::vector<std::string>>(
-         "--sizes",
-         [&o](const std::vector<std::string>& sizes) {
-           o.sizes.clear();
-           for (const auto& s : sizes) o.sizes.push_back(parseSize(s));
-         },
-         "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
+void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes) {
+  command
+      ->add_option_function<std::vector<std::string>>(
+          "--sizes",
+          [&sizes](const std::vector<std::string>& texts) {
+            sizes.clear();
+            for (const auto& text : texts) sizes.push_back(parseSize(text));
+          },
+          "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
       ->delimiter(',');
-  app.add_option("--frames", o.frames, "timed frames per case (median reported)")->capture_default_str();
-  app.add_option("--format", o.format, "input pixel format: i420, bgr8 or gray8")->capture_default_str();
-  app.add_option("--sigma", o.sigma, "Gaussian sigma")->capture_default_str();
-  app.add_option("--low", o.low, "Canny low threshold")->capture_default_str();
-  app.add_option("--high", o.high, "Canny high threshold")->capture_default_str();
+}
+
+void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
+  addSizesOption(&app, o.sizes);
+  app.add_option("--frames", o.frames, "timed frames per case (median reported)")->capture_default_str()->check(atLeast(1));
+  app.add_option("--format", o.format, "input pixel format: i420, bgr8 or gray8")->capture_default_str()->check(oneOf({"i420", "bgr8", "gray8"}));
+  app.add_option("--sigma", o.sigma, "Gaussian sigma")->capture_default_str()->check(inRange(0.1, 10));
+  app.add_option("--low", o.low, "Canny low threshold")->capture_default_str()->check(inRange(0, 2048));
+  app.add_option("--high", o.high, "Canny high threshold")->capture_default_str()->check(inRange(0, 2048));
   app.add_option("--hysteresis-rounds", o.hysteresis_rounds, "upper bound on hysteresis sweep rounds")
-      ->capture_default_str();
-  app.add_option("--cv-threads", o.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str();
+      ->capture_default_str()->check(inRange(1, 1000));
+  app.add_option("--cv-threads", o.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str()->check(atLeast(0));
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
   app.add_option("--json", o.json_path, "where to write the JSON results")->capture_default_str();
   app.add_option("--dot", o.dot_path, "write the front end's compiled frame graph as Graphviz DOT");

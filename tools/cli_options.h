@@ -6,6 +6,8 @@
 
 namespace sensable::tools {
 
+// --sizes WIDTHxHEIGHT,... for the benchmarks that run at several frame sizes.
+void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes);
 void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& options);
 // WIDTHxHEIGHT; InputError naming `option` otherwise.
 std::pair<int, int> parseSize(const std::string& text, const std::string& option = "--sizes");

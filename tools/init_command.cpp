@@ -1,3 +1,4 @@
+#include "tools/cli_errors.h"
 #include "tools/init_command.h"
 
 #include <nlohmann/json.hpp>
@@ -42,13 +43,13 @@ gpu::Context openContext(const std::string& device) {
 
 void addViewOptions(CLI::App& app, ViewOptions& v) {
   init::ViewSphere& s = v.sphere;
-  app.add_option("--views", s.views, "model views rendered for initialisation")->capture_default_str();
-  app.add_option("--min-elevation", s.min_elevation_deg, "lowest view elevation above the model's x-y plane, degrees")->capture_default_str();
-  app.add_option("--max-elevation", s.max_elevation_deg, "highest view elevation, degrees")->capture_default_str();
-  app.add_option("--min-azimuth", s.min_azimuth_deg, "view azimuth range start, degrees")->capture_default_str();
-  app.add_option("--max-azimuth", s.max_azimuth_deg, "view azimuth range end, degrees")->capture_default_str();
-  app.add_option("--fill", s.fill, "fraction of the image the model's bounding sphere spans in the views")->capture_default_str();
-  app.add_option("--ratio", v.ratio, "Lowe's ratio test (0.8 for repetitive textures)")->capture_default_str();
+  app.add_option("--views", s.views, "model views rendered for initialisation")->capture_default_str()->check(inRange(1, 4096));
+  app.add_option("--min-elevation", s.min_elevation_deg, "lowest view elevation above the model's x-y plane, degrees")->capture_default_str()->check(inRange(-90, 90));
+  app.add_option("--max-elevation", s.max_elevation_deg, "highest view elevation, degrees")->capture_default_str()->check(inRange(-90, 90));
+  app.add_option("--min-azimuth", s.min_azimuth_deg, "view azimuth range start, degrees")->capture_default_str()->check(inRange(-360, 360));
+  app.add_option("--max-azimuth", s.max_azimuth_deg, "view azimuth range end, degrees")->capture_default_str()->check(inRange(-360, 720));
+  app.add_option("--fill", s.fill, "fraction of the image the model's bounding sphere spans in the views")->capture_default_str()->check(inRange(0.01, 1));
+  app.add_option("--ratio", v.ratio, "Lowe's ratio test (0.8 for repetitive textures)")->capture_default_str()->check(inRange(0.01, 1));
 }
 
 void applyViewOptions(const ViewOptions& v, init::InitOptions& options) {
@@ -117,7 +118,7 @@ void addPhotoTextureOptions(CLI::App& app, PhotoTextureOptions& o) {
   app.add_option("--image", o.image, "the photo (gray or colour)")->required();
   app.add_option("--pose", o.pose, "the model's cam_T_obj in the photo: 4x4 row-major or ViSP .pos")->required();
   app.add_option("-o,--output", o.output, "the textured model to write (.gltf)")->required();
-  app.add_option("--subdivisions", o.subdivisions, "per triangle edge, for the perspective mapping")->capture_default_str();
+  app.add_option("--subdivisions", o.subdivisions, "per triangle edge, for the perspective mapping")->capture_default_str()->check(inRange(1, 64));
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
 }
 

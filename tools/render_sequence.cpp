@@ -1,3 +1,4 @@
+#include "tools/cli_errors.h"
 #include "tools/render_sequence.h"
 
 #include <cstdio>
@@ -14,22 +15,22 @@ void addRenderSequenceOptions(CLI::App& app, RenderSequenceOptions& o) {
   app.add_option("trajectory", o.trajectory, "semicircle, tripod, walking, handheld or keyframes:FILE")->required();
   app.add_option("-o,--output", o.output, "output directory (must not exist)")->required();
   app.add_option("--calibration", o.calibration, "camera calibration (OpenCV YAML/XML); overrides the options below");
-  app.add_option("--width", o.width, "image width")->capture_default_str();
-  app.add_option("--height", o.height, "image height")->capture_default_str();
-  app.add_option("--fx", o.fx, "focal length x (pixels)")->capture_default_str();
-  app.add_option("--fy", o.fy, "focal length y (pixels)")->capture_default_str();
-  app.add_option("--cx", o.cx, "principal point x (default: image centre)");
-  app.add_option("--cy", o.cy, "principal point y (default: image centre)");
+  app.add_option("--width", o.width, "image width")->capture_default_str()->check(inRange(1, 16384));
+  app.add_option("--height", o.height, "image height")->capture_default_str()->check(inRange(1, 16384));
+  app.add_option("--fx", o.fx, "focal length x (pixels)")->capture_default_str()->check(positive());
+  app.add_option("--fy", o.fy, "focal length y (pixels)")->capture_default_str()->check(positive());
+  app.add_option("--cx", o.cx, "principal point x (default: image centre)")->check(atLeast(-1e6));
+  app.add_option("--cy", o.cy, "principal point y (default: image centre)")->check(atLeast(-1e6));
   app.add_option("--distortion", o.distortion, "k1,k2,p1,p2[,k3[,k4,k5,k6]] applied in the image")->delimiter(',');
-  app.add_option("--fps", o.fps, "frames per second")->capture_default_str();
-  app.add_option("--duration", o.duration, "seconds (0: the trajectory's own)")->capture_default_str();
-  app.add_option("--format", o.format, "png, uyvy (YUV 4:2:2) or uyyvyy (IIDC 4:1:1)")->capture_default_str();
-  app.add_option("--noise", o.noise, "Gaussian image noise sigma, gray levels")->capture_default_str();
-  app.add_option("--motion-blur", o.motion_blur, "exposure as a fraction of the frame interval")->capture_default_str();
-  app.add_option("--exposure", o.exposure, "relative exposure change amplitude (over 5 s)")->capture_default_str();
+  app.add_option("--fps", o.fps, "frames per second")->capture_default_str()->check(inRange(0.1, 1000));
+  app.add_option("--duration", o.duration, "seconds (0: the trajectory's own)")->capture_default_str()->check(atLeast(0));
+  app.add_option("--format", o.format, "png, uyvy (YUV 4:2:2) or uyyvyy (IIDC 4:1:1)")->capture_default_str()->check(oneOf({"png", "uyvy", "uyyvyy"}));
+  app.add_option("--noise", o.noise, "Gaussian image noise sigma, gray levels")->capture_default_str()->check(inRange(0, 255));
+  app.add_option("--motion-blur", o.motion_blur, "exposure as a fraction of the frame interval")->capture_default_str()->check(inRange(0, 1));
+  app.add_option("--exposure", o.exposure, "relative exposure change amplitude (over 5 s)")->capture_default_str()->check(inRange(0, 1));
   app.add_flag("--occluder", o.occluder, "a pole passing between camera and target");
   app.add_flag("--overlay", o.overlay, "draw the ground-truth model edges onto the frames");
-  app.add_option("--seed", o.seed, "random seed (trajectory jitter, noise)")->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed (trajectory jitter, noise)")->capture_default_str()->check(atLeast(0));
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
 }
 

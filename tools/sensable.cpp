@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "engine/core/error.h"
+#include "engine/core/host_info.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
 #include "bench/footstep_bench.h"
@@ -19,6 +20,7 @@
 #include "tools/bench_run.h"
 #include "tools/init_command.h"
 #include "tools/sim_command.h"
+#include "tools/cli_errors.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
 #include "tools/track_command.h"
@@ -54,6 +56,7 @@ int listDevices(const std::string& request) {
                 d.suitable() ? "suitable" : ("unsuitable: " + d.unsuitable_reason).c_str());
   }
   if (devices.empty()) std::printf("no Vulkan devices\n");
+  std::printf("\nCPU: %s\n", sensable::hostInfo().describe().c_str());
   if (chosen == devices.size()) {
     std::fprintf(stderr, "sensable: error: %s\n", why_none.c_str());
     return 1;
@@ -62,28 +65,11 @@ int listDevices(const std::string& request) {
   return 0;
 }
 
-// --sizes WIDTHxHEIGHT,... for the benchmarks that run at several frame sizes.
-void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes) {
-  command
-      ->add_option_function<std::vector<std::string>>(
-          "--sizes",
-          [&sizes](const std::vector<std::string>& texts) {
-            sizes.clear();
-            for (const auto& text : texts) {
-              int w = 0, h = 0;
-              char x = 0;
-              if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w <= 0 || h <= 0)
-                throw sensable::InputError("--sizes", text, "expected WIDTHxHEIGHT");
-              sizes.emplace_back(w, h);
-            }
-          },
-          "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
-      ->delimiter(',');
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  using sensable::tools::atLeast, sensable::tools::inRange, sensable::tools::oneOf, sensable::tools::positive;
   spdlog::set_level(spdlog::level::warn);
   CLI::App app{"Sensable: headless Vulkan perception and planning for humanoid robots"};
   app.require_subcommand(1);
@@ -97,18 +83,18 @@ int main(int argc, char** argv) {
   sensable::tools::addFrontendBenchOptions(*frontend, frontend_options);
   sensable::bench::OverheadBenchOptions overhead_options;
   CLI::App* overhead_bench = bench->add_subcommand("overhead", "overhead-camera segmentation and blobs against OpenCV");
-  overhead_bench->add_option("--frames", overhead_options.frames, "timed frames per size (median reported)")->capture_default_str();
-  overhead_bench->add_option("--open", overhead_options.open_radius, "opening radius, pixels")->capture_default_str();
-  overhead_bench->add_option("--close", overhead_options.close_radius, "closing radius, pixels")->capture_default_str();
-  overhead_bench->add_option("--cv-threads", overhead_options.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str();
+  overhead_bench->add_option("--frames", overhead_options.frames, "timed frames per size (median reported)")->capture_default_str()->check(atLeast(1));
+  overhead_bench->add_option("--open", overhead_options.open_radius, "opening radius, pixels")->capture_default_str()->check(inRange(0, 16));
+  overhead_bench->add_option("--close", overhead_options.close_radius, "closing radius, pixels")->capture_default_str()->check(inRange(0, 16));
+  overhead_bench->add_option("--cv-threads", overhead_options.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str()->check(atLeast(0));
   overhead_bench->add_option("--device", overhead_options.device, "Vulkan device: index or name substring");
   overhead_bench->add_option("--json", overhead_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::bench::RenderBenchOptions render_options;
   CLI::App* render_bench = bench->add_subcommand("render", "frames per second of textured scene rendering");
   render_bench->add_option("--scene", render_options.scene, "scene file")->capture_default_str();
-  render_bench->add_option("--width", render_options.width, "image width")->capture_default_str();
-  render_bench->add_option("--height", render_options.height, "image height")->capture_default_str();
-  render_bench->add_option("--frames", render_options.frames, "timed frames (median reported)")->capture_default_str();
+  render_bench->add_option("--width", render_options.width, "image width")->capture_default_str()->check(inRange(1, 16384));
+  render_bench->add_option("--height", render_options.height, "image height")->capture_default_str()->check(inRange(1, 16384));
+  render_bench->add_option("--frames", render_options.frames, "timed frames (median reported)")->capture_default_str()->check(atLeast(1));
   render_bench->add_option("--device", render_options.device, "Vulkan device: index or name substring");
   render_bench->add_option("--json", render_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::tools::RenderSequenceOptions sequence_options;
@@ -117,46 +103,46 @@ int main(int argc, char** argv) {
   sensable::bench::TrackBenchOptions track_bench_options;
   CLI::App* track_bench =
       bench->add_subcommand("track", "the tracker's per-subtask times (thesis Table 6.1), and the real cube beside ViSP");
-  track_bench->add_option("--frames", track_bench_options.frames, "timed frames per size")->capture_default_str();
-  track_bench->add_option("--nodes", track_bench_options.target_nodes, "control nodes to aim for")->capture_default_str();
+  track_bench->add_option("--frames", track_bench_options.frames, "timed frames per size")->capture_default_str()->check(atLeast(5));
+  track_bench->add_option("--nodes", track_bench_options.target_nodes, "control nodes to aim for")->capture_default_str()->check(atLeast(1));
   track_bench->add_option("--device", track_bench_options.device, "Vulkan device: index or name substring");
   track_bench->add_flag("!--no-cube", track_bench_options.visp_cube, "skip the real ViSP cube sequence and its ViSP baseline");
   track_bench->add_option("--json", track_bench_options.json_path, "where to write the JSON results")->capture_default_str();
-  addSizesOption(track_bench, track_bench_options.sizes);
+  sensable::tools::addSizesOption(track_bench, track_bench_options.sizes);
   sensable::bench::InitBenchOptions init_bench_options;
   CLI::App* init_bench = bench->add_subcommand("init", "GPU SIFT per subtask (thesis Table 6.2) beside cv::SIFT on the same cores");
-  init_bench->add_option("--runs", init_bench_options.runs, "timed runs per size, alternating with OpenCV")->capture_default_str();
+  init_bench->add_option("--runs", init_bench_options.runs, "timed runs per size, alternating with OpenCV")->capture_default_str()->check(atLeast(1));
   init_bench->add_flag("!--no-upsample", init_bench_options.upsample, "start both at the image's own size, not doubled");
   init_bench->add_option("--image", init_bench_options.image, "gray input image (default: the ViSP cube's first frame)");
   init_bench->add_option("--device", init_bench_options.device, "Vulkan device: index or name substring");
   init_bench->add_option("--json", init_bench_options.json_path, "where to write the JSON results")->capture_default_str();
-  init_bench->add_option("--trials", init_bench_options.trials, "random-pose initialisations per scene (0: SIFT only)")->capture_default_str();
-  init_bench->add_option("--views", init_bench_options.views, "model views per object (0: the cases' own, 32)")->capture_default_str();
-  addSizesOption(init_bench, init_bench_options.sizes);
+  init_bench->add_option("--trials", init_bench_options.trials, "random-pose initialisations per scene (0: SIFT only)")->capture_default_str()->check(atLeast(0));
+  init_bench->add_option("--views", init_bench_options.views, "model views per object (0: the cases' own, 32)")->capture_default_str()->check(atLeast(0));
+  sensable::tools::addSizesOption(init_bench, init_bench_options.sizes);
   sensable::bench::FootstepBenchOptions footstep_options;
   CLI::App* footstep_bench = bench->add_subcommand("footstep", "footstep planning time and cost against optimal A* (room, stairs)");
-  footstep_bench->add_option("--runs", footstep_options.runs, "timed plans per case")->capture_default_str();
-  footstep_bench->add_option("--budget", footstep_options.budget, "the anytime planner's budget per plan, s")->capture_default_str();
+  footstep_bench->add_option("--runs", footstep_options.runs, "timed plans per case")->capture_default_str()->check(atLeast(1));
+  footstep_bench->add_option("--budget", footstep_options.budget, "the anytime planner's budget per plan, s")->capture_default_str()->check(positive());
   footstep_bench->add_option("--optimal-budget", footstep_options.optimal_budget, "plain A*'s budget for the reference, s")
-      ->capture_default_str();
-  footstep_bench->add_option("--lattice", footstep_options.lattice, "foothold lattice, m (both planners)")->capture_default_str();
-  footstep_bench->add_option("--yaw-bins", footstep_options.yaw_bins, "heading bins (both planners)")->capture_default_str();
+      ->capture_default_str()->check(positive());
+  footstep_bench->add_option("--lattice", footstep_options.lattice, "foothold lattice, m (both planners)")->capture_default_str()->check(inRange(0.001, 0.1));
+  footstep_bench->add_option("--yaw-bins", footstep_options.yaw_bins, "heading bins (both planners)")->capture_default_str()->check(inRange(4, 720));
   footstep_bench->add_flag("--euclidean", footstep_options.euclidean, "the anytime planner uses the Euclidean heuristic");
-  footstep_bench->add_option("--weight", footstep_options.weight, "plain weighted A* with this weight instead of the anytime search");
-  footstep_bench->add_option("--anytime-weight", footstep_options.anytime_weight, "the anytime search's first weight");
-  footstep_bench->add_option("--anytime-step", footstep_options.anytime_step, "how much the anytime search lowers its weight");
+  footstep_bench->add_option("--weight", footstep_options.weight, "plain weighted A* with this weight instead of the anytime search")->check(atLeast(1));
+  footstep_bench->add_option("--anytime-weight", footstep_options.anytime_weight, "the anytime search's first weight")->check(atLeast(1));
+  footstep_bench->add_option("--anytime-step", footstep_options.anytime_step, "how much the anytime search lowers its weight")->check(positive());
   footstep_bench->add_option("--device", footstep_options.device, "Vulkan device for the stairs' height map");
   footstep_bench->add_option("--json", footstep_options.json_path, "where to write the JSON results")->capture_default_str();
   sensable::tools::BenchRunOptions run_options;
   CLI::App* run_bench = bench->add_subcommand("run", "a benchmark suite of recorded sequences, ours beside ViSP; report in OUTDIR");
   run_bench->add_option("suite", run_options.suite, "the suite file (YAML, see bench/suite.h)")->required();
   run_bench->add_option("-o,--out", run_options.out_dir, "where report.json and summary.md go")->capture_default_str();
-  run_bench->add_option("--baseline", run_options.baseline, "visp or none")->capture_default_str();
-  run_bench->add_option("--frames", run_options.max_frames, "at most this many frames per sequence (0: all)")->capture_default_str();
+  run_bench->add_option("--baseline", run_options.baseline, "visp or none")->capture_default_str()->check(oneOf({"visp", "none"}));
+  run_bench->add_option("--frames", run_options.max_frames, "at most this many frames per sequence (0: all)")->capture_default_str()->check(atLeast(0));
   run_bench->add_option("--timed-every", run_options.timed_every, "one frame in this many with per-pass GPU timestamps")
-      ->capture_default_str();
+      ->capture_default_str()->check(atLeast(1));
   run_bench->add_option("--device", run_options.device, "Vulkan device: index or name substring");
-  run_bench->add_option("--jobs", run_options.jobs, "sequences run at once, in child processes")->capture_default_str();
+  run_bench->add_option("--jobs", run_options.jobs, "sequences run at once, in child processes")->capture_default_str()->check(inRange(1, 64));
   run_bench->add_option("--only", run_options.only, "run just this sequence of the suite");
   run_bench->add_flag("!--no-overlay", run_options.overlay, "do not draw the worst sequence's overlay frames");
   sensable::tools::TrackCommandOptions track_options;
@@ -176,7 +162,7 @@ int main(int argc, char** argv) {
   sensable::tools::SimWalkOptions walk_options;
   CLI::App* walk = sim->add_subcommand("walk", "walk a scenario with footstep replanning every step; log and pictures in OUTDIR");
   sensable::tools::addSimWalkOptions(*walk, walk_options);
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = sensable::tools::parseCommandLine(app, argc, argv, "sensable"); status >= 0) return status;
 
   return sensable::tools::runGuarded("sensable", [&]() -> int {
     if (devices->parsed())

@@ -1,3 +1,4 @@
+#include "tools/cli_errors.h"
 #include "tools/track_command.h"
 
 #include <nlohmann/json.hpp>
@@ -54,27 +55,27 @@ void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
       ->required();
   app.add_option("--init-model", o.init_models, "textured model per --model for automatic initialisation ('-': the model itself)");
   app.add_flag("--reacquire", o.reacquire, "search again, by automatic initialisation, for objects lost --lost-frames frames");
-  app.add_option("--lost-frames", o.lost_frames, "lost frames before the search starts")->capture_default_str();
+  app.add_option("--lost-frames", o.lost_frames, "lost frames before the search starts")->capture_default_str()->check(atLeast(1));
   addViewOptions(app, o.views);
   app.add_option("--camera", o.camera, "calibration: OpenCV YAML/XML, ROS camera_info YAML or ViSP XML")->required();
   app.add_option("--images", o.images, "frames: a printf pattern (img%04d.pgm) or a glob");
   app.add_option("--video", o.video, "frames from a video file (OpenCV's decoders)");
   app.add_option("--yuv", o.yuv, "frames from a raw stream of camera frames (see --yuv-format, --size)");
-  app.add_option("--yuv-format", o.yuv_format, "the raw stream's pixel format: uyvy, yuyv, uyyvyy, i420, nv12, gray8, rgb8, bgr8");
-  app.add_option("--size", o.size, "the raw stream's frame size, WIDTHxHEIGHT");
-  app.add_option("--first", o.first, "first index of a printf pattern")->capture_default_str();
-  app.add_option("--fps", o.fps, "frame rate, when there is no --timestamps file")->capture_default_str();
+  app.add_option("--yuv-format", o.yuv_format, "the raw stream's pixel format: uyvy, yuyv, uyyvyy, i420, nv12, gray8, rgb8, bgr8")->check(oneOf({"uyvy", "yuyv", "uyyvyy", "i420", "nv12", "gray8", "rgb8", "bgr8"}));
+  app.add_option("--size", o.size, "the raw stream's frame size, WIDTHxHEIGHT")->check(frameSize());
+  app.add_option("--first", o.first, "first index of a printf pattern")->capture_default_str()->check(atLeast(0));
+  app.add_option("--fps", o.fps, "frame rate, when there is no --timestamps file")->capture_default_str()->check(inRange(0.1, 1000));
   app.add_option("--timestamps", o.timestamps, "one time in seconds per frame, increasing");
   app.add_option("--poses-out", o.poses_out, "one line per frame: [object] frame tx ty tz qx qy qz qw confidence");
   app.add_option("--overlay", o.overlay_dir, "directory for frames with nodes (by IRLS weight) and confidence bars");
   app.add_option("--report", o.report, "JSON summary");
   app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
   app.add_option("--config", o.config, "tracker settings (YAML, see tools/tracker_defaults.yaml)");
-  app.add_option("--node-spacing", o.node_spacing, "pixels between control nodes (overrides --config)");
-  app.add_option("--cutoff", o.cutoff, "edge search pixels each way (overrides --config)");
-  app.add_option("--hypotheses", o.hypotheses, "edges kept per node, 1-4 (overrides --config)");
-  app.add_option("--outer-iterations", o.outer_iterations, "fitting rounds per frame (overrides --config)");
-  app.add_option("--process-noise", o.process_noise, "filter sigma_p^2 per second (overrides --config)");
+  app.add_option("--node-spacing", o.node_spacing, "pixels between control nodes (overrides --config)")->check(inRange(1, 1000));
+  app.add_option("--cutoff", o.cutoff, "edge search pixels each way (overrides --config)")->check(inRange(1, 100));
+  app.add_option("--hypotheses", o.hypotheses, "edges kept per node, 1-4 (overrides --config)")->check(inRange(1, 4));
+  app.add_option("--outer-iterations", o.outer_iterations, "fitting rounds per frame (overrides --config)")->check(inRange(1, 100));
+  app.add_option("--process-noise", o.process_noise, "filter sigma_p^2 per second (overrides --config)")->check(atLeast(0));
   app.add_flag("--moving-camera", o.moving_camera, "filter for a moving camera among static objects");
 }
 

@@ -1,13 +1,20 @@
-# Runs COMMAND (a ;-list) and checks its exit status (EXIT: zero / nonzero) and that
-# its combined output contains EXPECT. Used for the CLI's error messages.
+# Runs COMMAND (a ;-list) and checks its exit status (EXIT: zero / nonzero / a number)
+# and that its combined output contains EXPECT as a whole phrase: not inside a longer
+# word or number, so "0 frames lost" does not match "10 frames lost".
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
 if(EXIT STREQUAL "nonzero" AND status EQUAL 0)
   message(FATAL_ERROR "expected a failure exit, got 0; output:\n${all}")
 elseif(EXIT STREQUAL "zero" AND NOT status EQUAL 0)
   message(FATAL_ERROR "expected success, got ${status}; output:\n${all}")
+elseif(EXIT MATCHES "^[0-9]+$" AND NOT status EQUAL EXIT)
+  message(FATAL_ERROR "expected exit status ${EXIT}, got ${status}; output:\n${all}")
 endif()
-string(FIND "${all}" "${EXPECT}" found)
-if(found EQUAL -1)
-  message(FATAL_ERROR "output does not contain '${EXPECT}':\n${all}")
+string(FIND "${all}" "terminate" aborted)
+if(NOT aborted EQUAL -1)
+  message(FATAL_ERROR "the program aborted:\n${all}")
+endif()
+string(REGEX REPLACE "([][+.*()^$?|\\\\{}])" "\\\\\\1" pattern "${EXPECT}")
+if(NOT all MATCHES "(^|[^0-9A-Za-z])${pattern}($|[^0-9A-Za-z])")
+  message(FATAL_ERROR "output does not contain '${EXPECT}' as a whole phrase:\n${all}")
 endif()
