@@ -97,7 +97,7 @@ sensable_cli_test(photo_texture zero "6 triangles textured from the photo" photo
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --pose ${VISP_MBT}/cube.0.pos
                   -o ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf)
 set_tests_properties(cli.photo_texture PROPERTIES FIXTURES_SETUP cube_texture)
-sensable_cli_test(init_cube zero "ViSP .pos: 0.02" init --model ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf
+sensable_cli_test(init_cube zero "regex:ViSP \\.pos: 0\\.02[0-9]* 0\\.10[0-9]* 0\\.50[0-9]*" init --model ${CMAKE_CURRENT_BINARY_DIR}/cube_textured.gltf
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm ${CUBE_VIEWS} --cache-dir off)
 sensable_cli_test(init_untextured nonzero "could not initialise: the model has no texture" init --model ${VISP_MBT}/cube.cao
                   --camera ${VISP_MBT}/cube.xml --image ${VISP_MBT}/cube/image0000.pgm --views 2 --cache-dir off)
