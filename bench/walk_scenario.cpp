@@ -76,9 +76,9 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
          {"first_budget", number(budget.first)},
          {"think_budget", number(budget.think)},
          {"clock", Handler([&](const YAML::Node& v, const std::string& k) {
-            const std::string c = r.get<std::string>(v, k);
-            if (c != "wall" && c != "simulated") r.fail(k, "must be wall or simulated");
-            budget.clock = c == "wall" ? PlanningBudget::Clock::Wall : PlanningBudget::Clock::Simulated;
+            const auto clock = PlanningBudget::clockNamed(r.get<std::string>(v, k));
+            if (!clock) r.fail(k, "must be wall or simulated");
+            budget.clock = *clock;
           })},
          {"expansion_rate", number(budget.expansion_rate)},
          {"anytime", Handler([&](const YAML::Node& v, const std::string& k) { p.anytime = r.get<bool>(v, k); })},
@@ -178,6 +178,14 @@ planners::Termination PlanningBudget::termination(double seconds) const {
   if (clock == Clock::Wall) return planners::Termination::wallClock(seconds);
   return planners::Termination::expansionCount(std::max(1L, std::lround(seconds * expansion_rate)));
 }
+
+std::optional<PlanningBudget::Clock> PlanningBudget::clockNamed(const std::string& name) {
+  if (name == "wall") return Clock::Wall;
+  if (name == "simulated") return Clock::Simulated;
+  return std::nullopt;
+}
+
+const char* PlanningBudget::name(Clock clock) { return clock == Clock::Wall ? "wall" : "simulated"; }
 
 WalkScenario loadWalkScenario(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "walking scenario");

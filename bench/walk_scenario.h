@@ -122,6 +122,9 @@ struct PlanningBudget {
 
   // The planner's termination for `seconds` of planning on this clock.
   planners::Termination termination(double seconds) const;
+  // A clock by its name in scenario files and on the command line, and back.
+  static std::optional<Clock> clockNamed(const std::string& name);
+  static const char* name(Clock clock);
 };
 
 struct WalkScenario {

@@ -30,7 +30,6 @@
 #include "engine/core/cache_dir.h"
 #include "engine/core/error.h"
 #include "engine/core/file_pattern.h"
-#include "engine/core/host_info.h"
 #include "engine/eval/pose_metrics.h"
 #include "engine/eval/reference_poses.h"
 #include "engine/gpu/context.h"
@@ -114,19 +113,17 @@ std::string utcNow() {
   return text;
 }
 
+// The bench's machine record (CPU, device, driver), with the host, OS and core count.
 json machineJson(const gpu::Context& context) {
   utsname u{};
   uname(&u);
   char host[256] = {};
   gethostname(host, sizeof host - 1);
-  return {{"host", host},
-          {"os", std::string(u.sysname) + " " + u.release + " " + u.machine},
-          {"cpus", std::thread::hardware_concurrency()},
-          {"cpu", hostInfo().cpu_model},
-          {"avx2", hostInfo().avx2},
-          {"avx512", hostInfo().avx512},
-          {"device", context.deviceInfo().name},
-          {"driver", context.deviceInfo().driver}};
+  json j = bench::machineJson(context.deviceInfo().name, context.deviceInfo().driver);
+  j["host"] = host;
+  j["os"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  j["cpus"] = std::thread::hardware_concurrency();
+  return j;
 }
 
 std::string fileText(const std::string& path) {

@@ -37,7 +37,7 @@ CLI::Validator numberWhere(const std::function<bool(double)>& ok, const std::str
       expected);
 }
 
-// The option of `app` or its subcommands (parsed ones first) that answers to `name`.
+// The option of `app` or of a subcommand that answers to `name`.
 const CLI::Option* findOption(const CLI::App& app, const std::string& name) {
   for (const CLI::Option* o : app.get_options())
     if (o->get_name() == name || o->check_name(name)) return o;
@@ -56,7 +56,9 @@ std::string expectedOfType(const CLI::Option* o) {
   return "a value of type " + type;
 }
 
-// CLI11's wording, reworded as OPTION: VALUE: what was expected where it names both.
+// CLI11's failed conversion ("Could not convert: NAME = VALUE") reworded as
+// NAME: VALUE: what was expected; its other errors as they are. Our validators word
+// their own refusals.
 std::string reworded(const CLI::ParseError& e, const CLI::App& app) {
   const std::string what = e.what();
   const std::string convert = "Could not convert: ";
@@ -68,15 +70,6 @@ std::string reworded(const CLI::ParseError& e, const CLI::App& app) {
       return name + ": " + rest.substr(eq + 3) + ": expected " + expectedOfType(findOption(app, name));
     }
   }
-  const std::string allowed_prefix = "The value ", allowed_infix = " is not an allowed value for ";
-  if (what.rfind(allowed_prefix, 0) == 0) {
-    const auto at = what.find(allowed_infix);
-    if (at != std::string::npos) {
-      const std::string value = what.substr(allowed_prefix.size(), at - allowed_prefix.size());
-      const std::string name = what.substr(at + allowed_infix.size());
-      return name + ": " + value + ": expected " + expectedOfType(findOption(app, name));
-    }
-  }
   return what;
 }
 
@@ -86,18 +79,13 @@ int parseCommandLine(CLI::App& app, int argc, const char* const* argv, const cha
   try {
     app.parse(argc, argv);
     return -1;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", program, reworded(e, app).c_str());
   } catch (const Error& e) {  // thrown by an option's callback
     std::fprintf(stderr, "%s: error: %s\n", program, e.what());
   }
-  std::fprintf(stderr, "run '%s --help' for the options\n", program);
   return kUsageError;
 }
 

@@ -207,7 +207,7 @@ int runSimWalk(const SimWalkOptions& o) {
   if (o.runs > 0) s.runs = s.starts.size() > 1 ? std::min(o.runs, int(s.starts.size())) : o.runs;
   if (o.velocities) s.velocities_known = *o.velocities;
   if (o.budget > 0) s.budget.step = o.budget;
-  if (!o.clock.empty()) s.budget.clock = o.clock == "wall" ? bench::PlanningBudget::Clock::Wall : bench::PlanningBudget::Clock::Simulated;
+  if (!o.clock.empty()) s.budget.clock = *bench::PlanningBudget::clockNamed(o.clock);  // the option's check names only clocks
   if (o.expansion_rate > 0) s.budget.expansion_rate = o.expansion_rate;
   if (o.duration > 0) s.duration = o.duration;
   if (!o.perception.empty()) {
@@ -228,7 +228,7 @@ int runSimWalk(const SimWalkOptions& o) {
 
   json report = {{"scenario", s.name}, {"file", s.path}, {"robot", s.robot.name}, {"velocities_known", s.velocities_known},
                  {"planning_budget_s", s.budget.step},
-                 {"planning_clock", s.budget.clock == bench::PlanningBudget::Clock::Wall ? "wall" : "simulated"},
+                 {"planning_clock", bench::PlanningBudget::name(s.budget.clock)},
                  {"expansion_rate", s.budget.expansion_rate}, {"perception", s.perception.type}, {"runs", json::array()}};
   std::printf("%-4s %-34s %6s %5s %5s %5s %5s %6s %10s %12s\n", "run", "outcome", "steps", "hits", "near", "overs", "cuts", "goals",
               "plan med", "replan max");

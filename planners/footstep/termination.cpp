@@ -1,6 +1,5 @@
 #include "planners/footstep/termination.h"
 
-#include <cmath>
 #include <sstream>
 
 #include "engine/core/error.h"
@@ -8,7 +7,7 @@
 namespace sensable::planners {
 
 void Termination::validate(const std::string& source) const {
-  if (!(seconds > 0) || std::isnan(seconds)) throw InputError(source, "termination", "the wall-clock budget must be positive seconds");
+  if (!(seconds > 0)) throw InputError(source, "termination", "the wall-clock budget must be positive seconds");
   if (expansions <= 0) throw InputError(source, "termination", "the expansion count must be positive");
   if (!usesClock() && expansions == kNoCount) throw InputError(source, "termination", "needs a wall-clock budget, an expansion count or both");
 }
