@@ -232,8 +232,8 @@ class OverheadCameraSim final : public WalkPerception {
     for (const maps::Obstacle& m : tracker.obstacles()) covers.push_back(maps::transformed(m.pieces.front().outline, m.poseAt(w.time)));
     // The experimenter moves markers in one jump, which a camera at 25 fps takes ten
     // frames to follow (the old track's misses, the new one's confirmation): those
-    // frames are left out.
-    jumped_at_.resize(w.obstacles->size(), -1e300), last_seen_.resize(w.obstacles->size());
+    // frames are left out, and so are the first ten, while tracks are first confirmed.
+    jumped_at_.resize(w.obstacles->size(), w.time), last_seen_.resize(w.obstacles->size());
     for (std::size_t i = 0; i < w.obstacles->size(); ++i) {
       const maps::Obstacle& o = (*w.obstacles)[i];
       if (a.frames > 1 && (o.pose.position() - last_seen_[i].position()).norm() > 1e-9) jumped_at_[i] = w.time;
@@ -250,6 +250,7 @@ class OverheadCameraSim final : public WalkPerception {
         for (const maps::Polygon& c : covers)
           if (maps::intersects(c, truth)) meeting.push_back(&c);
         if (!meeting.empty()) (in_view ? a.outline_shortfalls : a.hidden_outline_shortfalls).push_back(shortfall(truth, meeting));
+        else ++(in_view ? a.missed_obstacles : a.hidden_missed_obstacles);
       }
     }
   }

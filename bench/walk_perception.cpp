@@ -12,6 +12,7 @@ void PerceptionAccuracy::merge(const PerceptionAccuracy& o) {
                           std::pair{&goal_errors, &o.goal_errors}, std::pair{&frame_seconds, &o.frame_seconds},
                           std::pair{&height_errors, &o.height_errors}})
     to->insert(to->end(), from->begin(), from->end());
+  missed_obstacles += o.missed_obstacles, hidden_missed_obstacles += o.hidden_missed_obstacles;
   frames += o.frames, stray_tracks += o.stray_tracks, merged_tracks += o.merged_tracks, robot_unseen += o.robot_unseen;
   obstacle_cells += o.obstacle_cells, obstacle_cells_missed += o.obstacle_cells_missed;
   false_obstacle_cells += o.false_obstacle_cells, view_cells += o.view_cells;

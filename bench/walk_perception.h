@@ -35,6 +35,9 @@ struct PerceptionAccuracy {
   // The same for obstacles partly under the robot's body, which hides them from the
   // camera: there the tracker predicts, and there the feet are.
   std::vector<double> hidden_outline_shortfalls;
+  // Obstacle-frames in which the map has no outline meeting the true obstacle at all:
+  // in full view, and partly under the body (the frames left out above left out here).
+  int missed_obstacles = 0, hidden_missed_obstacles = 0;
   std::vector<double> robot_errors;     // metres, per frame the robot was seen
   std::vector<double> robot_yaw_errors; // radians
   std::vector<double> goal_errors;      // metres

@@ -237,6 +237,7 @@ GPU_TEST_CASE("through the overhead camera, the room walk steps on nothing and s
   // too: the scenario has no opening, which at 1.6 cm pixels cut them by 3 cm.
   CHECK(quantile(a.outline_shortfalls, 0.99) == 0.0);
   CHECK(quantile(a.outline_shortfalls, 1.0) < 0.005);
+  CHECK(a.missed_obstacles == 0);  // a marker the map lacks entirely has no shortfall to score
 }
 
 GPU_TEST_CASE("through the overhead camera, the blade's motion is learnt and it is crossed", "[walk][overhead][gpu]") {
@@ -247,6 +248,7 @@ GPU_TEST_CASE("through the overhead camera, the blade's motion is learnt and it 
   REQUIRE(run.perception);
   CHECK(quantile(run.perception->obstacle_errors, 0.95) < 0.02);
   CHECK(run.perception->stray_tracks == 0);
+  CHECK(run.perception->missed_obstacles == 0);
 }
 
 GPU_TEST_CASE("through the head camera's floor mosaic, the room walk steps on nothing and maps its markers", "[walk][perception][gpu]") {

@@ -109,6 +109,8 @@ json perceptionJson(const bench::PerceptionAccuracy& a, const std::vector<double
           {"obstacle_error_cm", errorsJson(a.obstacle_errors, 100)},
           {"outline_shortfall_cm", errorsJson(a.outline_shortfalls, 100)},
           {"hidden_outline_shortfall_cm", errorsJson(a.hidden_outline_shortfalls, 100)},
+          {"missed_obstacle_frames", a.missed_obstacles},
+          {"hidden_missed_obstacle_frames", a.hidden_missed_obstacles},
           {"stray_track_frames", a.stray_tracks},
           {"merged_track_frames", a.merged_tracks},
           {"robot_error_cm", errorsJson(a.robot_errors, 100)},
@@ -146,10 +148,11 @@ void printPerception(const std::string& type, const bench::PerceptionAccuracy& a
   const auto [hidden_p99, hidden_max] = percentileAndMax(a.hidden_outline_shortfalls, 0.99);
   std::printf("%s, %d frames, %.0f ms each: obstacle centroids within %.1f cm (median), %.1f cm (95 %%), %.1f cm (max);"
               " true outlines out of the map's by %.1f cm (99 %%), %.1f cm (max), partly under the body %.1f cm (99 %%), %.1f cm (max);"
-              " robot %.1f cm (median); stance foot %.1f cm (median), %.1f cm (max); %d stray and %d merged track-frames\n",
+              " robot %.1f cm (median); stance foot %.1f cm (median), %.1f cm (max); %d stray and %d merged track-frames;"
+              " obstacles missing from the map in %d frames in view, %d partly under the body\n",
               type.c_str(), a.frames, frame_ms, 100 * bench::median(a.obstacle_errors), 100 * obstacle_p95, 100 * obstacle_max,
               100 * short_p99, 100 * short_max, 100 * hidden_p99, 100 * hidden_max, 100 * bench::median(a.robot_errors), 100 * bench::median(stance_errors),
-              100 * stance_max, a.stray_tracks, a.merged_tracks);
+              100 * stance_max, a.stray_tracks, a.merged_tracks, a.missed_obstacles, a.hidden_missed_obstacles);
 }
 
 json runJson(const bench::WalkRun& r) {
