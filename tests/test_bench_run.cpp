@@ -124,6 +124,8 @@ GPU_TEST_CASE("bench run reports every sequence, and an interrupted run keeps th
   CHECK(cached == 1);
   if (!bench::VispTracker::version().empty()) {
     CHECK(first["baseline"]["time_ms"]["median"].get<double>() > 0);
+    // ViSP ran every frame, so the ratio is over all our timed frames.
+    CHECK(first["baseline"]["ratio_frames"] == first["time_ms"]["frames"]);
     CHECK(first["baseline"]["agreement"]["translation_mm"]["median"].get<double>() < 20);  // both locked on the cube
     CHECK(first["baseline_klt"]["name"].get<std::string>().find("edge+KLT") != std::string::npos);
     CHECK(first["baseline_klt"]["time_ms"]["median"].get<double>() > 0);

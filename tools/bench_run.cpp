@@ -63,6 +63,7 @@ struct BaselineRun {
 // What one sequence's run collected, frame by frame.
 struct SequenceRun {
   std::vector<double> times, ours_ms;
+  std::vector<std::size_t> ours_ms_frames;  // the frame of each ours_ms (frames without GPU timestamps)
   std::vector<std::vector<eval::TrackedPose>> ours;  // per object
   std::vector<std::vector<double>> confidence, nodes, inliers;  // per object
   std::vector<BaselineRun> baselines;
@@ -292,7 +293,7 @@ SequenceRun runSequence(const BenchRunOptions& o, gpu::Context& context, const b
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (f % 2 == 0) run_visp();
     run.times.push_back(time);
-    if (!timed) run.ours_ms.push_back(ms);  // timestamps slow lavapipe down: those frames only give the passes
+    if (!timed) run.ours_ms.push_back(ms), run.ours_ms_frames.push_back(f);  // timestamps slow lavapipe down: those frames give the passes
     std::vector<int> inliers(objects, 0);
     for (std::size_t i = 0; i < tracker.lastNodes().size() && i < tracker.lastWeights().size(); ++i)
       inliers[std::size_t(tracker.lastNodes()[i].object)] += tracker.lastWeights()[i] > 0.5;
@@ -331,7 +332,12 @@ json baselineJson(const bench::SuiteSequence& s, const SequenceRun& run, const B
   if (!base.ms.empty()) {
     b["time_ms"] = timeJson(base.ms);
     b["frames"] = base.poses.size();
-    b["ratio_ours_to_baseline"] = bench::median(run.ours_ms) / bench::median(base.ms);
+    // Over the frames both ran: a baseline that stopped early ran only the first ones.
+    const auto both = std::lower_bound(run.ours_ms_frames.begin(), run.ours_ms_frames.end(), base.ms.size()) - run.ours_ms_frames.begin();
+    const std::vector<double> ours_ms(run.ours_ms.begin(), run.ours_ms.begin() + both);
+    if (!ours_ms.empty()) b["ratio_ours_to_baseline"] = bench::median(ours_ms) / bench::median(base.ms);
+    else b["ratio_note"] = "no frame timed by both";
+    b["ratio_frames"] = ours_ms.size();
     // Agreement: our poses against the baseline's, over the frames it tracked.
     const std::vector<eval::TrackedPose> ours(run.ours[0].begin(), run.ours[0].begin() + std::ptrdiff_t(base.poses.size()));
     std::vector<std::optional<Eigen::Isometry3d>> poses;
@@ -450,6 +456,16 @@ std::string number(const json& v, const char* format) {
   return text;
 }
 
+// Ours over a baseline's time, with the frames it covers where the baseline stopped
+// before the sequence's end, or why there is none.
+std::string ratioCell(const json& base, std::size_t frames) {
+  if (base.contains("ratio_note")) return base["ratio_note"].get<std::string>();
+  if (!base.contains("ratio_ours_to_baseline")) return "-";
+  const std::string ratio = number(base["ratio_ours_to_baseline"], "%.2fx");
+  const auto ran = base["frames"].get<std::size_t>();
+  return ran < frames ? ratio + " (its first " + std::to_string(ran) + " frames)" : ratio;
+}
+
 // A model's short name for the summary: a scene object's name, else the file's stem.
 std::string modelLabel(const json& model) {
   const std::string spec = model.get<std::string>();
@@ -476,9 +492,8 @@ std::string summaryOf(const json& report) {
       md += "| " + s["name"].get<std::string>() + (s["objects"].size() > 1 ? " / " + modelLabel(o["model"]) : "") +
             " | " + std::to_string(s["frames"].get<int>()) + " | " + number(s["time_ms"]["median"], "%.2f") + " | " +
             number(b.contains("time_ms") ? b["time_ms"]["median"] : none, "%.2f") + " | " +
-            number(b.contains("ratio_ours_to_baseline") ? b["ratio_ours_to_baseline"] : none, "%.2fx") + " | " +
-            number(k.contains("time_ms") ? k["time_ms"]["median"] : none, "%.2f") + " | " +
-            number(k.contains("ratio_ours_to_baseline") ? k["ratio_ours_to_baseline"] : none, "%.2fx") + " | " +
+            ratioCell(b, s["frames"].get<std::size_t>()) + " | " + number(k.contains("time_ms") ? k["time_ms"]["median"] : none, "%.2f") + " | " +
+            ratioCell(k, s["frames"].get<std::size_t>()) + " | " +
             std::to_string(o["lost_frames"].get<int>()) + " | " +
             number(acc.is_null() ? none : acc["translation_mm"]["mean"], "%.2f") + " | " +
             number(acc.is_null() ? none : acc["rotation_deg"]["mean"], "%.3f") + " | " +
