@@ -50,13 +50,19 @@ nlohmann::json benchSift(gpu::Context& context, const InitBenchOptions& o, const
   sift.setGpuTimestamps(false);
   for (int i = 0; i < 2; ++i) sift.detect(bytes), runOpenCV();  // warm-up: pipelines, caches
   std::vector<double> ours, theirs, ratios;
-  for (int i = 0; i < o.runs; ++i) {
+  const auto timeOurs = [&] {
     const auto t0 = Clock::now();
     ours_count = sift.detect(bytes).keypoints.size();
     ours.push_back(msSince(t0));
-    const auto t1 = Clock::now();
+  };
+  const auto timeOpenCV = [&] {
+    const auto t0 = Clock::now();
     runOpenCV();
-    theirs.push_back(msSince(t1));
+    theirs.push_back(msSince(t0));
+  };
+  for (int i = 0; i < o.runs; ++i) {
+    if (i % 2 == 0) timeOurs(), timeOpenCV();
+    else timeOpenCV(), timeOurs();  // alternate which goes first, so that neither always meets a warm cache
     ratios.push_back(ours.back() / theirs.back());
   }
   // The per-pass breakdown from separate runs with timestamps (which cost time on lavapipe).

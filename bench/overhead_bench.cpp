@@ -31,16 +31,15 @@ OpenCvTimes openCvPipeline(const OverheadFrame& f, const std::vector<perception:
   OpenCvTimes t;
   auto start = Clock::now();
   // UYVY as two channels (U|V, Y) per pixel; cv::cvtColor has no YUV 4:2:2 to 4:4:4.
+  // The leanest unpacking OpenCV has: split off Y, read the chroma plane as (U, V)
+  // pairs at half width, widen it by nearest neighbour, and interleave Y, U, V.
   const cv::Mat packed(f.height, f.width, CV_8UC2, const_cast<std::uint8_t*>(f.uyvy.data()));
-  cv::Mat planes[2], yuv;
+  cv::Mat planes[2], uv, yuv(f.height, f.width, CV_8UC3);
   cv::split(packed, planes);  // planes[0]: U V U V ..., planes[1]: Y
-  cv::Mat u = cv::Mat(f.height, f.width / 2, CV_8UC2, planes[0].data).clone(), uv[2];
-  cv::split(u, uv);
-  cv::Mat u_full, v_full;
-  cv::resize(uv[0], u_full, {f.width, f.height}, 0, 0, cv::INTER_NEAREST);
-  cv::resize(uv[1], v_full, {f.width, f.height}, 0, 0, cv::INTER_NEAREST);
-  const cv::Mat channels[3] = {planes[1], u_full, v_full};
-  cv::merge(channels, 3, yuv);
+  cv::resize(cv::Mat(f.height, f.width / 2, CV_8UC2, planes[0].data), uv, {f.width, f.height}, 0, 0, cv::INTER_NEAREST);
+  const cv::Mat sources[2] = {planes[1], uv};
+  const int from_to[6] = {0, 0, 1, 1, 2, 2};  // Y, then U and V
+  cv::mixChannels(sources, 2, &yuv, 1, from_to, 3);
   t.unpack = msSince(start);
   const cv::Mat open_kernel = cv::getStructuringElement(cv::MORPH_RECT, {2 * open + 1, 2 * open + 1});
   const cv::Mat close_kernel = cv::getStructuringElement(cv::MORPH_RECT, {2 * close + 1, 2 * close + 1});
@@ -85,14 +84,20 @@ int runOverheadBench(const OverheadBenchOptions& o) {
       // pass table, the others the wall time a robot sees.
       const bool profiled = i >= 0 && i % 2 == 1;
       segmenter.setGpuTimestamps(profiled);
-      auto start = Clock::now();
-      const perception::MaskView masks = segmenter.segment(frame.uyvy);
-      const double gpu = msSince(start);
-      start = Clock::now();
-      our_blobs = 0;
-      for (std::size_t k = 0; k < classes.size(); ++k) our_blobs += int(perception::findBlobs(masks, std::uint8_t(1u << k)).size());
-      const double blobs = msSince(start);
-      const OpenCvTimes cv = openCvPipeline(frame, classes, o.open_radius, o.close_radius, cv_blobs);
+      double gpu = 0, blobs = 0;
+      const auto runOurs = [&] {
+        auto start = Clock::now();
+        const perception::MaskView masks = segmenter.segment(frame.uyvy);
+        gpu = msSince(start);
+        start = Clock::now();
+        our_blobs = 0;
+        for (std::size_t k = 0; k < classes.size(); ++k) our_blobs += int(perception::findBlobs(masks, std::uint8_t(1u << k)).size());
+        blobs = msSince(start);
+      };
+      OpenCvTimes cv;
+      const auto runOpenCV = [&] { cv = openCvPipeline(frame, classes, o.open_radius, o.close_radius, cv_blobs); };
+      if (i % 2 == 0) runOurs(), runOpenCV();
+      else runOpenCV(), runOurs();  // alternate which goes first, so that neither always meets a warm cache
       if (i < 0) continue;
       if (profiled) {
         for (const auto& p : segmenter.timings().passes) passes[p.name].push_back(p.gpu_ms);
