@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,6 +20,7 @@
 #include "engine/eval/pose_metrics.h"
 #include "bench/visp_baseline.h"
 #include "engine/core/error.h"
+#include "engine/core/host_info.h"
 #include "engine/geometry/pose_io.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
@@ -69,6 +71,13 @@ struct Timed {
   std::vector<Eigen::Isometry3d> visp_poses;  // up to the frame it failed on, if it did
   std::string visp_failure;                   // empty while it tracked every frame
 };
+
+// How many threads lavapipe renders with: LP_NUM_THREADS, else one per core. ViSP's
+// tracker uses one, so ratios are given with both counts.
+int lavapipeThreads() {
+  const char* set = std::getenv("LP_NUM_THREADS");
+  return set && std::atoi(set) > 0 ? std::atoi(set) : int(hostInfo().threads);
+}
 
 // Our median time over the frames ViSP tracked too, over its median: the ratio.
 double ratioToVisp(const Timed& t) {
@@ -245,14 +254,16 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
     const auto [vt, vr] = errorAgainst(plain.visp_poses, truth);
     const double ratio = ratioToVisp(plain);
     std::printf("  ViSP %s (edge, sample step %d px, range %d px, %.0f moving edges), frames alternating with ours:\n"
-                "  %.3f ms per frame, ours / ViSP %.2fx; its accuracy: mean error %.3f %% of the distance, %.3f deg\n",
+                "  %.3f ms per frame, ours (lavapipe threads: %d) / ViSP (1 thread) %.2fx; its accuracy: mean error %.3f %% of the"
+                " distance, %.3f deg\n",
                 VispTracker::version().c_str(), settings.sample_step, settings.range, median(plain.visp_edges), median(plain.visp_ms),
-                ratio, 100 * vt, vr);
+                lavapipeThreads(), ratio, 100 * vt, vr);
     std::printf("%s", vispFailureNote(plain, in.frames.size()).c_str());
-    c["visp"] = {{"median_ms", median(plain.visp_ms)}, {"moving_edges", median(plain.visp_edges)}, {"sample_step", settings.sample_step},
+    c["visp"] = {{"median_ms", median(plain.visp_ms)}, {"threads", 1}, {"moving_edges", median(plain.visp_edges)}, {"sample_step", settings.sample_step},
                  {"range", settings.range}, {"mean_translation_error_percent", 100 * vt}, {"mean_rotation_error_deg", vr},
                  {"tracked_frames", plain.visp_poses.size()}, {"failure", plain.visp_failure}};
     c["ratio_ours_to_visp"] = ratio;
+    c["lavapipe_threads"] = lavapipeThreads();
   } else {
     std::printf("  ViSP skipped: %s\n", skipped.c_str());
     c["visp"] = {{"skipped", skipped}};
@@ -293,13 +304,15 @@ nlohmann::json benchCube(gpu::Context& context) {
   std::string skipped;
   const std::unique_ptr<VispTracker> visp = makeVisp(dir + "cube.cao", camera, start, settings, skipped);
   const Timed ours = runOurs(context, config, cube, in, 1, visp.get());
-  std::printf("== real ViSP cube, 640x480, %zu frames: ours beside ViSP %s vpMbGenericTracker (edge), frames alternating ==\n",
-              in.frames.size(), VispTracker::version().c_str());
+  const int threads = lavapipeThreads();
+  std::printf("== real ViSP cube, 640x480, %zu frames: ours (lavapipe threads: %d) beside ViSP %s vpMbGenericTracker (edge, 1 thread),"
+              " frames alternating ==\n",
+              in.frames.size(), threads, VispTracker::version().c_str());
   std::printf("  %-36s %10s %10s\n", "", "ours", "ViSP");
   c["width"] = camera.width;
   c["height"] = camera.height;
   c["frames"] = in.frames.size();
-  c["ours"] = {{"median_ms", median(ours.wall)}, {"lost_frames", ours.lost}, {"nodes", median(ours.nodes)}};
+  c["ours"] = {{"median_ms", median(ours.wall)}, {"lost_frames", ours.lost}, {"nodes", median(ours.nodes)}, {"lavapipe_threads", threads}};
   if (!visp) {
     std::printf("  %-36s %10.3f %10s\n  ViSP skipped: %s\n\n", "median ms per frame", median(ours.wall), "-", skipped.c_str());
     c["visp"] = {{"skipped", skipped}};
@@ -324,7 +337,7 @@ nlohmann::json benchCube(gpu::Context& context) {
     std::printf("  the two part from frame %zu on (over 1 cm or 3 deg apart to the end); ours ends with confidence %.2f\n",
                 agree_until, ours.last_confidence);
   std::printf("\n");
-  c["visp"] = {{"version", VispTracker::version()}, {"median_ms", median(ours.visp_ms)}, {"moving_edges", median(ours.visp_edges)},
+  c["visp"] = {{"version", VispTracker::version()}, {"threads", 1}, {"median_ms", median(ours.visp_ms)}, {"moving_edges", median(ours.visp_edges)},
                {"config", settings.config_xml}, {"tracked_frames", ours.visp_poses.size()}, {"failure", ours.visp_failure}};
   c["ratio_ours_to_visp"] = ratio;
   c["agreement"] = {{"translation_mm_median", median(dt)}, {"translation_mm_max", *std::max_element(dt.begin(), dt.end())},
@@ -344,7 +357,22 @@ int runTrackBench(const TrackBenchOptions& o) {
   json["machine"] = machineJson(context.deviceInfo().name, context.deviceInfo().driver);
   std::printf("%s\n2 outer iterations\n\n", machineLine(context.deviceInfo().name, context.deviceInfo().driver).c_str());
   for (const auto& [w, h] : o.sizes) json["cases"].push_back(benchStairs(context, o, w, h));
-  if (o.visp_cube) json["cases"].push_back(benchCube(context));
+  if (o.visp_cube) {
+    json["cases"].push_back(benchCube(context));
+    if (lavapipeThreads() > 1) {
+      // ViSP's tracker runs on one core: the same with lavapipe held to one too. It
+      // reads LP_NUM_THREADS when a device is made, so a second context takes it.
+      const char* before = std::getenv("LP_NUM_THREADS");
+      const std::string restore = before ? before : "";
+      setenv("LP_NUM_THREADS", "1", 1);
+      {
+        gpu::Context one_core(context_options);
+        json["cases"].push_back(benchCube(one_core));
+      }
+      if (before) setenv("LP_NUM_THREADS", restore.c_str(), 1);
+      else unsetenv("LP_NUM_THREADS");
+    }
+  }
   writeJson(json, o.json_path);
   return 0;
 }
