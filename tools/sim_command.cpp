@@ -200,7 +200,7 @@ void addSimWalkOptions(CLI::App& app, SimWalkOptions& o) {
   app.add_option("--expansion-rate", o.expansion_rate, "expansions charged as a second of planning on the simulated clock")
       ->check(inRange(1, 1e9));
   app.add_option("--duration", o.duration, "simulated seconds per run at most (default: the scenario's)")->check(positive());
-  app.add_option("--pictures", o.pictures, "PNG pictures for the first runs->check(atLeast(0)); failed runs always get one")->capture_default_str();
+  app.add_option("--pictures", o.pictures, "PNG pictures for the first runs; failed runs always get one")->capture_default_str()->check(atLeast(0));
   app.add_option("--device", o.device, "Vulkan device for a terrain scene's height map and perception: index or name substring");
   app.add_option("--perception", o.perception, "what the planner sees through: none, overhead-camera, head-camera-homography or range-sensor (default: the scenario's)")->check(oneOf({"none", "overhead-camera", "head-camera-homography", "range-sensor"}));
 }
