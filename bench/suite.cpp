@@ -21,7 +21,9 @@ class Fields {
   Fields(const YAML::Node& node, std::string where, std::set<std::string> known) : node_(node), where_(std::move(where)) {
     if (!node.IsMap()) throw InputError(where_, "value", "must be a mapping of keys");
     for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
+      if (!item.first.IsScalar())
+        throw InputError(where_, "key", "a list or a mapping stands where a key's name belongs, at line " + std::to_string(item.first.Mark().line + 1));
+      const std::string key = item.first.Scalar();
       if (!known.count(key)) throw InputError(where_, key, "is not a suite key");
     }
   }

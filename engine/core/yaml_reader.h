@@ -24,11 +24,16 @@ class YamlReader {
   void map(const YAML::Node& node, const std::string& prefix, const std::map<std::string, Handler>& handlers) const {
     if (!node.IsMap()) fail(prefix, "must be a mapping");
     for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>(), field = prefix.empty() ? key : prefix + "." + key;
+      const std::string key = keyName(item.first, prefix), field = prefix.empty() ? key : prefix + "." + key;
       const auto it = handlers.find(key);
       if (it == handlers.end()) fail(field, "is not a " + what_);
       it->second(item.second, field);
     }
+  }
+  // A mapping's key as a name; a list or a mapping in a key's place is refused.
+  std::string keyName(const YAML::Node& key, const std::string& prefix) const {
+    if (!key.IsScalar()) fail(prefix.empty() ? "(top level)" : prefix, "has a key that is not a plain name, at line " + std::to_string(key.Mark().line + 1));
+    return key.Scalar();
   }
   template <class T>
   T get(const YAML::Node& node, const std::string& field) const {

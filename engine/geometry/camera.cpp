@@ -126,6 +126,20 @@ CameraModel loadRosYaml(const std::string& path, const std::string& text) {
   return cam;
 }
 
+// A calibration matrix no bigger than rows x cols. OpenCV allocates whatever size a
+// file states before it reads the data, so a stated size is checked first.
+cv::Mat smallMatrix(const cv::FileStorage& fs, const std::string& path, const std::string& name, int rows, int cols) {
+  const cv::FileNode node = fs[name];
+  if (node.empty() || node.isNone()) return {};
+  if (!node.isMap()) throw InputError(path, name, "must be an opencv-matrix (rows, cols, dt, data)");
+  const cv::FileNode r = node["rows"], c = node["cols"];
+  if (!r.isInt() || !c.isInt() || int(r) < 1 || int(c) < 1 || int(r) > rows || int(c) > cols)
+    throw InputError(path, name, "rows and cols must be whole numbers, at most " + std::to_string(rows) + " x " + std::to_string(cols));
+  cv::Mat m;
+  node >> m;
+  return m;
+}
+
 CameraModel loadOpenCv(const std::string& path) {
   cv::FileStorage fs;
   try {
@@ -136,8 +150,8 @@ CameraModel loadOpenCv(const std::string& path) {
   CameraModel cam;
   cv::Mat k, d;
   try {
-    fs["camera_matrix"] >> k;
-    fs["distortion_coefficients"] >> d;
+    k = smallMatrix(fs, path, "camera_matrix", 3, 3);
+    d = smallMatrix(fs, path, "distortion_coefficients", 14, 14);  // OpenCV's longest model has 14
     fs["image_width"] >> cam.width;
     fs["image_height"] >> cam.height;
   } catch (const cv::Exception& e) {

@@ -20,7 +20,7 @@ std::vector<ColourClass> loadColourClasses(const std::string& path) {
                            if (!list.IsMap() || list.size() == 0) reader.fail(field, "must map at least one class name to its bounds");
                            for (const auto& item : list) {
                              ColourClass c;
-                             c.name = item.first.as<std::string>();
+                             c.name = reader.keyName(item.first, field);
                              const std::string prefix = field + "." + c.name;
                              bool seen[3] = {false, false, false};
                              auto channel = [&](int index) {
