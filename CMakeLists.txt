@@ -8,6 +8,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SENSABLE_WERROR "Treat compiler warnings as errors" OFF)
 option(SENSABLE_BUILD_TESTS "Build the Catch2 test suite" ON)
+# The device-fault hook (engine/gpu/fault_injection.h) is built where the tests are,
+# and left out of a build without them, such as an installed package.
+option(SENSABLE_FAULT_INJECTION "Build the Vulkan fault-injection hook the tests use" ${SENSABLE_BUILD_TESTS})
+option(SENSABLE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; see the fuzz preset)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -46,4 +50,7 @@ add_subdirectory(tools)
 if(SENSABLE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SENSABLE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

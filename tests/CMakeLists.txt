@@ -13,6 +13,7 @@ add_executable(sensable_tests
   support/files.cpp
   support/gpu_test.cpp
   support/images.cpp
+  fuzz/fuzz_parsers.cpp
   test_acquisition.cpp
   test_bench_run.cpp
   test_cli_errors.cpp
@@ -22,6 +23,7 @@ add_executable(sensable_tests
   test_frame_graph.cpp
   test_frontend_canny.cpp
   test_frontend_convert.cpp
+  test_fuzz_inputs.cpp
   test_gpu.cpp
   test_flat_hash_map.cpp
   test_footstep_planner.cpp

@@ -12,6 +12,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config
+  # clang and its libFuzzer runtime: the parser fuzzers (tools/fuzz.sh, CI's short runs)
+  clang libclang-rt-dev
   # Vulkan: loader, headers, lavapipe (software ICD), validation layers, vulkaninfo
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   # shader toolchain: GLSL -> SPIR-V, and the SPIR-V validator

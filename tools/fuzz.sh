@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz, the `fuzz` preset: clang with ASan and
+# UBSan) and runs each for SECONDS (default 60), two at a time. The corpus of each
+# target starts from its seeds (tests/fuzz/seeds/TARGET), the project's own data files
+# of that format and the bundled ViSP sequence's; it grows in build/fuzz/corpus/TARGET
+# and is kept between runs. A crash, leak, UB report or stray exception stops the
+# target with the input saved in build/fuzz/findings/TARGET; the script then exits 1.
+# Prints one line per target: executions, corpus size, verdict.
+#   bash tools/fuzz.sh [SECONDS]       needs tools/setup-debian.sh's clang
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds=${1:-60}
+case "$seconds" in '' | *[!0-9]*) echo "fuzz.sh: SECONDS: '$seconds': expected a whole number of seconds" >&2; exit 2 ;; esac
+
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz
+
+visp=/usr/share/visp-images-data/ViSP-images
+work=build/fuzz
+targets=(cao wrl gltf camera pose suite walk_scenario robot colour_classes scene tracker_config)
+
+# The files of each format the project and its data already have.
+data_files() {
+  case "$1" in
+    cao) ls "$visp"/mbt/*.cao 2>/dev/null ;;
+    wrl) ls "$visp"/mbt/*.wrl 2>/dev/null ;;
+    camera) ls "$visp"/mbt/*.xml 2>/dev/null ;;
+    pose) ls "$visp"/mbt/*.pos 2>/dev/null ;;
+    suite) ls bench/suites/*.yaml ;;
+    walk_scenario) ls scenes/walk/*.yaml ;;
+    robot) ls robots/*.yaml ;;
+    scene) ls scenes/*.json ;;
+    tracker_config) ls tools/tracker_defaults.yaml ;;
+  esac
+}
+
+fuzz_one() {
+  local target=$1 corpus=$work/corpus/$1 findings=$work/findings/$1 log=$work/logs/$1.log
+  mkdir -p "$corpus" "$findings" "$(dirname "$log")"
+  [ -d "tests/fuzz/seeds/$target" ] && cp -n tests/fuzz/seeds/"$target"/* "$corpus"/ 2>/dev/null || true
+  local f
+  for f in $(data_files "$target"); do cp -n "$f" "$corpus"/ 2>/dev/null || true; done
+  # TMPDIR: the targets write each input to a file there; one folder per target.
+  local tmp; tmp=$(mktemp -d)
+  local status=0
+  TMPDIR=$tmp ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
+  rm -rf "$tmp"
+  local execs units
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  units=$(ls "$corpus" | wc -l)
+  if [ "$status" -eq 0 ]; then
+    printf '%-16s %12s executions  %6s inputs in the corpus  ok\n' "$target" "${execs:-?}" "$units"
+  else
+    printf '%-16s %12s executions  %6s inputs in the corpus  FAILED (exit %s): %s\n' "$target" "${execs:-?}" "$units" "$status" "$log"
+    grep -m 3 -E "ERROR|runtime error|fuzz:" "$log" | sed 's/^/    /'
+    return 1
+  fi
+}
+
+failed=0
+pids=()
+for target in "${targets[@]}"; do
+  fuzz_one "$target" &
+  pids+=($!)
+  if [ "${#pids[@]}" -ge 2 ]; then
+    wait "${pids[0]}" || failed=1
+    pids=("${pids[@]:1}")
+  fi
+done
+for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
+if [ "$failed" -ne 0 ]; then
+  echo "fuzz.sh: a target failed; the inputs are under $work/findings (add each to tests/fuzz/regressions/TARGET)"
+  exit 1
+fi
+echo "fuzz.sh: every target ran ${seconds} s without a finding"
