@@ -26,6 +26,7 @@ target_link_libraries(sensable_maps PUBLIC sensable_core Eigen3::Eigen PRIVATE s
 add_library(sensable_engine STATIC
   gpu/context.cpp
   gpu/descriptors.cpp
+  gpu/gpu_error.cpp
   gpu/device_selection.cpp
   gpu/memory.cpp
   gpu/pipeline.cpp
@@ -95,6 +96,10 @@ add_library(sensable_engine STATIC
   track/tracker_config.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
+if(SENSABLE_FAULT_INJECTION)  # test builds: tests can make chosen Vulkan calls fail
+  target_sources(sensable_engine PRIVATE gpu/fault_injection.cpp)
+  target_compile_definitions(sensable_engine PUBLIC SENSABLE_FAULT_INJECTION)
+endif()
 target_link_libraries(sensable_engine
   PUBLIC sensable_core sensable_maps Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
   PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json yaml-cpp

@@ -17,6 +17,7 @@ add_executable(sensable_tests
   test_acquisition.cpp
   test_bench_run.cpp
   test_cli_errors.cpp
+  test_device_faults.cpp
   test_edge_model.cpp
   test_edge_search.cpp
   test_eval.cpp

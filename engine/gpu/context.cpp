@@ -170,7 +170,21 @@ void Context::createDevice(const std::string& request) {
   vkGetDeviceQueue(device_, device_info_.queue_family, 0, &queue_);
 }
 
+void Context::requireNotLost(const char* call) const {
+  if (lost()) throw GpuError(GpuError::Kind::DeviceLost, call, "VK_ERROR_DEVICE_LOST", "work on a device lost earlier");
+}
+
+void Context::rethrowNotingLoss() {
+  try {
+    throw;
+  } catch (const GpuError& e) {
+    if (e.kind() == GpuError::Kind::DeviceLost) markLost();
+    throw;
+  }
+}
+
 void Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record) {
+  requireNotLost("Context::submitAndWait");
   VkCommandBufferAllocateInfo alloc{};
   alloc.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
   alloc.commandPool = one_off_pool_;
@@ -198,7 +212,7 @@ void Context::submitAndWait(const std::function<void(VkCommandBuffer)>& record) 
   } catch (...) {
     if (fence) vkDestroyFence(device_, fence, nullptr);
     vkFreeCommandBuffers(device_, one_off_pool_, 1, &cmd);
-    throw;
+    rethrowNotingLoss();
   }
   vkDestroyFence(device_, fence, nullptr);
   vkFreeCommandBuffers(device_, one_off_pool_, 1, &cmd);

@@ -47,6 +47,16 @@ class Context {
   VkPipelineCache pipelineCache() const;
   bool validationEnabled() const { return validation_; }
 
+  // Whether a call on this device reported VK_ERROR_DEVICE_LOST (see GpuError). Then
+  // nothing more runs on it: work submitted later throws a GpuError at once.
+  bool lost() const { return lost_.load(); }
+  void markLost() { lost_.store(true); }
+  // Throws the GpuError for using a lost device, naming `call`.
+  void requireNotLost(const char* call) const;
+  // In a catch block: rethrows the exception, marking the device lost first if it is
+  // a GpuError that says so.
+  [[noreturn]] void rethrowNotingLoss();
+
   // Validation-layer errors seen so far (warnings are only logged).
   std::uint64_t validationErrors() const { return validation_errors_.load(); }
 
@@ -75,6 +85,7 @@ class Context {
   std::unique_ptr<MemoryAllocator> allocator_;
   std::unique_ptr<PipelineCache> pipeline_cache_;
   std::atomic<std::uint64_t> validation_errors_{0};
+  std::atomic<bool> lost_{false};
 };
 
 }  // namespace sensable::gpu

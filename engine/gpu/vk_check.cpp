@@ -1,5 +1,7 @@
 #include "engine/gpu/vk_check.h"
 
+#include <string_view>
+
 namespace sensable::gpu {
 
 const char* resultName(VkResult result) {
@@ -26,7 +28,13 @@ const char* resultName(VkResult result) {
 }
 
 void throwVulkanError(VkResult result, const char* call) {
-  throw Error(std::string("Vulkan call failed with ") + resultName(result) + ": " + call);
+  const std::string_view expression(call);
+  const std::string function(expression.substr(0, expression.find('(')));
+  GpuError::Kind kind = GpuError::Kind::Other;
+  if (result == VK_ERROR_DEVICE_LOST) kind = GpuError::Kind::DeviceLost;
+  if (result == VK_ERROR_OUT_OF_DEVICE_MEMORY || result == VK_ERROR_OUT_OF_HOST_MEMORY || result == VK_ERROR_OUT_OF_POOL_MEMORY)
+    kind = GpuError::Kind::OutOfMemory;
+  throw GpuError(kind, function, resultName(result), GpuWork::current());
 }
 
 }  // namespace sensable::gpu

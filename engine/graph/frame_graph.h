@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/graph/blackboard.h"
@@ -159,6 +160,9 @@ class FrameGraph {
   void endPass(std::uint32_t pass, std::function<void(PassContext&)> execute);
   void createFrameResources();
   void collect(std::uint32_t slot);
+  void record();  // execute()'s work; a failure drops the frame
+  std::string_view firstPassName() const;  // of the plan, for GpuErrors
+  std::string_view lastPassName() const;
 
   gpu::Context& context_;
   std::uint32_t frames_in_flight_;

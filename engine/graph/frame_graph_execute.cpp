@@ -126,8 +126,14 @@ FrameGraph::~FrameGraph() {
 void FrameGraph::collect(std::uint32_t index) {
   FrameSlot& slot = impl_->slots[index];
   if (!slot.pending) return;
-  SENSABLE_VK_CHECK(vkWaitForFences(context_.device(), 1, &slot.fence, VK_TRUE, UINT64_MAX));
-  SENSABLE_VK_CHECK(vkResetFences(context_.device(), 1, &slot.fence));
+  try {
+    const gpu::GpuWork work("waiting for the frame graph's passes", firstPassName(), lastPassName());
+    SENSABLE_VK_CHECK(vkWaitForFences(context_.device(), 1, &slot.fence, VK_TRUE, UINT64_MAX));
+    SENSABLE_VK_CHECK(vkResetFences(context_.device(), 1, &slot.fence));
+  } catch (...) {
+    slot.pending = false;  // a lost device signals nothing more
+    context_.rethrowNotingLoss();
+  }
   slot.pending = false;
   FrameTimings t;
   t.wall_ms = msSince(slot.submitted);
@@ -153,6 +159,7 @@ void FrameGraph::collect(std::uint32_t index) {
 
 std::uint32_t FrameGraph::beginFrame() {
   if (!compiled_) throw Error("frame graph: beginFrame() before compile()");
+  context_.requireNotLost("FrameGraph::beginFrame");
   if (impl_->current_slot >= 0) throw Error("frame graph: beginFrame() called twice without execute()");
   const std::uint32_t index = impl_->next_slot;
   collect(index);
@@ -165,6 +172,24 @@ std::uint32_t FrameGraph::beginFrame() {
 
 void FrameGraph::execute() {
   if (impl_->current_slot < 0) throw Error("frame graph: execute() without beginFrame()");
+  try {
+    record();
+  } catch (...) {
+    impl_->current_slot = -1;  // the frame is dropped; beginFrame() may start another
+    context_.rethrowNotingLoss();
+  }
+}
+
+std::string_view FrameGraph::firstPassName() const {
+  return plan_.steps.empty() ? std::string_view{} : std::string_view(impl_->passes[plan_.steps.front().pass].name);
+}
+
+std::string_view FrameGraph::lastPassName() const {
+  return plan_.steps.empty() ? std::string_view{} : std::string_view(impl_->passes[plan_.steps.back().pass].name);
+}
+
+void FrameGraph::record() {
+  context_.requireNotLost("FrameGraph::execute");
   const auto index = static_cast<std::uint32_t>(impl_->current_slot);
   FrameSlot& slot = impl_->slots[index];
   VkDevice device = context_.device();
@@ -173,31 +198,40 @@ void FrameGraph::execute() {
   slot.timed = gpu_timestamps_;
   if (slot.timed) slot.timestamps->reset(cmd, static_cast<std::uint32_t>(2 * plan_.steps.size()));
   slot.submitted = Clock::now();
+  std::string_view segment_first = firstPassName();  // the first pass of the commands being recorded
   for (std::uint32_t s = 0; s < plan_.steps.size(); ++s) {
     const PlannedPass& step = plan_.steps[s];
     PassNode& pass = impl_->passes[step.pass];
     recordBarriers(cmd, step.barriers, slot, impl_->resources);
     if (pass.kind == PassKind::Host) {
       // Run everything recorded so far, then the callback on the CPU, then go on.
-      submit(context_.queue(), cmd, slot.fence);
-      SENSABLE_VK_CHECK(vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX));
-      SENSABLE_VK_CHECK(vkResetFences(device, 1, &slot.fence));
+      {
+        const gpu::GpuWork work("the frame graph's passes", segment_first, pass.name);
+        submit(context_.queue(), cmd, slot.fence);
+        SENSABLE_VK_CHECK(vkWaitForFences(device, 1, &slot.fence, VK_TRUE, UINT64_MAX));
+        SENSABLE_VK_CHECK(vkResetFences(device, 1, &slot.fence));
+      }
       const auto t0 = Clock::now();
       PassContext ctx(*this, step.pass, index, VK_NULL_HANDLE);
       pass.execute(ctx);
       slot.cpu_ms[s] = msSince(t0);
       cmd = beginCommands(device, slot, ++segment);
+      segment_first = s + 1 < plan_.steps.size() ? std::string_view(impl_->passes[plan_.steps[s + 1].pass].name) : std::string_view{};
       continue;
     }
     if (slot.timed) slot.timestamps->write(cmd, 2 * s, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
     const auto t0 = Clock::now();
     PassContext ctx(*this, step.pass, index, cmd);
+    const gpu::GpuWork work("recording the frame graph's pass", pass.name);
     pass.execute(ctx);
     slot.cpu_ms[s] = msSince(t0);
     if (slot.timed) slot.timestamps->write(cmd, 2 * s + 1, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT);
   }
   recordBarriers(cmd, plan_.final_barriers, slot, impl_->resources);
-  submit(context_.queue(), cmd, slot.fence);
+  {
+    const gpu::GpuWork work("the frame graph's passes", segment_first, lastPassName());
+    submit(context_.queue(), cmd, slot.fence);
+  }
   slot.pending = true;
   impl_->last_submitted = index;
   impl_->current_slot = -1;
