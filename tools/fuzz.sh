@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz, the `fuzz` preset: clang with ASan and
-# UBSan) and runs each for SECONDS (default 60), two at a time. The corpus of each
+# UBSan) and runs each for SECONDS (default 60), or until it has made RUNS
+# executions if that comes first, two at a time. The corpus of each
 # target starts from its seeds (tests/fuzz/seeds/TARGET), the project's own data files
 # of that format and the bundled ViSP sequence's; it grows in build/fuzz/corpus/TARGET
 # and is kept between runs. A crash, leak, UB report or stray exception stops the
 # target with the input saved in build/fuzz/findings/TARGET; the script then exits 1.
 # Prints one line per target: executions, corpus size, verdict.
-#   bash tools/fuzz.sh [SECONDS]       needs tools/setup-debian.sh's clang
+#   bash tools/fuzz.sh [SECONDS [RUNS]]      needs tools/setup-debian.sh's clang
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 seconds=${1:-60}
+runs=${2:--1}
 case "$seconds" in '' | *[!0-9]*) echo "fuzz.sh: SECONDS: '$seconds': expected a whole number of seconds" >&2; exit 2 ;; esac
+case "$runs" in -1) ;; '' | *[!0-9]*) echo "fuzz.sh: RUNS: '$runs': expected a whole number of executions" >&2; exit 2 ;; esac
 
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
@@ -41,11 +44,13 @@ fuzz_one() {
   [ -d "tests/fuzz/seeds/$target" ] && cp -n tests/fuzz/seeds/"$target"/* "$corpus"/ 2>/dev/null || true
   local f
   for f in $(data_files "$target"); do cp -n "$f" "$corpus"/ 2>/dev/null || true; done
-  # TMPDIR: the targets write each input to a file there; one folder per target.
-  local tmp; tmp=$(mktemp -d)
+  # TMPDIR: the targets write each input to a file there; one folder per target,
+  # in memory where /dev/shm allows (three times the executions of a disk).
+  local tmp
+  if [ -w /dev/shm ]; then tmp=$(mktemp -d -p /dev/shm); else tmp=$(mktemp -d); fi
   local status=0
   TMPDIR=$tmp ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
   rm -rf "$tmp"
   local execs units
@@ -75,4 +80,4 @@ if [ "$failed" -ne 0 ]; then
   echo "fuzz.sh: a target failed; the inputs are under $work/findings (add each to tests/fuzz/regressions/TARGET)"
   exit 1
 fi
-echo "fuzz.sh: every target ran ${seconds} s without a finding"
+echo "fuzz.sh: every target ran without a finding (${seconds} s or ${runs/#-1/unlimited} executions each, whichever came first)"

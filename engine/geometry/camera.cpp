@@ -142,20 +142,22 @@ cv::Mat smallMatrix(const cv::FileStorage& fs, const std::string& path, const st
 
 CameraModel loadOpenCv(const std::string& path) {
   cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path, "file", "cannot be opened");
-  } catch (const cv::Exception& e) {
-    throw InputError(path, "file", std::string("is not a valid OpenCV YAML/XML file: ") + e.msg);
-  }
   CameraModel cam;
   cv::Mat k, d;
+  // OpenCV's parser throws cv::Exception for most bad files, and std::length_error
+  // or the like for some (fuzzing found them); each becomes one InputError.
   try {
+    if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path, "file", "cannot be opened");
     k = smallMatrix(fs, path, "camera_matrix", 3, 3);
     d = smallMatrix(fs, path, "distortion_coefficients", 14, 14);  // OpenCV's longest model has 14
     fs["image_width"] >> cam.width;
     fs["image_height"] >> cam.height;
+  } catch (const InputError&) {
+    throw;
   } catch (const cv::Exception& e) {
-    throw InputError(path, "camera", std::string("could not be read: ") + e.msg);
+    throw InputError(path, "file", std::string("is not a valid OpenCV YAML/XML camera file: ") + e.msg);
+  } catch (const std::exception& e) {
+    throw InputError(path, "file", std::string("is not a valid OpenCV YAML/XML camera file: ") + e.what());
   }
   if (k.empty()) throw InputError(path, "camera_matrix", "is missing");
   if (k.rows != 3 || k.cols != 3) throw InputError(path, "camera_matrix", "must be 3x3");
