@@ -1,12 +1,13 @@
 #include "engine/geometry/camera.h"
 
-#include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include "engine/core/error.h"
 
@@ -126,52 +127,118 @@ CameraModel loadRosYaml(const std::string& path, const std::string& text) {
   return cam;
 }
 
-// A calibration matrix no bigger than rows x cols. OpenCV allocates whatever size a
-// file states before it reads the data, so a stated size is checked first.
-cv::Mat smallMatrix(const cv::FileStorage& fs, const std::string& path, const std::string& name, int rows, int cols) {
-  const cv::FileNode node = fs[name];
-  if (node.empty() || node.isNone()) return {};
-  if (!node.isMap()) throw InputError(path, name, "must be an opencv-matrix (rows, cols, dt, data)");
-  const cv::FileNode r = node["rows"], c = node["cols"];
-  if (!r.isInt() || !c.isInt() || int(r) < 1 || int(c) < 1 || int(r) > rows || int(c) > cols)
-    throw InputError(path, name, "rows and cols must be whole numbers, at most " + std::to_string(rows) + " x " + std::to_string(cols));
-  cv::Mat m;
-  node >> m;
+// OpenCV's FileStorage layout (XML or YAML), read without OpenCV's parser: fuzzing
+// crashed it on malformed files (a NULL read inside FileStorage::open, OpenCV 4.6),
+// and it allocates whatever size a file states. A calibration file is user input.
+struct StoredMatrix {
+  int rows = 0, cols = 0;
+  std::vector<double> data;
+};
+
+// A matrix of at most max_rows x max_cols whose data holds rows * cols numbers.
+StoredMatrix checkedMatrix(const std::string& path, const std::string& name, double rows, double cols, std::vector<double> data,
+                           int max_rows, int max_cols) {
+  if (rows != std::floor(rows) || cols != std::floor(cols) || rows < 1 || cols < 1 || rows > max_rows || cols > max_cols)
+    throw InputError(path, name, "rows and cols must be whole numbers, at most " + std::to_string(max_rows) + " x " + std::to_string(max_cols));
+  StoredMatrix m{int(rows), int(cols), std::move(data)};
+  if (m.data.size() != std::size_t(m.rows) * std::size_t(m.cols))
+    throw InputError(path, name + ".data", "holds " + std::to_string(m.data.size()) + " numbers, not rows x cols = " + std::to_string(m.rows * m.cols));
   return m;
 }
 
-CameraModel loadOpenCv(const std::string& path) {
-  cv::FileStorage fs;
-  CameraModel cam;
-  cv::Mat k, d;
-  // OpenCV's parser throws cv::Exception for most bad files, and std::length_error
-  // or the like for some (fuzzing found them); each becomes one InputError.
+// The numbers of an XML element's text, separated by blanks.
+std::vector<double> xmlNumbers(const std::string& path, const std::string& field, const std::string& text) {
+  std::vector<double> out;
+  std::istringstream in(text);
+  std::string item;
+  while (in >> item) {
+    std::size_t used = 0;
+    try {
+      out.push_back(std::stod(item, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size()) throw InputError(path, field, "holds '" + item + "', not a number");
+  }
+  return out;
+}
+
+std::optional<StoredMatrix> xmlMatrix(const std::string& path, const std::string& text, const std::string& name, int max_rows, int max_cols) {
+  std::size_t at = text.find("<" + name);
+  while (at != std::string::npos && text.size() > at + name.size() + 1 && text[at + name.size() + 1] != '>' && text[at + name.size() + 1] != ' ')
+    at = text.find("<" + name, at + 1);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t end = text.find("</" + name + ">", at);
+  if (end == std::string::npos) throw InputError(path, name, "is not closed");
+  const std::string block = text.substr(at, end - at);
+  const auto rows = xmlNumber(path, block, "rows"), cols = xmlNumber(path, block, "cols");
+  const std::size_t open = block.find("<data>"), close = block.find("</data>");
+  if (!rows || !cols || open == std::string::npos || close == std::string::npos || close < open)
+    throw InputError(path, name, "must be an opencv-matrix with rows, cols and data");
+  return checkedMatrix(path, name, *rows, *cols, xmlNumbers(path, name + ".data", block.substr(open + 6, close - open - 6)), max_rows, max_cols);
+}
+
+std::optional<StoredMatrix> yamlMatrix(const std::string& path, const YAML::Node& root, const std::string& name, int max_rows, int max_cols) {
+  const YAML::Node node = root[name];
+  if (!node) return std::nullopt;
+  if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] || !node["data"].IsSequence())
+    throw InputError(path, name, "must be an opencv-matrix with rows, cols and data");
   try {
-    if (!fs.open(path, cv::FileStorage::READ)) throw InputError(path, "file", "cannot be opened");
-    k = smallMatrix(fs, path, "camera_matrix", 3, 3);
-    d = smallMatrix(fs, path, "distortion_coefficients", 14, 14);  // OpenCV's longest model has 14
-    fs["image_width"] >> cam.width;
-    fs["image_height"] >> cam.height;
-  } catch (const InputError&) {
-    throw;
-  } catch (const cv::Exception& e) {
-    throw InputError(path, "file", std::string("is not a valid OpenCV YAML/XML camera file: ") + e.msg);
-  } catch (const std::exception& e) {
-    throw InputError(path, "file", std::string("is not a valid OpenCV YAML/XML camera file: ") + e.what());
+    return checkedMatrix(path, name, node["rows"].as<double>(), node["cols"].as<double>(), node["data"].as<std::vector<double>>(), max_rows, max_cols);
+  } catch (const YAML::Exception&) {
+    throw InputError(path, name, "rows, cols and data must be numbers");
   }
-  if (k.empty()) throw InputError(path, "camera_matrix", "is missing");
-  if (k.rows != 3 || k.cols != 3) throw InputError(path, "camera_matrix", "must be 3x3");
-  k.convertTo(k, CV_64F);
-  cam.fx = k.at<double>(0, 0);
-  cam.fy = k.at<double>(1, 1);
-  cam.cx = k.at<double>(0, 2);
-  cam.cy = k.at<double>(1, 2);
-  if (!d.empty()) {
-    if (d.rows != 1 && d.cols != 1) throw InputError(path, "distortion_coefficients", "must be a vector");
-    d.convertTo(d, CV_64F);
-    d = d.reshape(1, 1);
-    cam.distortion.assign(d.ptr<double>(), d.ptr<double>() + d.cols);
+}
+
+int yamlSize(const std::string& path, const YAML::Node& root, const std::string& name) {
+  if (!root[name]) return 0;
+  try {
+    return root[name].as<int>();
+  } catch (const YAML::Exception&) {
+    throw InputError(path, name, "is not a whole number");
   }
+}
+
+// The camera from its matrices; a missing distortion is none.
+CameraModel fromMatrices(const std::string& path, const std::optional<StoredMatrix>& k, const std::optional<StoredMatrix>& d) {
+  if (!k) throw InputError(path, "camera_matrix", "is missing");
+  if (k->rows != 3 || k->cols != 3) throw InputError(path, "camera_matrix", "must be 3x3");
+  CameraModel cam;
+  cam.fx = k->data[0], cam.cx = k->data[2], cam.fy = k->data[4], cam.cy = k->data[5];
+  if (d) {
+    if (d->rows != 1 && d->cols != 1) throw InputError(path, "distortion_coefficients", "must be a vector");
+    cam.distortion = d->data;
+  }
+  return cam;
+}
+
+constexpr int kMostCoefficients = 14;  // OpenCV's longest distortion model
+
+CameraModel loadOpenCvXml(const std::string& path, const std::string& text) {
+  CameraModel cam = fromMatrices(path, xmlMatrix(path, text, "camera_matrix", 3, 3),
+                                 xmlMatrix(path, text, "distortion_coefficients", kMostCoefficients, kMostCoefficients));
+  const auto w = xmlNumber(path, text, "image_width"), h = xmlNumber(path, text, "image_height");
+  cam.width = w && std::abs(*w) < 1e9 ? int(*w) : 0;
+  cam.height = h && std::abs(*h) < 1e9 ? int(*h) : 0;
+  return cam;
+}
+
+CameraModel loadOpenCvYaml(const std::string& path, std::string text) {
+  // OpenCV writes its directive as "%YAML:1.0", which YAML 1.2 readers refuse.
+  if (text.rfind("%YAML:", 0) == 0) text.replace(0, 6, "%YAML ");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ParseError(path, e.mark.line + 1, e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, "file", e.msg);
+  }
+  if (!root.IsMap()) throw InputError(path, "file", "is not a mapping of calibration keys");
+  CameraModel cam = fromMatrices(path, yamlMatrix(path, root, "camera_matrix", 3, 3),
+                                 yamlMatrix(path, root, "distortion_coefficients", kMostCoefficients, kMostCoefficients));
+  cam.width = yamlSize(path, root, "image_width");
+  cam.height = yamlSize(path, root, "image_height");
   return cam;
 }
 
@@ -186,8 +253,10 @@ CameraModel loadCamera(const std::string& path, int fallback_width, int fallback
   else if (text.find("%YAML") == std::string::npos && text.find("<opencv_storage>") == std::string::npos &&
            text.find("camera_matrix:") != std::string::npos && text.find("data:") != std::string::npos)
     cam = loadRosYaml(path, text);
+  else if (text.find("<opencv_storage>") != std::string::npos)
+    cam = loadOpenCvXml(path, text);
   else
-    cam = loadOpenCv(path);
+    cam = loadOpenCvYaml(path, text);
   cam.validate(path);
   return cam;
 }

@@ -39,8 +39,8 @@ bool startsWith(Bytes bytes, std::string_view prefix) {
   return bytes.size() >= prefix.size() && std::memcmp(bytes.data(), prefix.data(), prefix.size()) == 0;
 }
 
-// OpenCV's FileStorage reads XML or YAML by the extension; a user's file is named for
-// its content, so the first non-blank character picks it.
+// A user's camera file is named for its content (.xml or .yaml), so the first
+// non-blank character picks the name; the loader itself goes by content.
 std::string cameraExtension(Bytes bytes) {
   const auto first = std::find_if(bytes.begin(), bytes.end(), [](std::uint8_t c) { return c != ' ' && c != '\t' && c != '\r' && c != '\n'; });
   return first != bytes.end() && *first == '<' ? ".xml" : ".yaml";
