@@ -162,8 +162,8 @@ maps::Pose2 between(const maps::Pose2& a, const maps::Pose2& b, double s) {
 
 class Simulation {
  public:
-  Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index, const PerceptionFactory& perception)
-      : s_(s), terrain_(terrain), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.budget.first)),
+  Simulation(const WalkScenario& s, const maps::GridMap& terrain, int index, const PerceptionFactory& perception, StepObserver observer)
+      : s_(s), terrain_(terrain), observer_(std::move(observer)), planner_(optionsFor(s, 0)), first_planner_(optionsFor(s, s.budget.first)),
         think_planner_(optionsFor(s, s.budget.think)), rng_(s.experimenter.seed + 104729u * unsigned(index)) {
     run_.index = index;
     run_.start = s.starts[std::size_t(index) % s.starts.size()];
@@ -426,6 +426,7 @@ class Simulation {
     if (!record.collision.empty()) ++run_.collisions;
     run_.near_misses += record.near_miss;
     run_.steps.push_back(record);
+    if (observer_) observer_(record);
   }
 
   bool stopped() {
@@ -487,6 +488,7 @@ class Simulation {
 
   const WalkScenario& s_;
   const maps::GridMap& terrain_;
+  StepObserver observer_;
   planners::FootstepPlanner planner_, first_planner_, think_planner_;
   std::mt19937 rng_;
   WalkRun run_;
@@ -513,8 +515,9 @@ maps::GridMap flatTerrain(const WalkScenario& s) {
   return m;
 }
 
-WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception) {
-  return Simulation(scenario, terrain, index, perception).run();
+WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception,
+                     const StepObserver& observer) {
+  return Simulation(scenario, terrain, index, perception, observer).run();
 }
 
 }  // namespace sensable::bench

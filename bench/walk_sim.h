@@ -70,6 +70,9 @@ maps::GridMap flatTerrain(const WalkScenario& scenario);
 // pose places them (the thesis's kinematics relative to the backpack markers) when
 // the two differ by more than 1 cm or 1 degree; each step is taken relative to the
 // real stance foot, as a walking robot takes it.
-WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception = {});
+// `observer`, if given, sees every step cycle as it ends (bench soak samples memory there).
+using StepObserver = std::function<void(const WalkStep&)>;
+WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception = {},
+                     const StepObserver& observer = {});
 
 }  // namespace sensable::bench

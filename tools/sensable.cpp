@@ -18,6 +18,7 @@
 #include "bench/render_bench.h"
 #include "bench/track_bench.h"
 #include "tools/bench_run.h"
+#include "tools/soak_command.h"
 #include "tools/init_command.h"
 #include "tools/sim_command.h"
 #include "tools/cli_errors.h"
@@ -145,6 +146,9 @@ int main(int argc, char** argv) {
   run_bench->add_option("--jobs", run_options.jobs, "sequences run at once, in child processes")->capture_default_str()->check(inRange(1, 64));
   run_bench->add_option("--only", run_options.only, "run just this sequence of the suite");
   run_bench->add_flag("!--no-overlay", run_options.overlay, "do not draw the worst sequence's overlay frames");
+  sensable::tools::SoakCommandOptions soak_options;
+  CLI::App* soak = bench->add_subcommand("soak", "memory over 100,000 tracker frames and 10,000 footstep replans: RSS and GPU allocator");
+  sensable::tools::addSoakOptions(*soak, soak_options);
   sensable::tools::TrackCommandOptions track_options;
   CLI::App* track = app.add_subcommand("track", "track models through an image sequence");
   sensable::tools::addTrackOptions(*track, track_options);
@@ -175,6 +179,7 @@ int main(int argc, char** argv) {
     if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
     if (walk->parsed()) return sensable::tools::runSimWalk(walk_options);
     if (footstep_bench->parsed()) return sensable::bench::runFootstepBench(footstep_options);
+    if (soak->parsed()) return sensable::tools::runSoakCommand(soak_options);
     if (run_bench->parsed()) {
       std::signal(SIGINT, [](int) { g_stop = true; });
       // On a terminal, one line rewritten in place with the ETA; otherwise the runner's

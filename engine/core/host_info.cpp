@@ -1,6 +1,7 @@
 #include "engine/core/host_info.h"
 
 #include <sched.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <sstream>
@@ -50,6 +51,13 @@ std::string HostInfo::describe() const {
 const HostInfo& hostInfo() {
   static const HostInfo info = readHostInfo();
   return info;
+}
+
+std::size_t residentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0;
+  return pages_resident * std::size_t(::sysconf(_SC_PAGESIZE));
 }
 
 }  // namespace sensable

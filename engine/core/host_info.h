@@ -2,6 +2,7 @@
 // The machine a figure was measured on: the CPU's model name and vector extensions.
 // Speed differs by CPU (texel fetches become gathers, slow on AMD Zen), so every
 // report names it beside the Vulkan driver.
+#include <cstddef>
 #include <string>
 
 namespace sensable {
@@ -17,5 +18,8 @@ struct HostInfo {
 
 // Read once per process.
 const HostInfo& hostInfo();
+
+// This process's resident memory now, in bytes (/proc/self/statm; 0 where unreadable).
+std::size_t residentBytes();
 
 }  // namespace sensable
