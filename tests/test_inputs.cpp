@@ -4,6 +4,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/file_pattern.h"
 #include "engine/geometry/camera.h"
 #include "engine/geometry/pose_io.h"
 #include "engine/image/frontend.h"
@@ -154,4 +155,22 @@ TEST_CASE("files are written whole or not at all, with no temporary left behind"
   CHECK(fs::is_directory(dir));
   CHECK(test::readFile(file.string()) == "second, longer");
   for (const auto& e : fs::recursive_directory_iterator(dir.parent_path())) CHECK(e.path().extension() != ".tmp");
+}
+
+TEST_CASE("file patterns expand like printf's %d and refuse every other conversion", "[inputs]") {
+  for (const char* pattern : {"image%04d.pgm", "frames/%d.png", "%6d.txt", "x%02d", "%020d"})
+    for (int index : {0, 7, 1234, -3}) {
+      char expected[128];
+      std::snprintf(expected, sizeof expected, pattern, index);
+      INFO(pattern << " " << index);
+      CHECK(patternFile(pattern, index) == expected);
+      CHECK(isIndexPattern(pattern));
+    }
+  // A pattern is user input and never reaches printf: these would read or write
+  // arguments that are not there (the suite fuzzer found "%0l").
+  for (const char* bad : {"image%s.pgm", "%n", "%d%d", "%%d", "%5.2f", "%0l", "none", "%021d", "%-4d", "%ld"}) {
+    INFO(bad);
+    CHECK_FALSE(isIndexPattern(bad));
+    CHECK_THROWS_WITH(patternFile(bad, 1), Contains("one integer conversion"));
+  }
 }
