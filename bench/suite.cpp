@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "engine/core/file_exists.h"
 #include "engine/core/error.h"
 #include "engine/core/file_pattern.h"
 #include "engine/track/tracker_config.h"
@@ -58,7 +59,7 @@ class Fields {
 // `path` relative to the suite's directory, which must exist.
 std::string existing(const fs::path& base, const std::string& path, const std::string& where, const std::string& key) {
   const fs::path full = fs::path(path).is_absolute() ? fs::path(path) : base / path;
-  if (!fs::exists(full)) throw InputError(where, key, path + " does not exist");
+  if (!fileExists(full)) throw InputError(where, key, path + " does not exist");
   return full.lexically_normal().string();
 }
 
@@ -72,7 +73,7 @@ SuiteFrames framesOf(const Fields& f, const fs::path& base) {
     const fs::path full = fs::path(pattern).is_absolute() ? fs::path(pattern) : base / pattern;
     frames.path = full.lexically_normal().string();
     if (!isIndexPattern(pattern)) throw InputError(f.where(), "images", "needs one integer conversion such as %04d");
-    if (!fs::exists(patternFile(frames.path, frames.first)))
+    if (!fileExists(patternFile(frames.path, frames.first)))
       throw InputError(f.where(), "images", "no frame " + std::to_string(frames.first) + " at " + pattern);
   } else if (f.has("video")) {
     frames.kind = SuiteFrames::Kind::Video;
@@ -212,7 +213,7 @@ SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const
 }  // namespace
 
 Suite loadSuite(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path, "suite", "does not exist");
+  if (!fileExists(path)) throw InputError(path, "suite", "does not exist");
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

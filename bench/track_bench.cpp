@@ -17,6 +17,7 @@
 
 #include "bench/bench_util.h"
 #include "bench/stairs_cao.h"
+#include "engine/core/file_exists.h"
 #include "engine/eval/pose_metrics.h"
 #include "bench/visp_baseline.h"
 #include "engine/core/error.h"
@@ -283,7 +284,7 @@ nlohmann::json benchCube(gpu::Context& context) {
   for (int i = 0;; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "cube/image%04d.pgm", i);
-    if (!std::filesystem::exists(dir + name)) break;
+    if (!fileExists(dir + name)) break;
     cv::Mat gray = cv::imread(dir + name, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) throw InputError(dir + name, "image", "cannot be decoded");
     in.frames.push_back(gray);

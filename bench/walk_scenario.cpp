@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "engine/core/file_exists.h"
 #include "engine/core/error.h"
 #include "engine/core/yaml_reader.h"
 

@@ -26,6 +26,7 @@
 #include "bench/stairs_cao.h"
 #include "bench/suite.h"
 #include "bench/visp_baseline.h"
+#include "engine/core/file_exists.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/cache_dir.h"
 #include "engine/core/error.h"
@@ -148,7 +149,7 @@ bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& co
   std::snprintf(hash, sizeof hash, "%016zx", std::hash<std::string>{}(key.str()));
   const fs::path dir = cacheRoot() / "sequences" / (s.name + "-" + hash);
   const render::Scene scene = render::loadScene(y.scene);
-  if (!fs::exists(dir / "sequence.json")) {
+  if (!fileExists(dir / "sequence.json")) {
     fs::create_directories(dir.parent_path());
     render::SequenceOptions options;
     const double f = 0.94 * y.width;  // the focal length of bench track's stairs
@@ -177,7 +178,7 @@ bench::SuiteSequence materialise(const bench::SuiteSequence& s, gpu::Context& co
     truth.path = (dir / "ground_truth.csv").string();
     truth.object_name = o.name;
     const fs::path start = dir / (o.name + ".0.pos");
-    if (!fs::exists(start)) {
+    if (!fileExists(start)) {
       const Eigen::Matrix4d m = eval::loadReferencePoses(truth, {0.0})[0]->matrix();
       std::ofstream out(start);
       for (int i = 0; i < 16; ++i) out << m(i / 4, i % 4) << (i % 4 == 3 ? '\n' : ' ');
@@ -241,7 +242,7 @@ std::unique_ptr<bench::VispTracker> baselineFor(const BenchRunOptions& o, const 
 std::size_t expectedFrames(const bench::SuiteSequence& s, int max_frames) {
   std::size_t n = 0;
   if (s.frames.kind == bench::SuiteFrames::Kind::Images)
-    while ((max_frames <= 0 || n < std::size_t(max_frames)) && fs::exists(patternFile(s.frames.path, s.frames.first + int(n)))) ++n;
+    while ((max_frames <= 0 || n < std::size_t(max_frames)) && fileExists(patternFile(s.frames.path, s.frames.first + int(n)))) ++n;
   return n;
 }
 

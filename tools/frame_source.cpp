@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/core/file_exists.h"
 #include "engine/core/error.h"
 #include "engine/core/file_pattern.h"
 
@@ -25,7 +26,7 @@ class ImageFiles : public FrameSource {
     if (pattern.find('%') != std::string::npos) {
       for (int i = first;; ++i) {
         std::string name = patternFile(pattern, i);
-        if (!fs::exists(name)) break;
+        if (!fileExists(name)) break;
         files_.push_back(std::move(name));
       }
     } else {
@@ -62,7 +63,7 @@ class ImageFiles : public FrameSource {
 class VideoFile : public FrameSource {
  public:
   explicit VideoFile(const std::string& path) : path_(path) {
-    if (!fs::exists(path)) throw InputError(path, "--video", "does not exist");
+    if (!fileExists(path)) throw InputError(path, "--video", "does not exist");
     if (!capture_.open(path) || !capture_.isOpened()) throw InputError(path, "--video", "cannot be decoded");
     width_ = int(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
     height_ = int(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));

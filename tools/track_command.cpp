@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "engine/core/file_exists.h"
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/track/tracker_config.h"
@@ -111,7 +112,7 @@ int runTrack(const TrackCommandOptions& o) {
   if (o.moving_camera) config.filter.frame = track::MotionFrame::Camera;
   TrackingInputs inputs = openTrackingInputs(sequence, config);
   FrameSource* source = inputs.frames.get();
-  if (!o.overlay_dir.empty() && fs::exists(o.overlay_dir))
+  if (!o.overlay_dir.empty() && fileExists(o.overlay_dir))
     throw InputError(o.overlay_dir, "--overlay", "exists already; remove it or choose another");
   gpu::ContextOptions context_options;
   context_options.device = o.device;

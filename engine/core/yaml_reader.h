@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 
+#include "engine/core/file_exists.h"
 #include "engine/core/error.h"
 
 namespace sensable {
@@ -52,7 +53,7 @@ class YamlReader {
 
 // Parses a YAML file, turning a syntax error into a ParseError with its line.
 inline YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
-  if (!std::filesystem::exists(path)) throw InputError(path, what, "does not exist");
+  if (!fileExists(path)) throw InputError(path, what, "does not exist");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/core/file_exists.h"
 #include "engine/core/file_pattern.h"
 #include "engine/geometry/pose_io.h"
 
@@ -74,7 +75,7 @@ std::vector<std::optional<Eigen::Isometry3d>> loadReferencePoses(const Reference
         throw InputError(spec.path, "reference poses", "a matrices pattern needs exactly one integer conversion such as %04d");
       for (std::size_t f = 0; f < frames; ++f) {
         const std::string file = patternFile(spec.path, spec.first_index + int(f));
-        if (std::filesystem::exists(file)) out[f] = geometry::loadPose(file);
+        if (fileExists(file)) out[f] = geometry::loadPose(file);
       }
       break;
     }

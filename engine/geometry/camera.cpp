@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/core/file_exists.h"
 
 namespace sensable::geometry {
 
@@ -245,7 +246,7 @@ CameraModel loadOpenCvYaml(const std::string& path, std::string text) {
 }  // namespace
 
 CameraModel loadCamera(const std::string& path, int fallback_width, int fallback_height) {
-  if (!std::filesystem::exists(path)) throw InputError(path, "file", "does not exist");
+  if (!fileExists(path)) throw InputError(path, "file", "does not exist");
   const std::string text = readText(path);
   CameraModel cam;
   if (text.find("<camera>") != std::string::npos && text.find("<px>") != std::string::npos)

@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "engine/core/error.h"
+#include "engine/core/file_exists.h"
 #include "engine/geometry/projection.h"
 #include "engine/render/camera_image.h"
 #include "engine/render/edge_model.h"
@@ -101,7 +102,7 @@ SequenceReport writeSequence(gpu::Context& context, const Scene& scene, const st
   if (!(options.noise_sigma >= 0 && options.noise_sigma <= 100)) throw InputError("sequence", "noise", "must be in [0, 100]");
   if (!(options.motion_blur >= 0 && options.motion_blur <= 1)) throw InputError("sequence", "motion_blur", "must be in [0, 1]");
   if (!(options.exposure_change >= 0 && options.exposure_change < 1)) throw InputError("sequence", "exposure", "must be in [0, 1)");
-  if (fs::exists(directory)) throw InputError(directory, "output directory", "exists already; remove it or choose another");
+  if (fileExists(directory)) throw InputError(directory, "output directory", "exists already; remove it or choose another");
 
   const LensWarp warp(camera);
   const geometry::CameraModel pinhole = warp.renderCamera(camera);
