@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "engine/core/file_exists.h"
 #include "engine/core/error.h"
+#include "engine/core/file_exists.h"
 #include "engine/core/yaml_reader.h"
 
 namespace sensable::bench {
@@ -138,6 +138,7 @@ PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const st
          {"pitch", number(p.pitch)},
          {"depth_noise", number(p.depth_noise)},
          {"max_range", number(p.max_range)},
+         {"ground_margin", number(p.ground_margin)},
          {"body", Handler([&](const YAML::Node& v, const std::string& k) {
             const auto b = numbers(r, v, k, 3);
             p.body_half_length = b[0], p.body_half_width = b[1], p.body_height = b[2];
@@ -173,6 +174,7 @@ void validatePerception(const PerceptionSettings& p, const std::string& source) 
   if (!(p.body_half_length > 0 && p.body_half_width > 0 && p.body_height > 0) || p.body_height > 3)
     fail("body", "must be positive half length, half width and height (at most 3 m)");
   if (!(p.plan_margin >= 0 && p.plan_margin <= 0.2)) fail("plan_margin", "must be in [0, 0.2] m");
+  if (!(p.ground_margin >= 0 && p.ground_margin <= 0.1)) fail("ground_margin", "must be in [0, 0.1] m");
 }
 
 planners::Termination PlanningBudget::termination(double seconds) const {
@@ -221,7 +223,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
             r.map(v, k,
                   {{"scene", Handler([&](const YAML::Node& m, const std::string& f) {
                       s.terrain.scene = relative(r.get<std::string>(m, f));
-                      if (!std::filesystem::exists(s.terrain.scene)) r.fail(f, s.terrain.scene + " does not exist");
+                      if (!fileExists(s.terrain.scene)) r.fail(f, s.terrain.scene + " does not exist");
                     })},
                    {"ignore", names(s.terrain.ignore)},
                    {"keepout", names(s.terrain.keepout)}});

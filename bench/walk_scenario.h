@@ -43,7 +43,9 @@
 //                                     # plan_margin: obstacles grown for planning, not for keeping a plan
 //   perception: {type: head-camera-homography, size: [320, 240], fps: 10, field_of_view: 60, pitch: 45}
 //   perception: {type: range-sensor, size: [176, 144], fps: 10, field_of_view: 44, pitch: 40,
-//                depth_noise: 0.005, max_range: 5}
+//                depth_noise: 0.005, max_range: 5, ground_margin: 0.02}
+//                                     # ground_margin: footholds need flat perceived ground this far
+//                                     # round the sole, metres (PlannerOptions::ground_margin)
 //                                     # sensors on the robot's head, at its camera_height (head_sensor_sim.h)
 //
 // Paths are relative to the scenario file. Unknown keys, wrong types and impossible
@@ -104,6 +106,9 @@ struct PerceptionSettings {
   // sigma) and farthest return, metres.
   double field_of_view = 60, pitch = 45;
   double depth_noise = 0.005, max_range = 5;
+  // Footholds need flat perceived ground this far round the sole (see
+  // PlannerOptions::ground_margin): the map's error at a step's edge.
+  double ground_margin = 0;
   bool active() const { return type != "none"; }
   bool onHead() const { return type == "head-camera-homography" || type == "range-sensor"; }
 };

@@ -70,13 +70,13 @@ constexpr double kPerceivedHorizon = 4.0;
 
 // The scenario's planner options, with `budget` if positive. A planner fed by
 // perception trusts its start (see PlannerOptions::trust_start) and rechecks a kept
-// plan only over the perceived horizon (reuse_horizon); one fed the truth has exact
-// predictions, and no spread to hedge them by.
+// plan only over the perceived horizon (reuse_horizon), and keeps the perception's
+// ground margin; one fed the truth has exact predictions, and no spread to hedge them by.
 planners::PlannerOptions optionsFor(const WalkScenario& s, double budget) {
   planners::PlannerOptions options = s.planner;
   options.termination = s.budget.termination(budget > 0 ? budget : s.budget.step);
   options.trust_start = s.perception.active();
-  if (s.perception.active()) options.reuse_horizon = kPerceivedHorizon;
+  if (s.perception.active()) options.reuse_horizon = kPerceivedHorizon, options.ground_margin = s.perception.ground_margin;
   if (!s.perception.active()) options.moving_spread_rate = options.moving_spread_max = 0;
   return options;
 }

@@ -381,7 +381,7 @@ TEST_CASE("moving-obstacle checks never pass a contact and refuse only within th
     const TimedMap map(floorMap(3, 2), {blade, slider});
     // A time margin in a third of the trials, a spread growing from t = 1 s in another.
     const double margin = trial % 3 == 0 ? 0.1 : 0.0;
-    const MovingMargins margins{margin, trial % 3 == 1 ? 0.01 : 0.0, 0.03, 1.0};
+    const CheckMargins margins{margin, trial % 3 == 1 ? 0.01 : 0.0, 0.03, 1.0};
     const StepChecker checker(robot, map, nullptr, margins);
     // Every action from one stance, as a search expands it (the stance's clearance is kept).
     const Pose2 at{0.9 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng), 6 * unit(rng)};
@@ -651,4 +651,25 @@ TEST_CASE("cost terms steer the plan: a costly map layer is walked around", "[pl
   REQUIRE(around.status == PlanStatus::Reached);
   CHECK(inMud(around) < 0.5);
   CHECK(around.steps.size() > straight.steps.size());
+}
+
+TEST_CASE("a ground margin keeps footholds clear of a step's edge by that much", "[footstep]") {
+  const robots::RobotModel robot = testRobot();  // a 20 x 10 cm sole
+  GridMap ground = floorMap(2, 1);
+  ground.layer(kHeight).rightCols(ground.geometry().cols - 100).setConstant(0.1f);  // a tread from x = 1 m
+  const TimedMap map(ground, {});
+  // The landing sole ends 1.5 cm short of the edge, then 1.5 cm past it on the tread.
+  for (const double toe_gap : {0.015, -0.015}) {
+    const double x = toe_gap > 0 ? 1.0 - toe_gap - 0.1 : 1.0 - toe_gap + 0.1;
+    INFO("the sole " << std::abs(toe_gap) * 100 << " cm " << (toe_gap > 0 ? "before" : "past") << " the edge");
+    CHECK(StepChecker(robot, map).foothold({x, 0.4, 0}, 0, 1).ok);
+    CHECK(StepChecker(robot, map, nullptr, CheckMargins{.ground = 0.01}).foothold({x, 0.4, 0}, 0, 1).ok);
+    const StepVerdict v = StepChecker(robot, map, nullptr, CheckMargins{.ground = 0.02}).foothold({x, 0.4, 0}, 0, 1);
+    CHECK_FALSE(v.ok);
+    CHECK(std::string(v.reason) == "on uneven ground");
+  }
+  CHECK_THROWS_WITH(StepChecker(robot, map, nullptr, CheckMargins{.ground = -0.01}), Catch::Contains("ground_margin"));
+  PlannerOptions bad;
+  bad.ground_margin = 0.5;
+  CHECK_THROWS_WITH(FootstepPlanner(bad), Catch::Contains("ground_margin"));
 }

@@ -93,7 +93,7 @@ class Search {
                       ? started_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.termination.seconds))
                       : Clock::time_point::max()),
         checker_(*problem.robot, *problem.map, &memory.ground,
-                 {options_.moving_time_margin, options_.moving_spread_rate, options_.moving_spread_max, problem.start.time}),
+                 {options_.moving_time_margin, options_.moving_spread_rate, options_.moving_spread_max, problem.start.time, options_.ground_margin}),
         nodes_(memory.nodes),
         index_(memory.index),
         open_(memory.open) {
@@ -483,6 +483,7 @@ FootstepPlanner::FootstepPlanner(PlannerOptions options) : options_(std::move(op
     throw InputError("footstep planner", "moving_time_margin", "must be finite and not negative");
   if (!(o.moving_spread_rate >= 0) || !std::isfinite(o.moving_spread_rate) || !(o.moving_spread_max >= 0) || !std::isfinite(o.moving_spread_max))
     throw InputError("footstep planner", "moving_spread", "rate and most must be finite and not negative");
+  if (!(o.ground_margin >= 0) || o.ground_margin > 0.1) throw InputError("footstep planner", "ground_margin", "must be in [0, 0.1] m");
   if (!(o.distance_weight >= 0) || !(o.turn_weight >= 0)) throw InputError("footstep planner", "weights", "must not be negative");
   if (!(o.weight >= 1) || !(o.anytime_weight >= 1) || !(o.anytime_step > 0))
     throw InputError("footstep planner", "weight", "heuristic weights must be at least 1, the anytime step positive");
@@ -571,7 +572,7 @@ Plan FootstepPlanner::replan(const PlanningProblem& problem, const Plan& previou
   // Plan reuse (§4.4): follow the previous steps while they stay valid (in the
   // problem's check_map, if it has one).
   std::optional<StepChecker> check_map_checker;
-  if (problem.check_map && problem.check_map != problem.map) check_map_checker.emplace(*problem.robot, *problem.check_map);
+  if (problem.check_map && problem.check_map != problem.map) check_map_checker.emplace(*problem.robot, *problem.check_map, nullptr, CheckMargins{.ground = options_.ground_margin});
   const StepChecker& reuse_checker = check_map_checker ? *check_map_checker : search.checker();
   int tip = root, kept = 0;
   std::vector<int> prefix{root};  // queued only if the plan is not kept as it is

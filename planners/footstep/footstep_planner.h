@@ -58,6 +58,9 @@ struct PlannerOptions {
   // plans keep further from where estimates of far-off motion put obstacles, so the
   // next estimates do not break them, and are held to the estimates as they come.
   double moving_spread_rate = 0, moving_spread_max = 0;
+  // Footholds need flat ground under the sole grown by this, metres (StepChecker's
+  // ground margin), so that a map's error at a step's edge leaves no sole overhanging.
+  double ground_margin = 0;
 };
 
 struct PlanningProblem {

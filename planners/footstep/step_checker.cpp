@@ -39,10 +39,16 @@ std::uint64_t StepChecker::PoseHash::operator()(const PoseKey& k) const {
          std::bit_cast<std::uint64_t>(k.yaw);
 }
 
-StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache, MovingMargins margins)
-    : robot_(robot), map_(map), sole_(robot.sole()), guarded_sole_(maps::grown(sole_, kMovingMargin)), ground_cache_(cache ? cache : &own_cache_), margins_(margins) {
+StepChecker::StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache, CheckMargins margins)
+    : robot_(robot),
+      map_(map),
+      sole_(robot.sole()),
+      guarded_sole_(maps::grown(sole_, kMovingMargin)),
+      ground_sole_(margins.ground > 0 ? maps::grown(sole_, margins.ground) : sole_),
+      ground_cache_(cache ? cache : &own_cache_),
+      margins_(margins) {
   for (const auto& [value, name] : {std::pair{margins.time, "time_margin"}, std::pair{margins.spread_rate, "spread_rate"},
-                                    std::pair{margins.spread_max, "spread_max"}})
+                                    std::pair{margins.spread_max, "spread_max"}, std::pair{margins.ground, "ground_margin"}})
     if (!(value >= 0) || !std::isfinite(value)) throw InputError("step checker", name, "must be finite and not negative");
   if (!std::isfinite(margins.from)) throw InputError("step checker", "from", "must be finite");
   ground_cache_->clear();
@@ -153,7 +159,7 @@ bool StepChecker::keepsToHavens(const Stance& start, const std::vector<PlannedSt
 StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
   // Open floor is settled without the cache, whose misses would cost more.
   StepVerdict v;
-  if (map_.openFloor(maps::bounds(maps::transformed(sole_, pose)), v.z)) return v.ok = true, v;
+  if (map_.openFloor(maps::bounds(maps::transformed(ground_sole_, pose)), v.z)) return v.ok = true, v;
   // Keyed by the pose itself: lattice footholds repeat exactly.
   const PoseKey key{pose.x, pose.y, pose.yaw};
   if (const StepVerdict* cached = ground_cache_->find(key)) return *cached;
@@ -164,7 +170,7 @@ StepVerdict StepChecker::ground(const maps::Pose2& pose) const {
 
 StepVerdict StepChecker::groundUncached(const maps::Pose2& pose) const {
   StepVerdict v;
-  const maps::Polygon sole = maps::transformed(sole_, pose);
+  const maps::Polygon sole = maps::transformed(ground_sole_, pose);
   // Flat, free ground under the sole's bounding box settles it without the exact cells.
   const maps::TimedMap::BoxStats box = map_.boxStats(maps::bounds(sole));
   if (!box.off_map && box.occupied == 0 && box.max_height == box.min_height) return v.ok = true, v.z = box.max_height, v;

@@ -41,8 +41,8 @@ struct MovingChecks {
   double landing_hold = -1;  // the landing sole this long after it lands; negative: a step cycle
 };
 
-// How a checker hedges its predictions of moving obstacles.
-struct MovingMargins {
+// How a checker hedges what its map may have wrong.
+struct CheckMargins {
   // A moving obstacle must also be clear of what is checked this many seconds before
   // and after the interval it is needed for (robustness to errors in a perceived
   // obstacle's phase, which grow with its speed, not its size).
@@ -52,6 +52,10 @@ struct MovingMargins {
   // drifts with the error in its turn rate, from one estimate to the next).
   double spread_rate = 0, spread_max = 0, from = 0;
   double spreadAt(double t) const { return std::min(spread_max, spread_rate * std::max(0.0, t - from)); }
+  // The ground under a sole is judged over the sole grown by this, metres: a map from
+  // perception puts a step's edge only to within a cell or two, and a sole planned to
+  // overhang a tread by that much would otherwise pass as standing on it.
+  double ground = 0;
 };
 
 class StepChecker {
@@ -69,7 +73,7 @@ class StepChecker {
 
   // `cache`, if given, is cleared and used instead of the checker's own, so that a
   // planner can keep one table across searches.
-  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr, MovingMargins margins = {});
+  StepChecker(const robots::RobotModel& robot, const maps::TimedMap& map, GroundCache* cache = nullptr, CheckMargins margins = {});
   StepChecker(const StepChecker&) = delete;  // points at its own cache
   StepChecker& operator=(const StepChecker&) = delete;
 
@@ -124,7 +128,7 @@ class StepChecker {
 
   const robots::RobotModel& robot_;
   const maps::TimedMap& map_;
-  maps::Polygon sole_, guarded_sole_;  // the sole, and grown by kMovingMargin
+  maps::Polygon sole_, guarded_sole_, ground_sole_;  // the sole; grown by kMovingMargin; by the ground margin
   std::vector<Mover> movers_;
   double tallest_mover_ = -std::numeric_limits<double>::infinity();
   mutable maps::Polygon scratch_;  // a placed piece; the checker belongs to one search
@@ -137,7 +141,7 @@ class StepChecker {
   mutable StanceMemo stance_memo_;
   GroundCache own_cache_{16};
   GroundCache* ground_cache_;
-  MovingMargins margins_;
+  CheckMargins margins_;
 };
 
 }  // namespace sensable::planners

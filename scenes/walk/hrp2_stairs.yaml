@@ -31,5 +31,7 @@ duration: 60
 planner: {budget: 0.5, first_budget: 10, anytime: true, weight: 2.5, heuristic: dijkstra}
 # With --perception range-sensor: a time-of-flight sensor on the head (176 x 144,
 # 44 degrees across, as a SwissRanger SR4000), pitched 50 degrees down so that it sees
-# the floor from 0.6 m to 2.2 m ahead; the planner walks on the height map it builds.
-perception: {type: none, size: [176, 144], fps: 10, field_of_view: 44, pitch: 50, depth_noise: 0.005}
+# the floor from 0.6 m to 2.2 m ahead; the planner walks on the height map it builds,
+# with footholds 2 cm clear of any step's edge (the map puts edges a cell or two
+# towards the sensor: a cell keeps its highest return).
+perception: {type: none, size: [176, 144], fps: 10, field_of_view: 44, pitch: 50, depth_noise: 0.005, ground_margin: 0.02}
