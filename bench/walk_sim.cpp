@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "bench/step_judge.h"
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/footstep_planner.h"
 #include "planners/footstep/step_checker.h"
@@ -355,11 +356,15 @@ class Simulation {
       (estimate_.next_swing == robots::Foot::Left ? estimate_.left : estimate_.right) = planned.foothold;
     }
     body_before_ = bodyOf(stance_);
-    const planners::StepChecker truth_check(s_.robot, *truth_);
     const Foothold stance = stance_.stanceFoot(), from = stance_.swingFoot();
-    const auto v = truth_check.step(stance, from, step.foothold.pose, t);
-    double z = v.z;
-    if (!v.ok) record.collision = v.reason, z = judgeMovingRefusal(stance, from, step.foothold.pose, t, record);
+    const JudgedStep judged = judgeStep(s_.robot, terrain_, standing_, stance, from, step.foothold.pose);
+    record.collision = judged.fault;
+    if (record.collision.empty()) record.collision = moverHit(stance, from, step.foothold.pose, t, judged);
+    // Safe, but refused by the true world's checker: it came within the checker's
+    // 4 cm round a mover.
+    const planners::StepChecker truth_check(s_.robot, *truth_);
+    if (record.collision.empty() && !truth_check.step(stance, from, step.foothold.pose, t).ok) record.near_miss = true;
+    const double z = judged.z;
     record.foothold = step.foothold;
     if (record.collision.empty()) record.foothold.z = z;
     const bool over_hull = truth_->terrainOccupied(truth_check.sweptRegion(from.pose, step.foothold.pose, 0)) > 0;
@@ -402,24 +407,16 @@ class Simulation {
     return false;
   }
 
-  // A step the true world's checker refuses for a moving obstacle is one it samples
-  // with the feet grown by 4 cm (StepChecker's sampling margin): a hit if a mover
-  // really meets the stance sole during the swing, the landing sole through the next
-  // step's swing or the swing (movers over the leg's clearance); else a near miss.
-  // A refusal for the ground or a standing obstacle is refused again without movers.
-  // Returns the landing's height where the step stands.
-  double judgeMovingRefusal(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double t, WalkStep& record) {
-    const planners::StepChecker static_check(s_.robot, *truth_static_);
-    const planners::StepVerdict v = static_check.step(stance, from, landing, t);
-    if (!v.ok) return record.collision = v.reason, 0;
-    const double arrival = t + v.duration, higher = std::max(v.z, from.z);
+  // What a moving obstacle does to a step the static judge passed, sampled every
+  // millisecond in the true world: meets the stance sole during the swing, the landing
+  // sole through the next step's swing, or the swing (movers over the leg's clearance).
+  std::string moverHit(const Foothold& stance, const Foothold& from, const maps::Pose2& landing, double t, const JudgedStep& judged) const {
+    const double arrival = t + judged.duration, higher = std::max(judged.z, from.z);
     const maps::Polygon sole = s_.robot.sole();
-    if (touched(maps::transformed(sole, stance.pose), t, arrival, -1)) record.collision = "a moving obstacle hit the stance foot";
-    else if (touched(maps::transformed(sole, landing), arrival, arrival + s_.robot.step_duration, -1)) record.collision = "landed in a moving obstacle's way";
-    else if (touched(static_check.sweptRegion(from.pose, landing, 0), t, arrival, higher + s_.robot.leg_clearance))
-      record.collision = "a moving obstacle hit the swing leg";
-    else record.collision.clear(), record.near_miss = true;
-    return v.z;
+    if (touched(maps::transformed(sole, stance.pose), t, arrival, -1)) return "a moving obstacle hit the stance foot";
+    if (touched(maps::transformed(sole, landing), arrival, arrival + s_.robot.step_duration, -1)) return "landed in a moving obstacle's way";
+    if (touched(judged.swept, t, arrival, higher + s_.robot.leg_clearance)) return "a moving obstacle hit the swing leg";
+    return {};
   }
 
   void finishStep(const WalkStep& record) {
@@ -481,9 +478,8 @@ class Simulation {
 
   void rebuildTruth() {
     truth_ = std::make_unique<maps::TimedMap>(terrain_, obstacles_);
-    std::vector<maps::Obstacle> standing;
-    std::copy_if(obstacles_.begin(), obstacles_.end(), std::back_inserter(standing), [](const maps::Obstacle& o) { return !o.moving(); });
-    truth_static_ = std::make_unique<maps::TimedMap>(terrain_, std::move(standing));
+    standing_.clear();
+    std::copy_if(obstacles_.begin(), obstacles_.end(), std::back_inserter(standing_), [](const maps::Obstacle& o) { return !o.moving(); });
   }
 
   const WalkScenario& s_;
@@ -493,7 +489,8 @@ class Simulation {
   std::mt19937 rng_;
   WalkRun run_;
   std::vector<maps::Obstacle> obstacles_;
-  std::unique_ptr<maps::TimedMap> truth_, truth_static_;  // the true world, and without its movers
+  std::unique_ptr<maps::TimedMap> truth_;  // the true world
+  std::vector<maps::Obstacle> standing_;   // its obstacles that stand still, for the step judge
   planners::Stance stance_, estimate_;  // the real feet and where the planner believes them
   std::unique_ptr<WalkPerception> perception_;
   // The map from perception, in which plans are kept while they stay safe, and the

@@ -43,6 +43,7 @@ add_executable(sensable_tests
   test_renderer.cpp
   test_scene_height_map.cpp
   test_scenes.cpp
+  test_step_judge.cpp
   test_suite.cpp
   test_sequences.cpp
   test_sift.cpp
