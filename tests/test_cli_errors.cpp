@@ -64,6 +64,8 @@ TEST_CASE("every subcommand refuses a bad option value with exit status 2 and on
       {"bench init --runs many", "sensable: error: --runs: many: expected a number of at least 1"},
       {"bench footstep --lattice 1", "sensable: error: --lattice: 1: expected a number from 0.001 to 0.1"},
       {"bench footstep --budget inf", "sensable: error: --budget: inf: expected a positive number"},
+      {"bench soak --frames abc", "sensable: error: --frames: abc: expected a number of at least 2"},
+      {"bench soak --size 10", "sensable: error: --size: 10: expected a number from 64 to 4096"},
       {"bench run suite.yaml --jobs 0", "sensable: error: --jobs: 0: expected a number from 1 to 64"},
       {"bench run suite.yaml --baseline vsp", "sensable: error: --baseline: vsp: expected visp or none"},
       {"track --hypotheses 9" + std::string(model), "sensable: error: --hypotheses: 9: expected a number from 1 to 4"},

@@ -28,6 +28,14 @@ void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes) 
       ->delimiter(',');
 }
 
+void addDeviceOption(CLI::App& command, std::string& device) {
+  command.add_option("--device", device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+}
+
+void addJsonOption(CLI::App& command, std::string& path) {
+  command.add_option("--json", path, "where to write the JSON results")->capture_default_str();
+}
+
 void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
   addSizesOption(&app, o.sizes);
   app.add_option("--frames", o.frames, "timed frames per case (median reported)")->capture_default_str()->check(atLeast(1));
@@ -38,8 +46,8 @@ void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& o) {
   app.add_option("--hysteresis-rounds", o.hysteresis_rounds, "upper bound on hysteresis sweep rounds")
       ->capture_default_str()->check(inRange(1, 1000));
   app.add_option("--cv-threads", o.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str()->check(atLeast(0));
-  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
-  app.add_option("--json", o.json_path, "where to write the JSON results")->capture_default_str();
+  addDeviceOption(app, o.device);
+  addJsonOption(app, o.json_path);
   app.add_option("--dot", o.dot_path, "write the front end's compiled frame graph as Graphviz DOT");
   app.add_option("--cube-dir", o.cube_dir, "visp-images-data mbt/cube directory")->capture_default_str();
 }

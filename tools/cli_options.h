@@ -6,6 +6,10 @@
 
 namespace sensable::tools {
 
+// --device (index or name substring) and --json (where results go): every GPU
+// command and every bench has them, worded the same.
+void addDeviceOption(CLI::App& command, std::string& device);
+void addJsonOption(CLI::App& command, std::string& path);
 // --sizes WIDTHxHEIGHT,... for the benchmarks that run at several frame sizes.
 void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes);
 void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& options);

@@ -1,4 +1,5 @@
 #include "tools/cli_errors.h"
+#include "tools/cli_options.h"
 #include "tools/init_command.h"
 
 #include <nlohmann/json.hpp>
@@ -65,7 +66,7 @@ void addInitOptions(CLI::App& app, InitCommandOptions& o) {
   app.add_option("--pose-out", o.pose_out, "write the pose as a 4x4 row-major cam_T_obj (for track --init-pose)");
   app.add_option("--json", o.json, "write the result as JSON");
   app.add_option("--cache-dir", o.cache_dir, "where the views' features are cached ('off': nowhere)");
-  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+  addDeviceOption(app, o.device);
 }
 
 int runInit(const InitCommandOptions& o) {
@@ -119,7 +120,7 @@ void addPhotoTextureOptions(CLI::App& app, PhotoTextureOptions& o) {
   app.add_option("--pose", o.pose, "the model's cam_T_obj in the photo: 4x4 row-major or ViSP .pos")->required();
   app.add_option("-o,--output", o.output, "the textured model to write (.gltf)")->required();
   app.add_option("--subdivisions", o.subdivisions, "per triangle edge, for the perspective mapping")->capture_default_str()->check(inRange(1, 64));
-  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+  addDeviceOption(app, o.device);
 }
 
 int runPhotoTexture(const PhotoTextureOptions& o) {

@@ -1,4 +1,5 @@
 #include "tools/cli_errors.h"
+#include "tools/cli_options.h"
 #include "tools/render_sequence.h"
 
 #include <cstdio>
@@ -31,7 +32,7 @@ void addRenderSequenceOptions(CLI::App& app, RenderSequenceOptions& o) {
   app.add_flag("--occluder", o.occluder, "a pole passing between camera and target");
   app.add_flag("--overlay", o.overlay, "draw the ground-truth model edges onto the frames");
   app.add_option("--seed", o.seed, "random seed (trajectory jitter, noise)")->capture_default_str()->check(atLeast(0));
-  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+  addDeviceOption(app, o.device);
 }
 
 int runRenderSequence(const RenderSequenceOptions& o) {

@@ -6,6 +6,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "engine/core/error.h"
 #include "engine/core/host_info.h"
@@ -66,11 +69,28 @@ int listDevices(const std::string& request) {
   return 0;
 }
 
+// `bench run`, with a progress line: on a terminal, one line rewritten in place with
+// the ETA; otherwise the runner's one line per sequence is all.
+int runSuite(const sensable::tools::BenchRunOptions& options) {
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  sensable::tools::FrameProgress bar;
+  if (isatty(STDERR_FILENO))
+    bar = [](const sensable::tools::Progress& p) {
+      const double fps = p.seconds > 0 ? double(p.frame + 1) / p.seconds : 0;
+      std::string eta = "";
+      if (p.frames > 0 && fps > 0) eta = ", ETA " + std::to_string(int(double(p.frames - p.frame - 1) / fps)) + " s";
+      std::fprintf(stderr, "\r[%zu/%zu] %s: frame %zu%s (%.0f fps%s)   ", p.index + 1, p.count, p.sequence.c_str(), p.frame + 1,
+                   p.frames > 0 ? (" of " + std::to_string(p.frames)).c_str() : "", fps, eta.c_str());
+      if (p.frames > 0 && p.frame + 1 == p.frames) std::fprintf(stderr, "\n");
+    };
+  return sensable::tools::runBenchSuite(options, g_stop, bar);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using sensable::tools::atLeast, sensable::tools::inRange, sensable::tools::oneOf, sensable::tools::positive;
+  using sensable::tools::addDeviceOption, sensable::tools::addJsonOption;
   spdlog::set_level(spdlog::level::warn);
   CLI::App app{"Sensable: headless Vulkan perception and planning for humanoid robots"};
   app.require_subcommand(1);
@@ -88,16 +108,16 @@ int main(int argc, char** argv) {
   overhead_bench->add_option("--open", overhead_options.open_radius, "opening radius, pixels")->capture_default_str()->check(inRange(0, 16));
   overhead_bench->add_option("--close", overhead_options.close_radius, "closing radius, pixels")->capture_default_str()->check(inRange(0, 16));
   overhead_bench->add_option("--cv-threads", overhead_options.cv_threads, "OpenCV threads (0: all cores)")->capture_default_str()->check(atLeast(0));
-  overhead_bench->add_option("--device", overhead_options.device, "Vulkan device: index or name substring");
-  overhead_bench->add_option("--json", overhead_options.json_path, "where to write the JSON results")->capture_default_str();
+  addDeviceOption(*overhead_bench, overhead_options.device);
+  addJsonOption(*overhead_bench, overhead_options.json_path);
   sensable::bench::RenderBenchOptions render_options;
   CLI::App* render_bench = bench->add_subcommand("render", "frames per second of textured scene rendering");
   render_bench->add_option("--scene", render_options.scene, "scene file")->capture_default_str();
   render_bench->add_option("--width", render_options.width, "image width")->capture_default_str()->check(inRange(1, 16384));
   render_bench->add_option("--height", render_options.height, "image height")->capture_default_str()->check(inRange(1, 16384));
   render_bench->add_option("--frames", render_options.frames, "timed frames (median reported)")->capture_default_str()->check(atLeast(1));
-  render_bench->add_option("--device", render_options.device, "Vulkan device: index or name substring");
-  render_bench->add_option("--json", render_options.json_path, "where to write the JSON results")->capture_default_str();
+  addDeviceOption(*render_bench, render_options.device);
+  addJsonOption(*render_bench, render_options.json_path);
   sensable::tools::RenderSequenceOptions sequence_options;
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
@@ -106,17 +126,17 @@ int main(int argc, char** argv) {
       bench->add_subcommand("track", "the tracker's per-subtask times (thesis Table 6.1), and the real cube beside ViSP");
   track_bench->add_option("--frames", track_bench_options.frames, "timed frames per size")->capture_default_str()->check(atLeast(5));
   track_bench->add_option("--nodes", track_bench_options.target_nodes, "control nodes to aim for")->capture_default_str()->check(atLeast(1));
-  track_bench->add_option("--device", track_bench_options.device, "Vulkan device: index or name substring");
+  addDeviceOption(*track_bench, track_bench_options.device);
   track_bench->add_flag("!--no-cube", track_bench_options.visp_cube, "skip the real ViSP cube sequence and its ViSP baseline");
-  track_bench->add_option("--json", track_bench_options.json_path, "where to write the JSON results")->capture_default_str();
+  addJsonOption(*track_bench, track_bench_options.json_path);
   sensable::tools::addSizesOption(track_bench, track_bench_options.sizes);
   sensable::bench::InitBenchOptions init_bench_options;
   CLI::App* init_bench = bench->add_subcommand("init", "GPU SIFT per subtask (thesis Table 6.2) beside cv::SIFT on the same cores");
   init_bench->add_option("--runs", init_bench_options.runs, "timed runs per size, alternating with OpenCV")->capture_default_str()->check(atLeast(1));
   init_bench->add_flag("!--no-upsample", init_bench_options.upsample, "start both at the image's own size, not doubled");
   init_bench->add_option("--image", init_bench_options.image, "gray input image (default: the ViSP cube's first frame)");
-  init_bench->add_option("--device", init_bench_options.device, "Vulkan device: index or name substring");
-  init_bench->add_option("--json", init_bench_options.json_path, "where to write the JSON results")->capture_default_str();
+  addDeviceOption(*init_bench, init_bench_options.device);
+  addJsonOption(*init_bench, init_bench_options.json_path);
   init_bench->add_option("--trials", init_bench_options.trials, "random-pose initialisations per scene (0: SIFT only)")->capture_default_str()->check(atLeast(0));
   init_bench->add_option("--views", init_bench_options.views, "model views per object (0: the cases' own, 32)")->capture_default_str()->check(atLeast(0));
   sensable::tools::addSizesOption(init_bench, init_bench_options.sizes);
@@ -132,8 +152,8 @@ int main(int argc, char** argv) {
   footstep_bench->add_option("--weight", footstep_options.weight, "plain weighted A* with this weight instead of the anytime search")->check(atLeast(1));
   footstep_bench->add_option("--anytime-weight", footstep_options.anytime_weight, "the anytime search's first weight")->check(atLeast(1));
   footstep_bench->add_option("--anytime-step", footstep_options.anytime_step, "how much the anytime search lowers its weight")->check(positive());
-  footstep_bench->add_option("--device", footstep_options.device, "Vulkan device for the stairs' height map");
-  footstep_bench->add_option("--json", footstep_options.json_path, "where to write the JSON results")->capture_default_str();
+  addDeviceOption(*footstep_bench, footstep_options.device);
+  addJsonOption(*footstep_bench, footstep_options.json_path);
   sensable::tools::BenchRunOptions run_options;
   CLI::App* run_bench = bench->add_subcommand("run", "a benchmark suite of recorded sequences, ours beside ViSP; report in OUTDIR");
   run_bench->add_option("suite", run_options.suite, "the suite file (YAML, see bench/suite.h)")->required();
@@ -142,7 +162,7 @@ int main(int argc, char** argv) {
   run_bench->add_option("--frames", run_options.max_frames, "at most this many frames per sequence (0: all)")->capture_default_str()->check(atLeast(0));
   run_bench->add_option("--timed-every", run_options.timed_every, "one frame in this many with per-pass GPU timestamps")
       ->capture_default_str()->check(atLeast(1));
-  run_bench->add_option("--device", run_options.device, "Vulkan device: index or name substring");
+  addDeviceOption(*run_bench, run_options.device);
   run_bench->add_option("--jobs", run_options.jobs, "sequences run at once, in child processes")->capture_default_str()->check(inRange(1, 64));
   run_bench->add_option("--only", run_options.only, "run just this sequence of the suite");
   run_bench->add_flag("!--no-overlay", run_options.overlay, "do not draw the worst sequence's overlay frames");
@@ -168,38 +188,27 @@ int main(int argc, char** argv) {
   sensable::tools::addSimWalkOptions(*walk, walk_options);
   if (const int status = sensable::tools::parseCommandLine(app, argc, argv, "sensable"); status >= 0) return status;
 
+  // One row per command: what runs when it was given.
+  const std::vector<std::pair<CLI::App*, std::function<int()>>> commands{
+      {devices, [&] { return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device); }},
+      {frontend, [&] { return sensable::bench::runFrontendBench(frontend_options); }},
+      {render_bench, [&] { return sensable::bench::runRenderBench(render_options); }},
+      {overhead_bench, [&] { return sensable::bench::runOverheadBench(overhead_options); }},
+      {track_bench, [&] { return sensable::bench::runTrackBench(track_bench_options); }},
+      {init_bench, [&] { return sensable::bench::runInitBench(init_bench_options); }},
+      {footstep_bench, [&] { return sensable::bench::runFootstepBench(footstep_options); }},
+      {soak, [&] { return sensable::tools::runSoakCommand(soak_options); }},
+      {run_bench, [&] { return runSuite(run_options); }},
+      {sequence, [&] { return sensable::tools::runRenderSequence(sequence_options); }},
+      {track, [&] { return sensable::tools::runTrack(track_options); }},
+      {init, [&] { return sensable::tools::runInit(init_options); }},
+      {photo, [&] { return sensable::tools::runPhotoTexture(photo_options); }},
+      {colours, [&] { return sensable::tools::runCalibrateColours(colours_options); }},
+      {walk, [&] { return sensable::tools::runSimWalk(walk_options); }},
+  };
   return sensable::tools::runGuarded("sensable", [&]() -> int {
-    if (devices->parsed())
-      return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device);
-    if (frontend->parsed()) return sensable::bench::runFrontendBench(frontend_options);
-    if (render_bench->parsed()) return sensable::bench::runRenderBench(render_options);
-    if (overhead_bench->parsed()) return sensable::bench::runOverheadBench(overhead_options);
-    if (colours->parsed()) return sensable::tools::runCalibrateColours(colours_options);
-    if (track_bench->parsed()) return sensable::bench::runTrackBench(track_bench_options);
-    if (init_bench->parsed()) return sensable::bench::runInitBench(init_bench_options);
-    if (walk->parsed()) return sensable::tools::runSimWalk(walk_options);
-    if (footstep_bench->parsed()) return sensable::bench::runFootstepBench(footstep_options);
-    if (soak->parsed()) return sensable::tools::runSoakCommand(soak_options);
-    if (run_bench->parsed()) {
-      std::signal(SIGINT, [](int) { g_stop = true; });
-      // On a terminal, one line rewritten in place with the ETA; otherwise the runner's
-      // one line per sequence is all.
-      sensable::tools::FrameProgress bar;
-      if (isatty(STDERR_FILENO))
-        bar = [](const sensable::tools::Progress& p) {
-          const double fps = p.seconds > 0 ? double(p.frame + 1) / p.seconds : 0;
-          std::string eta = "";
-          if (p.frames > 0 && fps > 0) eta = ", ETA " + std::to_string(int(double(p.frames - p.frame - 1) / fps)) + " s";
-          std::fprintf(stderr, "\r[%zu/%zu] %s: frame %zu%s (%.0f fps%s)   ", p.index + 1, p.count, p.sequence.c_str(), p.frame + 1,
-                       p.frames > 0 ? (" of " + std::to_string(p.frames)).c_str() : "", fps, eta.c_str());
-          if (p.frames > 0 && p.frame + 1 == p.frames) std::fprintf(stderr, "\n");
-        };
-      return sensable::tools::runBenchSuite(run_options, g_stop, bar);
-    }
-    if (sequence->parsed()) return sensable::tools::runRenderSequence(sequence_options);
-    if (track->parsed()) return sensable::tools::runTrack(track_options);
-    if (init->parsed()) return sensable::tools::runInit(init_options);
-    if (photo->parsed()) return sensable::tools::runPhotoTexture(photo_options);
+    for (const auto& [command, run] : commands)
+      if (command->parsed()) return run();
     return 1;
   });
 }

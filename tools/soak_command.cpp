@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "tools/cli_errors.h"
+#include "tools/cli_options.h"
 #include "tools/plots.h"
 
 namespace sensable::tools {
@@ -42,8 +43,8 @@ void addSoakOptions(CLI::App& c, SoakCommandOptions& o) {
   c.add_option("--frame-every", o.soak.frame_every, "a sample every this many frames")->capture_default_str()->check(atLeast(1));
   c.add_option("--replan-every", o.soak.replan_every, "a sample every this many replans")->capture_default_str()->check(atLeast(1));
   c.add_option("--size", o.soak.width, "tracker frame width (the height is 3/4 of it)")->capture_default_str()->check(inRange(64, 4096));
-  c.add_option("--device", o.soak.device, "Vulkan device: index or name substring");
-  c.add_option("--json", o.soak.json_path, "where to write the samples (JSON)")->capture_default_str();
+  addDeviceOption(c, o.soak.device);
+  addJsonOption(c, o.soak.json_path);
   c.add_option("--plot", o.plot_path, "where to draw them (PNG)")->capture_default_str();
 }
 

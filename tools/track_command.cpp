@@ -1,4 +1,5 @@
 #include "tools/cli_errors.h"
+#include "tools/cli_options.h"
 #include "tools/track_command.h"
 
 #include <nlohmann/json.hpp>
@@ -70,7 +71,7 @@ void addTrackOptions(CLI::App& app, TrackCommandOptions& o) {
   app.add_option("--poses-out", o.poses_out, "one line per frame: [object] frame tx ty tz qx qy qz qw confidence");
   app.add_option("--overlay", o.overlay_dir, "directory for frames with nodes (by IRLS weight) and confidence bars");
   app.add_option("--report", o.report, "JSON summary");
-  app.add_option("--device", o.device, "Vulkan device: index or name substring (also SENSABLE_DEVICE)");
+  addDeviceOption(app, o.device);
   app.add_option("--config", o.config, "tracker settings (YAML, see tools/tracker_defaults.yaml)");
   app.add_option("--node-spacing", o.node_spacing, "pixels between control nodes (overrides --config)")->check(inRange(1, 1000));
   app.add_option("--cutoff", o.cutoff, "edge search pixels each way (overrides --config)")->check(inRange(1, 100));
