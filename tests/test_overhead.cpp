@@ -253,10 +253,11 @@ TEST_CASE("the overhead localiser finds the robot, the goal and obstacles within
   OverheadLocaliser localiser(config);
   const OverheadObservation seen = localiser.update(0.0, {mask.data(), cam.width, cam.height, std::size_t(cam.width)});
   REQUIRE(seen.robot);
-  CHECK((seen.robot->position() - robot.position()).norm() < 0.02);
-  CHECK(std::abs(maps::wrapAngle(seen.robot->yaw - robot.yaw)) < 0.035);
+  // Measured: 0.3 mm, 0.02 degrees, 1.3 mm; the bounds are a few times that.
+  CHECK((seen.robot->position() - robot.position()).norm() < 0.002);
+  CHECK(std::abs(maps::wrapAngle(seen.robot->yaw - robot.yaw)) < 0.003);
   REQUIRE(seen.goal);
-  CHECK((*seen.goal - goal).norm() < 0.02);
+  CHECK((*seen.goal - goal).norm() < 0.005);
   REQUIRE(seen.obstacles.size() == 3);
   for (const maps::ObstacleDetection& d : seen.obstacles) {
     const maps::Polygon placed = maps::transformed(d.outline, {d.position.x(), d.position.y(), d.orientation});
@@ -267,9 +268,9 @@ TEST_CASE("the overhead localiser finds the robot, the goal and obstacles within
     CHECK_FALSE(maps::intersects(placed, localiser.body()));
     const maps::Pose2& truth = (d.position - bar.position()).norm() < 0.2 ? bar : block;
     INFO("obstacle near " << truth.x << ", " << truth.y);
-    CHECK((d.position - truth.position()).norm() < 0.02);
-    // Orientation modulo a half turn (a bar's blob has no front).
-    CHECK(std::abs(std::remainder(d.orientation - truth.yaw, M_PI)) < 0.035);
+    CHECK((d.position - truth.position()).norm() < 0.003);  // measured 0.3 and 0.5 mm
+    // Orientation modulo a half turn (a bar's blob has no front); measured 0.17 and 0.48 degrees.
+    CHECK(std::abs(std::remainder(d.orientation - truth.yaw, M_PI)) < 0.025);
   }
   // The outline covers the marker it came from, to a pixel (about 7 mm here).
   const maps::ObstacleDetection bar_seen = *std::find_if(seen.obstacles.begin(), seen.obstacles.end(),
@@ -387,11 +388,11 @@ GPU_TEST_CASE("overhead perception end to end: a spinning blade's map from 25 fp
     seen = perception.update(t, uyvy);
   }
   REQUIRE(seen.robot);
-  CHECK((seen.robot->position() - robot.position()).norm() < 0.02);
+  CHECK((seen.robot->position() - robot.position()).norm() < 0.002);  // measured 0.2 mm
   const std::vector<maps::Obstacle> obstacles = perception.localiser().tracker().obstacles();
   REQUIRE(obstacles.size() == 1);
   CHECK(obstacles[0].angular_velocity == Approx(rate).epsilon(0.02));
-  CHECK((obstacles[0].poseAt(t).position() - hub).norm() < 0.02);
+  CHECK((obstacles[0].poseAt(t).position() - hub).norm() < 0.003);  // measured 0.4 mm
   // The planner's map half a second ahead: the blade's tip where it will be, not where it was.
   maps::GridMap terrain = maps::GridMap::covering({0, 0}, {4, 3}, 0.02);
   terrain.add(maps::kHeight, 0.0f);

@@ -106,8 +106,11 @@ GPU_TEST_CASE("GPU SIFT finds cv::SIFT's keypoints with the same descriptors on 
                   << distances[distances.size() * 95 / 100] << ", max " << distances.back());
   CHECK(matched >= int(keys.size() * 95 / 100));
   CHECK(std::abs(int(ours.keypoints.size()) - int(keys.size())) <= int(keys.size() / 20));
-  CHECK(distances[distances.size() / 2] < 5);
-  CHECK(distances[distances.size() * 95 / 100] < 20);
+  // Measured on the cube: median and 95th percentile 0, the largest 1.41 (two of 128
+  // entries a unit apart, rounding); the bounds allow a few such differences.
+  CHECK(distances[distances.size() / 2] < 0.5);
+  CHECK(distances[distances.size() * 95 / 100] < 1.5);
+  CHECK(distances.back() < 4);
 }
 
 GPU_TEST_CASE("GPU SIFT repeats and matches at least 0.9 times as well as cv::SIFT on Oxford-style homography pairs", "[sift][gpu]") {

@@ -105,8 +105,9 @@ GPU_TEST_CASE("the tracker follows the white stairs around the whole 23 s semici
            << " % of distance, rotation " << sum_rotation / n << " deg, worst confidence " << worst_confidence);
     CHECK(frames.size() == 690);
     CHECK(lost == 0);
-    CHECK(sum_translation / n < 0.005);
-    CHECK(sum_rotation / n < 0.5);
+    // Measured 0.032 / 0.041 % and 0.064 / 0.076 degrees (640x480 / 1024x768).
+    CHECK(sum_translation / n < 0.0015);
+    CHECK(sum_rotation / n < 0.25);
   }
 }
 
@@ -182,8 +183,8 @@ GPU_TEST_CASE("a static camera 15 cm from a small box sees sub-millimetre jitter
                                       << " deg (thesis 0.031 mm, 0.024 deg); mean pose off the truth by " << bias_t * 1000 << " mm, "
                                       << bias_r << " deg");
     CHECK(lost == 0);
-    CHECK(bias_t < 0.1e-3);
-    CHECK(bias_r < 0.1);
+    CHECK(bias_t < 0.03e-3);  // measured 0.007 mm
+    CHECK(bias_r < 0.05);     // and 0.016 degrees
     // The issue's targets; with sub-pixel edges even the unfiltered measurements meet them.
     CHECK(t_rms < 0.05e-3);
     CHECK(r_rms < 0.03);
@@ -247,7 +248,7 @@ GPU_TEST_CASE("two objects overlapping in view are both tracked, hiding nodes by
     INFO("object " << o << ": lost " << lost << ", mean error " << 100 * sum / double(frames.size()) << " %");
     // The carton in front is tracked cleanly; the box it partly hides less well.
     CHECK(lost <= (o == 0 ? 0 : 2));
-    CHECK(sum / double(frames.size()) < (o == 0 ? 0.01 : 0.05));
+    CHECK(sum / double(frames.size()) < (o == 0 ? 0.004 : 0.05));  // measured 0.10-0.11 % and 2.1-2.5 %
   }
   }
 }
@@ -272,4 +273,5 @@ GPU_TEST_CASE("walking head camera: no loss, and the filter's prediction lowers 
   }
   INFO("mean error without the filter " << mean_error[0] * 1000 << " mm, with " << mean_error[1] * 1000 << " mm");
   CHECK(mean_error[1] < mean_error[0]);
+  CHECK(mean_error[1] < 0.005);  // measured 1.5 mm
 }

@@ -231,7 +231,7 @@ GPU_TEST_CASE("through the overhead camera, the room walk steps on nothing and s
   CHECK(a.robot_unseen == 0);
   CHECK(quantile(a.obstacle_errors, 0.5) < 0.01);
   CHECK(quantile(a.obstacle_errors, 0.95) < 0.02);
-  CHECK(quantile(a.robot_errors, 0.95) < 0.02);
+  CHECK(quantile(a.robot_errors, 0.95) < 0.01);  // measured 4.1 mm
   CHECK(quantile(run.stance_errors, 1.0) < 0.02);  // the feet, placed from the backpack markers
   // The map covers the markers in full view (pushes aside), the triangle's acute tips
   // too: the scenario has no opening, which at 1.6 cm pixels cut them by 3 cm.
@@ -246,7 +246,7 @@ GPU_TEST_CASE("through the overhead camera, the blade's motion is learnt and it 
   CHECK(run.success);
   CHECK(run.collisions == 0);
   REQUIRE(run.perception);
-  CHECK(quantile(run.perception->obstacle_errors, 0.95) < 0.02);
+  CHECK(quantile(run.perception->obstacle_errors, 0.95) < 0.004);  // measured 0.8 mm
   CHECK(run.perception->stray_tracks == 0);
   CHECK(run.perception->missed_obstacles == 0);
 }
