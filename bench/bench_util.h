@@ -8,6 +8,12 @@
 namespace sensable::bench {
 
 double median(std::vector<double> values);  // 0 for none; the mean of the middle two for an even count
+
+// y = intercept + slope * x by least squares (at least two distinct x; else NaNs).
+struct LineFit {
+  double intercept = 0, slope = 0;
+};
+LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y);
 // Writes `json` to `path` and says so on stdout; InputError naming --json if it cannot.
 void writeJson(const nlohmann::json& json, const std::string& path);
 

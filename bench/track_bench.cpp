@@ -349,6 +349,41 @@ nlohmann::json benchCube(gpu::Context& context) {
 
 }  // namespace
 
+// Per frame against control nodes (ours) and moving edges (ViSP), one stairs run
+// per aimed-for count: where the time goes, a fixed cost or per-node work.
+nlohmann::json benchSweep(gpu::Context& context, const TrackBenchOptions& o) {
+  const auto [w, h] = o.sizes.front();
+  std::vector<double> nodes, ours, edges, visp;
+  nlohmann::json points = nlohmann::json::array();
+  for (const int target : o.sweep) {
+    TrackBenchOptions one = o;
+    one.target_nodes = target;
+    const nlohmann::json c = benchStairs(context, one, w, h);
+    nodes.push_back(c["nodes"]), ours.push_back(c["total_ms"]);
+    nlohmann::json point = {{"nodes", c["nodes"]}, {"ours_ms", c["total_ms"]}};
+    if (c["visp"].contains("median_ms")) {
+      edges.push_back(c["visp"]["moving_edges"]), visp.push_back(c["visp"]["median_ms"]);
+      point["visp_moving_edges"] = c["visp"]["moving_edges"], point["visp_ms"] = c["visp"]["median_ms"];
+    }
+    points.push_back(point);
+  }
+  std::printf("== sweep, white stairs %dx%d (ours: lavapipe threads %d; ViSP: 1 thread) ==\n", w, h, lavapipeThreads());
+  std::printf("  %8s %10s %14s %10s %8s\n", "nodes", "ours ms", "ViSP edges", "ViSP ms", "ratio");
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (i < visp.size())
+      std::printf("  %8.0f %10.3f %14.0f %10.3f %7.2fx\n", nodes[i], ours[i], edges[i], visp[i], ours[i] / visp[i]);
+    else
+      std::printf("  %8.0f %10.3f %14s %10s %8s\n", nodes[i], ours[i], "-", "-", "-");
+  }
+  const LineFit a = fitLine(nodes, ours), b = fitLine(edges, visp);
+  std::printf("  fit, ours: %.3f ms fixed + %.4f ms per 100 nodes\n", a.intercept, 100 * a.slope);
+  if (visp.size() >= 2) std::printf("  fit, ViSP: %.3f ms fixed + %.4f ms per 100 moving edges\n", b.intercept, 100 * b.slope);
+  nlohmann::json out = {{"width", w}, {"height", h}, {"points", points}, {"lavapipe_threads", lavapipeThreads()},
+                        {"ours", {{"fixed_ms", a.intercept}, {"per_node_ms", a.slope}}}};
+  if (visp.size() >= 2) out["visp"] = {{"fixed_ms", b.intercept}, {"per_edge_ms", b.slope}, {"threads", 1}};
+  return out;
+}
+
 int runTrackBench(const TrackBenchOptions& o) {
   if (o.frames < 5) throw InputError("bench track", "--frames", "must be at least 5");
   gpu::ContextOptions context_options;
@@ -357,6 +392,12 @@ int runTrackBench(const TrackBenchOptions& o) {
   nlohmann::json json;
   json["machine"] = machineJson(context.deviceInfo().name, context.deviceInfo().driver);
   std::printf("%s\n2 outer iterations\n\n", machineLine(context.deviceInfo().name, context.deviceInfo().driver).c_str());
+  if (!o.sweep.empty()) {
+    if (o.sweep.size() < 2) throw InputError("bench track", "--sweep", "needs at least two node counts");
+    json["sweep"] = benchSweep(context, o);
+    writeJson(json, o.json_path);
+    return 0;
+  }
   for (const auto& [w, h] : o.sizes) json["cases"].push_back(benchStairs(context, o, w, h));
   if (o.visp_cube) {
     json["cases"].push_back(benchCube(context));

@@ -13,6 +13,9 @@ struct TrackBenchOptions {
   int frames = 60;
   int target_nodes = 337;  // the thesis's Table 6.1 case
   bool visp_cube = true;  // the real cube sequence, ours beside ViSP
+  // Node counts to aim for, one stairs run each at the first size, instead of the
+  // usual cases: the fixed cost and per-node slope of ours and of ViSP, fitted.
+  std::vector<int> sweep;
   std::string device;
   std::string json_path = "track_bench.json";
 };

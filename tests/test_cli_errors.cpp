@@ -61,6 +61,7 @@ TEST_CASE("every subcommand refuses a bad option value with exit status 2 and on
       {"bench render --width 0", "sensable: error: --width: 0: expected a number from 1 to 16384"},
       {"bench track --frames 2", "sensable: error: --frames: 2: expected a number of at least 5"},
       {"bench track --sizes 64", "sensable: error: --sizes: 64: expected WIDTHxHEIGHT, e.g. 1024x768"},
+      {"bench track --sweep 100,x", "sensable: error: --sweep: x: expected a number of at least 1"},
       {"bench init --runs many", "sensable: error: --runs: many: expected a number of at least 1"},
       {"bench footstep --lattice 1", "sensable: error: --lattice: 1: expected a number from 0.001 to 0.1"},
       {"bench footstep --budget inf", "sensable: error: --budget: inf: expected a positive number"},

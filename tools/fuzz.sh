@@ -8,6 +8,7 @@
 # target with the input saved in build/fuzz/findings/TARGET; the script then exits 1.
 # Prints one line per target: executions, corpus size, verdict.
 #   bash tools/fuzz.sh [SECONDS [RUNS]]      needs tools/setup-debian.sh's clang
+#   SENSABLE_FUZZ_TARGETS="camera suite" bash tools/fuzz.sh 600    some targets only
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,7 +22,8 @@ cmake --build --preset fuzz
 
 visp=/usr/share/visp-images-data/ViSP-images
 work=build/fuzz
-targets=(cao wrl gltf camera pose suite walk_scenario robot colour_classes scene tracker_config)
+# SENSABLE_FUZZ_TARGETS="camera suite" runs only those.
+read -r -a targets <<<"${SENSABLE_FUZZ_TARGETS:-cao wrl gltf camera pose suite walk_scenario robot colour_classes scene tracker_config}"
 
 # The files of each format the project and its data already have.
 data_files() {

@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
   track_bench->add_option("--nodes", track_bench_options.target_nodes, "control nodes to aim for")->capture_default_str()->check(atLeast(1));
   addDeviceOption(*track_bench, track_bench_options.device);
   track_bench->add_flag("!--no-cube", track_bench_options.visp_cube, "skip the real ViSP cube sequence and its ViSP baseline");
+  track_bench->add_option("--sweep", track_bench_options.sweep, "node counts to aim for, e.g. 100,350,1000: fixed cost and per-node slope, ours and ViSP's")
+      ->delimiter(',')->check(atLeast(1));
   addJsonOption(*track_bench, track_bench_options.json_path);
   sensable::tools::addSizesOption(track_bench, track_bench_options.sizes);
   sensable::bench::InitBenchOptions init_bench_options;
