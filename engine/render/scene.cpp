@@ -141,7 +141,7 @@ Scene parseScene(const std::string& text, const std::string& source, const std::
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number past a double's range
     throw ParseError(source, 0, std::string("not valid JSON: ") + e.what());
   }
   const Fields f(source);
