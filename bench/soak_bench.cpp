@@ -88,7 +88,10 @@ SoakPhase soakTracker(gpu::Context& context, const SoakOptions& o) {
 
 SoakPhase soakReplans(gpu::Context& context, const SoakOptions& o) {
   WalkScenario s = loadWalkScenario(std::string(SENSABLE_SCENES_DIR) + "/walk/asimo_room.yaml");
-  s.budget.clock = PlanningBudget::Clock::Simulated;  // the same replans on any machine
+  // The same replans on any machine; 5,000 expansions each (0.5 s at 10,000 a
+  // second, a fifth of the walk tests' rate), so that 10,000 take minutes, not an hour.
+  s.budget.clock = PlanningBudget::Clock::Simulated;
+  s.budget.expansion_rate = 10'000;
   const maps::GridMap terrain = flatTerrain(s);
   SoakPhase phase{"footstep replans", {}, 0};
   long replans = 0;

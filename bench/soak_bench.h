@@ -2,8 +2,8 @@
 // `sensable bench soak`: whether long runs leak. The tracker follows a rendered
 // sequence of the white stairs (there and back along the semicircle, looped) for
 // many frames, and the ASIMO room walk replans its footsteps many times (whole runs
-// of the scenario one after another, on the simulated clock, until at least that
-// many replans). The process's resident memory
+// of the scenario one after another, on the simulated clock at 10,000 expansions a
+// second, until at least that many replans). The process's resident memory
 // and the GPU allocator's totals are sampled at fixed intervals; after a warm-up
 // (the first tenth of each phase) RSS must grow by under 1 MiB and GPU memory by
 // nothing.
