@@ -9,6 +9,7 @@
 # Prints one line per target: executions, corpus size, verdict.
 #   bash tools/fuzz.sh [SECONDS [RUNS]]      needs tools/setup-debian.sh's clang
 #   SENSABLE_FUZZ_TARGETS="camera suite" bash tools/fuzz.sh 600    some targets only
+#   SENSABLE_FUZZ_SEED=1 bash tools/fuzz.sh 120 20000    the same inputs on every run (CI)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,7 +53,7 @@ fuzz_one() {
   if [ -w /dev/shm ]; then tmp=$(mktemp -d -p /dev/shm); else tmp=$(mktemp -d); fi
   local status=0
   TMPDIR=$tmp ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -seed="${SENSABLE_FUZZ_SEED:-0}" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
   rm -rf "$tmp"
   local execs units
