@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -25,7 +27,13 @@ namespace {
 constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kRssLimitMiB = 1.0;
 
+// RSS after handing the allocator's free memory back (glibc's malloc_trim): a replan
+// frees tens of MiB of search nodes, which glibc may keep or return, and RSS swung
+// by 40 MiB between samples without it. What is left is what the process holds.
 SoakSample sample(long count, gpu::Context& context) {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
   const gpu::MemoryStats m = context.memory().stats();
   return {count, double(residentBytes()) / kMiB, double(m.in_use) / kMiB, double(m.reserved) / kMiB, m.blocks, m.live_allocations};
 }
@@ -75,13 +83,14 @@ SoakPhase soakTracker(gpu::Context& context, const SoakOptions& o) {
   track::TrackerConfig config;
   config.camera = camera;
   track::Tracker tracker(context, config, {{"stairs", sequence.model, sequence.first_pose}});
-  SoakPhase phase{"tracker", {}, 0};
+  SoakPhase phase{"tracker", {}, {}};
   long lost = 0;
   for (long f = 0; f < o.frames; ++f) {
     const cv::Mat& gray = sequence.frames[std::size_t(f) % sequence.frames.size()];
     lost += tracker.track({gray.data, gray.total()}, double(f) / 30.0)[0].state == track::TrackState::Lost;
     if ((f + 1) % o.frame_every == 0) report(phase, phase.samples.emplace_back(sample(f + 1, context)));
   }
+  phase.settled = phase.samples;
   if (lost) std::printf("  (the tracker lost the stairs in %ld frames)\n", lost);
   return phase;
 }
@@ -93,12 +102,15 @@ SoakPhase soakReplans(gpu::Context& context, const SoakOptions& o) {
   s.budget.clock = PlanningBudget::Clock::Simulated;
   s.budget.expansion_rate = 10'000;
   const maps::GridMap terrain = flatTerrain(s);
-  SoakPhase phase{"footstep replans", {}, 0};
+  SoakPhase phase{"footstep replans", {}, {}};
   long replans = 0;
   const StepObserver count = [&](const WalkStep&) {  // the planner runs every step cycle
     if (++replans % o.replan_every == 0) report(phase, phase.samples.emplace_back(sample(replans, context)));
   };
-  for (int run = 0; replans < o.replans; ++run) simulateWalk(s, terrain, run, {}, count);
+  for (int run = 0; replans < o.replans; ++run) {
+    simulateWalk(s, terrain, run, {}, count);
+    phase.settled.push_back(sample(replans, context));
+  }
   return phase;
 }
 
@@ -107,28 +119,31 @@ nlohmann::json toJson(const SoakPhase& p) {
   for (const SoakSample& s : p.samples)
     samples.push_back({{"count", s.count}, {"rss_mib", s.rss_mib}, {"gpu_in_use_mib", s.gpu_in_use_mib}, {"gpu_reserved_mib", s.gpu_reserved_mib},
                        {"gpu_blocks", s.gpu_blocks}, {"gpu_allocations", s.gpu_allocations}});
-  return {{"phase", p.name}, {"warm_up_samples", p.warm_up}, {"rss_growth_mib", p.rss_growth_mib()}, {"gpu_growth_mib", p.gpu_growth_mib()},
-          {"passed", p.passed()}, {"samples", samples}};
+  nlohmann::json settled = nlohmann::json::array();
+  for (const SoakSample& s : p.settled) settled.push_back({{"count", s.count}, {"rss_mib", s.rss_mib}, {"gpu_reserved_mib", s.gpu_reserved_mib}});
+  return {{"phase", p.name}, {"warm_up_settled_samples", p.warmUp()}, {"rss_growth_mib", p.rss_growth_mib()}, {"gpu_growth_mib", p.gpu_growth_mib()},
+          {"passed", p.passed()}, {"samples", samples}, {"settled", settled}};
 }
 
 }  // namespace
 
 double SoakPhase::rss_growth_mib() const {
-  if (samples.size() <= warm_up) return 0;
+  if (settled.size() <= warmUp()) return 0;
   double most = 0;
-  for (std::size_t i = warm_up; i < samples.size(); ++i) most = std::max(most, samples[i].rss_mib - samples[warm_up].rss_mib);
+  for (std::size_t i = warmUp(); i < settled.size(); ++i) most = std::max(most, settled[i].rss_mib - settled[warmUp()].rss_mib);
   return most;
 }
 
 double SoakPhase::gpu_growth_mib() const {
-  if (samples.size() <= warm_up) return 0;
+  if (settled.size() <= warmUp()) return 0;
+  const SoakSample& base = settled[warmUp()];
   double most = 0;
-  for (std::size_t i = warm_up; i < samples.size(); ++i)
-    most = std::max({most, samples[i].gpu_in_use_mib - samples[warm_up].gpu_in_use_mib, samples[i].gpu_reserved_mib - samples[warm_up].gpu_reserved_mib});
+  for (std::size_t i = warmUp(); i < settled.size(); ++i)
+    most = std::max({most, settled[i].gpu_in_use_mib - base.gpu_in_use_mib, settled[i].gpu_reserved_mib - base.gpu_reserved_mib});
   return most;
 }
 
-bool SoakPhase::passed() const { return samples.size() > warm_up && rss_growth_mib() < kRssLimitMiB && gpu_growth_mib() == 0; }
+bool SoakPhase::passed() const { return settled.size() > warmUp() && rss_growth_mib() < kRssLimitMiB && gpu_growth_mib() == 0; }
 
 bool SoakReport::passed() const {
   return std::all_of(phases.begin(), phases.end(), [](const SoakPhase& p) { return p.passed(); });
@@ -148,13 +163,17 @@ SoakReport runSoak(const SoakOptions& o) {
   SoakReport r;
   r.phases.push_back(soakTracker(context, o));
   r.phases.push_back(soakReplans(context, o));
-  for (SoakPhase& p : r.phases) p.warm_up = std::max<std::size_t>(1, p.samples.size() / 10);
 
-  std::printf("\n  %-16s %10s %16s %16s  %s\n", "phase", "samples", "RSS growth MiB", "GPU growth MiB", "verdict");
-  for (const SoakPhase& p : r.phases)
-    std::printf("  %-16s %10zu %16.3f %16.3f  %s\n", p.name.c_str(), p.samples.size(), p.rss_growth_mib(), p.gpu_growth_mib(),
-                p.passed() ? "ok" : "GROWS");
-  std::printf("  (growth: the most any sample after the warm-up, the first tenth, lies above the first after it; limits %.0f MiB RSS, 0 GPU)\n",
+  std::printf("\n  %-16s %8s %8s %16s %16s %14s  %s\n", "phase", "samples", "settled", "RSS growth MiB", "GPU growth MiB", "RSS range MiB",
+              "verdict");
+  for (const SoakPhase& p : r.phases) {
+    double low = 1e300, high = 0;
+    for (const SoakSample& s : p.samples) low = std::min(low, s.rss_mib), high = std::max(high, s.rss_mib);
+    std::printf("  %-16s %8zu %8zu %16.3f %16.3f %6.1f-%6.1f  %s\n", p.name.c_str(), p.samples.size(), p.settled.size(), p.rss_growth_mib(),
+                p.gpu_growth_mib(), low, high, p.passed() ? "ok" : "GROWS");
+  }
+  std::printf("  (growth: over the settled samples after a warm-up of their first tenth, the most any lies above the first after it;\n"
+              "   settled: every tracker sample, and for the replans each one between two walk runs; limits %.0f MiB RSS, 0 GPU)\n",
               kRssLimitMiB);
   nlohmann::json json;
   json["machine"] = machineJson(device.name, device.driver);

@@ -7,6 +7,7 @@
 // and the GPU allocator's totals are sampled at fixed intervals; after a warm-up
 // (the first tenth of each phase) RSS must grow by under 1 MiB and GPU memory by
 // nothing.
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -33,10 +34,17 @@ struct SoakSample {
 struct SoakPhase {
   std::string name;  // "tracker" or "footstep replans"
   std::vector<SoakSample> samples;
-  std::size_t warm_up = 0;  // samples before this one are the warm-up
+  // Samples taken where the work holds no memory of its own beyond what it always
+  // holds: every tracker sample; for the replans, each sample between two walk runs,
+  // when a run's maps, plans and search memory are gone (inside a run the planner
+  // keeps its largest search's memory for reuse, and RSS moves by 20 MiB with it).
+  std::vector<SoakSample> settled;
+  // The growth of the settled samples after a warm-up of their first tenth (at least
+  // one): the most any lies above the first after the warm-up.
   double rss_growth_mib() const;
-  double gpu_growth_mib() const;  // reserved, the larger of the two
+  double gpu_growth_mib() const;  // in use or reserved, the larger
   bool passed() const;            // under 1 MiB of RSS, no GPU memory
+  std::size_t warmUp() const { return std::max<std::size_t>(1, settled.size() / 10); }
 };
 
 struct SoakReport {

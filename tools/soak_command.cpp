@@ -12,19 +12,20 @@ namespace sensable::tools {
 namespace {
 
 // Two panels per phase over its samples: RSS, and the GPU allocator's totals, each
-// as growth over the first sample after the warm-up, where a leak shows as a rise.
+// above the first settled sample after the warm-up, where a leak shows as a rise.
 void writeSoakPlot(const bench::SoakReport& report, const std::string& path) {
   std::vector<PlotPanel> panels;
   for (const bench::SoakPhase& phase : report.phases) {
-    if (phase.samples.size() <= phase.warm_up) continue;
-    const bench::SoakSample& base = phase.samples[phase.warm_up];
+    if (phase.samples.empty() || phase.settled.size() <= phase.warmUp()) continue;
+    const bench::SoakSample& base = phase.settled[phase.warmUp()];
+    const long warm_up_end = base.count;
     PlotSeries rss{"RSS", {}, {200, 40, 40}}, in_use{"GPU in use", {}, {40, 90, 200}}, reserved{"GPU reserved", {}, {40, 160, 60}};
     std::vector<bool> warm_up;
     for (std::size_t i = 0; i < phase.samples.size(); ++i) {
       const bench::SoakSample& s = phase.samples[i];
       rss.values.push_back(s.rss_mib - base.rss_mib);
       in_use.values.push_back(s.gpu_in_use_mib - base.gpu_in_use_mib), reserved.values.push_back(s.gpu_reserved_mib - base.gpu_reserved_mib);
-      warm_up.push_back(i < phase.warm_up);
+      warm_up.push_back(s.count < warm_up_end);
     }
     const std::string every = phase.samples.size() > 1 ? std::to_string(phase.samples[1].count - phase.samples[0].count) : "?";
     const std::string of = phase.name + " (a sample every " + every + ", warm-up shaded): ";
