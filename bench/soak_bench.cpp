@@ -127,20 +127,35 @@ nlohmann::json toJson(const SoakPhase& p) {
 
 }  // namespace
 
+namespace {
+
+// The median of `field` over settled samples [begin, end).
+template <typename Field>
+double medianOf(const std::vector<SoakSample>& settled, std::size_t begin, std::size_t end, Field field) {
+  std::vector<double> v;
+  for (std::size_t i = begin; i < end; ++i) v.push_back(field(settled[i]));
+  return median(v);
+}
+
+// The median of the last tenth of the settled samples above that of the first tenth
+// after the warm-up: a leak raises it, while a page the allocator trims and takes
+// back (RSS steps of 1 MiB either way, seen on the tracker) does not.
+template <typename Field>
+double growth(const std::vector<SoakSample>& settled, std::size_t warm_up, Field field) {
+  if (settled.size() <= warm_up) return 0;
+  const std::size_t tenth = std::max<std::size_t>(1, (settled.size() - warm_up) / 10);
+  return std::max(0.0, medianOf(settled, settled.size() - tenth, settled.size(), field) - medianOf(settled, warm_up, warm_up + tenth, field));
+}
+
+}  // namespace
+
 double SoakPhase::rss_growth_mib() const {
-  if (settled.size() <= warmUp()) return 0;
-  double most = 0;
-  for (std::size_t i = warmUp(); i < settled.size(); ++i) most = std::max(most, settled[i].rss_mib - settled[warmUp()].rss_mib);
-  return most;
+  return growth(settled, warmUp(), [](const SoakSample& s) { return s.rss_mib; });
 }
 
 double SoakPhase::gpu_growth_mib() const {
-  if (settled.size() <= warmUp()) return 0;
-  const SoakSample& base = settled[warmUp()];
-  double most = 0;
-  for (std::size_t i = warmUp(); i < settled.size(); ++i)
-    most = std::max({most, settled[i].gpu_in_use_mib - base.gpu_in_use_mib, settled[i].gpu_reserved_mib - base.gpu_reserved_mib});
-  return most;
+  return std::max(growth(settled, warmUp(), [](const SoakSample& s) { return s.gpu_in_use_mib; }),
+                  growth(settled, warmUp(), [](const SoakSample& s) { return s.gpu_reserved_mib; }));
 }
 
 bool SoakPhase::passed() const { return settled.size() > warmUp() && rss_growth_mib() < kRssLimitMiB && gpu_growth_mib() == 0; }
@@ -172,7 +187,7 @@ SoakReport runSoak(const SoakOptions& o) {
     std::printf("  %-16s %8zu %8zu %16.3f %16.3f %6.1f-%6.1f  %s\n", p.name.c_str(), p.samples.size(), p.settled.size(), p.rss_growth_mib(),
                 p.gpu_growth_mib(), low, high, p.passed() ? "ok" : "GROWS");
   }
-  std::printf("  (growth: over the settled samples after a warm-up of their first tenth, the most any lies above the first after it;\n"
+  std::printf("  (growth: of the settled samples after a warm-up of their first tenth, the median of the last tenth above that of the first;\n"
               "   settled: every tracker sample, and for the replans each one between two walk runs; limits %.0f MiB RSS, 0 GPU)\n",
               kRssLimitMiB);
   nlohmann::json json;

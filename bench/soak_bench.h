@@ -40,7 +40,7 @@ struct SoakPhase {
   // keeps its largest search's memory for reuse, and RSS moves by 20 MiB with it).
   std::vector<SoakSample> settled;
   // The growth of the settled samples after a warm-up of their first tenth (at least
-  // one): the most any lies above the first after the warm-up.
+  // one): the median of their last tenth above the median of their first tenth.
   double rss_growth_mib() const;
   double gpu_growth_mib() const;  // in use or reserved, the larger
   bool passed() const;            // under 1 MiB of RSS, no GPU memory

@@ -47,6 +47,7 @@ add_executable(sensable_tests
   test_suite.cpp
   test_sequences.cpp
   test_sift.cpp
+  test_soak.cpp
   test_track_cli.cpp
   test_track_math.cpp
   test_view_matching.cpp
