@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "tools/cli_errors.h"
@@ -12,25 +13,27 @@ namespace sensable::tools {
 namespace {
 
 // Two panels per phase over its samples: RSS, and the GPU allocator's totals, each
-// above the first settled sample after the warm-up, where a leak shows as a rise.
+// above the phase's lowest sample (the plots start at zero), where a leak shows as
+// a rise. The warm-up is shaded.
 void writeSoakPlot(const bench::SoakReport& report, const std::string& path) {
   std::vector<PlotPanel> panels;
   for (const bench::SoakPhase& phase : report.phases) {
     if (phase.samples.empty() || phase.settled.size() <= phase.warmUp()) continue;
-    const bench::SoakSample& base = phase.settled[phase.warmUp()];
-    const long warm_up_end = base.count;
-    PlotSeries rss{"RSS", {}, {200, 40, 40}}, in_use{"GPU in use", {}, {40, 90, 200}}, reserved{"GPU reserved", {}, {40, 160, 60}};
+    const long warm_up_end = phase.settled[phase.warmUp()].count;
+    double rss_low = phase.samples.front().rss_mib, in_use_low = phase.samples.front().gpu_in_use_mib,
+           reserved_low = phase.samples.front().gpu_reserved_mib;
+    for (const bench::SoakSample& s : phase.samples)
+      rss_low = std::min(rss_low, s.rss_mib), in_use_low = std::min(in_use_low, s.gpu_in_use_mib),
+      reserved_low = std::min(reserved_low, s.gpu_reserved_mib);
+    PlotSeries rss{"RSS", {}, {200, 40, 40}}, in_use{"in use", {}, {40, 90, 200}}, reserved{"reserved", {}, {40, 160, 60}};
     std::vector<bool> warm_up;
-    for (std::size_t i = 0; i < phase.samples.size(); ++i) {
-      const bench::SoakSample& s = phase.samples[i];
-      rss.values.push_back(s.rss_mib - base.rss_mib);
-      in_use.values.push_back(s.gpu_in_use_mib - base.gpu_in_use_mib), reserved.values.push_back(s.gpu_reserved_mib - base.gpu_reserved_mib);
+    for (const bench::SoakSample& s : phase.samples) {
+      rss.values.push_back(s.rss_mib - rss_low);
+      in_use.values.push_back(s.gpu_in_use_mib - in_use_low), reserved.values.push_back(s.gpu_reserved_mib - reserved_low);
       warm_up.push_back(s.count < warm_up_end);
     }
-    const std::string every = phase.samples.size() > 1 ? std::to_string(phase.samples[1].count - phase.samples[0].count) : "?";
-    const std::string of = phase.name + " (a sample every " + every + ", warm-up shaded): ";
-    panels.push_back({of + "resident memory above the warm-up's end (" + std::to_string(int(base.rss_mib)) + " MiB)", "MiB", {rss}, warm_up});
-    panels.push_back({of + "GPU memory above the warm-up's end", "MiB", {in_use, reserved}, warm_up});
+    panels.push_back({phase.name + ": RSS above its lowest of " + std::to_string(int(rss_low)), "MiB", {rss}, warm_up});
+    panels.push_back({phase.name + ": GPU memory above its lowest", "MiB", {in_use, reserved}, warm_up});
   }
   writeLinePlot(path, "sensable bench soak", panels);
   std::printf("wrote %s\n", path.c_str());
