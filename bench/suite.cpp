@@ -213,7 +213,7 @@ SuiteSequence sequenceOf(const YAML::Node& node, const std::string& where, const
 }  // namespace
 
 Suite loadSuite(const std::string& path) {
-  if (!fileExists(path)) throw InputError(path, "suite", "does not exist");
+  if (const char* problem = unreadableFileProblem(path)) throw InputError(path, "suite", problem);
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

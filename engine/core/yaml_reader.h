@@ -53,7 +53,7 @@ class YamlReader {
 
 // Parses a YAML file, turning a syntax error into a ParseError with its line.
 inline YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
-  if (!fileExists(path)) throw InputError(path, what, "does not exist");
+  if (const char* problem = unreadableFileProblem(path)) throw InputError(path, what, problem);
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {

@@ -246,7 +246,7 @@ CameraModel loadOpenCvYaml(const std::string& path, std::string text) {
 }  // namespace
 
 CameraModel loadCamera(const std::string& path, int fallback_width, int fallback_height) {
-  if (!fileExists(path)) throw InputError(path, "file", "does not exist");
+  if (const char* problem = unreadableFileProblem(path)) throw InputError(path, "file", problem);
   const std::string text = readText(path);
   CameraModel cam;
   if (text.find("<camera>") != std::string::npos && text.find("<px>") != std::string::npos)

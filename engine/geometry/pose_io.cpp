@@ -6,10 +6,12 @@
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/core/file_exists.h"
 
 namespace sensable::geometry {
 
 Eigen::Isometry3d loadPose(const std::string& path) {
+  if (const char* problem = unreadableFileProblem(path)) throw InputError(path, "pose", problem);
   std::ifstream in(path);
   if (!in) throw InputError(path, "pose", "cannot be opened");
   std::vector<double> v;

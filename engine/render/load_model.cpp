@@ -11,7 +11,7 @@ namespace sensable::render {
 Model loadModel(const std::string& path, const LoadOptions& options) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (!fileExists(path)) throw ParseError(path, 0, "does not exist");
+  if (const char* problem = unreadableFileProblem(path)) throw ParseError(path, 0, problem);
   if (ext == ".gltf" || ext == ".glb") return loadGltf(path, options);
   if (ext == ".cao") return loadCao(path, options);
   if (ext == ".wrl") return loadWrl(path, options);
