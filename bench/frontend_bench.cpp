@@ -101,7 +101,10 @@ struct CaseResult {
   double frame_ratio = 0;  // median over frames of GPU wall / OpenCV total
   double gpu_wall_profiled = 0;  // wall time of frames with per-pass timestamps
   double edge_f1 = 0;
+  std::map<std::string, gpu::MeasuredForm> forms;  // lane layout per pass, as the front end chose it
 };
+
+const char* layoutName(int form) { return form == 1 ? "down" : "rows"; }
 
 }  // namespace
 
@@ -201,6 +204,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
       r.gpu_wall = median(wall);
       r.gpu_wall_profiled = median(wall_profiled);
       r.frame_ratio = median(ratio);
+      r.forms = fe.passForms();
       // Agreement of the two edge maps (1-pixel tolerance), as a sanity check.
       cv::Mat gd, cd;
       const cv::Mat k = cv::Mat::ones(3, 3, CV_8U);
@@ -232,7 +236,13 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     std::printf("  %-22s %12.3f\n", "OpenCV total", r.cv_total);
     std::printf("  ratio GPU wall / OpenCV = %.2f   (per-frame median %.2f; with timestamps %.2f; GPU pass sum / OpenCV = %.2f)\n",
                 r.gpu_wall / r.cv_total, r.frame_ratio, r.gpu_wall_profiled / r.cv_total, r.gpu_sum / r.cv_total);
-    std::printf("  edge F1 vs OpenCV %.3f\n\n", r.edge_f1);
+    std::printf("  edge F1 vs OpenCV %.3f\n", r.edge_f1);
+    std::printf("  lane layout (measured at start-up: rows / down ms):");
+    for (const auto& [name, m] : r.forms) {
+      std::printf(" %s %s", name.c_str(), layoutName(m.form));
+      if (m.median_ms.size() == 2) std::printf(" (%.2f / %.2f)", m.median_ms[0], m.median_ms[1]);
+    }
+    std::printf("\n\n");
     nlohmann::json c;
     c["width"] = r.width;
     c["height"] = r.height;
@@ -248,6 +258,7 @@ int runFrontendBench(const FrontendBenchOptions& o) {
     c["ratio_pass_sum_to_opencv"] = r.gpu_sum / r.cv_total;
     c["ratio_wall_with_timestamps_to_opencv"] = r.gpu_wall_profiled / r.cv_total;
     c["edge_f1_vs_opencv"] = r.edge_f1;
+    for (const auto& [name, m] : r.forms) c["lane_layouts"][name] = {{"layout", layoutName(m.form)}, {"median_ms", m.median_ms}};
     json["cases"].push_back(c);
   }
   // The thesis's GPU front end (Table 6.1, 1024x768 YUV 4:2:2 from a FireWire camera on

@@ -30,6 +30,7 @@ add_library(sensable_engine STATIC
   gpu/device_selection.cpp
   gpu/memory.cpp
   gpu/pipeline.cpp
+  gpu/pass_forms.cpp
   gpu/pipeline_cache.cpp
   gpu/resources.cpp
   gpu/shader_registry.cpp
@@ -51,6 +52,7 @@ add_library(sensable_engine STATIC
   geometry/projection.cpp
   geometry/se3.cpp
   image/frontend.cpp
+  image/frontend_forms.cpp
   image/frontend_passes.cpp
   image/pixel_format.cpp
   image/undistort_map.cpp

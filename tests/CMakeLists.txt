@@ -37,6 +37,7 @@ add_executable(sensable_tests
   test_maps.cpp
   test_model_views.cpp
   test_models.cpp
+  test_pass_forms.cpp
   test_plots.cpp
   test_projection.cpp
   test_robots.cpp

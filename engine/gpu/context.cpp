@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "engine/core/host_info.h"
+#include "engine/gpu/pass_forms.h"
 #include "engine/gpu/pipeline_cache.h"
 #include "engine/gpu/vk_check.h"
 
@@ -16,6 +18,16 @@ constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 bool envFlag(const char* name) {
   const char* v = std::getenv(name);
   return v && (std::strcmp(v, "1") == 0 || std::strcmp(v, "true") == 0 || std::strcmp(v, "on") == 0);
+}
+
+// What a measured pass form depends on: the device, the driver's build (lavapipe's
+// pipeline-cache UUID changes with it) and, for CPU implementations, the CPU.
+std::string formSignature(const DeviceCandidate& device) {
+  VkPhysicalDeviceProperties props{};
+  vkGetPhysicalDeviceProperties(device.handle, &props);
+  std::string uuid;
+  for (const std::uint8_t byte : props.pipelineCacheUUID) uuid += "0123456789abcdef"[byte >> 4], uuid += "0123456789abcdef"[byte & 15];
+  return device.name + "; " + device.driver + "; " + uuid + "; " + hostInfo().describe();
 }
 
 bool layerAvailable(const char* name) {
@@ -91,6 +103,10 @@ Context::Context(const ContextOptions& options) {
   createDevice(requestedDevice(options));
   allocator_ = std::make_unique<MemoryAllocator>(device_info_.handle, device_);
   pipeline_cache_ = std::make_unique<PipelineCache>(*this, options.pipeline_cache_dir);
+  std::filesystem::path forms_file;
+  if (const auto& cache = pipeline_cache_->path(); !cache.empty())  // pipelines-V-D.bin -> pass-forms-V-D.json
+    forms_file = cache.parent_path() / ("pass-forms" + cache.stem().string().substr(std::string("pipelines").size()) + ".json");
+  pass_forms_ = std::make_unique<PassFormCache>(forms_file, formSignature(device_info_));
 
   VkCommandPoolCreateInfo pool{};
 
@@ -104,6 +120,7 @@ Context::Context(const ContextOptions& options) {
 Context::~Context() {
   if (device_) vkDeviceWaitIdle(device_);
   pipeline_cache_.reset();
+  pass_forms_.reset();
   allocator_.reset();
   if (one_off_pool_) vkDestroyCommandPool(device_, one_off_pool_, nullptr);
   if (device_) vkDestroyDevice(device_, nullptr);

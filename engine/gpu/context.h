@@ -15,6 +15,7 @@
 namespace sensable::gpu {
 
 class PipelineCache;
+class PassFormCache;
 
 struct ContextOptions {
   // Enable VK_LAYER_KHRONOS_validation (with synchronisation validation) and route its
@@ -45,6 +46,9 @@ class Context {
   const VkPhysicalDeviceLimits& limits() const { return device_info_.limits; }
   MemoryAllocator& memory() { return *allocator_; }
   VkPipelineCache pipelineCache() const;
+  // The measured fastest forms of passes on this device (see pass_forms.h), kept
+  // beside the pipeline cache, or in memory where that is off.
+  PassFormCache& passForms() { return *pass_forms_; }
   bool validationEnabled() const { return validation_; }
 
   // Whether a call on this device reported VK_ERROR_DEVICE_LOST (see GpuError). Then
@@ -84,6 +88,7 @@ class Context {
   VkCommandPool one_off_pool_ = VK_NULL_HANDLE;
   std::unique_ptr<MemoryAllocator> allocator_;
   std::unique_ptr<PipelineCache> pipeline_cache_;
+  std::unique_ptr<PassFormCache> pass_forms_;
   std::atomic<std::uint64_t> validation_errors_{0};
   std::atomic<bool> lost_{false};
 };

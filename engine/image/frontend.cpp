@@ -26,15 +26,21 @@ constexpr VkDescriptorType kTexel = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
 constexpr VkDescriptorType kStorage = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 constexpr VkDescriptorType kStorageTexel = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
 
-// Constant 9 is block_grid.glsl's LANES_DOWN.
-std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, bool lanes_down, const char* shader,
-                                                   std::vector<VkDescriptorType> bindings, std::uint32_t push_bytes,
+std::unique_ptr<gpu::ComputePipeline> makePipeline(gpu::Context& ctx, const char* shader, std::vector<VkDescriptorType> bindings,
+                                                   std::uint32_t push_bytes,
                                                    std::vector<gpu::SpecializationConstant> constants = {}) {
-  constants.push_back({9, lanes_down ? 1u : 0u});
   gpu::PipelineLayoutDesc layout;
   layout.bindings = std::move(bindings);
   layout.push_constant_bytes = push_bytes;
   return std::make_unique<gpu::ComputePipeline>(ctx, shader, gpu::engineShader(shader), layout, constants);
+}
+
+// A block-grid pass in the lane layout `lanes_down`: constant 9 is block_grid.glsl's LANES_DOWN.
+BlockPipeline makeBlockPipeline(gpu::Context& ctx, bool lanes_down, const char* shader,
+                                std::vector<VkDescriptorType> bindings, std::uint32_t push_bytes,
+                                std::vector<gpu::SpecializationConstant> constants = {}) {
+  constants.push_back({9, lanes_down ? 1u : 0u});
+  return {makePipeline(ctx, shader, std::move(bindings), push_bytes, std::move(constants)), lanes_down};
 }
 
 }  // namespace
@@ -80,7 +86,7 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
                            "x" + std::to_string(config.height));
     undistort = config.camera->hasDistortion();
   }
-  lanes_down = context.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  forms = chooseForms();
   stride = Frontend::rowStride(config.width);
   plane_words = Frontend::edgeWordsPerRow(config.width);
   // Inputs are read in words and 16-byte texels, up to 64 bytes past the last pixel.
@@ -117,27 +123,54 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
 
   constexpr std::uint32_t kImagePush = 28;            // rect + width, height, stride
   const bool rgba = (config.outputs & kOutputRgba) != 0;
-  convert = makePipeline(context, lanes_down, "yuv_convert_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
-                         {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
-                          {2, config.width % 16 == 0 ? 1u : 0u}});
-  if (undistort) remap = makePipeline(context, lanes_down, "undistort_comp", {kTexel, kTexel, kStorage}, kImagePush + 4);
-  sobel = makePipeline(context, lanes_down, "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
-                       {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
-  nms = makePipeline(context, lanes_down, "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
-  sweep = makePipeline(context, lanes_down, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 36);
-  edges = makePipeline(context, lanes_down, "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
+  convert = makeBlockPipeline(context, lanesDown("yuv_convert"), "yuv_convert_comp", {kTexel, kStorage, kStorage, kTexel},
+                              kImagePush,
+                              {{0, static_cast<std::uint32_t>(config.format)}, {1, rgba ? 1u : 0u},
+                               {2, config.width % 16 == 0 ? 1u : 0u}});
+  if (undistort)
+    remap = makeBlockPipeline(context, lanesDown("undistort"), "undistort_comp", {kTexel, kTexel, kStorage}, kImagePush + 4);
+  sobel = makeBlockPipeline(context, lanesDown("sobel"), "sobel_comp", {kTexel, kStorage, kStorage, kTexel}, kImagePush,
+                            {{0, (config.outputs & kOutputGradient) ? 1u : 0u}});
+  nms = makeBlockPipeline(context, lanesDown("canny_nms"), "canny_nms_comp", {kTexel, kStorage}, kImagePush + 12);
+  sweep = makePipeline(context, "canny_hysteresis_comp", {kStorageTexel, kStorage, kStorageTexel}, 36);
+  edges = makeBlockPipeline(context, lanesDown("canny_edges"), "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();
 }
 
-const gpu::ComputePipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, int radius) {
+const BlockPipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, int radius) {
   auto& cache = columns_pass ? columns : rows;
   auto& pipe = cache[radius];
-  if (!pipe)
-    pipe = makePipeline(context, lanes_down, columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp",
-                        columns_pass ? std::vector{kTexel, kStorage} : std::vector{kTexel, kStorage, kTexel}, kGaussPush,
-                        {{0, static_cast<std::uint32_t>(radius)}});
-  return *pipe;
+  if (!pipe.pipeline) {
+    const char* pass = columns_pass ? "gaussian_columns" : "gaussian_rows";
+    pipe = makeBlockPipeline(context, lanesDown(pass), columns_pass ? "gaussian_columns_comp" : "gaussian_rows_comp",
+                             columns_pass ? std::vector{kTexel, kStorage} : std::vector{kTexel, kStorage, kTexel},
+                             kGaussPush, {{0, static_cast<std::uint32_t>(radius)}});
+  }
+  return pipe;
+}
+
+bool Frontend::Impl::lanesDown(const char* pass) const {
+  const auto it = forms.find(pass);
+  return it != forms.end() && it->second.form == 1;
+}
+
+std::map<std::string, gpu::MeasuredForm> Frontend::Impl::chooseForms() {
+  const gpu::FormPolicy policy = gpu::effectiveFormPolicy(config.pass_forms);
+  if (policy == gpu::FormPolicy::First || policy == gpu::FormPolicy::Second) {
+    std::map<std::string, gpu::MeasuredForm> forced;
+    for (const char* pass : kBlockGridPasses) forced[pass].form = policy == gpu::FormPolicy::Second ? 1 : 0;
+    return forced;
+  }
+  // Everything that decides which passes run and over how many pixels.
+  const std::string group = "frontend " + std::string(formatName(config.format)) + " " + std::to_string(config.width) +
+                            "x" + std::to_string(config.height) + (undistort ? " undistorted" : "") +
+                            ((config.outputs & kOutputRgba) ? " rgba" : "");
+  if (policy == gpu::FormPolicy::Cached)
+    if (auto cached = context.passForms().lookup(group); !cached.empty()) return cached;
+  auto measured = measureLaneLayouts(context, config);
+  context.passForms().store(group, measured);
+  return measured;
 }
 
 ImageView Frontend::Impl::unpackClasses(const std::uint8_t* planes) {
@@ -228,5 +261,6 @@ const graph::FrameTimings& Frontend::timings() const { return impl_->graph->timi
 void Frontend::setGpuTimestamps(bool enabled) { impl_->graph->setGpuTimestamps(enabled); }
 std::string Frontend::graphDot() const { return impl_->graph->dot(); }
 const FrontendConfig& Frontend::config() const { return impl_->config; }
+const std::map<std::string, gpu::MeasuredForm>& Frontend::passForms() const { return impl_->forms; }
 
 }  // namespace sensable::image

@@ -6,6 +6,7 @@
 // recompiling the graph. Free of Vulkan and OpenCV headers.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "engine/geometry/camera.h"
+#include "engine/gpu/pass_forms.h"
 #include "engine/image/pixel_format.h"
 
 namespace sensable::gpu {
@@ -56,6 +58,13 @@ struct FrontendConfig {
   int hysteresis_rounds = 10;
   double max_sigma = 4.0;      // fixes the largest kernel (radius 3 sigma)
   std::uint32_t frames_in_flight = 2;
+  // How each image pass's lane layout is chosen (form 0: the lanes of a SIMD vector
+  // along a row, as GPUs prefer; 1: down a block column, which keeps border tests
+  // uniform on CPU implementations). By default it is measured the first time a
+  // device meets a frame size and format, and cached beside the pipeline cache
+  // (SENSABLE_PASS_FORMS overrides; see gpu/pass_forms.h). Results are the same
+  // either way.
+  gpu::FormPolicy pass_forms = gpu::FormPolicy::Cached;
   // Adds later passes (the tracker's edge search and fitting) to the front end's graph
   // before it is compiled. They find the results through the graph's blackboard:
   // "gray", "undistorted", "smoothed", "edges", "magnitude_sector" (16-bit L1 Sobel
@@ -116,6 +125,9 @@ class Frontend {
   // the hysteresis sweeps can load four at once).
   static int edgeWordsPerRow(int width) { return ((width + 31) / 32 + 3) / 4 * 4; }
   const FrontendConfig& config() const;
+  // Each image pass's lane layout (by pass name) and, where it was measured here or
+  // earlier, the median time of both layouts.
+  const std::map<std::string, gpu::MeasuredForm>& passForms() const;
 
   struct Impl;
 

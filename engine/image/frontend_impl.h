@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/gpu/pass_forms.h"
 #include "engine/gpu/pipeline.h"
 #include "engine/gpu/resources.h"
 #include "engine/graph/frame_graph.h"
@@ -25,6 +26,22 @@ struct PassRects {
   Rect convert, undistort, rows, columns, sobel, classes;
 };
 
+// A block-grid pass's pipeline and the lane layout it was specialised for
+// (block_grid.glsl's LANES_DOWN), which its dispatch must match.
+struct BlockPipeline {
+  std::unique_ptr<gpu::ComputePipeline> pipeline;
+  bool lanes_down = false;
+};
+
+// The passes whose lane layout is measured: every pass on block_grid.glsl.
+inline constexpr const char* kBlockGridPasses[] = {"yuv_convert", "undistort", "gaussian_rows", "gaussian_columns",
+                                                   "sobel", "canny_nms", "canny_edges"};
+
+// Measures both lane layouts of each block-grid pass on a synthetic frame of
+// `config`'s size and format, through two private front ends, and returns the
+// faster per pass (form 0: lanes along rows, 1: lanes down a column).
+std::map<std::string, gpu::MeasuredForm> measureLaneLayouts(gpu::Context& context, const FrontendConfig& config);
+
 struct Frontend::Impl {
   Impl(gpu::Context& context, const FrontendConfig& config);
   void buildGraph();
@@ -37,7 +54,10 @@ struct Frontend::Impl {
   int plane_words = 0;  // words per row of the Canny bit planes (32 pixels per word, padded to 4 words)
   std::vector<std::uint8_t> classes_host;  // kOutputClasses unpacked from the bit planes
   bool undistort = false;
-  bool lanes_down = false;  // block_grid.glsl's LANES_DOWN: on CPU devices
+  // Each block-grid pass's form, by pass name: measured, cached or forced (passForms()).
+  std::map<std::string, gpu::MeasuredForm> forms;
+  std::map<std::string, gpu::MeasuredForm> chooseForms();
+  bool lanesDown(const char* pass) const;
   UndistortMap map;
   CannyParams params;
   std::vector<std::uint32_t> half_kernel;
@@ -54,10 +74,10 @@ struct Frontend::Impl {
   };
   std::vector<Readback> readbacks;
 
-  std::unique_ptr<gpu::ComputePipeline> convert, remap, sobel, nms, edges;
+  BlockPipeline convert, remap, sobel, nms, edges;
   // Gaussian passes specialised per kernel radius, created when a sigma first needs them.
-  std::map<int, std::unique_ptr<gpu::ComputePipeline>> rows, columns;
-  const gpu::ComputePipeline& gaussianPipeline(bool columns_pass, int radius);
+  std::map<int, BlockPipeline> rows, columns;
+  const BlockPipeline& gaussianPipeline(bool columns_pass, int radius);
   std::unique_ptr<gpu::ComputePipeline> sweep;  // hysteresis
   std::unique_ptr<graph::FrameGraph> graph;
   std::uint32_t last_slot = 0;

@@ -111,10 +111,11 @@ void bindSet(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, st
 
 // Binds `bindings` and dispatches block_grid.glsl's 8 x 32 workgroups over `rect`:
 // one invocation per block of `block_width` pixels by `block_rows` rows.
-void dispatchBlocks(const graph::PassContext& ctx, const gpu::ComputePipeline& pipe, bool lanes_down,
-                    std::initializer_list<Binding> bindings, const void* push, std::uint32_t push_bytes, const Rect& rect,
-                    int block_rows = 1, int block_width = 16) {
+void dispatchBlocks(const graph::PassContext& ctx, const BlockPipeline& block, std::initializer_list<Binding> bindings,
+                    const void* push, std::uint32_t push_bytes, const Rect& rect, int block_rows = 1, int block_width = 16) {
   if (rect.empty()) return;
+  const gpu::ComputePipeline& pipe = *block.pipeline;
+  const bool lanes_down = block.lanes_down;
   bindSet(ctx, pipe, bindings);
   pipe.pushConstants(ctx.cmd(), push, push_bytes);
   const auto columns = static_cast<int>(groups(rect.x1 - rect.x0, block_width));
@@ -209,7 +210,7 @@ void Frontend::Impl::buildGraph() {
         },
         [this, input, image_push, want_rgba](const Convert& d, graph::PassContext& ctx) {
           const ImagePush pc = image_push(rects.convert);
-          dispatchBlocks(ctx, *convert, lanes_down,
+          dispatchBlocks(ctx, convert,
                         {texel(ctx, input, kWords), storage(ctx, d.gray), storage(ctx, want_rgba ? d.rgba : d.gray),
                          texel(ctx, input, kVectors)},
                         &pc, sizeof(pc), rects.convert);
@@ -237,7 +238,7 @@ void Frontend::Impl::buildGraph() {
                        },
                        [this, gray, table, image_push](const Undistort& d, graph::PassContext& ctx) {
                          const RemapPush pc{image_push(rects.undistort), map.frac_bits};
-                         dispatchBlocks(ctx, *remap, lanes_down,
+                         dispatchBlocks(ctx, remap,
                                         {texel(ctx, gray, kBytes), texel(ctx, table, kVectors), storage(ctx, d.out)},
                                        &pc, sizeof(pc), rects.undistort);
                        })
@@ -259,7 +260,7 @@ void Frontend::Impl::buildGraph() {
                                    },
                                    [this, undistorted, gauss_push](const Single& d, graph::PassContext& ctx) {
                                      const GaussPush pc = gauss_push(rects.rows);
-                                     dispatchBlocks(ctx, gaussianPipeline(false, pc.radius), lanes_down,
+                                     dispatchBlocks(ctx, gaussianPipeline(false, pc.radius),
                                                    {texel(ctx, undistorted, kBytes), storage(ctx, d.out),
                                                     texel(ctx, undistorted, kVectors)},
                                                    &pc, sizeof(pc), rects.rows, 1, 32);
@@ -273,7 +274,7 @@ void Frontend::Impl::buildGraph() {
                                },
                                [this, blurred_rows, gauss_push](const Single& d, graph::PassContext& ctx) {
                                  const GaussPush pc = gauss_push(rects.columns);
-                                 dispatchBlocks(ctx, gaussianPipeline(true, pc.radius), lanes_down,
+                                 dispatchBlocks(ctx, gaussianPipeline(true, pc.radius),
                                                {texel(ctx, blurred_rows, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc),
                                                rects.columns, kColumnRows);
                                })
@@ -295,7 +296,7 @@ void Frontend::Impl::buildGraph() {
       [this, smoothed, image_push, want_gradient](const Gradients& d, graph::PassContext& ctx) {
         const ImagePush pc = image_push(rects.sobel);
         const BufferHandle gradient = want_gradient ? d.gradient : d.magnitude;
-        dispatchBlocks(ctx, *sobel, lanes_down,
+        dispatchBlocks(ctx, sobel,
                       {texel(ctx, smoothed, kBytes), storage(ctx, gradient), storage(ctx, d.magnitude),
                        texel(ctx, smoothed, kVectors)},
                       &pc, sizeof(pc), rects.sobel, kSobelRows);
@@ -319,7 +320,7 @@ void Frontend::Impl::buildGraph() {
              if (r.empty()) return;
              const NmsPush pc{image_push(r), plane_words, static_cast<std::int32_t>(std::floor(params.low)),
                               static_cast<std::int32_t>(std::floor(params.high))};
-             dispatchBlocks(ctx, *nms, lanes_down, {texel(ctx, magnitude, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc), r,
+             dispatchBlocks(ctx, nms, {texel(ctx, magnitude, kVectors), storage(ctx, d.out)}, &pc, sizeof(pc), r,
                             kNmsRows, 32);
            })
           .out;
@@ -375,7 +376,7 @@ void Frontend::Impl::buildGraph() {
                                    Rect r = rects.classes;
                                    r.x1 = std::min(r.x1, stride);
                                    const EdgesPush pc{image_push(r), plane_words};
-                                   dispatchBlocks(ctx, *edges, lanes_down, {texel(ctx, classes, kWords), storage(ctx, d.out)}, &pc,
+                                   dispatchBlocks(ctx, edges, {texel(ctx, classes, kWords), storage(ctx, d.out)}, &pc,
                                                  sizeof(pc), r, 1, 32);
                                  })
                                 .out;
