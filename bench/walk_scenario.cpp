@@ -203,8 +203,10 @@ WalkScenario loadWalkScenario(const std::string& path) {
   auto range = [&r](int& lo, int& hi) {
     return Handler([&r, &lo, &hi](const YAML::Node& v, const std::string& k) {
       const auto p = numbers(r, v, k, 2);
+      // Checked before the conversion: a double beyond int's range has no int value.
+      if (p[0] != std::floor(p[0]) || p[1] != std::floor(p[1]) || p[0] < 0 || p[1] < p[0] || p[1] > 1e6)
+        r.fail(k, "must be [low, high], whole numbers with 0 <= low <= high <= 1000000");
       lo = int(p[0]), hi = int(p[1]);
-      if (lo < 0 || hi < lo) r.fail(k, "must be [low, high] with 0 <= low <= high");
     });
   };
   r.map(root, "",

@@ -69,8 +69,9 @@ ColourClass sampleColourClass(const std::string& name, std::span<const std::arra
     }
     const double mean = sum / double(pixels.size());
     const double sigma = std::sqrt(std::max(0.0, squares / double(pixels.size()) - mean * mean));
-    c.low[ch] = std::uint8_t(std::clamp(int(std::floor(std::min<double>(lo, mean - margin * sigma))), 0, 255));
-    c.high[ch] = std::uint8_t(std::clamp(int(std::ceil(std::max<double>(hi, mean + margin * sigma))), 0, 255));
+    // Clamped as doubles: a large margin would overflow an int.
+    c.low[ch] = std::uint8_t(std::clamp(std::floor(std::min<double>(lo, mean - margin * sigma)), 0.0, 255.0));
+    c.high[ch] = std::uint8_t(std::clamp(std::ceil(std::max<double>(hi, mean + margin * sigma)), 0.0, 255.0));
   }
   return c;
 }
