@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Final binary edge image from the strong bit plane: 255 for edge pixels, else 0,
 // one bit-plane word (32 pixels) per invocation.
 
@@ -6,7 +7,7 @@
 #include "packed_u8.glsl"
 #include "block_grid.glsl"
 
-layout(binding = 0) uniform usamplerBuffer planes;  // R32: the strong bit plane first
+layout(binding = 0) uniform utextureBuffer planes;  // R32: the strong bit plane first
 layout(std430, binding = 1) writeonly buffer Edges { uvec4 edges[]; };
 
 layout(push_constant) uniform Params {

@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Canny non-maximum suppression and double threshold, following cv::Canny's rules:
 // the sector sobel.comp stored with each magnitude picks the neighbour pair (with
 // OpenCV's asymmetric > / >= tests), magnitudes outside the image count as zero.
@@ -10,7 +11,7 @@
 #include "block_grid.glsl"
 
 
-layout(binding = 0) uniform usamplerBuffer magnitude;  // R32G32B32A32: eight (magnitude, sector) per texel
+layout(binding = 0) uniform utextureBuffer magnitude;  // R32G32B32A32: eight (magnitude, sector) per texel
 const int ROWS = 4;  // rows per invocation
 
 layout(std430, binding = 1) writeonly buffer Planes { uint planes[]; };  // strong plane, then weak plane

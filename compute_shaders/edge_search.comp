@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // The control-node edge search with the hidden-line test on a depth render of every
 // tracked object (edge_search_common.glsl has the search).
 #extension GL_GOOGLE_include_directive : require

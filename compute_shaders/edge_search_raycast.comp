@@ -1,11 +1,12 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // The control-node edge search with the hidden-line test by casting rays at the
 // tracked objects' triangles, for small models: on a CPU device that costs far less
 // than the fixed cost of a raster pass (edge_search_common.glsl has the search).
 #extension GL_GOOGLE_include_directive : require
 #include "edge_search_common.glsl"
 
-layout(binding = 5) uniform samplerBuffer triangles;  // RGBA32F, three per triangle: its camera-frame corners
+layout(binding = 5) uniform textureBuffer triangles;  // RGBA32F, three per triangle: its camera-frame corners
 
 // Camera depth of the nearest triangle the ray through pixel s meets (Moller-Trumbore;
 // the ray's z component is 1, so its parameter is the depth); 1e30 when it meets none.

@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Vertical half of the separable Gaussian: 8.8 fixed-point input from
 // gaussian_rows, integer weights summing to 256, the 16.16 sum rounded to 8 bits as
 // OpenCV's bit-exact path does; BORDER_REFLECT_101, sixteen pixels in two rows per
@@ -11,7 +12,7 @@
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
 
-layout(binding = 0) uniform usamplerBuffer src;  // R32G32B32A32: eight 16-bit pixels per texel
+layout(binding = 0) uniform utextureBuffer src;  // R32G32B32A32: eight 16-bit pixels per texel
 layout(std430, binding = 1) writeonly buffer Dst { uvec4 dst[]; };  // sixteen 8-bit pixels per element
 
 layout(push_constant) uniform Params {

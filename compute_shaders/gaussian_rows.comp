@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Horizontal half of the separable Gaussian: 8-bit input, 8.8 fixed-point output
 // (16-bit pixels), BORDER_REFLECT_101 as in cv::GaussianBlur, with the same integer
 // kernel arithmetic as OpenCV's bit-exact 8-bit path (weights summing to 256, no
@@ -14,9 +15,9 @@
 const int MAX_RADIUS = 12;
 layout(constant_id = 0) const int RADIUS = 3;
 
-layout(binding = 0) uniform usamplerBuffer src;  // R8: the source
+layout(binding = 0) uniform utextureBuffer src;  // R8: the source
 layout(std430, binding = 1) writeonly buffer Dst { uvec4 dst[]; };  // eight 16-bit pixels per element
-layout(binding = 2) uniform usamplerBuffer src16;  // R32G32B32A32: the source, 16 pixels per texel
+layout(binding = 2) uniform utextureBuffer src16;  // R32G32B32A32: the source, 16 pixels per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;

@@ -1,10 +1,11 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // The SIFT pyramid's input: 8-bit gray to float (0..255), optionally doubled in size
 // by bilinear interpolation with edge clamping, as cv::resize(INTER_LINEAR) does for
 // cv::SIFT's upsampled first octave.
 layout(local_size_x = 16, local_size_y = 4) in;
 
-layout(binding = 0) uniform usamplerBuffer src;  // R8, rows of src_width bytes
+layout(binding = 0) uniform utextureBuffer src;  // R8, rows of src_width bytes
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 
 layout(push_constant) uniform Params {

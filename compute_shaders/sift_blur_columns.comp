@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Vertical half of the float Gaussian, four columns by eight rows per invocation,
 // writing one pyramid layer and, when asked, the difference of Gaussians against the
 // layer below it (cv::SIFT's DoG, layer i+1 - i). Padding columns are filtered too,
@@ -14,8 +15,8 @@ const int OUTPUTS = 8;
 layout(constant_id = 0) const int RADIUS = 4;
 layout(constant_id = 1) const bool BORDER = false;  // reflect at the edges; false: the interior only
 
-layout(binding = 0) uniform samplerBuffer src4;      // the rows pass's result, RGBA32F
-layout(binding = 1) uniform samplerBuffer pyramid4;  // the layer below, RGBA32F
+layout(binding = 0) uniform textureBuffer src4;      // the rows pass's result, RGBA32F
+layout(binding = 1) uniform textureBuffer pyramid4;  // the layer below, RGBA32F
 layout(std430, binding = 2) writeonly buffer Pyramid { vec4 pyramid[]; };
 layout(std430, binding = 3) writeonly buffer Dog { vec4 dog[]; };
 

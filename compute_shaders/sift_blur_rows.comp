@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Horizontal half of a float Gaussian (cv::GaussianBlur on CV_32F: BORDER_REFLECT_101,
 // radius fixed per pipeline). Eight neighbouring outputs per invocation share one
 // window. Rows are padded to a multiple of eight floats so that the interior loads
@@ -17,8 +18,8 @@ layout(constant_id = 1) const bool BORDER = false;  // reflect at the edges; fal
 const int LEAD = (RADIUS + 3) / 4 * 4;               // window start: x0 - LEAD, aligned
 const int VECTORS = (LEAD + OUTPUTS + RADIUS + 3) / 4;
 
-layout(binding = 0) uniform samplerBuffer src;   // R32F view (border path)
-layout(binding = 1) uniform samplerBuffer src4;  // RGBA32F view of the same buffer
+layout(binding = 0) uniform textureBuffer src;   // R32F view (border path)
+layout(binding = 1) uniform textureBuffer src4;  // RGBA32F view of the same buffer
 layout(std430, binding = 2) writeonly buffer Dst { vec4 dst[]; };
 
 layout(push_constant) uniform Params {

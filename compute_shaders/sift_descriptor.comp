@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // 128-D SIFT descriptors (Lowe 2004 §6, as cv::SIFT): gradients in a window rotated to
 // the keypoint's orientation, weighted by a Gaussian of half the window, spread by
 // trilinear interpolation into 4 x 4 cells of 8 orientation bins; then normalised,
@@ -8,7 +9,7 @@
 #include "sift_common.glsl"
 layout(local_size_x = 64) in;
 
-layout(binding = 0) uniform samplerBuffer pyramid;  // R32F
+layout(binding = 0) uniform textureBuffer pyramid;  // R32F
 layout(std430, binding = 1) readonly buffer Oriented {
   uint oriented_count;
   uint pad0, pad1, pad2;

@@ -1,9 +1,10 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // The next octave's first layer: every second pixel of the layer with twice the base
 // sigma (cv::resize INTER_NEAREST to half size, as cv::SIFT).
 layout(local_size_x = 16, local_size_y = 4) in;
 
-layout(binding = 0) uniform samplerBuffer src;  // the pyramid, R32F
+layout(binding = 0) uniform textureBuffer src;  // the pyramid, R32F
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 
 layout(push_constant) uniform Params {

@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Scale-space extrema of one octave's difference of Gaussians (cv::SIFT's test: above
 // the pre-threshold in magnitude and at least as large, or as small, as all 26
 // neighbours). Four neighbouring pixels per invocation, compared as vectors and
@@ -10,7 +11,7 @@
 #include "sift_common.glsl"
 layout(local_size_x = 16, local_size_y = 4) in;
 
-layout(binding = 0) uniform samplerBuffer dog4;  // RGBA32F
+layout(binding = 0) uniform textureBuffer dog4;  // RGBA32F
 layout(std430, binding = 1) buffer Found {
   uint count;
   uint pad0, pad1, pad2;

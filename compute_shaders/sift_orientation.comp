@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Dominant orientations of each refined extremum (Lowe 2004 §5, as cv::SIFT): a
 // 36-bin histogram of gradient directions in a Gaussian window of 1.5 sigma, weighted
 // by magnitude, smoothed by [1 4 6 4 1]/16; every local peak within 80 % of the
@@ -8,7 +9,7 @@
 #include "sift_common.glsl"
 layout(local_size_x = 64) in;
 
-layout(binding = 0) uniform samplerBuffer pyramid;  // R32F
+layout(binding = 0) uniform textureBuffer pyramid;  // R32F
 layout(std430, binding = 1) readonly buffer Candidates {
   uint candidate_count;
   uint pad0, pad1, pad2;

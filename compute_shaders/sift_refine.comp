@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // The extrema sift_extrema found, refined as in Lowe (2004) and cv::SIFT: up to five
 // Newton steps on the 3D quadratic (moving to a neighbouring sample when the offset
 // exceeds half a sample), then the contrast and edge-response (principal curvature
@@ -9,7 +10,7 @@
 #include "sift_common.glsl"
 layout(local_size_x = 64) in;
 
-layout(binding = 0) uniform samplerBuffer dog;  // R32F
+layout(binding = 0) uniform textureBuffer dog;  // R32F
 layout(std430, binding = 3) readonly buffer Found {
   uint found_count;
   uint pad3, pad4, pad5;

@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // 3x3 Sobel gradients with BORDER_REPLICATE, as cv::Canny computes them. Per pixel a
 // 16-bit word with the L1 magnitude |dx| + |dy| (at most 2040, bits 0-13) and the
 // non-maximum-suppression sector in bits 14-15, decided with cv::Canny's integer
@@ -25,10 +26,10 @@ uint sectorOf(int dx, int dy) {
   return ay < tg22x ? 0u : (ay > tg67x ? 1u : ((dx ^ dy) < 0 ? 3u : 2u));
 }
 
-layout(binding = 0) uniform usamplerBuffer src;  // R8: the smoothed image
+layout(binding = 0) uniform utextureBuffer src;  // R8: the smoothed image
 layout(std430, binding = 1) writeonly buffer Gradient { uvec4 gradient[]; };   // four pixels per element
 layout(std430, binding = 2) writeonly buffer Magnitude { uvec4 magnitude[]; };  // eight pixels per element
-layout(binding = 3) uniform usamplerBuffer src16;  // R32G32B32A32: the same, 16 pixels per texel
+layout(binding = 3) uniform utextureBuffer src16;  // R32G32B32A32: the same, 16 pixels per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;

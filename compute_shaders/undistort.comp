@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Lens undistortion by a precomputed remap table with bilinear interpolation and a
 // constant zero border, as cv::remap(INTER_LINEAR, BORDER_CONSTANT) does; sixteen
 // pixels per invocation. Every tap is a texel fetch from an R8 view of the source:
@@ -17,8 +18,8 @@ layout(push_constant) uniform Params {
   int frac_bits;  // fixed-point fraction bits of the table
 } pc;
 
-layout(binding = 0) uniform usamplerBuffer src;        // R8: the distorted frame
-layout(binding = 1) uniform usamplerBuffer map_table;  // R32G32B32A32: four entries per texel
+layout(binding = 0) uniform utextureBuffer src;        // R8: the distorted frame
+layout(binding = 1) uniform utextureBuffer map_table;  // R32G32B32A32: four entries per texel
 layout(std430, binding = 2) writeonly buffer Dst { uvec4 dst[]; };
 
 const uint OUTSIDE = 0xFFFFFFFFu;  // no tap of the sample lies in the image

@@ -1,4 +1,5 @@
 #version 460
+#extension GL_EXT_samplerless_texture_functions : require  // texel buffers without a sampler
 // Camera frame -> 8-bit gray (and optionally RGBA8), sixteen pixels per invocation.
 // Gray from YUV is the luma plane, as cv::cvtColor(COLOR_YUV2GRAY_*) defines it; RGB
 // uses OpenCV's fixed-point BT.601 video-range coefficients, so results match
@@ -15,10 +16,10 @@ layout(constant_id = 2) const bool ROWS_ALIGNED = false;  // width % 16 == 0: lu
 
 const int GRAY8 = 0, RGB8 = 1, BGR8 = 2, UYVY = 3, YUYV = 4, UYYVYY = 5, I420 = 6, NV12 = 7;
 
-layout(binding = 0) uniform usamplerBuffer src;  // R32: the frame, four bytes per texel
+layout(binding = 0) uniform utextureBuffer src;  // R32: the frame, four bytes per texel
 layout(std430, binding = 1) writeonly buffer Gray { uvec4 gray[]; };
 layout(std430, binding = 2) writeonly buffer Rgba { uvec4 rgba[]; };  // four RGBA pixels per element
-layout(binding = 3) uniform usamplerBuffer src16;  // R32G32B32A32: the same frame, 16 bytes per texel
+layout(binding = 3) uniform utextureBuffer src16;  // R32G32B32A32: the same frame, 16 bytes per texel
 
 layout(push_constant) uniform Params {
   ivec4 rect;   // x0 (multiple of 16), y0, x1, y1: pixels to produce

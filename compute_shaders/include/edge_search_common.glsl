@@ -18,11 +18,11 @@ layout(constant_id = 1) const bool SUBPIXEL = true;
 // its pixel and on both sides of it across the edge (the edge's own faces lie on one
 // side or the other). Hidden nodes come back as -infinity.
 
-layout(binding = 0) uniform usamplerBuffer edges;     // R32: a bit per pixel, set on edges (the Canny bit plane)
-layout(binding = 1) uniform usamplerBuffer gradient;  // R32: int16 dx, dy per pixel (used when CHECK_DIRECTION)
-layout(binding = 2) uniform samplerBuffer nodes;      // R32G32B32A32_SFLOAT, two per node: x, y, normal x, normal y; camera z
+layout(binding = 0) uniform utextureBuffer edges;     // R32: a bit per pixel, set on edges (the Canny bit plane)
+layout(binding = 1) uniform utextureBuffer gradient;  // R32: int16 dx, dy per pixel (used when CHECK_DIRECTION)
+layout(binding = 2) uniform textureBuffer nodes;      // R32G32B32A32_SFLOAT, two per node: x, y, normal x, normal y; camera z
 layout(std430, binding = 3) writeonly buffer Hits { vec4 hits[]; };  // per node: K distances, NaN when unused
-layout(binding = 4) uniform usamplerBuffer magnitude;  // R16: L1 magnitude (bits 0-13) and NMS sector (14-15)
+layout(binding = 4) uniform utextureBuffer magnitude;  // R16: L1 magnitude (bits 0-13) and NMS sector (14-15)
 
 layout(push_constant) uniform Params {
   int width;
