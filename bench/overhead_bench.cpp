@@ -133,7 +133,7 @@ int runOverheadBench(const OverheadBenchOptions& o) {
                                {"gpu_passes_ms_median", pass_json},
                                {"blobs", {{"ours", our_blobs}, {"opencv", cv_blobs}}}});
   }
-  std::printf("Targets (issue 8): at least 25 fps at 1024x768, within 1.5x of OpenCV.\n");
+  std::printf("Targets (issue 23): at least 40 fps at 1024x768, and at most 1.0x OpenCV's time.\n");
   writeJson(report, o.json_path);
   return 0;
 }
