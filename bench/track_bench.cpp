@@ -31,6 +31,7 @@
 #include "engine/render/sequence.h"
 #include "engine/render/trajectory.h"
 #include "engine/track/tracker.h"
+#include "engine/track/tracker_config.h"
 
 namespace sensable::bench {
 namespace {
@@ -205,7 +206,7 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
     truth.push_back(s.world_T_cam.inverse() * obj.world_T_object);
   }
   const track::TrackedObject tracked{"stairs", scene.models[std::size_t(obj.model)], truth[0]};
-  track::TrackerConfig config;
+  track::TrackerConfig config = o.tracker_config.empty() ? track::TrackerConfig{} : track::loadTrackerConfig(o.tracker_config);
   config.camera = camera;
   // A node spacing that gives about the wanted number of nodes on the first frame.
   {
@@ -276,7 +277,7 @@ nlohmann::json benchStairs(gpu::Context& context, const TrackBenchOptions& o, in
 
 // The real ViSP cube sequence, ours beside vpMbGenericTracker (edge) from the same
 // model, camera and initial pose, with the ViSP settings shipped with the sequence.
-nlohmann::json benchCube(gpu::Context& context) {
+nlohmann::json benchCube(gpu::Context& context, const TrackBenchOptions& o) {
   const std::string dir = "/usr/share/visp-images-data/ViSP-images/mbt/";
   const geometry::CameraModel camera = geometry::loadCamera(dir + "cube.xml", 640, 480);
   const Eigen::Isometry3d start = geometry::loadPose(dir + "cube.0.pos");
@@ -297,7 +298,7 @@ nlohmann::json benchCube(gpu::Context& context) {
     c["skipped"] = "visp-images-data is not installed";
     return c;
   }
-  track::TrackerConfig config;
+  track::TrackerConfig config = o.tracker_config.empty() ? track::TrackerConfig{} : track::loadTrackerConfig(o.tracker_config);
   config.camera = camera;
   const track::TrackedObject cube{"cube", render::loadModel(dir + "cube.cao"), start};
   VispSettings settings;
@@ -400,7 +401,7 @@ int runTrackBench(const TrackBenchOptions& o) {
   }
   for (const auto& [w, h] : o.sizes) json["cases"].push_back(benchStairs(context, o, w, h));
   if (o.visp_cube) {
-    json["cases"].push_back(benchCube(context));
+    json["cases"].push_back(benchCube(context, o));
     if (lavapipeThreads() > 1) {
       // ViSP's tracker runs on one core: the same with lavapipe held to one too. It
       // reads LP_NUM_THREADS when a device is made, so a second context takes it.
@@ -409,7 +410,7 @@ int runTrackBench(const TrackBenchOptions& o) {
       setenv("LP_NUM_THREADS", "1", 1);
       {
         gpu::Context one_core(context_options);
-        json["cases"].push_back(benchCube(one_core));
+        json["cases"].push_back(benchCube(one_core, o));
       }
       if (before) setenv("LP_NUM_THREADS", restore.c_str(), 1);
       else unsetenv("LP_NUM_THREADS");

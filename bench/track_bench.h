@@ -16,6 +16,9 @@ struct TrackBenchOptions {
   // Node counts to aim for, one stairs run each at the first size, instead of the
   // usual cases: the fixed cost and per-node slope of ours and of ViSP, fitted.
   std::vector<int> sweep;
+  // Our tracker's settings (tools/tracker_defaults.yaml's format); empty: the built-in
+  // defaults. ViSP keeps its own.
+  std::string tracker_config;
   std::string device;
   std::string json_path = "track_bench.json";
 };

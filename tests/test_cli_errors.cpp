@@ -83,6 +83,7 @@ TEST_CASE("every subcommand refuses a bad option value with exit status 2 and on
       {"calibrate-colours " + file + " --class a=1,1,2,2 --size 64by48", "sensable: error: --size: 64by48: expected WIDTHxHEIGHT, e.g. 1024x768"},
       {"calibrate-colours /nonexistent.uyvy --class a=1,1,2,2 --size 64x48",
        "sensable: error: frame: /nonexistent.uyvy: expected an existing file"},
+      {"bench track --config /nonexistent.yaml", "sensable: error: --config: /nonexistent.yaml: expected an existing file"},
       {"sim walk " + scenario + " --planning-clock cpu", "sensable: error: --planning-clock: cpu: expected wall or simulated"},
       {"sim walk " + scenario + " --budget 0", "sensable: error: --budget: 0: expected a positive number"},
       {"sim walk " + scenario + " --runs 0", "sensable: error: --runs: 0: expected a number of at least 1"},

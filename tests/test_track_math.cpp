@@ -238,6 +238,7 @@ TEST_CASE("tracker configuration files: the shipped defaults, overrides and refu
   CHECK(shipped.lost_below == builtin.lost_below);
   CHECK(shipped.roi_margin == builtin.roi_margin);
   CHECK(shipped.nodes.raycast_triangles == builtin.nodes.raycast_triangles);
+  CHECK(shipped.hysteresis_rounds == builtin.hysteresis_rounds);
   const auto write = [](const std::string& name, const std::string& text) {
     const std::string path = (std::filesystem::temp_directory_path() / name).string();
     std::ofstream(path) << text;
@@ -247,6 +248,7 @@ TEST_CASE("tracker configuration files: the shipped defaults, overrides and refu
   CHECK(custom.nodes.spacing == 6);
   CHECK(custom.filter.frame == track::MotionFrame::Camera);
   CHECK(custom.search.cutoff == builtin.search.cutoff);  // untouched keys keep their values
+  CHECK(track::loadTrackerConfig(write("tracker_rounds.yaml", "tracker:\n  canny: {hysteresis_rounds: 3}\n")).hysteresis_rounds == 3);
   CHECK_THROWS_WITH(track::loadTrackerConfig(write("tracker_typo.yaml", "tracker:\n  nodes: {spacng: 6}\n")),
                     Catch::Contains("tracker_typo.yaml") && Catch::Contains("tracker.nodes.spacng") && Catch::Contains("not a tracker setting"));
   CHECK_THROWS_WITH(track::loadTrackerConfig(write("tracker_type.yaml", "tracker:\n  search: {cutoff: wide}\n")),

@@ -89,7 +89,7 @@ int runSuite(const sensable::tools::BenchRunOptions& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using sensable::tools::atLeast, sensable::tools::inRange, sensable::tools::oneOf, sensable::tools::positive;
+  using sensable::tools::atLeast, sensable::tools::existingFile, sensable::tools::inRange, sensable::tools::oneOf, sensable::tools::positive;
   using sensable::tools::addDeviceOption, sensable::tools::addJsonOption;
   spdlog::set_level(spdlog::level::warn);
   CLI::App app{"Sensable: headless Vulkan perception and planning for humanoid robots"};
@@ -130,6 +130,8 @@ int main(int argc, char** argv) {
   track_bench->add_flag("!--no-cube", track_bench_options.visp_cube, "skip the real ViSP cube sequence and its ViSP baseline");
   track_bench->add_option("--sweep", track_bench_options.sweep, "node counts to aim for, e.g. 100,350,1000: fixed cost and per-node slope, ours and ViSP's")
       ->delimiter(',')->check(atLeast(1));
+  track_bench->add_option("--config", track_bench_options.tracker_config, "our tracker's settings (YAML, as tools/tracker_defaults.yaml)")
+      ->check(existingFile());
   addJsonOption(*track_bench, track_bench_options.json_path);
   sensable::tools::addSizesOption(track_bench, track_bench_options.sizes);
   sensable::bench::InitBenchOptions init_bench_options;

@@ -20,6 +20,7 @@ tracker:
     sigma: 1.0
     low: 30
     high: 90
+    hysteresis_rounds: 10    # most sweep rounds; they stop when one changes nothing
   irls:
     max_iterations: 10
     tolerance: 0.0001        # pixels of weighted residual RMS change that stop the iteration

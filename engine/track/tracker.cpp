@@ -100,6 +100,8 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
       }()) {
   if (objects.empty()) throw InputError("tracker", "objects", "nothing to track");
   if (config.outer_iterations < 1 || config.outer_iterations > 8) throw InputError("tracker", "outer_iterations", "must be in [1, 8]");
+  if (config.hysteresis_rounds < 1 || config.hysteresis_rounds > 32)
+    throw InputError("tracker", "canny.hysteresis_rounds", "must be in [1, 32]");
   if (!(config.lost_below >= 0 && config.degraded_below >= config.lost_below && config.degraded_below <= 1))
     throw InputError("tracker", "confidence thresholds", "need 0 <= lost <= degraded <= 1");
   if (!(config.nodes.spacing >= 1)) throw InputError("tracker", "node spacing", "must be at least 1 pixel");
@@ -141,6 +143,7 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
   fc.camera = config.camera;
   fc.outputs = config.search.check_direction ? unsigned(image::kOutputGradient) : 0u;
   fc.frames_in_flight = 1;
+  fc.hysteresis_rounds = config.hysteresis_rounds;
   fc.extend = [this](graph::FrameGraph& g) { extendGraph(g); };
   frontend = std::make_unique<image::Frontend>(ctx, fc);
   frontend->setCanny(config.canny);

@@ -50,6 +50,10 @@ struct TrackerConfig {
   geometry::CameraModel camera;       // frames are undistorted with it
   image::PixelFormat format = image::PixelFormat::Gray8;
   image::CannyParams canny{1.0, 30, 90};
+  // Upper bound on the front end's hysteresis sweep rounds (FrontendConfig), 1-32.
+  // Rounds stop once one changes nothing; each round left after that still costs a
+  // dispatch.
+  int hysteresis_rounds = 10;
   int outer_iterations = 2;
   NodeOptions nodes;
   EdgeSearchOptions search;
