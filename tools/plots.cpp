@@ -72,7 +72,8 @@ void drawPanel(cv::Mat& img, cv::Rect area, const PlotPanel& panel, std::size_t 
 
 }  // namespace
 
-void writeLinePlot(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels) {
+void writeLinePlot(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels,
+                   const std::string& axis) {
   std::size_t frames = 0;
   for (const PlotPanel& p : panels)
     for (const PlotSeries& s : p.series) frames = std::max(frames, s.values.size());
@@ -81,7 +82,7 @@ void writeLinePlot(const std::string& path, const std::string& title, const std:
   text(img, title, cv::Point(left, 24), 0.6);
   for (std::size_t i = 0; i < panels.size(); ++i)
     drawPanel(img, cv::Rect(left, 60 + int(i) * (panel_height + gap), width - left - right, panel_height), panels[i], frames);
-  text(img, "frame (0 to " + std::to_string(frames == 0 ? 0 : frames - 1) + ")", cv::Point(width / 2 - 60, img.rows - 12));
+  text(img, axis + " (0 to " + std::to_string(frames == 0 ? 0 : frames - 1) + ")", cv::Point(width / 2 - 60, img.rows - 12));
   save(path, img);
 }
 

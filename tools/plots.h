@@ -19,9 +19,11 @@ struct PlotPanel {
   std::vector<bool> shaded;  // frames to shade (e.g. lost), or empty
 };
 
-// Panels stacked over a shared frame axis, each scaled to its own data (from zero).
-// Throws InputError naming `path` when it cannot be written.
-void writeLinePlot(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels);
+// Panels stacked over a shared axis of frames (or of whatever `axis` names), each
+// scaled to its own data (from zero). Throws InputError naming `path` when it cannot
+// be written.
+void writeLinePlot(const std::string& path, const std::string& title, const std::vector<PlotPanel>& panels,
+                   const std::string& axis = "frame");
 
 struct Bar {
   std::string label;

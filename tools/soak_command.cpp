@@ -35,7 +35,7 @@ void writeSoakPlot(const bench::SoakReport& report, const std::string& path) {
     panels.push_back({phase.name + ": RSS above its lowest of " + std::to_string(int(rss_low)), "MiB", {rss}, warm_up});
     panels.push_back({phase.name + ": GPU memory above its lowest", "MiB", {in_use, reserved}, warm_up});
   }
-  writeLinePlot(path, "sensable bench soak", panels);
+  writeLinePlot(path, "sensable bench soak", panels, "sample of its phase");
   std::printf("wrote %s\n", path.c_str());
 }
 
