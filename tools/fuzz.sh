@@ -10,6 +10,7 @@
 #   bash tools/fuzz.sh [SECONDS [RUNS]]      needs tools/setup-debian.sh's clang
 #   SENSABLE_FUZZ_TARGETS="camera suite" bash tools/fuzz.sh 600    some targets only
 #   SENSABLE_FUZZ_SEED=1 bash tools/fuzz.sh 120 20000    the same inputs on every run (CI)
+#   SENSABLE_FUZZ_MAX_LEN=65536 bash tools/fuzz.sh 600    longer inputs (default 8192 bytes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -24,6 +25,12 @@ cmake --build --preset fuzz
 visp=/usr/share/visp-images-data/ViSP-images
 work=build/fuzz
 # SENSABLE_FUZZ_TARGETS="camera suite" runs only those.
+# Inputs up to 8 KiB by default: the largest real file of any format here is under
+# 3 KiB, and libFuzzer's growing length limit otherwise drifts towards 64 KiB inputs
+# whose parse takes several times longer: a long run slowed to a sixth of its
+# starting rate.
+max_len=${SENSABLE_FUZZ_MAX_LEN:-8192}
+case "$max_len" in '' | *[!0-9]*) echo "fuzz.sh: SENSABLE_FUZZ_MAX_LEN: '$max_len': expected a whole number of bytes" >&2; exit 2 ;; esac
 read -r -a targets <<<"${SENSABLE_FUZZ_TARGETS:-cao wrl gltf camera pose suite walk_scenario robot colour_classes scene tracker_config}"
 
 # The files of each format the project and its data already have.
@@ -53,7 +60,7 @@ fuzz_one() {
   if [ -w /dev/shm ]; then tmp=$(mktemp -d -p /dev/shm); else tmp=$(mktemp -d); fi
   local status=0
   TMPDIR=$tmp ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -seed="${SENSABLE_FUZZ_SEED:-0}" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -seed="${SENSABLE_FUZZ_SEED:-0}" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
   rm -rf "$tmp"
   local execs units
