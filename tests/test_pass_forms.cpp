@@ -173,6 +173,17 @@ GPU_TEST_CASE("both lane layouts of every front-end pass give the same bytes", "
   CHECK(std::count(results[0][4].begin(), results[0][4].end(), char(255)) > 500);
 }
 
+GPU_TEST_CASE("a forced lane layout names only the passes the front end runs", "[pass_forms][frontend]") {
+  image::FrontendConfig cfg;  // gray, no distortion, no RGBA: no conversion and no undistortion pass
+  cfg.width = 64;
+  cfg.height = 48;
+  cfg.pass_forms = gpu::FormPolicy::Second;
+  image::Frontend fe(test::context(), cfg);
+  std::vector<std::string> passes;
+  for (const auto& [pass, m] : fe.passForms()) passes.push_back(pass);
+  CHECK(passes == std::vector<std::string>{"canny_edges", "canny_nms", "gaussian_columns", "gaussian_rows", "sobel"});
+}
+
 GPU_TEST_CASE("the front end measures its lane layouts once and then reads them from the cache",
               "[pass_forms][frontend]") {
   unsetenv("SENSABLE_PASS_FORMS");

@@ -136,6 +136,13 @@ Frontend::Impl::Impl(gpu::Context& ctx, const FrontendConfig& cfg) : context(ctx
   edges = makeBlockPipeline(context, lanesDown("canny_edges"), "canny_edges_comp", {kTexel, kStorage}, kImagePush + 4);
   half_kernel = gaussianHalfKernel(params.sigma);
   buildGraph();
+  // A forced choice names every block-grid pass; keep those this graph runs, as a
+  // measurement does.
+  std::erase_if(forms, [this](const auto& form) {
+    for (std::size_t p = 0; p < graph->passCount(); ++p)
+      if (graph->passName(static_cast<std::uint32_t>(p)) == form.first) return false;
+    return true;
+  });
 }
 
 const BlockPipeline& Frontend::Impl::gaussianPipeline(bool columns_pass, int radius) {
@@ -162,7 +169,9 @@ std::map<std::string, gpu::MeasuredForm> Frontend::Impl::chooseForms() {
     for (const char* pass : kBlockGridPasses) forced[pass].form = policy == gpu::FormPolicy::Second ? 1 : 0;
     return forced;
   }
-  // Everything that decides which passes run and over how many pixels.
+  // Everything that decides which passes run and over how many pixels. The Gaussian
+  // radius is not in it: the layouts are measured at the default sigma, and the
+  // choice then serves every radius that setCanny() picks.
   const std::string group = "frontend " + std::string(formatName(config.format)) + " " + std::to_string(config.width) +
                             "x" + std::to_string(config.height) + (undistort ? " undistorted" : "") +
                             ((config.outputs & kOutputRgba) ? " rgba" : "");
