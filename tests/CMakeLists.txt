@@ -14,6 +14,7 @@ add_executable(sensable_tests
   support/gpu_test.cpp
   support/images.cpp
   fuzz/fuzz_parsers.cpp
+  test_access_probe.cpp
   test_acquisition.cpp
   test_bench_run.cpp
   test_cli_errors.cpp
@@ -83,6 +84,8 @@ sensable_cli_test(sequence_missing_scene nonzero "nowhere.json: cannot be opened
                   -o ${CMAKE_CURRENT_BINARY_DIR}/never)
 sensable_cli_test(sequence_bad_distortion nonzero "expected 0, 4, 5 or 8 coefficients" render-sequence
                   ${SENSABLE_SCENES_DIR}/stairs_white.json tripod -o ${CMAKE_CURRENT_BINARY_DIR}/never --distortion 0.1,0.2)
+sensable_cli_test(access_bench_smoke zero "storage-buffer loads / texel fetches" bench access --count 1000 --frames 2
+                  --json ${CMAKE_CURRENT_BINARY_DIR}/access_bench_smoke.json)
 sensable_cli_test(render_bench_smoke zero "frames per second" bench render --width 64 --height 48 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/render_bench_smoke.json)
 set(VISP_MBT /usr/share/visp-images-data/ViSP-images/mbt)

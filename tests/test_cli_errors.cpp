@@ -59,6 +59,8 @@ TEST_CASE("every subcommand refuses a bad option value with exit status 2 and on
       {"bench frontend --sigma nan", "sensable: error: --sigma: nan: expected a number from 0.1 to 10"},
       {"bench overhead --open 99", "sensable: error: --open: 99: expected a number from 0 to 16"},
       {"bench render --width 0", "sensable: error: --width: 0: expected a number from 1 to 16384"},
+      {"bench access --count 0", "sensable: error: --count: 0: expected a number from 1 to 67108864"},
+      {"bench access --frames -3", "sensable: error: --frames: -3: expected a number of at least 1"},
       {"bench track --frames 2", "sensable: error: --frames: 2: expected a number of at least 5"},
       {"bench track --sizes 64", "sensable: error: --sizes: 64: expected WIDTHxHEIGHT, e.g. 1024x768"},
       {"bench track --sweep 100,x", "sensable: error: --sweep: x: expected a number of at least 1"},

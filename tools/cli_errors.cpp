@@ -10,9 +10,11 @@
 namespace sensable::tools {
 namespace {
 
+// Whole numbers in full (67108864, not 6.71089e+07), others as the stream writes them.
 std::string number(double v) {
   std::ostringstream out;
-  out << v;
+  if (v == std::floor(v) && std::abs(v) < 1e15) out << static_cast<long long>(v);
+  else out << v;
   return out.str();
 }
 

@@ -14,6 +14,7 @@
 #include "engine/core/host_info.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
+#include "bench/access_bench.h"
 #include "bench/footstep_bench.h"
 #include "bench/overhead_bench.h"
 #include "tools/calibrate_colours.h"
@@ -118,6 +119,12 @@ int main(int argc, char** argv) {
   render_bench->add_option("--frames", render_options.frames, "timed frames (median reported)")->capture_default_str()->check(atLeast(1));
   addDeviceOption(*render_bench, render_options.device);
   addJsonOption(*render_bench, render_options.json_path);
+  sensable::bench::AccessBenchOptions access_options;
+  CLI::App* access_bench = bench->add_subcommand("access", "what a texel fetch and a storage-buffer load cost on this device");
+  access_bench->add_option("--count", access_options.count, "output vec4s per pass")->capture_default_str()->check(inRange(1, double(sensable::bench::kMaxAccessCount)));
+  access_bench->add_option("--frames", access_options.frames, "timed runs of each pass (median reported)")->capture_default_str()->check(atLeast(1));
+  addDeviceOption(*access_bench, access_options.device);
+  addJsonOption(*access_bench, access_options.json_path);
   sensable::tools::RenderSequenceOptions sequence_options;
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
@@ -197,6 +204,7 @@ int main(int argc, char** argv) {
       {devices, [&] { return listDevices(device.empty() ? sensable::gpu::Context::requestedDevice({}) : device); }},
       {frontend, [&] { return sensable::bench::runFrontendBench(frontend_options); }},
       {render_bench, [&] { return sensable::bench::runRenderBench(render_options); }},
+      {access_bench, [&] { return sensable::bench::runAccessBench(access_options); }},
       {overhead_bench, [&] { return sensable::bench::runOverheadBench(overhead_options); }},
       {track_bench, [&] { return sensable::bench::runTrackBench(track_bench_options); }},
       {init_bench, [&] { return sensable::bench::runInitBench(init_bench_options); }},
