@@ -25,5 +25,6 @@ run track bench track --frames 60 --sizes 640x480
 run track_sweep bench track --frames 20 --sizes 640x480 --no-cube --sweep 100,350,1000
 run sift bench init --runs 15 --trials 0 --sizes 640x480 1024x768
 run overhead bench overhead --frames 30
+run access bench access --frames 50
 uptime | tee -a "$out/load.txt"
 echo "speed-table.sh: tables and JSON in $out"
