@@ -59,8 +59,14 @@ fuzz_one() {
   local tmp
   if [ -w /dev/shm ]; then tmp=$(mktemp -d -p /dev/shm); else tmp=$(mktemp -d); fi
   local status=0
-  TMPDIR=$tmp ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -seed="${SENSABLE_FUZZ_SEED:-0}" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
+  # libFuzzer purges the allocator every second once RSS passes half of -rss_limit_mb.
+  # The YAML targets pass 1 GiB (ASan's quarantine, caches and stack records) after
+  # about 600,000 inputs; with a 2 GiB limit the purges' page faults then cut the rate
+  # from 1,100 to 430 a second, so the limit is 8 GiB. ASan records 10 frames per
+  # allocation instead of 30: recording stacks took 13-20 % of the time, and ten
+  # frames still name the allocation site.
+  TMPDIR=$tmp ASAN_OPTIONS=detect_leaks=1:malloc_context_size=10 UBSAN_OPTIONS=print_stacktrace=1 \
+    "$work/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -runs="$runs" -seed="${SENSABLE_FUZZ_SEED:-0}" -max_len="$max_len" -timeout=10 -rss_limit_mb=8192 \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
   rm -rf "$tmp"
   local execs units
@@ -75,17 +81,21 @@ fuzz_one() {
   fi
 }
 
+# Two at a time; the next target starts as soon as either one ends.
 failed=0
-pids=()
+running=0
 for target in "${targets[@]}"; do
-  fuzz_one "$target" &
-  pids+=($!)
-  if [ "${#pids[@]}" -ge 2 ]; then
-    wait "${pids[0]}" || failed=1
-    pids=("${pids[@]:1}")
+  if [ "$running" -ge 2 ]; then
+    wait -n || failed=1
+    running=$((running - 1))
   fi
+  fuzz_one "$target" &
+  running=$((running + 1))
 done
-for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
+done
 if [ "$failed" -ne 0 ]; then
   echo "fuzz.sh: a target failed; the inputs are under $work/findings (add each to tests/fuzz/regressions/TARGET)"
   exit 1
