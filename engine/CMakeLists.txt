@@ -21,6 +21,13 @@ add_library(sensable_maps STATIC
 )
 target_link_libraries(sensable_maps PUBLIC sensable_core Eigen3::Eigen PRIVATE sensable_warnings)
 
+# The thesis's view measures (head angles, visibility cost, perceptive capability):
+# plain functions the planners use without a GPU.
+add_library(sensable_view_measures STATIC
+  visibility/view_measures.cpp
+)
+target_link_libraries(sensable_view_measures PUBLIC sensable_core Eigen3::Eigen PRIVATE sensable_warnings)
+
 # The engine library: gpu (device layer), graph (frame graph), geometry (cameras),
 # image (front end), render (models, edge models, raster passes).
 add_library(sensable_engine STATIC
@@ -103,7 +110,7 @@ if(SENSABLE_FAULT_INJECTION)  # test builds: tests can make chosen Vulkan calls 
   target_compile_definitions(sensable_engine PUBLIC SENSABLE_FAULT_INJECTION)
 endif()
 target_link_libraries(sensable_engine
-  PUBLIC sensable_core sensable_maps Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
+  PUBLIC sensable_core sensable_maps sensable_view_measures Vulkan::Vulkan spdlog::spdlog Eigen3::Eigen
   PRIVATE sensable_engine_shaders sensable_warnings ${OpenCV_LIBS} TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json yaml-cpp
           ${LZ4_LIBRARY})
 target_include_directories(sensable_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -53,6 +53,7 @@ add_executable(sensable_tests
   test_track_cli.cpp
   test_track_math.cpp
   test_view_matching.cpp
+  test_view_measures.cpp
   test_walk_sim.cpp
   test_tracker.cpp
 )
