@@ -103,6 +103,9 @@ add_library(sensable_engine STATIC
   track/pose_filter.cpp
   track/tracker.cpp
   track/tracker_config.cpp
+  visibility/reference.cpp
+  visibility/triangle_bvh.cpp
+  visibility/visibility.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 if(SENSABLE_FAULT_INJECTION)  # test builds: tests can make chosen Vulkan calls fail

@@ -1,0 +1,136 @@
+// The visibility engine's CPU side: the BVH against brute force, and the dense
+// ray-cast reference against cases whose fractions are known exactly.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "engine/core/error.h"
+#include "engine/render/scene.h"
+#include "engine/render/shapes.h"
+#include "engine/visibility/reference.h"
+#include "engine/visibility/triangle_bvh.h"
+
+using namespace sensable;
+using namespace sensable::visibility;
+
+namespace {
+
+// A camera 2 m above the origin looking straight down (image x along world x).
+Eigen::Isometry3d lookingDown(double height) {
+  Eigen::Isometry3d cam_T_world = Eigen::Isometry3d::Identity();
+  cam_T_world.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  cam_T_world.translation() = Eigen::Vector3d(0, 0, height);
+  return cam_T_world;
+}
+
+VisibilityQuery downQuery(int target) {
+  VisibilityQuery query;
+  query.camera.width = 160;
+  query.camera.height = 120;
+  query.camera.fx = query.camera.fy = 100;
+  query.camera.cx = 79.5;
+  query.camera.cy = 59.5;
+  query.target = target;
+  return query;
+}
+
+// A 1 m square target on the floor and a half-width plane 1 m above its x > 0 half.
+const char* kSquareScene = R"({"objects": [
+  {"name": "target", "shape": {"type": "plane", "size": [1, 1]}},
+  {"name": "shade", "shape": {"type": "plane", "size": [0.5, 1]}, "pose": {"translation": [0.25, 0, 1]}}]})";
+
+}  // namespace
+
+TEST_CASE("The BVH finds the same nearest hit as testing every triangle", "[visibility]") {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> unit(-1, 1);
+  std::vector<Eigen::Vector3f> corners;
+  for (int t = 0; t < 300; ++t) {
+    const Eigen::Vector3f centre(2 * unit(random), 2 * unit(random), 2 * unit(random));
+    for (int k = 0; k < 3; ++k) corners.push_back(centre + 0.3f * Eigen::Vector3f(unit(random), unit(random), unit(random)));
+  }
+  const TriangleBvh bvh(corners);
+  REQUIRE(bvh.triangleCount() == 300);
+  int hits = 0;
+  for (int ray = 0; ray < 2000; ++ray) {
+    const Eigen::Vector3f origin(3 * unit(random), 3 * unit(random), 3 * unit(random));
+    Eigen::Vector3f direction(unit(random), unit(random), unit(random));
+    if (ray % 10 == 0) direction = Eigen::Vector3f(0, 0, 1);  // axis-parallel: zero components
+    float brute = TriangleBvh::kNoHit;
+    for (int t = 0; t < 300; ++t) {
+      const float hit = rayTriangle(origin, direction, corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]);
+      if (hit > 0.01f && hit < 50 && hit < brute) brute = hit;
+    }
+    const float found = bvh.nearestHit(origin, direction, 0.01f, 50);
+    if (brute == TriangleBvh::kNoHit) {
+      CHECK(found == TriangleBvh::kNoHit);
+    } else {
+      ++hits;
+      CHECK(found == Approx(brute).epsilon(1e-6));
+    }
+  }
+  CHECK(hits > 150);  // 193 with this seed: the comparison covers hits, not only misses
+  CHECK(TriangleBvh().nearestHit({0, 0, 0}, {0, 0, 1}, 0, 1) == TriangleBvh::kNoHit);
+}
+
+TEST_CASE("The visibility reference gives exact fractions for a square seen from above", "[visibility]") {
+  const render::Scene scene = render::parseScene(kSquareScene, "square.json", ".");
+  ReferenceVisibility reference(scene);
+  const VisibilityQuery query = downQuery(0);
+  std::vector<Viewpoint> views(4);
+  views[0].cam_T_world = lookingDown(2);
+  // The target's centre on the image's left border: half of it is outside.
+  views[1].cam_T_world = lookingDown(2) * Eigen::Translation3d(1.6, 0, 0);
+  // Behind the camera: looking up from below the floor.
+  views[2].cam_T_world = lookingDown(-2);
+  views[3].cam_T_world = lookingDown(2);
+  render::Model slab_model;
+  slab_model.meshes.push_back(render::box({0.1f, 2.0f, 0.001f}));
+  slab_model.nodes.push_back(render::Node{"slab", -1, Eigen::Affine3f::Identity(), {0}, {}});
+  const int slab = reference.addExtraModel(slab_model);
+  views[3].extra.push_back({slab, Eigen::Isometry3d(Eigen::Translation3d(-0.15, 0, 1))});  // over x in [-0.2, -0.1]
+  const std::vector<ViewVisibility> result = reference.evaluate(query, views);
+  REQUIRE(result.size() == 4);
+  // 1 m at 2 m with f = 100 px: a 50 x 50 px square; the shade covers its x > 0 half.
+  CHECK(result[0].target_pixels == Approx(2500).epsilon(0.002));
+  CHECK(result[0].in_image == Approx(1));
+  CHECK(result[0].unoccluded == Approx(0.5).margin(0.005));
+  CHECK(result[1].in_image == Approx(0.5).margin(0.005));
+  CHECK(result[1].target_pixels == Approx(1250).epsilon(0.005));
+  CHECK(result[2].target_pixels == 0);
+  CHECK(result[2].in_image == 0);
+  CHECK(result[2].unoccluded == 0);
+  CHECK_FALSE(result[2].visible());
+  // The slab, halfway up, hides x in [-0.4, -0.2] of the target as well as the shade's half.
+  CHECK(result[3].unoccluded == Approx(0.3).margin(0.005));
+  // At half the resolution, the same fractions and a quarter of the pixels.
+  VisibilityQuery half = query;
+  half.width = 80;
+  half.height = 60;
+  const ViewVisibility coarse = reference.evaluate(half, std::span(views).first(1))[0];
+  CHECK(coarse.target_pixels == Approx(625).epsilon(0.005));
+  CHECK(coarse.unoccluded == Approx(0.5).margin(0.005));
+}
+
+TEST_CASE("Visibility queries refuse what they cannot answer, naming the field", "[visibility]") {
+  const render::Scene scene = render::parseScene(kSquareScene, "square.json", ".");
+  ReferenceVisibility reference(scene);
+  std::vector<Viewpoint> views(1);
+  views[0].cam_T_world = lookingDown(2);
+  VisibilityQuery query = downQuery(0);
+  CHECK_THROWS_WITH(reference.evaluate(query, {}), Catch::Contains("viewpoints: the batch is empty"));
+  query.target = 2;
+  CHECK_THROWS_WITH(reference.evaluate(query, views), Catch::Contains("target: 2 is not an object of the scene (it has 2)"));
+  query = downQuery(0);
+  query.camera.fx = 0;
+  CHECK_THROWS_WITH(reference.evaluate(query, views), Catch::Contains("camera.intrinsics"));
+  query = downQuery(0);
+  query.width = 0;
+  CHECK_THROWS_WITH(reference.evaluate(query, views), Catch::Contains("resolution: 0x120"));
+  query = downQuery(0);
+  query.near_plane = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(reference.evaluate(query, views), Catch::Contains("near_plane/far_plane"));
+  query = downQuery(0);
+  views[0].extra.push_back({3, Eigen::Isometry3d::Identity()});
+  CHECK_THROWS_WITH(reference.evaluate(query, views), Catch::Contains("extra.model: 3 was not added"));
+}
