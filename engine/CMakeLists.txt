@@ -105,7 +105,9 @@ add_library(sensable_engine STATIC
   track/tracker_config.cpp
   visibility/reference.cpp
   visibility/triangle_bvh.cpp
+  visibility/view_geometry.cpp
   visibility/visibility.cpp
+  visibility/visibility_engine.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 if(SENSABLE_FAULT_INJECTION)  # test builds: tests can make chosen Vulkan calls fail

@@ -9,37 +9,13 @@
 #include "engine/render/shapes.h"
 #include "engine/visibility/reference.h"
 #include "engine/visibility/triangle_bvh.h"
+#include "support/square_scene.h"
 
 using namespace sensable;
 using namespace sensable::visibility;
+using sensable::test::downQuery;
+using sensable::test::lookingDown;
 
-namespace {
-
-// A camera 2 m above the origin looking straight down (image x along world x).
-Eigen::Isometry3d lookingDown(double height) {
-  Eigen::Isometry3d cam_T_world = Eigen::Isometry3d::Identity();
-  cam_T_world.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  cam_T_world.translation() = Eigen::Vector3d(0, 0, height);
-  return cam_T_world;
-}
-
-VisibilityQuery downQuery(int target) {
-  VisibilityQuery query;
-  query.camera.width = 160;
-  query.camera.height = 120;
-  query.camera.fx = query.camera.fy = 100;
-  query.camera.cx = 79.5;
-  query.camera.cy = 59.5;
-  query.target = target;
-  return query;
-}
-
-// A 1 m square target on the floor and a half-width plane 1 m above its x > 0 half.
-const char* kSquareScene = R"({"objects": [
-  {"name": "target", "shape": {"type": "plane", "size": [1, 1]}},
-  {"name": "shade", "shape": {"type": "plane", "size": [0.5, 1]}, "pose": {"translation": [0.25, 0, 1]}}]})";
-
-}  // namespace
 
 TEST_CASE("The BVH finds the same nearest hit as testing every triangle", "[visibility]") {
   std::mt19937 random(7);
@@ -62,6 +38,7 @@ TEST_CASE("The BVH finds the same nearest hit as testing every triangle", "[visi
       if (hit > 0.01f && hit < 50 && hit < brute) brute = hit;
     }
     const float found = bvh.nearestHit(origin, direction, 0.01f, 50);
+    CHECK(bvh.anyHit(origin, direction, 0.01f, 50) == (brute != TriangleBvh::kNoHit));
     if (brute == TriangleBvh::kNoHit) {
       CHECK(found == TriangleBvh::kNoHit);
     } else {
@@ -74,7 +51,7 @@ TEST_CASE("The BVH finds the same nearest hit as testing every triangle", "[visi
 }
 
 TEST_CASE("The visibility reference gives exact fractions for a square seen from above", "[visibility]") {
-  const render::Scene scene = render::parseScene(kSquareScene, "square.json", ".");
+  const render::Scene scene = test::squareScene();
   ReferenceVisibility reference(scene);
   const VisibilityQuery query = downQuery(0);
   std::vector<Viewpoint> views(4);
@@ -113,7 +90,7 @@ TEST_CASE("The visibility reference gives exact fractions for a square seen from
 }
 
 TEST_CASE("Visibility queries refuse what they cannot answer, naming the field", "[visibility]") {
-  const render::Scene scene = render::parseScene(kSquareScene, "square.json", ".");
+  const render::Scene scene = test::squareScene();
   ReferenceVisibility reference(scene);
   std::vector<Viewpoint> views(1);
   views[0].cam_T_world = lookingDown(2);

@@ -19,15 +19,16 @@ class ReferenceVisibility {
   // A model the viewpoints may place as ExtraInstance::model; returns its index.
   int addExtraModel(const render::Model& model);
 
-  // Throws InputError for a query that VisibilityQuery::validate refuses.
+  // Throws InputError for a query that VisibilityQuery::validate refuses. Runs on
+  // every core.
   std::vector<ViewVisibility> evaluate(const VisibilityQuery& query, std::span<const Viewpoint> viewpoints,
                                        int supersampling = 4) const;
 
  private:
+  ViewVisibility evaluateOne(const VisibilityQuery& query, const Viewpoint& view, int supersampling) const;
   struct Object {
     TriangleBvh alone;        // its triangles, world frame
     TriangleBvh environment;  // every other object's
-    Eigen::Vector3f min, max;  // world-frame bounds of its triangles
   };
   std::vector<Object> objects_;
   std::vector<std::vector<Eigen::Vector3f>> extra_corners_;  // model frame, per extra model

@@ -91,6 +91,14 @@ std::uint32_t TriangleBvh::build(std::vector<std::uint32_t>& order, std::uint32_
 }
 
 float TriangleBvh::nearestHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_min, float t_max) const {
+  return walk(origin, direction, t_min, t_max, false);
+}
+
+bool TriangleBvh::anyHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_min, float t_max) const {
+  return walk(origin, direction, t_min, t_max, true) != kNoHit;
+}
+
+float TriangleBvh::walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_min, float t_max, bool any) const {
   if (nodes_.empty()) return kNoHit;
   const Eigen::Vector3f inverse = direction.cwiseInverse();
   float nearest = kNoHit;
@@ -98,17 +106,25 @@ float TriangleBvh::nearestHit(const Eigen::Vector3f& origin, const Eigen::Vector
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
-    const BvhNode& node = nodes_[stack[--top]];
+    const std::uint32_t index = stack[--top];
+    const BvhNode& node = nodes_[index];
     if (slabEntry(node, origin, inverse, t_min, std::min(t_max, nearest)) == kNoHit) continue;
     if (node.count == 0) {
-      const std::uint32_t self = std::uint32_t(&node - nodes_.data());
-      stack[top++] = node.first;
-      stack[top++] = self + 1;
+      // The nearer child on top, so that its hits prune the other.
+      std::uint32_t first = index + 1, second = node.first;
+      const float t_first = slabEntry(nodes_[first], origin, inverse, t_min, t_max);
+      const float t_second = slabEntry(nodes_[second], origin, inverse, t_min, t_max);
+      if (t_second < t_first) std::swap(first, second);
+      stack[top++] = second;
+      stack[top++] = first;
       continue;
     }
     for (std::uint32_t t = node.first; t < node.first + node.count; ++t) {
       const float hit = rayTriangle(origin, direction, corners_[3 * t], corners_[3 * t + 1], corners_[3 * t + 2]);
-      if (hit > t_min && hit < t_max && hit < nearest) nearest = hit;
+      if (hit > t_min && hit < t_max && hit < nearest) {
+        nearest = hit;
+        if (any) return nearest;
+      }
     }
   }
   return nearest;

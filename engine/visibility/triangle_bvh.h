@@ -31,6 +31,8 @@ class TriangleBvh {
   // The smallest t in (t_min, t_max) at which origin + t * direction meets a triangle
   // (either side), or kNoHit. The direction need not be a unit vector.
   float nearestHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_min, float t_max) const;
+  // Whether the ray meets any triangle in (t_min, t_max): stops at the first.
+  bool anyHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_min, float t_max) const;
 
   bool empty() const { return nodes_.empty(); }
   std::size_t triangleCount() const { return corners_.size() / 3; }
@@ -39,6 +41,7 @@ class TriangleBvh {
   const std::vector<Eigen::Vector3f>& corners() const { return corners_; }
 
  private:
+  float walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_min, float t_max, bool any) const;
   std::uint32_t build(std::vector<std::uint32_t>& order, std::uint32_t begin, std::uint32_t end,
                       const std::vector<Eigen::Vector3f>& corners, const std::vector<Eigen::Vector3f>& centroids);
   std::vector<BvhNode> nodes_;

@@ -5,14 +5,16 @@
 // header without Vulkan; the GPU engine and the CPU reference (reference.h) answer the
 // same queries with the same definitions.
 //
-// Definitions, at the query's resolution, over pixel centres:
-// - A: pixels inside the image where the target alone would be seen (its frontmost
+// Definitions, over the image plane at the query's resolution (areas in its pixels):
+// - A: the area of the image where the target alone would be seen (its frontmost
 //   surface, self-occlusion included, between the near and far planes);
-// - B: those of them where it stays frontmost with the rest of the scene and the
+// - B: the part of A where it stays frontmost with the rest of the scene and the
 //   candidate's extra instances (the robot's own links) drawn too;
 // - A_ext: as A, over the image grown by `guard_band` of its size on every side.
-// unoccluded = B / A and in_image = A / A_ext; both are 0 when the target shows no
-// pixel. A target beyond the guard band, or behind the camera, counts as outside.
+// unoccluded = B / A and in_image = A / A_ext; both are 0 when A is. A target beyond
+// the guard band, or behind the camera, counts as outside. Each method estimates these
+// areas by sampling: the reference on a grid finer than the pixels, the GPU engine on
+// a grid of a fixed number of samples over the target's projection.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -52,7 +54,7 @@ struct VisibilityQuery {
 struct ViewVisibility {
   double unoccluded = 0;  // B / A
   double in_image = 0;    // A / A_ext
-  double target_pixels = 0;  // A, at the query's resolution
+  double target_pixels = 0;  // A, in pixels of the query's resolution
   bool visible() const { return target_pixels > 0 && unoccluded > 0; }
 };
 
