@@ -87,6 +87,10 @@ sensable_cli_test(sequence_missing_scene nonzero "nowhere.json: cannot be opened
                   -o ${CMAKE_CURRENT_BINARY_DIR}/never)
 sensable_cli_test(sequence_bad_distortion nonzero "expected 0, 4, 5 or 8 coefficients" render-sequence
                   ${SENSABLE_SCENES_DIR}/stairs_white.json tripod -o ${CMAKE_CURRENT_BINARY_DIR}/never --distortion 0.1,0.2)
+sensable_cli_test(visibility_bench_smoke zero "max |error|" bench visibility --scenes cupboard.json:can --batches 1,4 --sizes 80x60
+                  --runs 1 --checked 4 --json ${CMAKE_CURRENT_BINARY_DIR}/visibility_bench_smoke.json)
+sensable_cli_test(visibility_bench_no_target nonzero "cupboard.json: target: no object named 'sphere'" bench visibility
+                  --scenes cupboard.json:sphere --runs 1)
 sensable_cli_test(access_bench_smoke zero "storage-buffer loads / texel fetches" bench access --count 1000 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/access_bench_smoke.json)
 sensable_cli_test(render_bench_smoke zero "frames per second" bench render --width 64 --height 48 --frames 2

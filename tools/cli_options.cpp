@@ -16,7 +16,7 @@ std::pair<int, int> parseSize(const std::string& text, const std::string& option
   return {w, h};
 }
 
-void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes) {
+void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes, const std::string& defaults) {
   command
       ->add_option_function<std::vector<std::string>>(
           "--sizes",
@@ -24,7 +24,7 @@ void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes) 
             sizes.clear();
             for (const auto& text : texts) sizes.push_back(parseSize(text));
           },
-          "frame sizes, WIDTHxHEIGHT (default 640x480 1024x768)")
+          "frame sizes, WIDTHxHEIGHT (default " + defaults + ")")
       ->delimiter(',');
 }
 

@@ -11,7 +11,7 @@ namespace sensable::tools {
 void addDeviceOption(CLI::App& command, std::string& device);
 void addJsonOption(CLI::App& command, std::string& path);
 // --sizes WIDTHxHEIGHT,... for the benchmarks that run at several frame sizes.
-void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes);
+void addSizesOption(CLI::App* command, std::vector<std::pair<int, int>>& sizes, const std::string& defaults = "640x480 1024x768");
 void addFrontendBenchOptions(CLI::App& app, bench::FrontendBenchOptions& options);
 // WIDTHxHEIGHT; InputError naming `option` otherwise.
 std::pair<int, int> parseSize(const std::string& text, const std::string& option = "--sizes");

@@ -15,6 +15,7 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
 #include "bench/access_bench.h"
+#include "bench/visibility_bench.h"
 #include "bench/footstep_bench.h"
 #include "bench/overhead_bench.h"
 #include "tools/calibrate_colours.h"
@@ -125,6 +126,30 @@ int main(int argc, char** argv) {
   access_bench->add_option("--frames", access_options.frames, "timed runs of each pass (median reported)")->capture_default_str()->check(atLeast(1));
   addDeviceOption(*access_bench, access_options.device);
   addJsonOption(*access_bench, access_options.json_path);
+  sensable::bench::VisibilityBenchOptions visibility_options;
+  CLI::App* visibility_bench =
+      bench->add_subcommand("visibility", "the visibility engine's time per candidate viewpoint, and its error against the CPU reference");
+  visibility_bench
+      ->add_option_function<std::vector<std::string>>(
+          "--scenes",
+          [&visibility_options](const std::vector<std::string>& texts) {
+            visibility_options.scenes.clear();
+            for (const std::string& text : texts) {
+              const std::size_t colon = text.rfind(':');
+              if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
+                throw sensable::InputError("--scenes", text, "expected SCENE.json:TARGET, e.g. cupboard.json:can");
+              visibility_options.scenes.emplace_back(text.substr(0, colon), text.substr(colon + 1));
+            }
+          },
+          "scenes and their targets, SCENE.json:TARGET (default stairs_brick.json:stairs cupboard.json:can table_top.json:cube)")
+      ->delimiter(',');
+  visibility_bench->add_option("--batches", visibility_options.batches, "candidates per batch")->delimiter(',')->check(inRange(1, 4096));
+  sensable::tools::addSizesOption(visibility_bench, visibility_options.sizes, "160x120 320x240");
+  visibility_bench->add_option("--runs", visibility_options.runs, "timed evaluations per case (median reported)")->capture_default_str()->check(atLeast(1));
+  visibility_bench->add_option("--checked", visibility_options.checked, "candidates per case compared with the CPU reference")->capture_default_str()->check(atLeast(0));
+  visibility_bench->add_option("--samples", visibility_options.samples, "cells per grid (0: the engine's default)")->capture_default_str()->check(inRange(0, 1048576));
+  addDeviceOption(*visibility_bench, visibility_options.device);
+  addJsonOption(*visibility_bench, visibility_options.json_path);
   sensable::tools::RenderSequenceOptions sequence_options;
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
@@ -205,6 +230,7 @@ int main(int argc, char** argv) {
       {frontend, [&] { return sensable::bench::runFrontendBench(frontend_options); }},
       {render_bench, [&] { return sensable::bench::runRenderBench(render_options); }},
       {access_bench, [&] { return sensable::bench::runAccessBench(access_options); }},
+      {visibility_bench, [&] { return sensable::bench::runVisibilityBench(visibility_options); }},
       {overhead_bench, [&] { return sensable::bench::runOverheadBench(overhead_options); }},
       {track_bench, [&] { return sensable::bench::runTrackBench(track_bench_options); }},
       {init_bench, [&] { return sensable::bench::runInitBench(init_bench_options); }},

@@ -1,0 +1,122 @@
+#include "bench/visibility_bench.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "bench/bench_util.h"
+#include "bench/visibility_cases.h"
+#include "engine/core/error.h"
+#include "engine/gpu/context.h"
+#include "engine/graph/frame_graph.h"
+#include "engine/render/scene.h"
+#include "engine/visibility/reference.h"
+#include "engine/visibility/visibility_engine.h"
+
+namespace sensable::bench {
+namespace {
+
+std::string scenePath(const std::string& file) {
+  return file.find('/') == std::string::npos ? std::string(SENSABLE_SCENES_DIR) + "/" + file : file;
+}
+
+struct CaseResult {
+  double wall_ms = 0, gpu_ms = 0;  // medians for the batch
+  double max_abs_error = 0;        // over both fractions, on the checked candidates
+  double occluders = 0;
+};
+
+CaseResult runCase(visibility::VisibilityEngine& engine, const visibility::ReferenceVisibility& reference,
+                   const visibility::VisibilityQuery& query, const std::vector<visibility::Viewpoint>& views, const VisibilityBenchOptions& o) {
+  std::vector<double> wall, gpu;
+  std::vector<visibility::ViewVisibility> result;
+  for (int run = -1; run < o.runs; ++run) {  // run -1 warms allocations and the pipeline
+    const auto start = std::chrono::steady_clock::now();
+    result = engine.evaluate(query, views);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (run < 0) continue;
+    wall.push_back(ms);
+    gpu.push_back(engine.timings().passes.empty() ? 0 : engine.timings().passes.front().gpu_ms);
+  }
+  CaseResult r{median(wall), median(gpu), 0, engine.meanOccluders()};
+  const std::size_t checked = std::min<std::size_t>(views.size(), std::size_t(o.checked));
+  const std::vector<visibility::ViewVisibility> truth = reference.evaluate(query, std::span(views).first(checked));
+  for (std::size_t i = 0; i < checked; ++i)
+    if (truth[i].target_pixels >= 0.01 * query.width * query.height)
+      r.max_abs_error = std::max({r.max_abs_error, std::abs(result[i].unoccluded - truth[i].unoccluded),
+                                  std::abs(result[i].in_image - truth[i].in_image)});
+  return r;
+}
+
+}  // namespace
+
+int runVisibilityBench(const VisibilityBenchOptions& o) {
+  if (o.runs < 1) throw InputError("bench visibility", "--runs", "must be at least 1");
+  for (const int batch : o.batches)
+    if (batch < 1 || std::size_t(batch) > visibility::VisibilityEngine::kMaxBatch)
+      throw InputError("bench visibility", "--batches", std::to_string(batch) + ": expected 1 to 4096 candidates");
+  gpu::ContextOptions context_options;
+  context_options.device = o.device;
+  gpu::Context context(context_options);
+  const auto& device = context.deviceInfo();
+  std::printf("%s\nvisibility by rays: occlusion and in-image fractions, medians of %d timed runs per case, "
+              "errors against the dense reference (4 samples per pixel side) on up to %d candidates a case "
+              "whose target shows 1 %% of the image or more\n",
+              machineLine(device.name, device.driver).c_str(), o.runs, o.checked);
+  std::printf("thesis (§7.6, §8.5): one occlusion query per configuration, 0.6-2 ms each\n");
+  std::printf("predicted covariance: not built yet, so there are no \"covariance\" rows\n");
+  nlohmann::json json;
+  json["machine"] = machineJson(device.name, device.driver);
+  json["thesis_ms_per_configuration"] = {0.6, 2.0};
+  json["cases"] = nlohmann::json::array();
+  visibility::VisibilityEngineConfig config;
+  if (o.samples > 0) config.samples = o.samples;
+  for (const auto& [file, target_name] : o.scenes) {
+    const render::Scene scene = render::loadScene(scenePath(file));
+    const int target = scene.findObject(target_name);
+    if (target < 0) throw InputError(file, "target", "no object named '" + target_name + "' in the scene");
+    visibility::VisibilityEngine engine(context, scene, config);
+    visibility::ReferenceVisibility reference(scene);
+    ViewpointCases cases;
+    cases.arm_model = engine.addExtraModel(armModel());
+    reference.addExtraModel(armModel());
+    const int most = *std::max_element(o.batches.begin(), o.batches.end());
+    const std::vector<visibility::Viewpoint> all = randomViewpoints(scene, target, most, cases);
+    std::size_t triangles = 0;
+    for (const render::Model& model : scene.models) triangles += model.triangleCount();
+    std::printf("\n== %s, target %s (%zu triangles in the scene), %d cells per grid ==\n", file.c_str(), target_name.c_str(), triangles,
+                config.samples);
+    std::printf("  %-9s %6s %14s %14s %12s %11s %16s\n", "size", "batch", "ms/candidate", "GPU ms/cand.", "batch ms", "occluders",
+                "max |error|");
+    for (const auto& [width, height] : o.sizes) {
+      visibility::VisibilityQuery query;
+      query.camera = visibilityCamera();
+      query.width = width;
+      query.height = height;
+      query.target = target;
+      for (const int batch : o.batches) {
+        const std::vector<visibility::Viewpoint> views(all.begin(), all.begin() + batch);
+        const CaseResult r = runCase(engine, reference, query, views, o);
+        const std::string size = std::to_string(width) + "x" + std::to_string(height);
+        std::printf("  %-9s %6d %14.4f %14.4f %12.3f %11.1f %16.4f\n", size.c_str(), batch, r.wall_ms / batch, r.gpu_ms / batch,
+                    r.wall_ms, r.occluders, r.max_abs_error);
+        json["cases"].push_back({{"scene", file},
+                                 {"target", target_name},
+                                 {"resolution", size},
+                                 {"batch", batch},
+                                 {"measure", "occlusion"},
+                                 {"ms_per_candidate", r.wall_ms / batch},
+                                 {"gpu_ms_per_candidate", r.gpu_ms / batch},
+                                 {"max_abs_error", r.max_abs_error},
+                                 {"mean_occluders", r.occluders}});
+      }
+    }
+  }
+  writeJson(json, o.json_path);
+  return 0;
+}
+
+}  // namespace sensable::bench
