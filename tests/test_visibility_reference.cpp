@@ -9,6 +9,7 @@
 #include "engine/render/shapes.h"
 #include "engine/visibility/reference.h"
 #include "engine/visibility/triangle_bvh.h"
+#include "engine/visibility/view_geometry.h"
 #include "support/square_scene.h"
 
 using namespace sensable;
@@ -110,4 +111,44 @@ TEST_CASE("Visibility queries refuse what they cannot answer, naming the field",
   query = downQuery(0);
   views[0].extra.push_back({3, Eigen::Isometry3d::Identity()});
   CHECK_THROWS_WITH(reference.evaluate(query, views), Catch::Contains("extra.model: 3 was not added"));
+}
+
+TEST_CASE("Closed surfaces are told from open ones by their edges, and their outside by their volume", "[visibility]") {
+  const auto corners = [](const render::Mesh& mesh) {
+    render::Model model;
+    model.meshes.push_back(mesh);
+    model.nodes.push_back(render::Node{"part", -1, Eigen::Affine3f::Identity(), {0}, {}});
+    return model.trianglePositions();
+  };
+  const std::vector<Eigen::Vector3f> box = corners(render::box({1, 2, 3}));
+  const std::vector<signed char> outward = outwardWinding(box);
+  REQUIRE(outward.size() == 12);
+  CHECK(std::count(outward.begin(), outward.end(), 1) == 12);  // the shapes wind counter-clockwise from outside
+  // Every face wound the other way: closed still, and each triangle knows it.
+  std::vector<Eigen::Vector3f> inside_out = box;
+  for (std::size_t t = 0; t < inside_out.size(); t += 3) std::swap(inside_out[t + 1], inside_out[t + 2]);
+  const std::vector<signed char> inward = outwardWinding(inside_out);
+  REQUIRE(inward.size() == 12);
+  CHECK(std::count(inward.begin(), inward.end(), -1) == 12);
+  // Two boxes, one of them inside out: each part has its own outside.
+  std::vector<Eigen::Vector3f> both = box;
+  for (const Eigen::Vector3f& p : inside_out) both.push_back(p + Eigen::Vector3f(5, 0, 0));
+  const std::vector<signed char> mixed = outwardWinding(both);
+  REQUIRE(mixed.size() == 24);
+  CHECK(std::count(mixed.begin(), mixed.begin() + 12, 1) == 12);
+  CHECK(std::count(mixed.begin() + 12, mixed.end(), -1) == 12);
+  std::vector<Eigen::Vector3f> open = box;
+  open.resize(open.size() - 3);  // one triangle less
+  CHECK(outwardWinding(open).empty());
+  std::vector<Eigen::Vector3f> flipped = box;
+  std::swap(flipped[1], flipped[2]);  // one triangle wound the wrong way
+  CHECK(outwardWinding(flipped).empty());
+  // The stairs' side faces meet the treads in T-junctions: open to this test, so
+  // their back faces are kept (slower, never wrong).
+  CHECK(outwardWinding(corners(render::stairs(3, 0.8f, 0.15f, 0.3f))).empty());
+  CHECK(outwardWinding(objectCorners(test::squareScene())[0]).empty());  // a plane
+  // The can of the cupboard scene (a side and two caps) and the cupboard's boards.
+  const render::Scene cupboard = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/cupboard.json");
+  CHECK_FALSE(outwardWinding(objectCorners(cupboard)[std::size_t(cupboard.findObject("can"))]).empty());
+  CHECK_FALSE(outwardWinding(objectCorners(cupboard)[std::size_t(cupboard.findObject("cupboard"))]).empty());
 }

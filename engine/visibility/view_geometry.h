@@ -27,6 +27,15 @@ std::vector<std::vector<Eigen::Vector3f>> objectCorners(const render::Scene& sce
 void appendExtraCorners(const Viewpoint& view, const std::vector<std::vector<Eigen::Vector3f>>& extra_models,
                         std::vector<Eigen::Vector3f>& corners);
 
+// For a closed triangle soup, +1 or -1 per triangle: +1 where it is wound
+// counter-clockwise seen from outside. Closed: every edge, matched by its corners'
+// positions, is met as often in one direction as in the other; the outside is found
+// per connected part, from the sign of the volume it encloses. Empty for an open soup
+// (an edge with a T-junction does not match) or a part that encloses no volume. A ray
+// from outside meets a closed surface's front faces first, so its back faces may be
+// left out.
+std::vector<signed char> outwardWinding(const std::vector<Eigen::Vector3f>& corners);
+
 // A rectangle of the image plane, framebuffer coordinates, half open.
 struct PlaneRegion {
   double u0 = 0, v0 = 0, u1 = 0, v1 = 0;

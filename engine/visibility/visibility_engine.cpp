@@ -72,13 +72,36 @@ bool mayOcclude(const Eigen::Vector3f* t, const geometry::CameraModel& camera, d
   return own.u0 < region.u1 && own.u1 > region.u0 && own.v0 < region.v1 && own.v1 > region.v0;
 }
 
+// A triangle soup (three corners per triangle) and what back-face culling needs.
+struct Surface {
+  std::vector<Eigen::Vector3f> corners;
+  std::vector<signed char> winding;  // outwardWinding: empty for an open surface
+  Eigen::AlignedBox3f box;
+  explicit Surface(std::vector<Eigen::Vector3f> triangles) : corners(std::move(triangles)), winding(outwardWinding(corners)) {
+    for (const Eigen::Vector3f& p : corners) box.extend(p);
+  }
+  // A closed surface shows a ray its front faces first: its back faces may be dropped,
+  // which halves the rays' work on it, when all of it lies beyond the near plane. Cut
+  // by that plane, it would be open there, and the back faces behind the cut count.
+  bool cullsBackFaces(const Eigen::Isometry3f& cam_T_surface, double near_plane) const {
+    if (winding.empty()) return false;
+    for (int corner = 0; corner < 8; ++corner)
+      if (!((cam_T_surface * box.corner(Eigen::AlignedBox3f::CornerType(corner))).z() > near_plane)) return false;
+    return true;
+  }
+  // Whether triangle `t`, at camera-frame corners `c`, turns its back to the camera.
+  bool facesAway(std::size_t t, const Eigen::Vector3f* c) const {
+    return float(winding[t]) * (c[1] - c[0]).cross(c[2] - c[0]).dot(c[0]) >= 0;
+  }
+};
+
 }  // namespace
 
 struct VisibilityEngine::Impl {
   gpu::Context& context;
   VisibilityEngineConfig config;
-  std::vector<std::vector<Eigen::Vector3f>> objects;  // world frame
-  std::vector<std::vector<Eigen::Vector3f>> extra_models;
+  std::vector<Surface> objects;       // world frame
+  std::vector<Surface> extra_models;  // model frame
   gpu::ComputePipeline pipeline;
   gpu::Buffer candidates, tiles, corners, counts;
   std::size_t tile_capacity = 0, corner_capacity = 0;
@@ -93,7 +116,7 @@ struct VisibilityEngine::Impl {
   Impl(gpu::Context& ctx, const render::Scene& scene, const VisibilityEngineConfig& c)
       : context(ctx),
         config(c),
-        objects(objectCorners(scene)),
+        objects(surfaces(objectCorners(scene))),
         pipeline(ctx, "visibility_rays", gpu::engineShader("visibility_rays_comp"),
                  gpu::PipelineLayoutDesc{{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                           VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER},
@@ -103,6 +126,12 @@ struct VisibilityEngine::Impl {
     candidates = gpu::Buffer(ctx, kMaxBatch * sizeof(GpuCandidate), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostUpload);
     counts = gpu::Buffer(ctx, kMaxBatch * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUsage::HostReadback);
     reserve(1024, 3 * 4096);
+  }
+
+  static std::vector<Surface> surfaces(std::vector<std::vector<Eigen::Vector3f>> soups) {
+    std::vector<Surface> out;
+    for (std::vector<Eigen::Vector3f>& soup : soups) out.emplace_back(std::move(soup));
+    return out;
   }
 
   // Room for `tile_count` tiles and `corner_count` corners; new buffers mean a new graph.
@@ -181,44 +210,50 @@ struct VisibilityEngine::Impl {
 
   // Fills one candidate's record and its triangles (camera frame) into the staging.
   void stage(const VisibilityQuery& query, const geometry::CameraModel& camera, const Viewpoint& view) {
+    for (const ExtraInstance& instance : view.extra)  // refused even for a target behind the camera
+      if (instance.model < 0 || std::size_t(instance.model) >= extra_models.size())
+        throw InputError("visibility query", "extra.model", std::to_string(instance.model) + " was not added as an extra model");
     const Eigen::Isometry3f cam_T_world = view.cam_T_world.cast<float>();
-    const std::vector<Eigen::Vector3f>& target_world = objects[std::size_t(query.target)];
-    std::vector<Eigen::Vector3f> target(target_world.size());
-    for (std::size_t i = 0; i < target.size(); ++i) target[i] = cam_T_world * target_world[i];
+    const Surface& target_surface = objects[std::size_t(query.target)];
+    std::vector<Eigen::Vector3f> target(target_surface.corners.size());
+    for (std::size_t i = 0; i < target.size(); ++i) target[i] = cam_T_world * target_surface.corners[i];
     GpuCandidate record{};
     record.intrinsics[0] = float(camera.fx), record.intrinsics[1] = float(camera.fy);
     record.intrinsics[2] = float(camera.cx + 0.5), record.intrinsics[3] = float(camera.cy + 0.5);
     record.range[0] = float(query.near_plane), record.range[1] = float(query.far_plane);
     record.range[2] = float(camera.width), record.range[3] = float(camera.height);
-    std::vector<Eigen::Vector3f> extra;  // refused here when a model was not added, even for a target behind
-    appendExtraCorners(view, extra_models, extra);
     const bool any_ahead = std::any_of(target.begin(), target.end(), [&](const Eigen::Vector3f& p) { return p.z() > query.near_plane; });
     SampleGrid inner, outer;
-    double target_far = 0;
     if (any_ahead) {
       const PlaneRegion plane = projectedRegion(target, camera, query.near_plane, extendedPlane(camera, query.guard_band));
       const PlaneRegion region = intersection(plane, {0, 0, double(camera.width), double(camera.height)});
       inner = gridOver(region, config.samples, camera);
       const bool beyond_image = plane.u0 < 0 || plane.v0 < 0 || plane.u1 > camera.width || plane.v1 > camera.height;
       if (beyond_image) outer = gridOver(plane, config.samples, camera);
+      double target_far = 0;
       for (const Eigen::Vector3f& p : target) target_far = std::max(target_far, double(p.z()));
       target_far = std::min(target_far, query.far_plane);
+      const bool cull_target = target_surface.cullsBackFaces(cam_T_world, query.near_plane);
       record.triangles[0] = int(staged_corners.size() / 3);
       for (std::size_t i = 0; i + 2 < target.size(); i += 3)
-        if (std::max({target[i].z(), target[i + 1].z(), target[i + 2].z()}) > query.near_plane) appendCorners(&target[i]);
+        if (std::max({target[i].z(), target[i + 1].z(), target[i + 2].z()}) > query.near_plane && !(cull_target && target_surface.facesAway(i / 3, &target[i])))
+          appendCorners(&target[i]);
       record.triangles[1] = int(staged_corners.size() / 3) - record.triangles[0];
       record.triangles[2] = int(staged_corners.size() / 3);
       // Occluders matter only inside the image.
-      auto occluders = [&](const std::vector<Eigen::Vector3f>& world) {
+      auto occluders = [&](const Surface& surface, const Eigen::Isometry3f& cam_T_surface) {
+        if (region.empty()) return;
+        const bool cull = surface.cullsBackFaces(cam_T_surface, query.near_plane);
         Eigen::Vector3f t[3];
-        for (std::size_t i = 0; i + 2 < world.size(); i += 3) {
-          for (int k = 0; k < 3; ++k) t[k] = cam_T_world * world[i + k];
-          if (!region.empty() && mayOcclude(t, camera, query.near_plane, target_far, region)) appendCorners(t);
+        for (std::size_t i = 0; i + 2 < surface.corners.size(); i += 3) {
+          for (int k = 0; k < 3; ++k) t[k] = cam_T_surface * surface.corners[i + k];
+          if (!(cull && surface.facesAway(i / 3, t)) && mayOcclude(t, camera, query.near_plane, target_far, region)) appendCorners(t);
         }
       };
       for (std::size_t j = 0; j < objects.size(); ++j)
-        if (j != std::size_t(query.target)) occluders(objects[j]);
-      occluders(extra);
+        if (j != std::size_t(query.target)) occluders(objects[j], cam_T_world);
+      for (const ExtraInstance& instance : view.extra)
+        occluders(extra_models[std::size_t(instance.model)], cam_T_world * instance.world_T_model.cast<float>());
       record.triangles[3] = int(staged_corners.size() / 3) - record.triangles[2];
     }
     const auto put = [](float* to, const SampleGrid& g) { to[0] = float(g.u0), to[1] = float(g.v0), to[2] = float(g.du), to[3] = float(g.dv); };
@@ -237,7 +272,7 @@ VisibilityEngine::VisibilityEngine(gpu::Context& context, const render::Scene& s
 VisibilityEngine::~VisibilityEngine() = default;
 
 int VisibilityEngine::addExtraModel(const render::Model& model) {
-  impl_->extra_models.push_back(model.trianglePositions());
+  impl_->extra_models.emplace_back(model.trianglePositions());
   return int(impl_->extra_models.size()) - 1;
 }
 
