@@ -103,6 +103,7 @@ add_library(sensable_engine STATIC
   track/pose_filter.cpp
   track/tracker.cpp
   track/tracker_config.cpp
+  visibility/predicted_covariance.cpp
   visibility/reference.cpp
   visibility/triangle_bvh.cpp
   visibility/view_geometry.cpp

@@ -4,9 +4,13 @@
 
 #include <random>
 
+#include "bench/visibility_cases.h"
 #include "engine/core/error.h"
 #include "engine/render/scene.h"
 #include "engine/render/shapes.h"
+#include "engine/render/edge_model.h"
+#include "engine/render/trajectory.h"
+#include "engine/visibility/predicted_covariance.h"
 #include "engine/visibility/reference.h"
 #include "engine/visibility/triangle_bvh.h"
 #include "engine/visibility/view_geometry.h"
@@ -151,4 +155,47 @@ TEST_CASE("Closed surfaces are told from open ones by their edges, and their out
   const render::Scene cupboard = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/cupboard.json");
   CHECK_FALSE(outwardWinding(objectCorners(cupboard)[std::size_t(cupboard.findObject("can"))]).empty());
   CHECK_FALSE(outwardWinding(objectCorners(cupboard)[std::size_t(cupboard.findObject("cupboard"))]).empty());
+}
+
+TEST_CASE("Predicted covariance: hidden edges are left out, and distance and occlusion raise the deviations", "[visibility]") {
+  render::Model cube;
+  cube.meshes.push_back(render::box({0.2f, 0.2f, 0.2f}));
+  cube.nodes.push_back(render::Node{"cube", -1, Eigen::Affine3f::Identity(), {0}, {}});
+  const render::EdgeModel edges = render::EdgeModel::build(cube);
+  const Eigen::Isometry3d world_T_cube = Eigen::Isometry3d::Identity();
+  const TriangleBvh alone(placedCorners(cube, world_T_cube));
+  const geometry::CameraModel camera = bench::visibilityCamera();
+  const auto from = [](const Eigen::Vector3d& eye) { return render::lookAt(eye, {0, 0, 0.1}).inverse(); };
+  const Eigen::Vector3d oblique(0.6, -0.45, 0.5);
+  const PredictedCovariance near_view = predictCovariance(camera, edges, from(oblique), world_T_cube, alone);
+  const PredictedCovariance through = predictCovariance(camera, edges, from(oblique), world_T_cube, TriangleBvh());
+  // Three faces show nine edges; with no surfaces to hide them all twelve get nodes.
+  CHECK(near_view.visible_nodes > 20);
+  CHECK(near_view.visible_nodes < through.visible_nodes);
+  CHECK(double(near_view.visible_nodes) / through.visible_nodes == Approx(9.0 / 12).margin(0.08));
+  REQUIRE(std::isfinite(near_view.translation_sd));
+  REQUIRE(std::isfinite(near_view.rotation_sd));
+  // Twice as far: fewer nodes, each constraining less, so both deviations grow.
+  const PredictedCovariance far_view = predictCovariance(camera, edges, from(2.0 * oblique), world_T_cube, alone);
+  CHECK(far_view.visible_nodes < near_view.visible_nodes);
+  CHECK(far_view.translation_sd > 2 * near_view.translation_sd);
+  CHECK(far_view.rotation_sd > near_view.rotation_sd);
+  CHECK(far_view.log_det_information < near_view.log_det_information);
+  // A board in front of half the cube hides nodes and loosens the fit.
+  render::Model board;
+  board.meshes.push_back(render::box({0.02f, 1.0f, 1.0f}));
+  board.nodes.push_back(render::Node{"board", -1, Eigen::Affine3f::Identity(), {0}, {}});
+  std::vector<Eigen::Vector3f> with_board = placedCorners(cube, world_T_cube);
+  const std::vector<Eigen::Vector3f> board_corners = placedCorners(board, Eigen::Isometry3d(Eigen::Translation3d(0.3, 0.275, -0.3)));
+  with_board.insert(with_board.end(), board_corners.begin(), board_corners.end());
+  const PredictedCovariance hidden = predictCovariance(camera, edges, from(oblique), world_T_cube, TriangleBvh(with_board));
+  INFO("nodes: " << near_view.visible_nodes << " in the open, " << hidden.visible_nodes << " behind the board");
+  CHECK(hidden.visible_nodes < 0.8 * near_view.visible_nodes);
+  CHECK(hidden.visible_nodes > 0.2 * near_view.visible_nodes);
+  CHECK(hidden.translation_sd > near_view.translation_sd);
+  // Behind the camera: no node, nothing constrained.
+  const PredictedCovariance behind = predictCovariance(camera, edges, render::lookAt(oblique, 2.0 * oblique).inverse(), world_T_cube, alone);
+  CHECK(behind.visible_nodes == 0);
+  CHECK(std::isinf(behind.translation_sd));
+  CHECK(std::isinf(behind.log_det_information));
 }
