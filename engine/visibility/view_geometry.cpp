@@ -24,11 +24,16 @@ std::vector<std::vector<Eigen::Vector3f>> objectCorners(const render::Scene& sce
   return corners;
 }
 
+void checkExtraModels(const Viewpoint& view, std::size_t extra_models) {
+  for (const ExtraInstance& instance : view.extra)
+    if (instance.model < 0 || std::size_t(instance.model) >= extra_models)
+      throw InputError("visibility query", "extra.model", std::to_string(instance.model) + " was not added as an extra model");
+}
+
 void appendExtraCorners(const Viewpoint& view, const std::vector<std::vector<Eigen::Vector3f>>& extra_models,
                         std::vector<Eigen::Vector3f>& corners) {
+  checkExtraModels(view, extra_models.size());
   for (const ExtraInstance& instance : view.extra) {
-    if (instance.model < 0 || std::size_t(instance.model) >= extra_models.size())
-      throw InputError("visibility query", "extra.model", std::to_string(instance.model) + " was not added as an extra model");
     const Eigen::Isometry3f pose = instance.world_T_model.cast<float>();
     for (const Eigen::Vector3f& p : extra_models[std::size_t(instance.model)]) corners.push_back(pose * p);
   }

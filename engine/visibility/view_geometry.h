@@ -22,6 +22,9 @@ namespace sensable::visibility {
 std::vector<Eigen::Vector3f> placedCorners(const render::Model& model, const Eigen::Isometry3d& world_T_model);
 // Each scene object's triangles in the world frame, in the scene's order.
 std::vector<std::vector<Eigen::Vector3f>> objectCorners(const render::Scene& scene);
+// Throws InputError for an extra instance whose model is not among the first
+// `extra_models` added.
+void checkExtraModels(const Viewpoint& view, std::size_t extra_models);
 // Appends the world-frame corners of the viewpoint's extra instances, the models being
 // those of `extra_models` (model frame). Throws InputError for a model not among them.
 void appendExtraCorners(const Viewpoint& view, const std::vector<std::vector<Eigen::Vector3f>>& extra_models,

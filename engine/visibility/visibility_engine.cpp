@@ -210,9 +210,7 @@ struct VisibilityEngine::Impl {
 
   // Fills one candidate's record and its triangles (camera frame) into the staging.
   void stage(const VisibilityQuery& query, const geometry::CameraModel& camera, const Viewpoint& view) {
-    for (const ExtraInstance& instance : view.extra)  // refused even for a target behind the camera
-      if (instance.model < 0 || std::size_t(instance.model) >= extra_models.size())
-        throw InputError("visibility query", "extra.model", std::to_string(instance.model) + " was not added as an extra model");
+    checkExtraModels(view, extra_models.size());  // refused even for a target behind the camera
     const Eigen::Isometry3f cam_T_world = view.cam_T_world.cast<float>();
     const Surface& target_surface = objects[std::size_t(query.target)];
     std::vector<Eigen::Vector3f> target(target_surface.corners.size());
