@@ -105,6 +105,8 @@ add_library(sensable_engine STATIC
   track/tracker_config.cpp
   visibility/predicted_covariance.cpp
   visibility/reference.cpp
+  visibility/screen_triangles.cpp
+  visibility/tile_binning.cpp
   visibility/triangle_bvh.cpp
   visibility/view_geometry.cpp
   visibility/visibility.cpp

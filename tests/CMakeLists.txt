@@ -54,6 +54,7 @@ add_executable(sensable_tests
   test_track_math.cpp
   test_view_matching.cpp
   test_view_measures.cpp
+  test_screen_triangles.cpp
   test_visibility_engine.cpp
   test_visibility_reference.cpp
   test_walk_sim.cpp

@@ -128,3 +128,26 @@ GPU_TEST_CASE("GPU visibility of a square from above agrees with the reference, 
   views[0].extra.push_back({5, Eigen::Isometry3d::Identity()});
   CHECK_THROWS_WITH(engine.evaluate(query, views), Catch::Contains("extra.model: 5 was not added"));
 }
+
+GPU_TEST_CASE("a surface the target lies on does not hide it, for the engine or the reference", "[visibility][gpu]") {
+  // A square decal on a floor in its own plane: rounding alone would pick a winner
+  // sample by sample, so a contact must count as seen.
+  const render::Scene scene = render::parseScene(R"({"objects": [
+    {"name": "decal", "shape": {"type": "plane", "size": [1, 1]}, "pose": {"translation": [0.1, 0.05, 0], "rotation_deg": [0, 0, 17]}},
+    {"name": "floor", "shape": {"type": "plane", "size": [4, 4]}}]})",
+                                                 "decal.json", ".");
+  VisibilityEngine engine(test::context(), scene);
+  ReferenceVisibility reference(scene);
+  std::vector<Viewpoint> views(2);
+  views[0].cam_T_world = test::lookingDown(2);
+  views[1].cam_T_world = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()) * test::lookingDown(2.5);  // oblique
+  const VisibilityQuery query = test::downQuery(0);
+  const std::vector<ViewVisibility> gpu = engine.evaluate(query, views);
+  const std::vector<ViewVisibility> cpu = reference.evaluate(query, views, 4);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    INFO("view " << i);
+    REQUIRE(cpu[i].target_pixels > 1000);
+    CHECK(gpu[i].unoccluded == 1.0);
+    CHECK(cpu[i].unoccluded == 1.0);
+  }
+}

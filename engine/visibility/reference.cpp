@@ -77,7 +77,8 @@ ViewVisibility ReferenceVisibility::evaluateOne(const VisibilityQuery& query, co
       ++alone;
       if (!row_inside || u < 0 || u >= camera.width) continue;
       ++inside;
-      if (!target.environment.anyHit(origin, direction, near_plane, depth) && !extra_bvh.anyHit(origin, direction, near_plane, depth))
+      const float in_front = depth * float(1 - kContactTolerance);
+      if (!target.environment.anyHit(origin, direction, near_plane, in_front) && !extra_bvh.anyHit(origin, direction, near_plane, in_front))
         ++unoccluded;
     }
   }

@@ -9,7 +9,10 @@
 // - A: the area of the image where the target alone would be seen (its frontmost
 //   surface, self-occlusion included, between the near and far planes);
 // - B: the part of A where it stays frontmost with the rest of the scene and the
-//   candidate's extra instances (the robot's own links) drawn too;
+//   candidate's extra instances (the robot's own links) drawn too. A surface hides the
+//   target only where it lies nearer by more than kContactTolerance of the depth, so
+//   that a surface the target rests on or a decal lies on decides nothing by rounding:
+//   it leaves the target seen;
 // - A_ext: as A, over the image grown by `guard_band` of its size on every side.
 // unoccluded = B / A and in_image = A / A_ext; both are 0 when A is. A target beyond
 // the guard band, or behind the camera, counts as outside. Each method estimates these
@@ -23,6 +26,10 @@
 #include "engine/geometry/camera.h"
 
 namespace sensable::visibility {
+
+// Relative depth within which another surface counts as touching the target, not in
+// front of it (visibility_rays.comp has the same figure).
+inline constexpr double kContactTolerance = 1e-4;
 
 // An extra model placed for one candidate only: a model added to the engine with
 // addExtraModel (the robot's links at that configuration).
