@@ -97,6 +97,7 @@ add_library(sensable_engine STATIC
   render/token_cursor.cpp
   render/trajectory.cpp
   track/control_nodes.cpp
+  track/occluder_outline.cpp
   track/edge_search.cpp
   track/irls.cpp
   track/jacobian.cpp

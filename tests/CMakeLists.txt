@@ -13,6 +13,7 @@ add_executable(sensable_tests
   support/files.cpp
   support/gpu_test.cpp
   support/images.cpp
+  support/tracker_run.cpp
   fuzz/fuzz_parsers.cpp
   test_access_probe.cpp
   test_acquisition.cpp
@@ -54,6 +55,8 @@ add_executable(sensable_tests
   test_track_math.cpp
   test_view_matching.cpp
   test_view_measures.cpp
+  test_occluder_outline.cpp
+  test_predicted_covariance.cpp
   test_screen_triangles.cpp
   test_visibility_engine.cpp
   test_visibility_reference.cpp

@@ -11,6 +11,7 @@
 #include "engine/render/trajectory.h"
 #include "engine/track/tracker.h"
 #include "tests/support/gpu_test.h"
+#include "tests/support/tracker_run.h"
 
 using namespace sensable;
 
@@ -20,58 +21,8 @@ double rotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) 
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
 }
 
-// Renders `scene` along `samples` (plus per-frame extra instances, e.g. an occluder),
-// adds Gaussian noise, tracks the named objects from their first true pose, and
-// returns per frame and object the result and the true pose.
-struct Frame {
-  std::vector<track::ObjectResult> results;
-  std::vector<Eigen::Isometry3d> truth;
-};
-
-std::vector<Frame> runTracker(const render::Scene& scene, const std::vector<std::string>& names,
-                              const std::vector<render::CameraSample>& samples, const geometry::CameraModel& camera,
-                              track::TrackerConfig config, double noise,
-                              const std::function<void(std::size_t, std::vector<render::Instance>&)>& extra = {},
-                              const render::Model* extra_model = nullptr) {
-  render::Renderer renderer(test::context(), {camera.width, camera.height, render::kRenderColour});
-  std::vector<render::Instance> instances;
-  for (const auto& o : scene.objects) instances.push_back({renderer.addModel(scene.models[std::size_t(o.model)]), o.world_T_object, o.id});
-  const int extra_id = extra_model ? renderer.addModel(*extra_model) : -1;
-  std::vector<track::TrackedObject> objects;
-  std::vector<Eigen::Isometry3d> world_T;
-  for (const auto& name : names) {
-    const auto& o = scene.objects[std::size_t(scene.findObject(name))];
-    world_T.push_back(o.world_T_object);
-    objects.push_back({name, scene.models[std::size_t(o.model)], samples[0].world_T_cam.inverse() * o.world_T_object});
-  }
-  config.camera = camera;
-  track::Tracker tracker(test::context(), config, objects);
-  cv::RNG rng(5);
-  std::vector<Frame> out;
-  for (std::size_t f = 0; f < samples.size(); ++f) {
-    std::vector<render::Instance> all = instances;
-    if (extra) {
-      extra(f, all);
-      for (auto& i : all)
-        if (i.model < 0) i.model = extra_id;
-    }
-    const auto img = renderer.render(render::PerspectiveView{camera, samples[f].world_T_cam.inverse(), 0.02, 50}, all);
-    cv::Mat gray;
-    cv::cvtColor(cv::Mat(camera.height, camera.width, CV_8UC4, const_cast<std::uint8_t*>(img.rgba.data())), gray, cv::COLOR_RGBA2GRAY);
-    if (noise > 0) {
-      cv::Mat n(gray.size(), CV_32F), g;
-      rng.fill(n, cv::RNG::NORMAL, 0, noise);
-      gray.convertTo(g, CV_32F);
-      g += n;
-      g.convertTo(gray, CV_8U);
-    }
-    Frame fr;
-    fr.results = tracker.track({gray.data, gray.total()}, samples[f].time);
-    for (const auto& w : world_T) fr.truth.push_back(samples[f].world_T_cam.inverse() * w);
-    out.push_back(fr);
-  }
-  return out;
-}
+using test::runTracker;
+using Frame = test::TrackedFrame;
 
 // A 30 fps trajectory of the given type, aimed at the scene's tracked objects.
 std::vector<render::CameraSample> sceneTrajectory(const render::Scene& scene, const std::string& type, double duration) {

@@ -1,5 +1,7 @@
 #include "engine/track/tracker.h"
 
+#include "engine/track/occluder_outline.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -50,7 +52,7 @@ const char* trackStateName(TrackState state) {
 constexpr double kNear = 0.01, kFar = 100;
 
 struct Tracker::Impl {
-  Impl(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects);
+  Impl(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects, std::vector<render::Model> occluders);
   void extendGraph(graph::FrameGraph& g);
   void placeAllNodes();
   void moveNodes(int iteration);
@@ -60,11 +62,13 @@ struct Tracker::Impl {
   gpu::Context& context;
   TrackerConfig config;
   std::vector<TrackedObject> objects;
+  std::vector<render::Model> occluder_models;  // known, not tracked
+  std::vector<std::optional<Eigen::Isometry3d>> occluder_poses;  // camera frame; none: not drawn
   geometry::CameraModel pinhole;  // the undistorted images' camera
   std::vector<render::EdgeModel> edge_models;
   std::vector<render::Bounds> bounds;  // per object, model frame
   std::unique_ptr<render::Renderer> renderer;  // the hidden-line depth pass's; none when it casts rays
-  std::vector<int> render_ids;
+  std::vector<int> render_ids;  // the objects', then the known occluders'
   std::vector<std::unique_ptr<EdgeSearch>> searches;  // one per outer iteration
   std::unique_ptr<image::Frontend> frontend;
 
@@ -75,8 +79,9 @@ struct Tracker::Impl {
   std::vector<ControlNode> nodes;  // of the current iteration, hidden or not
   std::vector<NodeHits> hits;      // their search results, once read back
   render::DepthPassFrame depth_frame;  // what the hidden-line render draws
-  // The objects' triangles, model frame, when the hidden-line test casts rays at them
-  // instead (empty otherwise); and those of this frame, in the camera frame.
+  // The objects' triangles, then the known occluders', model frame, when the
+  // hidden-line test casts rays at them instead (empty otherwise); and those of this
+  // frame, in the camera frame.
   std::vector<std::vector<Eigen::Vector3f>> triangles;
   std::vector<OccluderTriangle> occluders;
   std::vector<ControlNode> shown_nodes;  // the visible nodes of the last fit
@@ -88,10 +93,12 @@ struct Tracker::Impl {
   StageTimings stage_times;
 };
 
-Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<TrackedObject> objs)
+Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<TrackedObject> objs, std::vector<render::Model> known)
     : context(ctx),
       config(cfg),
       objects(std::move(objs)),
+      occluder_models(std::move(known)),
+      occluder_poses(occluder_models.size()),
       pinhole([&] {
         cfg.camera.validate("tracker camera");
         geometry::CameraModel p = cfg.camera;
@@ -124,13 +131,17 @@ Tracker::Impl::Impl(gpu::Context& ctx, const TrackerConfig& cfg, std::vector<Tra
   }
   std::size_t triangle_total = 0;
   for (const TrackedObject& o : objects) triangle_total += o.model.triangleCount();
+  for (const render::Model& m : occluder_models) triangle_total += m.triangleCount();
   if (config.nodes.raycast_triangles < 0) throw InputError("tracker", "nodes.raycast_triangles", "must not be negative");
-  if (triangle_total <= std::size_t(config.nodes.raycast_triangles))
+  if (triangle_total <= std::size_t(config.nodes.raycast_triangles)) {
     for (const TrackedObject& o : objects) triangles.push_back(o.model.trianglePositions());
+    for (const render::Model& m : occluder_models) triangles.push_back(m.trianglePositions());
+  }
   const int max_occluders = triangles.empty() ? 0 : std::max(1, int(triangle_total));
   if (triangles.empty()) {
     renderer = std::make_unique<render::Renderer>(ctx, render::RendererConfig{cfg.camera.width, cfg.camera.height, render::kRenderDepth});
     for (const TrackedObject& o : objects) render_ids.push_back(renderer->addModel(o.model));
+    for (const render::Model& m : occluder_models) render_ids.push_back(renderer->addModel(m));
   }
   fits.resize(objects.size());
   camera_information.assign(objects.size(), geometry::Matrix6d::Zero());
@@ -214,21 +225,27 @@ std::array<int, 4> Tracker::Impl::modelWindow() const {
 void Tracker::Impl::placeAllNodes() {
   const StageClock clock(stage_times.project);
   HiddenLineTest test{true, kNear, kFar, config.nodes.depth_tolerance, {0, 0, 0, 0}, {pinhole.fx, pinhole.fy, pinhole.cx, pinhole.cy}};
+  // What hides nodes: the active objects at their predicted poses, and the known
+  // occluders placed for this frame.
+  std::vector<std::pair<std::size_t, Eigen::Isometry3d>> drawn;  // index into render_ids / triangles, pose
+  for (std::size_t o = 0; o < objects.size(); ++o)
+    if (active[o]) drawn.emplace_back(o, poses[o]);
+  for (std::size_t k = 0; k < occluder_poses.size(); ++k)
+    if (occluder_poses[k]) drawn.emplace_back(objects.size() + k, *occluder_poses[k]);
   if (triangles.empty()) {
     depth_frame.instances.clear();
-    for (std::size_t o = 0; o < objects.size(); ++o)
-      if (active[o]) depth_frame.instances.push_back({render_ids[o], poses[o], std::uint32_t(o + 1)});  // the camera frame serves as the world
+    for (const auto& [index, pose] : drawn)
+      depth_frame.instances.push_back({render_ids[index], pose, std::uint32_t(index + 1)});  // the camera frame serves as the world
     depth_frame.view = render::PerspectiveView{pinhole, Eigen::Isometry3d::Identity(), kNear, kFar};
     depth_frame.view.window = test.window = modelWindow();
   } else {
     occluders.clear();
-    for (std::size_t o = 0; o < objects.size(); ++o) {
-      if (!active[o]) continue;
-      const Eigen::Affine3f pose = poses[o].cast<float>();
-      for (std::size_t k = 0; k + 2 < triangles[o].size(); k += 3) {
+    for (const auto& [index, pose_d] : drawn) {
+      const Eigen::Affine3f pose = pose_d.cast<float>();
+      for (std::size_t k = 0; k + 2 < triangles[index].size(); k += 3) {
         OccluderTriangle t;
         for (auto [corner, c] : {std::pair{&t.a, 0}, std::pair{&t.b, 1}, std::pair{&t.c, 2}}) {
-          const Eigen::Vector3f p = pose * triangles[o][k + std::size_t(c)];
+          const Eigen::Vector3f p = pose * triangles[index][k + std::size_t(c)];
           *corner = {p.x(), p.y(), p.z(), 0};
         }
         occluders.push_back(t);
@@ -239,6 +256,14 @@ void Tracker::Impl::placeAllNodes() {
   nodes.clear();
   for (std::size_t o = 0; o < objects.size(); ++o)
     if (active[o]) placeNodes(pinhole, edge_models[o].edgesAt(poses[o]), poses[o], int(o), config.nodes, nodes);
+  std::vector<OccluderOutline> outlines;  // of the known occluders: nodes beside them would find their edges
+  for (std::size_t k = 0; k < occluder_poses.size(); ++k) {
+    if (!occluder_poses[k]) continue;
+    const render::Bounds b = occluder_models[k].bounds();
+    if (std::optional<OccluderOutline> o = boxOutline(pinhole, {b.min.cast<double>(), b.max.cast<double>()}, *occluder_poses[k], kNear))
+      outlines.push_back(std::move(*o));
+  }
+  dropNodesNearOutlines(outlines, config.search.cutoff, nodes);
   if (nodes.size() > std::size_t(config.max_nodes)) {
     spdlog::warn("tracker: {} control nodes, keeping the first {} (raise max_nodes or the spacing)", nodes.size(), config.max_nodes);
     nodes.resize(std::size_t(config.max_nodes));
@@ -301,8 +326,9 @@ void Tracker::Impl::fit(int iteration) {
   }
 }
 
-Tracker::Tracker(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects)
-    : impl_(std::make_unique<Impl>(context, config, std::move(objects))) {}
+Tracker::Tracker(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects,
+                 std::vector<render::Model> occluders)
+    : impl_(std::make_unique<Impl>(context, config, std::move(objects), std::move(occluders))) {}
 Tracker::~Tracker() = default;
 
 std::vector<ObjectResult> Tracker::track(std::span<const std::uint8_t> frame, double timestamp) {
@@ -404,6 +430,13 @@ void Tracker::resetPose(std::size_t object, const Eigen::Isometry3d& cam_T_obj) 
   m.poses[object] = cam_T_obj;
   m.filters[object] = PoseFilter(m.config.filter);  // starts again from the next measurement
   m.active[object] = true;
+}
+
+void Tracker::setOccluderPose(std::size_t occluder, const std::optional<Eigen::Isometry3d>& cam_T_occluder) {
+  Impl& m = *impl_;
+  if (occluder >= m.occluder_poses.size()) throw InputError("tracker", "occluder", "no known occluder " + std::to_string(occluder));
+  if (cam_T_occluder && !cam_T_occluder->matrix().allFinite()) throw InputError("tracker", "occluder pose", "is not finite");
+  m.occluder_poses[occluder] = cam_T_occluder;
 }
 
 const TrackerConfig& Tracker::config() const { return impl_->config; }

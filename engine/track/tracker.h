@@ -97,7 +97,11 @@ struct StageTimings {
 
 class Tracker {
  public:
-  Tracker(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects);
+  // `occluders`: surfaces the tracker knows but does not track, such as the robot's
+  // own links or the mapped scene. They hide control nodes in the hidden-line test
+  // wherever setOccluderPose has placed them, and are never searched for.
+  Tracker(gpu::Context& context, const TrackerConfig& config, std::vector<TrackedObject> objects,
+          std::vector<render::Model> occluders = {});
   ~Tracker();
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
@@ -112,6 +116,9 @@ class Tracker {
   // Restarts an object from a pose found elsewhere (initialisation), forgetting its
   // filter's motion, and makes it active.
   void resetPose(std::size_t object, const Eigen::Isometry3d& cam_T_obj);
+  // Where a known occluder is from the next frame on (camera frame), or none: not
+  // drawn. The caller moves it as the robot or the camera moves.
+  void setOccluderPose(std::size_t occluder, const std::optional<Eigen::Isometry3d>& cam_T_occluder);
 
   const TrackerConfig& config() const;
   // Per-pass times of the last frame (front end, searches, fits).

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
-#include <thread>
 
 #include "engine/core/error.h"
+#include "engine/core/parallel_for.h"
 #include "engine/visibility/view_geometry.h"
 
 namespace sensable::visibility {
@@ -29,15 +28,8 @@ std::vector<ViewVisibility> ReferenceVisibility::evaluate(const VisibilityQuery&
   query.validate(viewpoints.size(), objects_.size());
   if (supersampling < 1 || supersampling > 64)
     throw InputError("visibility reference", "supersampling", "expected 1 to 64 samples per pixel side");
-  // Viewpoints are independent: split them over the cores (results do not depend on how).
-  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, viewpoints.size());
   std::vector<ViewVisibility> results(viewpoints.size());
-  std::vector<std::future<void>> parts;
-  for (std::size_t t = 0; t < threads; ++t)
-    parts.push_back(std::async(std::launch::async, [&, t] {
-      for (std::size_t i = t; i < viewpoints.size(); i += threads) results[i] = evaluateOne(query, viewpoints[i], supersampling);
-    }));
-  for (std::future<void>& part : parts) part.get();  // rethrows a part's error
+  parallelFor(viewpoints.size(), [&](std::size_t i) { results[i] = evaluateOne(query, viewpoints[i], supersampling); });
   return results;
 }
 
