@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "bench/bench_util.h"
 #include "bench/visibility_cases.h"
@@ -13,6 +14,7 @@
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
 #include "engine/render/scene.h"
+#include "engine/visibility/predicted_covariance.h"
 #include "engine/visibility/reference.h"
 #include "engine/visibility/visibility_engine.h"
 
@@ -27,28 +29,47 @@ struct CaseResult {
   double wall_ms = 0, gpu_ms = 0;  // medians for the batch
   double max_abs_error = 0;        // over both fractions, on the checked candidates
   double occluders = 0;
+  double nodes = 0;  // visible control nodes per candidate, with covariance
+  std::vector<visibility::ViewVisibility> fractions;
 };
 
-CaseResult runCase(visibility::VisibilityEngine& engine, const visibility::ReferenceVisibility& reference,
-                   const visibility::VisibilityQuery& query, const std::vector<visibility::Viewpoint>& views, const VisibilityBenchOptions& o) {
+// The measures a case times: the fractions alone, or the fractions and the predicted
+// covariance, as a planner asks for them.
+enum class Measure { Occlusion, Covariance };
+
+CaseResult runCase(visibility::VisibilityEngine& engine, const visibility::CovariancePredictor& predictor,
+                   const visibility::VisibilityQuery& query, const std::vector<visibility::Viewpoint>& views, Measure measure,
+                   const VisibilityBenchOptions& o) {
   std::vector<double> wall, gpu;
-  std::vector<visibility::ViewVisibility> result;
+  CaseResult r;
+  std::vector<visibility::PredictedCovariance> covariance;
   for (int run = -1; run < o.runs; ++run) {  // run -1 warms allocations and the pipeline
     const auto start = std::chrono::steady_clock::now();
-    result = engine.evaluate(query, views);
+    r.fractions = engine.evaluate(query, views);
+    if (measure == Measure::Covariance) covariance = predictor.evaluate(query, views);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (run < 0) continue;
     wall.push_back(ms);
     gpu.push_back(engine.timings().passes.empty() ? 0 : engine.timings().passes.front().gpu_ms);
   }
-  CaseResult r{median(wall), median(gpu), 0, engine.meanOccluders()};
-  const std::size_t checked = std::min<std::size_t>(views.size(), std::size_t(o.checked));
-  const std::vector<visibility::ViewVisibility> truth = reference.evaluate(query, std::span(views).first(checked));
-  for (std::size_t i = 0; i < checked; ++i)
-    if (truth[i].target_pixels >= 0.01 * query.width * query.height)
-      r.max_abs_error = std::max({r.max_abs_error, std::abs(result[i].unoccluded - truth[i].unoccluded),
-                                  std::abs(result[i].in_image - truth[i].in_image)});
+  r.wall_ms = median(wall);
+  r.gpu_ms = median(gpu);
+  r.occluders = engine.meanOccluders();
+  for (const visibility::PredictedCovariance& c : covariance) r.nodes += c.visible_nodes / double(views.size());
   return r;
+}
+
+// The largest difference from the reference over both fractions, on the first `checked`
+// candidates whose target shows 1 % of the image or more.
+double maxError(const visibility::ReferenceVisibility& reference, const visibility::VisibilityQuery& query,
+                const std::vector<visibility::Viewpoint>& views, const std::vector<visibility::ViewVisibility>& result, int checked) {
+  const std::size_t count = std::min<std::size_t>(views.size(), std::size_t(checked));
+  const std::vector<visibility::ViewVisibility> truth = reference.evaluate(query, std::span(views).first(count));
+  double error = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (truth[i].target_pixels >= 0.01 * query.width * query.height)
+      error = std::max({error, std::abs(result[i].unoccluded - truth[i].unoccluded), std::abs(result[i].in_image - truth[i].in_image)});
+  return error;
 }
 
 }  // namespace
@@ -67,7 +88,8 @@ int runVisibilityBench(const VisibilityBenchOptions& o) {
               "whose target shows 1 %% of the image or more\n",
               machineLine(device.name, device.driver).c_str(), o.runs, o.checked);
   std::printf("thesis (§7.6, §8.5): one occlusion query per configuration, 0.6-2 ms each\n");
-  std::printf("predicted covariance: not built yet, so there are no \"covariance\" rows\n");
+  std::printf("covariance rows: the fractions, then the predicted pose covariance of the tracker's nodes at 640x480 "
+              "(CPU, every core), for the same candidates\n");
   nlohmann::json json;
   json["machine"] = machineJson(device.name, device.driver);
   json["thesis_ms_per_configuration"] = {0.6, 2.0};
@@ -80,39 +102,49 @@ int runVisibilityBench(const VisibilityBenchOptions& o) {
     if (target < 0) throw InputError(file, "target", "no object named '" + target_name + "' in the scene");
     visibility::VisibilityEngine engine(context, scene, config);
     visibility::ReferenceVisibility reference(scene);
+    visibility::CovariancePredictor predictor(scene);
     ViewpointCases cases;
     cases.arm_model = engine.addExtraModel(armModel());
     reference.addExtraModel(armModel());
+    predictor.addExtraModel(armModel());
     const int most = *std::max_element(o.batches.begin(), o.batches.end());
     const std::vector<visibility::Viewpoint> all = randomViewpoints(scene, target, most, cases);
     std::size_t triangles = 0;
     for (const render::Model& model : scene.models) triangles += model.triangleCount();
     std::printf("\n== %s, target %s (%zu triangles in the scene), %d cells per grid ==\n", file.c_str(), target_name.c_str(), triangles,
                 config.samples);
-    std::printf("  %-9s %6s %14s %14s %12s %11s %16s\n", "size", "batch", "ms/candidate", "GPU ms/cand.", "batch ms", "occluders",
-                "max |error|");
+    std::printf("  %-10s %-9s %6s %14s %14s %12s %11s %7s %12s\n", "measure", "size", "batch", "ms/candidate", "GPU ms/cand.", "batch ms",
+                "occluders", "nodes", "max |error|");
+    std::map<std::string, double> errors;
     for (const auto& [width, height] : o.sizes) {
       visibility::VisibilityQuery query;
       query.camera = visibilityCamera();
       query.width = width;
       query.height = height;
       query.target = target;
-      for (const int batch : o.batches) {
-        const std::vector<visibility::Viewpoint> views(all.begin(), all.begin() + batch);
-        const CaseResult r = runCase(engine, reference, query, views, o);
-        const std::string size = std::to_string(width) + "x" + std::to_string(height);
-        std::printf("  %-9s %6d %14.4f %14.4f %12.3f %11.1f %16.4f\n", size.c_str(), batch, r.wall_ms / batch, r.gpu_ms / batch,
-                    r.wall_ms, r.occluders, r.max_abs_error);
-        json["cases"].push_back({{"scene", file},
-                                 {"target", target_name},
-                                 {"resolution", size},
-                                 {"batch", batch},
-                                 {"measure", "occlusion"},
-                                 {"ms_per_candidate", r.wall_ms / batch},
-                                 {"gpu_ms_per_candidate", r.gpu_ms / batch},
-                                 {"max_abs_error", r.max_abs_error},
-                                 {"mean_occluders", r.occluders}});
-      }
+      for (const Measure measure : {Measure::Occlusion, Measure::Covariance})
+        for (const int batch : o.batches) {
+          const std::vector<visibility::Viewpoint> views(all.begin(), all.begin() + batch);
+          CaseResult r = runCase(engine, predictor, query, views, measure, o);
+          // The fractions do not depend on the measure: one comparison serves both rows.
+          const std::string key = std::to_string(width) + "x" + std::to_string(height) + "/" + std::to_string(batch);
+          if (measure == Measure::Occlusion) errors[key] = maxError(reference, query, views, r.fractions, o.checked);
+          r.max_abs_error = errors[key];
+          const std::string size = std::to_string(width) + "x" + std::to_string(height);
+          const char* name = measure == Measure::Occlusion ? "occlusion" : "covariance";
+          std::printf("  %-10s %-9s %6d %14.4f %14.4f %12.3f %11.1f %7.1f %12.4f\n", name, size.c_str(), batch, r.wall_ms / batch,
+                      r.gpu_ms / batch, r.wall_ms, r.occluders, r.nodes, r.max_abs_error);
+          json["cases"].push_back({{"scene", file},
+                                   {"target", target_name},
+                                   {"resolution", size},
+                                   {"batch", batch},
+                                   {"measure", name},
+                                   {"ms_per_candidate", r.wall_ms / batch},
+                                   {"gpu_ms_per_candidate", r.gpu_ms / batch},
+                                   {"max_abs_error", r.max_abs_error},
+                                   {"mean_occluders", r.occluders},
+                                   {"mean_visible_nodes", r.nodes}});
+        }
     }
   }
   writeJson(json, o.json_path);

@@ -151,3 +151,28 @@ GPU_TEST_CASE("a surface the target lies on does not hide it, for the engine or 
     CHECK(cpu[i].unoccluded == 1.0);
   }
 }
+
+GPU_TEST_CASE("a batch staged on several cores answers as one staged on one", "[visibility][gpu]") {
+  const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/cupboard.json");
+  const int target = scene.findObject("can");
+  VisibilityEngine engine(test::context(), scene);
+  bench::ViewpointCases cases;
+  cases.arm_model = engine.addExtraModel(bench::armModel());
+  const std::vector<Viewpoint> views = bench::randomViewpoints(scene, target, 256, cases);
+  VisibilityQuery query;
+  query.camera = bench::visibilityCamera();
+  query.target = target;
+  // 64 candidates are staged on one core, 256 in runs of them on every core; a
+  // candidate's samples depend on its place in the batch only.
+  const std::vector<ViewVisibility> alone = engine.evaluate(query, std::span(views).first(64));
+  const std::vector<ViewVisibility> together = engine.evaluate(query, views);
+  int seen = 0;
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    INFO("candidate " << i);
+    CHECK(alone[i].unoccluded == together[i].unoccluded);
+    CHECK(alone[i].in_image == together[i].in_image);
+    CHECK(alone[i].target_pixels == together[i].target_pixels);
+    seen += alone[i].target_pixels > 0;
+  }
+  CHECK(seen > 40);
+}

@@ -99,7 +99,7 @@ void binGrid(int candidate, int which, const SampleGrid& grid, const GridTriangl
   const std::int32_t in_y0 = std::clamp(int(std::lround(-grid.v0 / grid.dv)), 0, grid.ny);
   const std::int32_t in_x1 = std::clamp(int(std::lround((camera.width - grid.u0) / grid.du)), 0, grid.nx);
   const std::int32_t in_y1 = std::clamp(int(std::lround((camera.height - grid.v0) / grid.dv)), 0, grid.ny);
-  CellCounts& counted = batch.counted[std::size_t(candidate)];
+  CellCounts& counted = batch.counted.back();
   std::vector<int> first_entry(tile_count, -1);
   for (std::size_t tile = 0; tile < tile_count; ++tile) {
     if (targets[tile] == 0) continue;  // no sample meets the target
@@ -143,6 +143,18 @@ void binGrid(int candidate, int which, const SampleGrid& grid, const GridTriangl
   };
   fill(triangles.target_first, triangles.target_count, true);
   fill(triangles.occluder_first, triangles.occluder_count, false);
+}
+
+void appendBatch(const TileBatch& part, std::int32_t triangle_offset, TileBatch& batch) {
+  const auto entry_offset = std::int32_t(batch.entries.size());
+  for (GpuTile tile : part.tiles) {
+    tile.lists[0] += entry_offset;
+    tile.lists[2] += entry_offset;
+    batch.tiles.push_back(tile);
+  }
+  for (const std::int32_t entry : part.entries) batch.entries.push_back(entry + triangle_offset);
+  batch.candidate.insert(batch.candidate.end(), part.candidate.begin(), part.candidate.end());
+  batch.counted.insert(batch.counted.end(), part.counted.begin(), part.counted.end());
 }
 
 std::vector<CellCounts> totalCounts(const TileBatch& batch, const std::uint32_t* row_words) {

@@ -57,9 +57,14 @@ struct GridTriangles {
   int occluder_first = 0, occluder_count = 0;  // none for the outer grid
 };
 
-// Bins one grid of candidate `candidate` (0: inner, 1: outer) into `batch`.
+// Bins one grid (0: inner, 1: outer) of a candidate into `batch`, whose counted.back()
+// is that candidate's; `candidate`, its index in the whole batch, seeds the jitter.
 void binGrid(int candidate, int which, const SampleGrid& grid, const GridTriangles& triangles, const geometry::CameraModel& camera,
              double far_plane, TileBatch& batch);
+
+// Appends a batch staged apart (the next candidates, their triangles stored after
+// `triangle_offset` others) to `batch`.
+void appendBatch(const TileBatch& part, std::int32_t triangle_offset, TileBatch& batch);
 
 // The per-row words the pass writes back (three 8-bit counts each, eight rows a tile),
 // added to the host's counts per candidate.

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "engine/core/error.h"
+#include "engine/core/parallel_for.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/descriptors.h"
 #include "engine/gpu/pipeline.h"
@@ -71,6 +73,27 @@ struct Surface {
 
 }  // namespace
 
+// A batch, or part of one, as the host prepares it.
+struct Staging {
+  std::vector<ScreenTriangle> triangles;
+  TileBatch batch;
+  std::vector<std::array<double, 2>> cell_areas;  // of the inner and outer grids per candidate, in pixels
+  double occluders = 0;                           // triangles, summed over the candidates
+
+  void clear() {
+    triangles.clear();
+    batch.clear();
+    cell_areas.clear();
+    occluders = 0;
+  }
+  void append(const Staging& part) {
+    appendBatch(part.batch, std::int32_t(triangles.size()), batch);
+    triangles.insert(triangles.end(), part.triangles.begin(), part.triangles.end());
+    cell_areas.insert(cell_areas.end(), part.cell_areas.begin(), part.cell_areas.end());
+    occluders += part.occluders;
+  }
+};
+
 struct VisibilityEngine::Impl {
   gpu::Context& context;
   VisibilityEngineConfig config;
@@ -80,10 +103,8 @@ struct VisibilityEngine::Impl {
   GrowingBuffer tiles, entries, screen_triangles, rows;  // rows: the pass's words, eight a tile
   std::unique_ptr<graph::FrameGraph> graph;
   double mean_occluders = 0;
-  // Staging, kept between calls.
-  std::vector<ScreenTriangle> staged_triangles;
-  TileBatch batch;
-  std::vector<std::array<double, 2>> cell_areas;  // of the inner and outer grids per candidate, in pixels
+  Staging staged;              // the batch, kept between calls
+  std::vector<Staging> parts;  // its parts, staged on several cores
 
   Impl(gpu::Context& ctx, const render::Scene& scene, const VisibilityEngineConfig& c)
       : context(ctx),
@@ -106,10 +127,10 @@ struct VisibilityEngine::Impl {
 
   // Room for the staged batch; new buffers mean a new graph.
   void reserve() {
-    bool grown = tiles.fit(context, batch.tiles.size() * sizeof(GpuTile));
-    grown = entries.fit(context, batch.entries.size() * sizeof(std::int32_t)) || grown;
-    grown = screen_triangles.fit(context, staged_triangles.size() * sizeof(ScreenTriangle)) || grown;
-    grown = rows.fit(context, batch.tiles.size() * kRowsPerTile * sizeof(std::uint32_t)) || grown;
+    bool grown = tiles.fit(context, staged.batch.tiles.size() * sizeof(GpuTile));
+    grown = entries.fit(context, staged.batch.entries.size() * sizeof(std::int32_t)) || grown;
+    grown = screen_triangles.fit(context, staged.triangles.size() * sizeof(ScreenTriangle)) || grown;
+    grown = rows.fit(context, staged.batch.tiles.size() * kRowsPerTile * sizeof(std::uint32_t)) || grown;
     if (grown || !graph) buildGraph();
   }
 
@@ -145,7 +166,7 @@ struct VisibilityEngine::Impl {
               .update(ctx.device(), set);
           pipeline.bind(ctx.cmd());
           pipeline.bindSet(ctx.cmd(), set);
-          const std::size_t tile_count = batch.tiles.size();
+          const std::size_t tile_count = staged.batch.tiles.size();
           const std::size_t most = context.limits().maxComputeWorkGroupCount[0];  // a workgroup per tile
           for (std::size_t first = 0; first < tile_count; first += most) {
             pipeline.pushConstants(ctx.cmd(), RaysPush{std::int32_t(first)});
@@ -158,7 +179,7 @@ struct VisibilityEngine::Impl {
   // Appends the target's triangles, projected, and returns the bounds of their
   // projection on the guard-banded plane (empty when none is in front of the near plane).
   PlaneRegion stageTarget(const VisibilityQuery& query, const geometry::CameraModel& camera, const Eigen::Isometry3f& cam_T_world,
-                          float& target_far) {
+                          float& target_far, std::vector<ScreenTriangle>& staged_triangles) const {
     const Surface& surface = objects[std::size_t(query.target)];
     const bool cull = surface.cullsBackFaces(cam_T_world, query.near_plane);
     const std::size_t first = staged_triangles.size();
@@ -182,8 +203,9 @@ struct VisibilityEngine::Impl {
 
   // Appends a surface's triangles that may hide part of the target: in front of its far
   // side and projecting onto its region of the image.
-  void stageOccluders(const Surface& surface, const Eigen::Isometry3f& cam_T_surface, const VisibilityQuery& query,
-                      const geometry::CameraModel& camera, float target_far, const PlaneRegion& region) {
+  static void stageOccluders(const Surface& surface, const Eigen::Isometry3f& cam_T_surface, const VisibilityQuery& query,
+                             const geometry::CameraModel& camera, float target_far, const PlaneRegion& region,
+                             std::vector<ScreenTriangle>& staged_triangles) {
     const bool cull = surface.cullsBackFaces(cam_T_surface, query.near_plane);
     Eigen::Vector3f t[3];
     for (std::size_t i = 0; i + 2 < surface.corners.size(); i += 3) {
@@ -199,15 +221,15 @@ struct VisibilityEngine::Impl {
     }
   }
 
-  // Stages one candidate: its triangles, and its grids binned into tiles.
-  void stage(const VisibilityQuery& query, const geometry::CameraModel& camera, const Viewpoint& view) {
+  // Stages candidate `candidate` of the batch: its triangles, and its grids binned into tiles.
+  void stage(const VisibilityQuery& query, const geometry::CameraModel& camera, const Viewpoint& view, int candidate, Staging& to) const {
+    std::vector<ScreenTriangle>& staged_triangles = to.triangles;
     checkExtraModels(view, extra_models.size());  // refused even for a target behind the camera
     const Eigen::Isometry3f cam_T_world = view.cam_T_world.cast<float>();
-    const int candidate = int(cell_areas.size());
     GridTriangles triangles;
     triangles.target_first = int(staged_triangles.size());
     float target_far = 0;
-    const PlaneRegion plane = stageTarget(query, camera, cam_T_world, target_far);
+    const PlaneRegion plane = stageTarget(query, camera, cam_T_world, target_far, staged_triangles);
     triangles.target_count = int(staged_triangles.size()) - triangles.target_first;
     triangles.occluder_first = int(staged_triangles.size());
     SampleGrid inner, outer;
@@ -218,20 +240,41 @@ struct VisibilityEngine::Impl {
       if (beyond_image) outer = gridOver(plane, config.samples, camera);
       if (!region.empty()) {  // occluders matter only inside the image
         for (std::size_t j = 0; j < objects.size(); ++j)
-          if (j != std::size_t(query.target)) stageOccluders(objects[j], cam_T_world, query, camera, target_far, region);
+          if (j != std::size_t(query.target)) stageOccluders(objects[j], cam_T_world, query, camera, target_far, region, staged_triangles);
         for (const ExtraInstance& instance : view.extra)
           stageOccluders(extra_models[std::size_t(instance.model)], cam_T_world * instance.world_T_model.cast<float>(), query, camera,
-                         target_far, region);
+                         target_far, region, staged_triangles);
       }
     }
     triangles.occluder_count = int(staged_triangles.size()) - triangles.occluder_first;
-    mean_occluders += triangles.occluder_count;
+    to.occluders += triangles.occluder_count;
     triangles.all = staged_triangles;
-    batch.counted.push_back({});
-    binGrid(candidate, 0, inner, triangles, camera, query.far_plane, batch);
+    to.batch.counted.push_back({});
+    binGrid(candidate, 0, inner, triangles, camera, query.far_plane, to.batch);
     triangles.occluder_count = 0;  // the outer grid lies outside the image
-    binGrid(candidate, 1, outer, triangles, camera, query.far_plane, batch);
-    cell_areas.push_back({inner.du * inner.dv, outer.du * outer.dv});
+    binGrid(candidate, 1, outer, triangles, camera, query.far_plane, to.batch);
+    to.cell_areas.push_back({inner.du * inner.dv, outer.du * outer.dv});
+  }
+
+  // Stages the batch: split over the cores in runs of candidates when it is large
+  // enough to pay for the threads, then joined in order. The staging is the same
+  // either way.
+  void stageAll(const VisibilityQuery& query, std::span<const Viewpoint> viewpoints) {
+    const geometry::CameraModel camera = query.scaledCamera();
+    staged.clear();
+    constexpr std::size_t kPerPart = 64;
+    const std::size_t count = std::clamp<std::size_t>(viewpoints.size() / kPerPart, 1, std::max(1u, std::thread::hardware_concurrency()));
+    if (count == 1) {
+      for (std::size_t i = 0; i < viewpoints.size(); ++i) stage(query, camera, viewpoints[i], int(i), staged);
+      return;
+    }
+    parts.resize(count);
+    parallelFor(count, [&](std::size_t p) {
+      parts[p].clear();
+      for (std::size_t i = viewpoints.size() * p / count; i < viewpoints.size() * (p + 1) / count; ++i)
+        stage(query, camera, viewpoints[i], int(i), parts[p]);
+    });
+    for (const Staging& part : parts) staged.append(part);
   }
 };
 
@@ -250,24 +293,20 @@ std::vector<ViewVisibility> VisibilityEngine::evaluate(const VisibilityQuery& qu
   if (viewpoints.size() > kMaxBatch)
     throw InputError("visibility query", "viewpoints", std::to_string(viewpoints.size()) + " in one batch; at most " +
                                                           std::to_string(kMaxBatch));
-  const geometry::CameraModel camera = query.scaledCamera();
-  m.staged_triangles.clear();
-  m.batch.clear();
-  m.cell_areas.clear();
-  m.mean_occluders = 0;
-  for (const Viewpoint& view : viewpoints) m.stage(query, camera, view);
-  m.mean_occluders /= double(viewpoints.size());
+  m.stageAll(query, viewpoints);
+  m.mean_occluders = m.staged.occluders / double(viewpoints.size());
   m.reserve();
   m.graph->beginFrame();
-  std::memcpy(m.tiles.buffer.mapped(), m.batch.tiles.data(), m.batch.tiles.size() * sizeof(GpuTile));
-  std::memcpy(m.entries.buffer.mapped(), m.batch.entries.data(), m.batch.entries.size() * sizeof(std::int32_t));
-  std::memcpy(m.screen_triangles.buffer.mapped(), m.staged_triangles.data(), m.staged_triangles.size() * sizeof(ScreenTriangle));
+  const Staging& s = m.staged;
+  std::memcpy(m.tiles.buffer.mapped(), s.batch.tiles.data(), s.batch.tiles.size() * sizeof(GpuTile));
+  std::memcpy(m.entries.buffer.mapped(), s.batch.entries.data(), s.batch.entries.size() * sizeof(std::int32_t));
+  std::memcpy(m.screen_triangles.buffer.mapped(), s.triangles.data(), s.triangles.size() * sizeof(ScreenTriangle));
   m.graph->execute();
   m.graph->wait();
-  const std::vector<CellCounts> counts = totalCounts(m.batch, reinterpret_cast<const std::uint32_t*>(m.rows.buffer.mapped()));
+  const std::vector<CellCounts> counts = totalCounts(s.batch, reinterpret_cast<const std::uint32_t*>(m.rows.buffer.mapped()));
   std::vector<ViewVisibility> results(viewpoints.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
-    const double inside = double(counts[i][0]) * m.cell_areas[i][0], outside = double(counts[i][2]) * m.cell_areas[i][1];
+    const double inside = double(counts[i][0]) * s.cell_areas[i][0], outside = double(counts[i][2]) * s.cell_areas[i][1];
     results[i].target_pixels = inside;
     if (counts[i][0] > 0) {
       results[i].in_image = inside / (inside + outside);
