@@ -112,6 +112,7 @@ add_library(sensable_engine STATIC
   visibility/view_geometry.cpp
   visibility/visibility.cpp
   visibility/visibility_engine.cpp
+  visibility/visibility_map.cpp
 )
 target_include_directories(sensable_engine PUBLIC "${PROJECT_SOURCE_DIR}")
 if(SENSABLE_FAULT_INJECTION)  # test builds: tests can make chosen Vulkan calls fail

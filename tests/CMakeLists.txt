@@ -59,6 +59,7 @@ add_executable(sensable_tests
   test_predicted_covariance.cpp
   test_screen_triangles.cpp
   test_visibility_engine.cpp
+  test_visibility_map.cpp
   test_visibility_reference.cpp
   test_walk_sim.cpp
   test_tracker.cpp
@@ -95,6 +96,13 @@ sensable_cli_test(visibility_bench_smoke zero "max |error|" bench visibility --s
                   --runs 1 --checked 4 --json ${CMAKE_CURRENT_BINARY_DIR}/visibility_bench_smoke.json)
 sensable_cli_test(visibility_bench_no_target nonzero "cupboard.json: target: no object named 'sphere'" bench visibility
                   --scenes cupboard.json:sphere --runs 1)
+sensable_cli_test(visibility_map_smoke zero "visibility_map_smoke.png (8 x 6 cells of 0.250 m)" visibility-map
+                  ${SENSABLE_SCENES_DIR}/table_top.json --target cube --area -1,-0.5,1,1 --cell 0.25
+                  -o ${CMAKE_CURRENT_BINARY_DIR}/visibility_map_smoke.png --grids ${CMAKE_CURRENT_BINARY_DIR}/visibility_map_smoke.csv)
+sensable_cli_test(visibility_map_no_target nonzero "table_top.json: --target: no object named 'sphere' in the scene" visibility-map
+                  ${SENSABLE_SCENES_DIR}/table_top.json --target sphere -o ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+sensable_cli_test(visibility_map_bad_grids nonzero "m.txt: --grids: expected a .npy or .csv file name" visibility-map
+                  ${SENSABLE_SCENES_DIR}/table_top.json --target cube -o ${CMAKE_CURRENT_BINARY_DIR}/never.png --grids m.txt)
 sensable_cli_test(access_bench_smoke zero "storage-buffer loads / texel fetches" bench access --count 1000 --frames 2
                   --json ${CMAKE_CURRENT_BINARY_DIR}/access_bench_smoke.json)
 sensable_cli_test(render_bench_smoke zero "frames per second" bench render --width 64 --height 48 --frames 2

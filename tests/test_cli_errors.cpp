@@ -49,6 +49,7 @@ struct BadValue {
 TEST_CASE("every subcommand refuses a bad option value with exit status 2 and one line", "[cli]") {
   const std::string file = sensable::test::writeFile("cli_any_file.txt", "x");
   const std::string scenario = std::string(SENSABLE_SCENES_DIR) + "/walk/asimo_room.yaml";
+  const std::string cupboard = std::string(SENSABLE_SCENES_DIR) + "/cupboard.json";
   const std::string model = " --model m.cao --init-pose p.pos --camera c.xml --images 'f%04d.pgm'";
   const std::vector<BadValue> table = {
       {"bench frontend --sizes abc", "sensable: error: --sizes: abc: expected WIDTHxHEIGHT, e.g. 1024x768"},
@@ -93,6 +94,10 @@ TEST_CASE("every subcommand refuses a bad option value with exit status 2 and on
       {"sim walk " + scenario + " --budget 0", "sensable: error: --budget: 0: expected a positive number"},
       {"sim walk " + scenario + " --runs 0", "sensable: error: --runs: 0: expected a number of at least 1"},
       {"sim walk " + scenario + " --velocities maybe", "sensable: error: --velocities: maybe: expected true or false"},
+      {"visibility-map " + cupboard + " --target can -o m.png --camera-height -1",
+       "sensable: error: --camera-height: -1: expected a positive number"},
+      {"visibility-map " + cupboard + " --target can -o m.png --cell 0", "sensable: error: --cell: 0: expected a number from 0.005 to 10"},
+      {"visibility-map /nonexistent.json --target can -o m.png", "sensable: error: scene: /nonexistent.json: expected an existing file"},
   };
   for (const BadValue& row : table) {
     INFO("sensable " << row.args);

@@ -86,6 +86,9 @@ GPU_TEST_CASE("the predicted translation deviation ranks viewpoints as the track
   config.use_filter = false;
   constexpr int kFrames = 12;
   constexpr double kNoise = 8;  // grey levels
+  // The error of the cube's centre, the point the prediction describes.
+  const render::Bounds bounds = scene.models[std::size_t(scene.objects[std::size_t(target)].model)].bounds();
+  const Eigen::Vector3d centre = ((bounds.min + bounds.max) / 2).cast<double>();
   std::vector<double> measured, predicted_rms;
   std::printf("view  distance  arm  nodes  predicted t (mm)  tracked t RMS (mm)\n");
   for (std::size_t v = 0; v < views.size(); ++v) {
@@ -102,7 +105,7 @@ GPU_TEST_CASE("the predicted translation deviation ranks viewpoints as the track
     for (int f = 0; f < kFrames; ++f) {
       const track::ObjectResult& result = frames[std::size_t(f)].results[0];
       lost |= result.state == track::TrackState::Lost;
-      squared += (result.cam_T_obj.translation() - frames[std::size_t(f)].truth[0].translation()).squaredNorm();
+      squared += (result.cam_T_obj * centre - frames[std::size_t(f)].truth[0] * centre).squaredNorm();
     }
     measured.push_back(lost ? std::numeric_limits<double>::infinity() : std::sqrt(squared / kFrames));
     predicted_rms.push_back(predicted[v].translation_rms);

@@ -26,6 +26,7 @@
 #include "tools/soak_command.h"
 #include "tools/init_command.h"
 #include "tools/sim_command.h"
+#include "tools/visibility_map_command.h"
 #include "tools/cli_errors.h"
 #include "tools/cli_options.h"
 #include "tools/render_sequence.h"
@@ -217,6 +218,10 @@ int main(int argc, char** argv) {
   sensable::tools::CalibrateColoursOptions colours_options;
   CLI::App* colours = app.add_subcommand("calibrate-colours", "sample the overhead camera's marker colour classes from a UYVY frame");
   sensable::tools::addCalibrateColoursOptions(*colours, colours_options);
+  sensable::tools::VisibilityMapCommandOptions map_options;
+  CLI::App* visibility_map =
+      app.add_subcommand("visibility-map", "what the head camera would see of a target from the floor: costs and predicted deviation");
+  sensable::tools::addVisibilityMapOptions(*visibility_map, map_options);
   CLI::App* sim = app.add_subcommand("sim", "closed-loop simulations");
   sim->require_subcommand(1);
   sensable::tools::SimWalkOptions walk_options;
@@ -243,6 +248,7 @@ int main(int argc, char** argv) {
       {photo, [&] { return sensable::tools::runPhotoTexture(photo_options); }},
       {colours, [&] { return sensable::tools::runCalibrateColours(colours_options); }},
       {walk, [&] { return sensable::tools::runSimWalk(walk_options); }},
+      {visibility_map, [&] { return sensable::tools::runVisibilityMap(map_options); }},
   };
   return sensable::tools::runGuarded("sensable", [&]() -> int {
     for (const auto& [command, run] : commands)

@@ -52,17 +52,35 @@ PredictedCovariance predictCovariance(const geometry::CameraModel& camera, const
     result.information += weight * j * j.transpose();
     ++result.visible_nodes;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> solver(result.information);
-  const double smallest = solver.eigenvalues().minCoeff(), largest = solver.eigenvalues().maxCoeff();
-  // Rank-deficient (fewer than six independent constraints, or a motion the edges
-  // cannot see): the deviations stay infinite.
-  if (!(smallest > 1e-12 * std::max(largest, 1.0))) return result;
-  result.log_det_information = solver.eigenvalues().array().log().sum();
-  const Eigen::Matrix<double, 6, 6> covariance = solver.eigenvectors() * solver.eigenvalues().cwiseInverse().asDiagonal() *
-                                                 solver.eigenvectors().transpose();
-  result.translation_sd = worstDeviation(covariance.topLeftCorner<3, 3>());
-  result.translation_rms = std::sqrt(std::max(0.0, covariance.topLeftCorner<3, 3>().trace()));
-  result.rotation_sd = worstDeviation(covariance.bottomRightCorner<3, 3>());
+  // The twist about the reference point (its velocity v + w x c, then w) instead of the
+  // camera centre: its translation part is that point's displacement, and a symmetry
+  // of the target about an axis through it, such as a can's, is a pure rotation.
+  const Eigen::Vector3d c = cam_T_obj * options.reference_point;
+  Eigen::Matrix<double, 6, 6> to_camera = Eigen::Matrix<double, 6, 6>::Identity();  // (v_c, w) -> (v, w): v = v_c + c x w
+  to_camera.topRightCorner<3, 3>() << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
+  const Eigen::Matrix<double, 6, 6> information = to_camera.transpose() * result.information * to_camera;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> solver(information);
+  const Eigen::Matrix<double, 6, 1> values = solver.eigenvalues();
+  const double floor = 1e-12 * std::max(values.maxCoeff(), 1.0);
+  // Motions the nodes cannot see (eigenvalues at the floor) leave the part they move
+  // unconstrained; the rest is inverted on the constrained directions alone.
+  bool translation_free = false, rotation_free = false;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Matrix<double, 6, 1> direction = solver.eigenvectors().col(i);
+    if (values[i] > floor) {
+      covariance += direction * direction.transpose() / values[i];
+      continue;
+    }
+    translation_free |= direction.head<3>().norm() > 1e-3;
+    rotation_free |= direction.tail<3>().norm() > 1e-3;
+  }
+  if (values.minCoeff() > floor) result.log_det_information = values.array().log().sum();
+  if (!translation_free) {
+    result.translation_sd = worstDeviation(covariance.topLeftCorner<3, 3>());
+    result.translation_rms = std::sqrt(std::max(0.0, covariance.topLeftCorner<3, 3>().trace()));
+  }
+  if (!rotation_free) result.rotation_sd = worstDeviation(covariance.bottomRightCorner<3, 3>());
   return result;
 }
 
@@ -104,7 +122,9 @@ std::vector<PredictedCovariance> CovariancePredictor::evaluate(const VisibilityQ
     for (std::size_t j = 0; j < edges_.size(); ++j)
       if (j != target) add(object_boxes_[j], world_T_object_[j]);
     for (const ExtraInstance& instance : view.extra) add(extra_boxes_[std::size_t(instance.model)], instance.world_T_model);
-    results[i] = predictCovariance(query.camera, edges_[target], view.cam_T_world, world_T_object_[target], scene_, options,
+    CovarianceOptions at_centre = options;
+    at_centre.reference_point = object_boxes_[target].center();
+    results[i] = predictCovariance(query.camera, edges_[target], view.cam_T_world, world_T_object_[target], scene_, at_centre,
                                    TriangleBvh(extra), outlines);
   });
   return results;

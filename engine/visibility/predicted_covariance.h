@@ -34,20 +34,24 @@ struct CovarianceOptions {
   track::NodeOptions nodes;  // spacing, margin and the hidden-line tolerance, as the tracker's
   double search_cutoff = track::EdgeSearchOptions{}.cutoff;  // pixels each way along a node's normal
   double pixel_sigma = 1.0;  // the edge search's noise along the normal, pixels
+  // The target-frame point whose displacement the translation deviations describe
+  // (CovariancePredictor: the centre of the model's bounds).
+  Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();
   double near_plane = 0.05;
 };
 
 struct PredictedCovariance {
   int visible_nodes = 0;
   // Standard deviations in the worst direction (the square root of the largest
-  // eigenvalue of the 3x3 block): translation in metres, rotation in radians, both
-  // in the camera frame. Infinite when the nodes leave a motion unconstrained.
+  // eigenvalue of the 3x3 block): the reference point's displacement in metres and the
+  // rotation in radians, both in the camera frame. Infinite when the nodes leave that
+  // part unconstrained; a can's spin about its own axis leaves only the rotation so.
   double translation_sd = std::numeric_limits<double>::infinity();
   double rotation_sd = std::numeric_limits<double>::infinity();
   // The root of the 3x3 translation block's trace: the expected size of the
   // translation error, all directions together (metres).
   double translation_rms = std::numeric_limits<double>::infinity();
-  double log_det_information = -std::numeric_limits<double>::infinity();
+  double log_det_information = -std::numeric_limits<double>::infinity();  // -inf when any motion is unconstrained
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // (v, w) order
 };
 
