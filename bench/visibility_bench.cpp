@@ -13,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/gpu/context.h"
 #include "engine/graph/frame_graph.h"
+#include "engine/render/renderer.h"
 #include "engine/render/scene.h"
 #include "engine/visibility/predicted_covariance.h"
 #include "engine/visibility/reference.h"
@@ -72,6 +73,27 @@ double maxError(const visibility::ReferenceVisibility& reference, const visibili
   return error;
 }
 
+// The raster method's floor: one object-id pass of the whole scene per candidate at the
+// query's size, read back, as a planner would submit it. Counting by fragments needs
+// two such passes (the target alone, and with the rest), so twice this bounds the
+// method from below; an atlas would save submissions, not pixels.
+double rasterPassMs(gpu::Context& context, const render::Scene& scene, const visibility::VisibilityQuery& query,
+                    const std::vector<visibility::Viewpoint>& views, int runs) {
+  render::Renderer renderer(context, {query.width, query.height, render::kRenderObjectId});
+  std::vector<render::Instance> instances;
+  for (const render::SceneObject& object : scene.objects)
+    instances.push_back({renderer.addModel(scene.models[std::size_t(object.model)]), object.world_T_object, object.id});
+  std::vector<double> ms;
+  const std::size_t count = std::min<std::size_t>(views.size(), 32);
+  for (int run = -1; run < runs; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < count; ++i)
+      renderer.render(render::PerspectiveView{query.scaledCamera(), views[i].cam_T_world, query.near_plane, query.far_plane}, instances);
+    if (run >= 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / double(count));
+  }
+  return median(ms);
+}
+
 }  // namespace
 
 int runVisibilityBench(const VisibilityBenchOptions& o) {
@@ -94,6 +116,7 @@ int runVisibilityBench(const VisibilityBenchOptions& o) {
   json["machine"] = machineJson(device.name, device.driver);
   json["thesis_ms_per_configuration"] = {0.6, 2.0};
   json["cases"] = nlohmann::json::array();
+  json["methods"] = nlohmann::json::array();
   visibility::VisibilityEngineConfig config;
   if (o.samples > 0) config.samples = o.samples;
   for (const auto& [file, target_name] : o.scenes) {
@@ -122,6 +145,13 @@ int runVisibilityBench(const VisibilityBenchOptions& o) {
       query.width = width;
       query.height = height;
       query.target = target;
+      const double raster = rasterPassMs(context, scene, query, all, o.runs);
+      const std::string size_text = std::to_string(width) + "x" + std::to_string(height);
+      std::printf("  raster     %-9s  one object-id pass and readback per candidate: %.4f ms; fragment counting needs two, %.4f ms\n",
+                  size_text.c_str(), raster, 2 * raster);
+      json["cases"].push_back({{"scene", file}, {"target", target_name}, {"resolution", size_text}, {"batch", 1},
+                               {"measure", "raster_pass"}, {"ms_per_pass", raster}, {"ms_per_candidate_at_least", 2 * raster}});
+      double rays = INFINITY;  // the occlusion rows' best amortised time
       for (const Measure measure : {Measure::Occlusion, Measure::Covariance})
         for (const int batch : o.batches) {
           const std::vector<visibility::Viewpoint> views(all.begin(), all.begin() + batch);
@@ -130,6 +160,7 @@ int runVisibilityBench(const VisibilityBenchOptions& o) {
           const std::string key = std::to_string(width) + "x" + std::to_string(height) + "/" + std::to_string(batch);
           if (measure == Measure::Occlusion) errors[key] = maxError(reference, query, views, r.fractions, o.checked);
           r.max_abs_error = errors[key];
+          if (measure == Measure::Occlusion) rays = std::min(rays, r.wall_ms / batch);
           const std::string size = std::to_string(width) + "x" + std::to_string(height);
           const char* name = measure == Measure::Occlusion ? "occlusion" : "covariance";
           std::printf("  %-10s %-9s %6d %14.4f %14.4f %12.3f %11.1f %7.1f %12.4f\n", name, size.c_str(), batch, r.wall_ms / batch,
@@ -145,6 +176,12 @@ int runVisibilityBench(const VisibilityBenchOptions& o) {
                                    {"mean_occluders", r.occluders},
                                    {"mean_visible_nodes", r.nodes}});
         }
+      // The method for this scene and size, by these measurements (the engine has rays only
+      // while they win: the raster floor alone is many times their cost).
+      std::printf("  method     %-9s  %s: rays %.4f ms per candidate against raster at least %.4f (%.0fx)\n", size_text.c_str(),
+                  rays <= 2 * raster ? "rays" : "raster would win", rays, 2 * raster, 2 * raster / rays);
+      json["methods"].push_back({{"scene", file}, {"resolution", size_text}, {"rays_ms", rays}, {"raster_at_least_ms", 2 * raster},
+                                 {"chosen", rays <= 2 * raster ? "rays" : "raster"}});
     }
   }
   writeJson(json, o.json_path);
