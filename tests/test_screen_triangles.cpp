@@ -81,3 +81,53 @@ TEST_CASE("projected triangles drop what lies wholly before the near or beyond t
   CHECK(appendScreenTriangles(ahead, camera, 0.05, 50, parts) == 1);
   CHECK(parts.size() == 3);
 }
+
+TEST_CASE("a projected triangle's bounds within the image hold its part inside, and only that", "[visibility]") {
+  geometry::CameraModel camera;
+  camera.width = 160, camera.height = 120;
+  camera.fx = camera.fy = 160, camera.cx = 79.5, camera.cy = 59.5;
+  const PlaneRegion image{0, 0, 160, 120};
+  // Pixels (-40, 0), (-40, 120), (20, 60) at depth 1: inside the image only the tip,
+  // u in [0, 20], v in [40, 80], though the whole triangle spans all rows.
+  const auto at = [&](double u, double v) { return Eigen::Vector3f(float((u - 80) / 160), float((v - 60) / 160), 1.0f); };
+  const Eigen::Vector3f tip[3] = {at(-40, 0), at(-40, 120), at(20, 60)};
+  const PlaneRegion exact = projectedBoundsWithin(tip, camera, 0.05, image);
+  CHECK(exact.u0 == Approx(0).margin(1e-9));
+  CHECK(exact.u1 == Approx(20).epsilon(1e-6));
+  CHECK(exact.v0 == Approx(40).epsilon(1e-6));
+  CHECK(exact.v1 == Approx(80).epsilon(1e-6));
+  const Eigen::Vector3f outside[3] = {at(-40, 0), at(-40, 120), at(-10, 60)};
+  const PlaneRegion none = projectedBoundsWithin(outside, camera, 0.05, image);
+  CHECK(none.u1 < none.u0);
+
+  // Random triangles, some crossing the near plane: the bounds hold every sample of the
+  // part inside.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> lateral(-3.0f, 3.0f), depth(-0.5f, 3.0f);
+  int partial = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Eigen::Vector3f t[3];
+    for (Eigen::Vector3f& corner : t) corner = {lateral(rng), lateral(rng), depth(rng)};
+    std::vector<ScreenTriangle> parts;
+    appendScreenTriangles(t, camera, 0.05, 50, parts);
+    const PlaneRegion within = projectedBoundsWithin(t, camera, 0.05, image);
+    PlaneRegion seen{1e30, 1e30, -1e30, -1e30};
+    for (double v = 0.25; v < 120; v += 0.5)
+      for (double u = 0.25; u < 160; u += 0.5)
+        for (const ScreenTriangle& part : parts)
+          if (inverseDepth(part, u, v) > 0)
+            seen = {std::min(seen.u0, u), std::min(seen.v0, v), std::max(seen.u1, u), std::max(seen.v1, v)};
+    INFO("trial " << trial);
+    if (seen.u1 < seen.u0) continue;  // nothing inside
+    CHECK(within.u0 >= -1e-9);
+    CHECK(within.u1 <= 160 + 1e-9);
+    CHECK(within.v0 >= -1e-9);
+    CHECK(within.v1 <= 120 + 1e-9);
+    CHECK(within.u0 <= seen.u0 + 1e-6);
+    CHECK(within.u1 >= seen.u1 - 1e-6);
+    CHECK(within.v0 <= seen.v0 + 1e-6);
+    CHECK(within.v1 >= seen.v1 - 1e-6);
+    partial += seen.u0 > 0.25 || seen.v0 > 0.25 || seen.u1 < 159.75 || seen.v1 < 119.75;
+  }
+  CHECK(partial > 50);
+}

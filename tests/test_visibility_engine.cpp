@@ -85,8 +85,8 @@ GPU_TEST_CASE("GPU visibility agrees with the dense ray-cast reference on stairs
     const Agreement a = compare(file, target, 1000);
     CHECK(a.unoccluded <= 0.01);
     CHECK(a.in_image <= 0.01);
-    CHECK(a.small_unoccluded <= 0.05);  // a few pixels: the error of one sampling row
-    CHECK(a.small_in_image <= 0.05);
+    CHECK(a.small_unoccluded <= 0.01);  // the issue's bound holds for every candidate, slivers of a few pixels included
+    CHECK(a.small_in_image <= 0.01);
     // The cases must exercise both fractions, or agreement would prove little.
     CHECK(a.visible > 300);
     CHECK(a.partly_hidden > 50);

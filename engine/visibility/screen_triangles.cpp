@@ -1,7 +1,9 @@
 #include "engine/visibility/screen_triangles.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <tuple>
 
 namespace sensable::visibility {
 namespace {
@@ -42,10 +44,11 @@ bool screenTriangle(const Projected& p0, const Projected& p1, const Projected& p
 
 }  // namespace
 
-int appendScreenTriangles(const Eigen::Vector3f* t, const geometry::CameraModel& camera, double near_plane, double far_plane,
-                          std::vector<ScreenTriangle>& out) {
-  if (std::min({t[0].z(), t[1].z(), t[2].z()}) >= far_plane) return 0;
-  // Sutherland-Hodgman against z >= near: a triangle keeps three or four corners.
+namespace {
+
+// The triangle cut at the near plane (Sutherland-Hodgman against z >= near: three or
+// four corners are kept), projected; returns the corner count, 0 when none is beyond.
+int projectCut(const Eigen::Vector3f* t, const geometry::CameraModel& camera, double near_plane, Projected* p) {
   Eigen::Vector3d kept[4];
   int count = 0;
   for (int k = 0; k < 3; ++k) {
@@ -55,11 +58,20 @@ int appendScreenTriangles(const Eigen::Vector3f* t, const geometry::CameraModel&
     if (a_in != b_in) kept[count++] = a + (b - a) * ((near_plane - a.z()) / (b.z() - a.z()));
   }
   if (count < 3) return 0;
-  Projected p[4];
   for (int k = 0; k < count; ++k) {
     const double w = 1.0 / std::max(kept[k].z(), near_plane);  // the cut's corners lie on the plane, up to rounding
     p[k] = {camera.fx * kept[k].x() * w + camera.cx + 0.5, camera.fy * kept[k].y() * w + camera.cy + 0.5, w};
   }
+  return count;
+}
+
+}  // namespace
+
+int appendScreenTriangles(const Eigen::Vector3f* t, const geometry::CameraModel& camera, double near_plane, double far_plane,
+                          std::vector<ScreenTriangle>& out) {
+  if (std::min({t[0].z(), t[1].z(), t[2].z()}) >= far_plane) return 0;
+  Projected p[4];
+  const int count = projectCut(t, camera, near_plane, p);
   int appended = 0;
   for (int k = 1; k + 1 < count; ++k) {  // a fan from the first corner
     ScreenTriangle triangle;
@@ -69,6 +81,37 @@ int appendScreenTriangles(const Eigen::Vector3f* t, const geometry::CameraModel&
     }
   }
   return appended;
+}
+
+PlaneRegion projectedBoundsWithin(const Eigen::Vector3f* t, const geometry::CameraModel& camera, double near_plane,
+                                  const PlaneRegion& rect) {
+  Projected p[4];
+  const int count = projectCut(t, camera, near_plane, p);
+  // Each side adds a corner at most: four sides take a quadrilateral to eight.
+  std::array<Eigen::Vector2d, 8> polygon, kept;
+  int size = count;
+  for (int k = 0; k < count; ++k) polygon[std::size_t(k)] = {p[k].u, p[k].v};
+  // Sutherland-Hodgman against the rectangle's four sides: (axis, bound, keep above).
+  const std::array<std::tuple<int, double, bool>, 4> sides{
+      {{0, rect.u0, true}, {0, rect.u1, false}, {1, rect.v0, true}, {1, rect.v1, false}}};
+  for (const auto& [axis, bound, above] : sides) {
+    int next = 0;
+    for (int k = 0; k < size; ++k) {
+      const Eigen::Vector2d& a = polygon[std::size_t(k)];
+      const Eigen::Vector2d& b = polygon[std::size_t((k + 1) % size)];
+      const bool a_in = above ? a[axis] >= bound : a[axis] <= bound, b_in = above ? b[axis] >= bound : b[axis] <= bound;
+      if (a_in) kept[std::size_t(next++)] = a;
+      if (a_in != b_in) kept[std::size_t(next++)] = a + (b - a) * ((bound - a[axis]) / (b[axis] - a[axis]));
+    }
+    polygon = kept;
+    size = next;
+  }
+  PlaneRegion bounds{1e30, 1e30, -1e30, -1e30};
+  for (int k = 0; k < size; ++k) {
+    const Eigen::Vector2d& q = polygon[std::size_t(k)];
+    bounds = {std::min(bounds.u0, q.x()), std::min(bounds.v0, q.y()), std::max(bounds.u1, q.x()), std::max(bounds.v1, q.y())};
+  }
+  return bounds;
 }
 
 }  // namespace sensable::visibility

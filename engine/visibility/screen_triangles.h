@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/geometry/camera.h"
+#include "engine/visibility/view_geometry.h"
 
 namespace sensable::visibility {
 
@@ -28,5 +29,12 @@ static_assert(sizeof(ScreenTriangle) == 64);
 // seen edge-on.
 int appendScreenTriangles(const Eigen::Vector3f* t, const geometry::CameraModel& camera, double near_plane, double far_plane,
                           std::vector<ScreenTriangle>& out);
+
+// The bounds of the triangle's projection (cut at the near plane, as above) within
+// `rect`; empty when none of it falls there. Tighter than the projection's bounds cut
+// to `rect` for a triangle that leaves it: the sample grid inside the image is laid
+// over these.
+PlaneRegion projectedBoundsWithin(const Eigen::Vector3f* t, const geometry::CameraModel& camera, double near_plane,
+                                  const PlaneRegion& rect);
 
 }  // namespace sensable::visibility

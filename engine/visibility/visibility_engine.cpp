@@ -178,18 +178,30 @@ struct VisibilityEngine::Impl {
 
   // Appends the target's triangles, projected, and returns the bounds of their
   // projection on the guard-banded plane (empty when none is in front of the near plane).
-  PlaneRegion stageTarget(const VisibilityQuery& query, const geometry::CameraModel& camera, const Eigen::Isometry3f& cam_T_world,
-                          float& target_far, std::vector<ScreenTriangle>& staged_triangles) const {
+  // Where the target's projection lies: on the guard-banded plane, and inside the image.
+  struct TargetRegions {
+    PlaneRegion plane, image;
+  };
+
+  // Appends the target's triangles, projected, and returns the bounds of their
+  // projection (empty when none is in front of the near plane).
+  TargetRegions stageTarget(const VisibilityQuery& query, const geometry::CameraModel& camera, const Eigen::Isometry3f& cam_T_world,
+                            float& target_far, std::vector<ScreenTriangle>& staged_triangles) const {
     const Surface& surface = objects[std::size_t(query.target)];
     const bool cull = surface.cullsBackFaces(cam_T_world, query.near_plane);
     const std::size_t first = staged_triangles.size();
+    const PlaneRegion image{0, 0, double(camera.width), double(camera.height)};
+    PlaneRegion inside{1e30, 1e30, -1e30, -1e30};
     target_far = 0;
     Eigen::Vector3f t[3];
     for (std::size_t i = 0; i + 2 < surface.corners.size(); i += 3) {
       for (int k = 0; k < 3; ++k) t[k] = cam_T_world * surface.corners[i + k];
       if (cull && surface.facesAway(i / 3, t)) continue;
-      if (appendScreenTriangles(t, camera, query.near_plane, query.far_plane, staged_triangles) > 0)
-        target_far = std::max({target_far, t[0].z(), t[1].z(), t[2].z()});
+      if (appendScreenTriangles(t, camera, query.near_plane, query.far_plane, staged_triangles) == 0) continue;
+      target_far = std::max({target_far, t[0].z(), t[1].z(), t[2].z()});
+      const PlaneRegion part = projectedBoundsWithin(t, camera, query.near_plane, image);
+      if (part.u1 >= part.u0)  // some of it is inside, if only a sliver
+        inside = {std::min(inside.u0, part.u0), std::min(inside.v0, part.v0), std::max(inside.u1, part.u1), std::max(inside.v1, part.v1)};
     }
     target_far = std::min(target_far, float(query.far_plane));
     PlaneRegion bounds{1e30, 1e30, -1e30, -1e30};
@@ -198,7 +210,7 @@ struct VisibilityEngine::Impl {
       bounds = {std::min(bounds.u0, double(r[0][3])), std::min(bounds.v0, double(r[1][3])),
                 std::max(bounds.u1, double(r[2][3])), std::max(bounds.v1, double(r[3][3]))};
     }
-    return intersection(bounds, extendedPlane(camera, query.guard_band));
+    return {intersection(bounds, extendedPlane(camera, query.guard_band)), inside};
   }
 
   // Appends a surface's triangles that may hide part of the target: in front of its far
@@ -229,12 +241,13 @@ struct VisibilityEngine::Impl {
     GridTriangles triangles;
     triangles.target_first = int(staged_triangles.size());
     float target_far = 0;
-    const PlaneRegion plane = stageTarget(query, camera, cam_T_world, target_far, staged_triangles);
+    const TargetRegions regions = stageTarget(query, camera, cam_T_world, target_far, staged_triangles);
+    const PlaneRegion& plane = regions.plane;
     triangles.target_count = int(staged_triangles.size()) - triangles.target_first;
     triangles.occluder_first = int(staged_triangles.size());
     SampleGrid inner, outer;
     if (!plane.empty()) {
-      const PlaneRegion region = intersection(plane, {0, 0, double(camera.width), double(camera.height)});
+      const PlaneRegion& region = regions.image;
       inner = gridOver(region, config.samples, camera);
       const bool beyond_image = plane.u0 < 0 || plane.v0 < 0 || plane.u1 > camera.width || plane.v1 > camera.height;
       if (beyond_image) outer = gridOver(plane, config.samples, camera);

@@ -7,8 +7,9 @@
 // camera frame, keeps the occluders (the rest of the scene and the candidate's extra
 // instances) whose projection overlaps the target's inside the image and that come
 // nearer than its far side, and lays two grids of about `samples` cells each over the
-// target's projection: one over its part inside the image, one over the rest of the
-// guard band. One jittered sample per cell; grid lines fall on the image's borders, so
+// target's projection: one over the bounds of its part inside the image (the
+// triangles cut to the image, so that a sliver at the border gets all its samples),
+// one over the rest of the guard band. One jittered sample per cell; grid lines fall on the image's borders, so
 // the in-image split is exact up to the target's outline. The pass
 // (visibility_rays.comp) bins the triangles per 8 x 8 tile of cells and casts the
 // rays. The grids are as fine for a far target as for a near one, so the fractions'
@@ -35,8 +36,9 @@ namespace sensable::visibility {
 
 struct VisibilityEngineConfig {
   // Per candidate, over the box around the target's projection, for each of the two
-  // grids. 4096 keeps both fractions within 0.01 of the dense reference for targets
-  // that show 1 % of a 160x120 image or more (tests/test_visibility_engine.cpp).
+  // grids. 4096 keeps both fractions within 0.01 of the dense reference on every one
+  // of 3000 random candidates, slivers at the image's border included
+  // (tests/test_visibility_engine.cpp).
   int samples = 4096;
 };
 
