@@ -5,6 +5,7 @@ add_library(sensable_planners STATIC
   footstep/step_checker.cpp
   footstep/swing.cpp
   footstep/termination.cpp
+  footstep/visibility_cost.cpp
 )
 target_include_directories(sensable_planners PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots PRIVATE sensable_warnings)
+target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots sensable_view_measures PRIVATE sensable_warnings)

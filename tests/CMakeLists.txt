@@ -58,6 +58,7 @@ add_executable(sensable_tests
   test_occluder_outline.cpp
   test_predicted_covariance.cpp
   test_screen_triangles.cpp
+  test_visibility_cost.cpp
   test_visibility_engine.cpp
   test_visibility_map.cpp
   test_visibility_reference.cpp
