@@ -9,3 +9,10 @@ add_library(sensable_planners STATIC
 )
 target_include_directories(sensable_planners PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots sensable_view_measures PRIVATE sensable_warnings)
+
+# Perception-aware cost terms: they ask the GPU visibility engine, so they live in a
+# library of their own and planners that do not need them stay free of Vulkan.
+add_library(sensable_perception_planning STATIC
+  perception/occlusion_cost.cpp
+)
+target_link_libraries(sensable_perception_planning PUBLIC sensable_planners sensable_engine PRIVATE sensable_warnings)

@@ -56,6 +56,7 @@ add_executable(sensable_tests
   test_view_matching.cpp
   test_view_measures.cpp
   test_occluder_outline.cpp
+  test_occlusion_cost.cpp
   test_predicted_covariance.cpp
   test_screen_triangles.cpp
   test_visibility_cost.cpp
@@ -65,7 +66,7 @@ add_executable(sensable_tests
   test_walk_sim.cpp
   test_tracker.cpp
 )
-target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_planners sensable_robots sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
+target_link_libraries(sensable_tests PRIVATE sensable_engine sensable_planners sensable_perception_planning sensable_robots sensable_bench sensable_cli_options sensable_test_shaders sensable_warnings Catch2::Catch2
                       ${OpenCV_LIBS})
 add_dependencies(sensable_tests sensable)  # the CLI tests run it
 target_include_directories(sensable_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -3,6 +3,7 @@
 // perception-aware terms (visibility, occlusion) implement this interface beside the
 // engine and are handed in; the search never changes for them.
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,10 +12,18 @@
 
 namespace sensable::planners {
 
+// A step as the cost terms see it: the foot it pushes off, and where the other lands.
+struct StepPair {
+  Foothold stance, step;
+};
+
 class CostTerm {
  public:
   virtual ~CostTerm() = default;
   virtual std::string name() const = 0;
+  // The steps an expansion is about to cost, all at once, before cost() is asked for
+  // each: a term that answers in batches evaluates them here. Nothing by default.
+  virtual void prepare(std::span<const StepPair> steps) const { (void)steps; }
   // The cost of landing `step` (from `stance`, the foot it pushes off) at its arrival
   // time on `map`. Must be finite and not negative.
   virtual double cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime& map) const = 0;

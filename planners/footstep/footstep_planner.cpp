@@ -255,6 +255,12 @@ class Search {
     const Foot swing = other(n.foothold.foot);
     bool any = false;
     std::vector<std::pair<std::size_t, maps::Pose2>> skipped;
+    struct SafeStep {
+      std::size_t action;
+      maps::Pose2 landing;
+      StepVerdict verdict;
+    };
+    std::vector<SafeStep> safe;
     const maps::Pose2& at = n.foothold.pose;
     const double c = std::cos(at.yaw), s = std::sin(at.yaw);  // once for every action
     for (std::size_t a = 0; a < robot_.actions.size(); ++a) {
@@ -271,9 +277,19 @@ class Search {
         if (id == 1) ++root_refusals_[v.reason];
         continue;
       }
-      relax(id, int(a), landing, v, stepCost(n.foothold, a, {swing, landing, v.z}, n.landed + v.duration));
+      safe.push_back({a, landing, v});
       any = true;
     }
+    // The cost terms see the expansion's steps together first, so that a term that
+    // answers in batches (occlusion on the GPU) makes one query for all of them.
+    if (!problem_.costs.empty() && !safe.empty()) {
+      std::vector<StepPair> pairs;
+      for (const SafeStep& step : safe) pairs.push_back({n.foothold, {swing, step.landing, step.verdict.z}});
+      for (const auto& term : problem_.costs) term->prepare(pairs);
+    }
+    for (const SafeStep& step : safe)
+      relax(id, int(step.action), step.landing, step.verdict,
+            stepCost(n.foothold, step.action, {swing, step.landing, step.verdict.z}, n.landed + step.verdict.duration));
     // A dead end only if no skipped step is safe either.
     for (std::size_t i = 0; !any && i < skipped.size(); ++i) any = checker_.step(n.foothold, from, skipped[i].second, n.landed, {checksStance(id)}).ok;
     return any;

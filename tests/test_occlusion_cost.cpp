@@ -1,0 +1,81 @@
+// The footstep planner's occlusion cost term (thesis §8.5) on the shaded square: the
+// GPU engine's hidden fraction, ten times over, asked once per expansion.
+#include <cmath>
+
+#include "engine/maps/timed_map.h"
+#include "planners/footstep/footstep_planner.h"
+#include "robots/robot_model.h"
+#include "engine/visibility/visibility_engine.h"
+#include "planners/perception/occlusion_cost.h"
+#include "support/gpu_test.h"
+#include "support/square_scene.h"
+
+using namespace sensable;
+using namespace sensable::planners;
+
+namespace {
+
+maps::TimedMap flatMap() {  // 10 m square about the origin
+  maps::GridMap floor(0.1, {-5, -5}, 100, 100);
+  floor.add(maps::kHeight, 0);
+  return maps::TimedMap(std::move(floor), {});
+}
+
+StepPair stepsAt(double x, double y) {
+  return {Foothold{Foot::Left, {x, y + 0.1, 0}, 0}, Foothold{Foot::Right, {x, y - 0.1, 0}, 0}};
+}
+
+}  // namespace
+
+GPU_TEST_CASE("occlusion cost: 0 in the open, most of 10 under the shade, one batch per expansion", "[planner][visibility][gpu]") {
+  const render::Scene scene = test::squareScene();  // a 1 m square on the floor, a shade 1 m over its x > 0 half
+  visibility::VisibilityEngine engine(test::context(), scene);
+  const visibility::VisibilityQuery query = test::downQuery(0);
+  OcclusionCost term(engine, query, Eigen::Vector3d::Zero());
+  const maps::TimedMap flat = flatMap();
+  const maps::MapAtTime map = flat.at(0);
+
+  // An expansion's steps, prepared together: one submission for all their cells.
+  const std::vector<StepPair> steps{stepsAt(-3, 0), stepsAt(-2.5, 0.5), stepsAt(0.25, 0), stepsAt(0.25, 0.02)};
+  term.prepare(steps);
+  CHECK(term.batches() == 1);
+  CHECK(term.evaluated() == 3);  // the last two share a 5 cm cell
+  const double open = term.cost(steps[0].stance, steps[0].step, map);
+  const double shaded = term.cost(steps[2].stance, steps[2].step, map);
+  CHECK(term.batches() == 1);  // answered from the cache
+  CHECK(open < 0.2);   // 3 m off to the side, above the shade: it hides almost none of the square
+  CHECK(shaded > 4);   // over the shade at 1.4 m: it hides about half
+  CHECK(shaded <= 10);
+  CHECK(term.cost(steps[3].stance, steps[3].step, map) == shaded);
+
+  // A cell not prepared is asked for alone; a moved target empties the cache.
+  term.torsoCost({-1, -1}, 0);
+  CHECK(term.batches() == 2);
+  term.setTarget(Eigen::Vector3d(0, 0, 0.01));
+  CHECK(term.evaluated() == 0);
+  CHECK_THROWS_WITH(term.setTarget(Eigen::Vector3d(NAN, 0, 0)), Catch::Contains("target: is not finite"));
+}
+
+GPU_TEST_CASE("a footstep plan asks the occlusion term once per expansion, for all its steps", "[planner][visibility][gpu]") {
+  const render::Scene scene = test::squareScene();
+  visibility::VisibilityEngine engine(test::context(), scene);
+  const auto term = std::make_shared<OcclusionCost>(engine, test::downQuery(0), Eigen::Vector3d::Zero());
+  const maps::TimedMap flat = flatMap();
+  const robots::RobotModel robot = robots::loadRobot(std::string(SENSABLE_SOURCE_DIR) + "/robots/hrp2.yaml");
+  PlanningProblem problem;
+  problem.map = &flat;
+  problem.robot = &robot;
+  problem.start = Stance::standing({-1.5, -1.2, 0}, robot.stance_width);
+  problem.goal.position = {0.5, -1.2};
+  problem.costs = {term};
+  PlannerOptions options;
+  options.anytime = false;
+  options.termination = Termination::expansionCount(200'000);
+  const Plan plan = FootstepPlanner(options).plan(problem);
+  REQUIRE(plan.status == PlanStatus::Reached);
+  INFO(plan.expansions << " expansions, " << term->batches() << " batches, " << term->evaluated() << " torso cells");
+  CHECK(term->batches() <= std::size_t(plan.expansions));
+  // Each expansion's new torso cells come in one batch: fewer batches than cells
+  // (measured: 345 cells in 150 batches over 1486 expansions; most find theirs cached).
+  CHECK(term->batches() < term->evaluated());
+}
