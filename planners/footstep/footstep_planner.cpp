@@ -79,6 +79,13 @@ Goal lastFootGoal(const PlanningProblem& p) {
 }
 
 // One search over the lattice; the pieces plan(), replan() and the anytime loop share.
+// A step from the state being expanded that the checker passed, waiting to be costed.
+struct SafeStep {
+  std::size_t action;
+  maps::Pose2 landing;
+  StepVerdict verdict;
+};
+
 class Search {
  public:
   Search(const FootstepPlanner& planner, const PlanningProblem& problem, SearchMemory& memory)
@@ -255,12 +262,8 @@ class Search {
     const Foot swing = other(n.foothold.foot);
     bool any = false;
     std::vector<std::pair<std::size_t, maps::Pose2>> skipped;
-    struct SafeStep {
-      std::size_t action;
-      maps::Pose2 landing;
-      StepVerdict verdict;
-    };
-    std::vector<SafeStep> safe;
+    std::vector<SafeStep>& safe = safe_steps_;
+    safe.clear();
     const maps::Pose2& at = n.foothold.pose;
     const double c = std::cos(at.yaw), s = std::sin(at.yaw);  // once for every action
     for (std::size_t a = 0; a < robot_.actions.size(); ++a) {
@@ -283,7 +286,8 @@ class Search {
     // The cost terms see the expansion's steps together first, so that a term that
     // answers in batches (occlusion on the GPU) makes one query for all of them.
     if (!problem_.costs.empty() && !safe.empty()) {
-      std::vector<StepPair> pairs;
+      std::vector<StepPair>& pairs = step_pairs_;
+      pairs.clear();
       for (const SafeStep& step : safe) pairs.push_back({n.foothold, {swing, step.landing, step.verdict.z}});
       for (const auto& term : problem_.costs) term->prepare(pairs);
     }
@@ -428,6 +432,8 @@ class Search {
   long expansions_ = 0;
   int best_goal_ = -1, nearest_ = -1, nearest_haven_ = -1;
   std::map<std::string, int> root_refusals_;  // why steps from the start were refused
+  std::vector<SafeStep> safe_steps_;  // expand()'s, kept to spare an allocation per expansion
+  std::vector<StepPair> step_pairs_;
 };
 
 // Why a problem cannot be planned, or empty if it can.
