@@ -35,6 +35,7 @@ add_executable(sensable_tests
   test_overhead.cpp
   test_init.cpp
   test_initializer.cpp
+  test_head_servo.cpp
   test_inputs.cpp
   test_maps.cpp
   test_model_views.cpp
