@@ -85,10 +85,11 @@ double rasterPassMs(gpu::Context& context, const render::Scene& scene, const vis
     instances.push_back({renderer.addModel(scene.models[std::size_t(object.model)]), object.world_T_object, object.id});
   std::vector<double> ms;
   const std::size_t count = std::min<std::size_t>(views.size(), 32);
+  const geometry::CameraModel camera = query.scaledCamera();
   for (int run = -1; run < runs; ++run) {
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < count; ++i)
-      renderer.render(render::PerspectiveView{query.scaledCamera(), views[i].cam_T_world, query.near_plane, query.far_plane}, instances);
+      renderer.render(render::PerspectiveView{camera, views[i].cam_T_world, query.near_plane, query.far_plane}, instances);
     if (run >= 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / double(count));
   }
   return median(ms);

@@ -141,9 +141,7 @@ int runVisibilityMap(const VisibilityMapCommandOptions& o) {
   visibility::VisibilityEngine engine(context, scene);
   visibility::CovariancePredictor predictor(scene);
   const maps::GridMap map = visibility::visibilityMap(scene, engine, predictor, options);
-  const render::SceneObject& object = scene.objects[std::size_t(options.target)];
-  const render::Bounds b = scene.models[std::size_t(object.model)].bounds();
-  const Eigen::Vector3d centre = object.world_T_object * ((b.min + b.max) / 2).cast<double>();
+  const Eigen::Vector3d centre = visibility::objectCentre(scene, options.target);
   writeGridLayers(map, grids);
   writePicture(map, o.yaws, centre.head<2>(), options.cost.out_of_view_cost, o.out);
   std::printf("wrote %s (%d x %d cells of %.3f m) and %s\n", o.out.c_str(), map.geometry().cols, map.geometry().rows, o.cell, grids.c_str());

@@ -108,6 +108,7 @@ std::vector<PredictedCovariance> CovariancePredictor::evaluate(const VisibilityQ
   for (const Viewpoint& view : viewpoints) checkExtraModels(view, extra_corners_.size());
   CovarianceOptions options = options_;
   options.near_plane = query.near_plane;
+  options.reference_point = object_boxes_[std::size_t(query.target)].center();
   std::vector<PredictedCovariance> results(viewpoints.size());
   const std::size_t target = std::size_t(query.target);
   parallelFor(viewpoints.size(), [&](std::size_t i) {
@@ -122,9 +123,7 @@ std::vector<PredictedCovariance> CovariancePredictor::evaluate(const VisibilityQ
     for (std::size_t j = 0; j < edges_.size(); ++j)
       if (j != target) add(object_boxes_[j], world_T_object_[j]);
     for (const ExtraInstance& instance : view.extra) add(extra_boxes_[std::size_t(instance.model)], instance.world_T_model);
-    CovarianceOptions at_centre = options;
-    at_centre.reference_point = object_boxes_[target].center();
-    results[i] = predictCovariance(query.camera, edges_[target], view.cam_T_world, world_T_object_[target], scene_, at_centre,
+    results[i] = predictCovariance(query.camera, edges_[target], view.cam_T_world, world_T_object_[target], scene_, options,
                                    TriangleBvh(extra), outlines);
   });
   return results;

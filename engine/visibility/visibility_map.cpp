@@ -25,6 +25,10 @@ Eigen::AlignedBox3d worldBox(const render::Scene& scene, const render::SceneObje
 
 }  // namespace
 
+Eigen::Vector3d objectCentre(const render::Scene& scene, int object) {
+  return worldBox(scene, scene.objects.at(std::size_t(object))).center();
+}
+
 std::string visibilityCostLayer(double torso_yaw_deg) {
   const double rounded = std::round(torso_yaw_deg);
   return "visibility_cost_yaw_" + (rounded == torso_yaw_deg ? std::to_string(long(rounded)) : std::to_string(torso_yaw_deg));
@@ -37,7 +41,7 @@ maps::GridMap visibilityMap(const render::Scene& scene, VisibilityEngine& engine
   if (!(o.camera_height > 0) || !std::isfinite(o.camera_height))
     throw InputError("visibility map", "camera height", "must be positive and finite");
   if (!(o.cell > 0) || !std::isfinite(o.cell)) throw InputError("visibility map", "cell", "must be positive and finite");
-  const Eigen::Vector3d target = worldBox(scene, scene.objects[std::size_t(o.target)]).center();
+  const Eigen::Vector3d target = objectCentre(scene, o.target);
   Eigen::AlignedBox2d area = o.area;
   if (area.isEmpty()) area = {target.head<2>() - Eigen::Vector2d(3, 3), target.head<2>() + Eigen::Vector2d(3, 3)};
   if (!area.sizes().allFinite() || area.sizes().prod() / (o.cell * o.cell) > 1e6)

@@ -41,6 +41,9 @@ std::string visibilityCostLayer(double torso_yaw_deg);  // "visibility_cost_yaw_
 inline constexpr const char* kOcclusionCostLayer = "occlusion_cost";  // 1 - unoccluded fraction; 1 where the target is not seen
 inline constexpr const char* kTranslationSdLayer = "translation_sd";  // metres, worst direction; +inf where unconstrained
 
+// The centre of an object's bounds in the world frame: where the head camera aims.
+Eigen::Vector3d objectCentre(const render::Scene& scene, int object);
+
 // `engine` and `predictor` must have been made for `scene`. Throws InputError for a
 // target not in the scene, a height or cell that is not positive and finite, or an
 // area of more than 1,000,000 cells.
