@@ -43,7 +43,7 @@ HeadRig headRig(const WalkScenario& s) {
   rig.camera.width = p.width, rig.camera.height = p.height;
   rig.camera.fx = rig.camera.fy = p.width / 2.0 / std::tan(p.field_of_view * std::numbers::pi / 360);
   rig.camera.cx = (p.width - 1) / 2.0, rig.camera.cy = (p.height - 1) / 2.0;
-  rig.height = s.robot.camera_height, rig.pitch = p.pitch * std::numbers::pi / 180;
+  rig.height = s.robot.cameraHeight("a sensor on the head (perception: " + p.type + ")"), rig.pitch = p.pitch * std::numbers::pi / 180;
   return rig;
 }
 

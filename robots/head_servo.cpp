@@ -21,6 +21,14 @@ double jointStep(double angle, double target, double& velocity, const HeadServoO
 
 }  // namespace
 
+HeadServoOptions servoOptions(const HeadModel& head) {
+  HeadServoOptions o;
+  o.limits = head.limits;
+  o.max_velocity = head.max_velocity;
+  o.max_acceleration = head.max_acceleration;
+  return o;
+}
+
 HeadServo::HeadServo(const HeadServoOptions& options, const visibility::HeadAngles& start) : options_(options) {
   if (!positiveFinite(options.gain)) throw InputError("head servo", "gain", "must be positive and finite");
   if (!positiveFinite(options.max_velocity)) throw InputError("head servo", "max_velocity", "must be positive and finite");

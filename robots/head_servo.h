@@ -5,6 +5,7 @@
 // HRP-2); the target is refreshed at the tracker's rate (30 Hz) as angles relative to
 // where the head points now (eqs. 8.5-8.6 from the tracked pose in the camera frame).
 #include "engine/visibility/view_measures.h"
+#include "robots/robot_model.h"
 
 namespace sensable::robots {
 
@@ -15,6 +16,9 @@ struct HeadServoOptions {
   double period = 0.01;            // s, the control step
   visibility::HeadLimits limits;
 };
+
+// The servo of a robot file's head: its joint and speed limits, the default gain and rate.
+HeadServoOptions servoOptions(const HeadModel& head);
 
 class HeadServo {
  public:

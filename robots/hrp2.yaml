@@ -19,6 +19,17 @@ timing:
   slow_per_metre: 1.0
   slow_per_metre_height: 3.0
 camera_height: 1.4
+# The pan-tilt head (thesis Fig. 8.2 and §8.3). Fig. 8.2 draws yaw within +-45 degrees
+# and pitch within +-28; on the robot the pitch is set by the self-collision rule
+# pitch <= 45 - 0.5952 |yaw| (degrees), which allows 45 degrees at yaw 0 and the
+# drawn 28 at yaw 28.6. We follow the rule the robot uses. The servo's speed limits
+# are our estimates for a safe head motion.
+head:
+  yaw_limit: 45
+  pitch_limit: 45
+  coupled_pitch: {intercept: 45, slope: 0.5952}
+  max_velocity: 1.5
+  max_acceleration: 10
 actions:
   - [0.00, 0.19, 0]
   - [0.10, 0.19, 0]

@@ -34,7 +34,18 @@ void RobotModel::validate(const std::string& src) const {
   positive(nominal_step_length, "timing.nominal_step_length");
   notNegative(slow_per_metre, "timing.slow_per_metre");
   notNegative(slow_per_metre_height, "timing.slow_per_metre_height");
-  positive(camera_height, "camera_height");
+  if (camera_height) positive(*camera_height, "camera_height");
+  if (head) {
+    const visibility::HeadLimits& l = head->limits;
+    positive(l.yaw_max, "head.yaw_limit");
+    positive(l.pitch_max, "head.pitch_limit");
+    if (l.coupled_pitch) {
+      positive(l.coupled_intercept, "head.coupled_pitch.intercept");
+      notNegative(l.coupled_slope, "head.coupled_pitch.slope");
+    }
+    positive(head->max_velocity, "head.max_velocity");
+    positive(head->max_acceleration, "head.max_acceleration");
+  }
   if (actions.empty()) throw InputError(src, "actions", "is empty: the robot could not take a step");
   for (std::size_t i = 0; i < actions.size(); ++i) {
     const StepAction& a = actions[i];
@@ -46,10 +57,21 @@ void RobotModel::validate(const std::string& src) const {
   }
 }
 
+double RobotModel::cameraHeight(const std::string& purpose) const {
+  if (!camera_height) throw InputError(file.empty() ? name : file, "camera_height", "is missing; " + purpose + " needs it");
+  return *camera_height;
+}
+
+const HeadModel& RobotModel::headModel(const std::string& purpose) const {
+  if (!head) throw InputError(file.empty() ? name : file, "head", "is missing; " + purpose + " needs the head's limits");
+  return *head;
+}
+
 RobotModel loadRobot(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "robot file");
   const YamlReader r(path, "robot setting");
   RobotModel m;
+  m.file = path;
   auto number = [&r](double& out) {
     return YamlReader::Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<double>(n, f); });
   };
@@ -68,6 +90,23 @@ RobotModel loadRobot(const std::string& path) {
                            r.get<double>(n[i][2], field) * std::numbers::pi / 180});
     }
   };
+  // Angles are degrees in the file, as the actions' are.
+  auto degrees = [&r](double& out) {
+    return YamlReader::Handler([&r, &out](const YAML::Node& n, const std::string& f) { out = r.get<double>(n, f) * std::numbers::pi / 180; });
+  };
+  auto head = [&](const YAML::Node& n, const std::string& f) {
+    HeadModel& h = m.head.emplace();
+    auto coupled = [&](const YAML::Node& c, const std::string& cf) {
+      h.limits.coupled_pitch = true;
+      r.map(c, cf, {{"intercept", degrees(h.limits.coupled_intercept)}, {"slope", number(h.limits.coupled_slope)}});
+    };
+    r.map(n, f,
+          {{"yaw_limit", degrees(h.limits.yaw_max)},
+           {"pitch_limit", degrees(h.limits.pitch_max)},
+           {"coupled_pitch", coupled},
+           {"max_velocity", number(h.max_velocity)},
+           {"max_acceleration", number(h.max_acceleration)}});
+  };
   r.map(root, "",
         {{"name", text(m.name)},
          {"source", text(m.source)},
@@ -82,7 +121,8 @@ RobotModel loadRobot(const std::string& path) {
                            {"nominal_step_length", number(m.nominal_step_length)},
                            {"slow_per_metre", number(m.slow_per_metre)},
                            {"slow_per_metre_height", number(m.slow_per_metre_height)}})},
-         {"camera_height", number(m.camera_height)},
+         {"camera_height", YamlReader::Handler([&](const YAML::Node& n, const std::string& f) { m.camera_height = r.get<double>(n, f); })},
+         {"head", head},
          {"actions", actions}});
   if (m.name.empty()) r.fail("name", "is missing");
   m.validate(path);

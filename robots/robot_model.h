@@ -2,10 +2,12 @@
 // A walking robot as the footstep planner sees it (thesis ch. 4-6): feet, the
 // footholds reachable in one step, step-up/down and swing-clearance limits, step
 // timing and the camera height. Read from the YAML files in robots/.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/maps/planar.h"
+#include "engine/visibility/view_measures.h"
 
 namespace sensable::robots {
 
@@ -22,8 +24,17 @@ struct StepAction {
   }
 };
 
+// A pan-tilt head (thesis §8.2-8.3): the joint limits the visibility cost and the
+// head servo respect, and how fast the servo may drive the joints.
+struct HeadModel {
+  visibility::HeadLimits limits;
+  double max_velocity = 1.5;       // rad/s, each joint
+  double max_acceleration = 10.0;  // rad/s^2, each joint
+};
+
 struct RobotModel {
   std::string name, source;  // source: where the dimensions come from
+  std::string file;          // the file it was read from (empty: built in code)
   double foot_length = 0.22, foot_width = 0.13;  // the sole's rectangle, centred on the foot frame
   double stance_width = 0.19;                    // lateral distance of the feet standing still
   double max_step_up = 0.15, max_step_down = 0.15;
@@ -34,8 +45,15 @@ struct RobotModel {
   double nominal_step_length = 0.25;   // steps longer than this are slowed down
   double slow_per_metre = 1.0;         // extra s per metre beyond the nominal length
   double slow_per_metre_height = 2.0;  // extra s per metre of step up or down
-  double camera_height = 1.1;
+  std::optional<double> camera_height;  // the head camera above the feet's ground, metres
+  std::optional<HeadModel> head;
   std::vector<StepAction> actions;
+
+  // The camera height, or InputError naming the file, the field and `purpose` (what
+  // needs it) when the robot file gives none.
+  double cameraHeight(const std::string& purpose) const;
+  // The head, or InputError naming the file and `purpose` when it has none.
+  const HeadModel& headModel(const std::string& purpose) const;
 
   maps::Polygon sole() const { return maps::rectangle(foot_length / 2, foot_width / 2); }
   // The longest foothold displacement of any action: bounds the progress of one step.

@@ -56,3 +56,13 @@ TEST_CASE("head servo: aims are clamped to the joint limits and may be given rel
   o.gain = 0;
   CHECK_THROWS_WITH(HeadServo(o), Catch::Contains("gain: must be positive"));
 }
+
+TEST_CASE("head servo: HRP-2's robot file gives its limits", "[robots][head]") {
+  const RobotModel hrp2 = loadRobot(robotFile("hrp2"));
+  HeadServo servo(servoOptions(hrp2.headModel("the head servo")));
+  servo.aimAt({0, -1.0});  // straight ahead the robot may look 45 degrees down
+  CHECK(servo.target().pitch == Approx(-45 * M_PI / 180));
+  double fastest = 0;
+  for (int k = 0; k < 100; ++k) fastest = std::max(fastest, (servo.step(), std::abs(servo.velocity().pitch)));
+  CHECK(fastest == Approx(hrp2.head->max_velocity));  // a 45 degree turn reaches the file's speed limit
+}

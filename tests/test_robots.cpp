@@ -26,6 +26,11 @@ TEST_CASE("the shipped robots load with their published figures", "[robots]") {
   CHECK_FALSE(asimo.source.empty());
   const RobotModel hrp2 = loadRobot(robotFile("hrp2"));
   CHECK(hrp2.camera_height == Approx(1.4));
+  REQUIRE(hrp2.head);
+  CHECK(hrp2.head->limits.yaw_max == Approx(std::numbers::pi / 4));
+  CHECK(hrp2.head->limits.pitchLimit(0) == Approx(std::numbers::pi / 4));
+  CHECK(hrp2.head->limits.pitchLimit(std::numbers::pi / 4) == Approx((45 - 0.5952 * 45) * std::numbers::pi / 180));
+  CHECK_FALSE(asimo.head);
   CHECK(hrp2.step_duration == Approx(0.7));
   CHECK(hrp2.max_step_up >= 0.15);  // climbs the 0.15 m stairs of the scenes
   CHECK(hrp2.maxReach() == Approx(std::hypot(0.3, 0.19)));
@@ -56,4 +61,13 @@ TEST_CASE("malformed robot files name the file and field", "[robots]") {
   CHECK_THROWS_WITH(loadRobot(writeRobot("neg.yaml", std::string(kMinimal) + "timing: {step_duration: -1}\n")),
                     Catch::Contains("neg.yaml: timing.step_duration: must be positive"));
   CHECK_THROWS_AS(loadRobot(writeRobot("syntax.yaml", "name: [unclosed\n")), ParseError);
+  CHECK_THROWS_WITH(loadRobot(writeRobot("head.yaml", std::string(kMinimal) + "head: {yaw_limit: 0}\n")),
+                    Catch::Contains("head.yaml: head.yaw_limit: must be positive"));
+  CHECK_THROWS_WITH(loadRobot(writeRobot("slope.yaml", std::string(kMinimal) + "head: {coupled_pitch: {intercept: 45, slope: -1}}\n")),
+                    Catch::Contains("slope.yaml: head.coupled_pitch.slope: must be finite and not negative"));
+  // What a robot file leaves out is refused where it is needed, naming the file.
+  CHECK_FALSE(tiny.camera_height);
+  CHECK_THROWS_WITH(tiny.cameraHeight("visibility planning"),
+                    Catch::Contains("tiny.yaml: camera_height: is missing; visibility planning needs it"));
+  CHECK_THROWS_WITH(tiny.headModel("the head servo"), Catch::Contains("tiny.yaml: head: is missing"));
 }

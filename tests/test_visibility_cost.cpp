@@ -64,3 +64,20 @@ TEST_CASE("visibility cost: the torso takes the feet's mean heading, and the cac
   bad.camera_height = 0;
   CHECK_THROWS_WITH(VisibilityCost(Eigen::Vector3d::Zero(), bad), Catch::Contains("camera_height: must be positive"));
 }
+
+TEST_CASE("visibility cost: a step landing on the treads costs the low cost (thesis §8.4.2)", "[planner][visibility]") {
+  VisibilityCostOptions options;
+  options.low_cost_regions = {maps::transformed(maps::rectangle(0.45, 0.4), {0.45, 0, 0})};  // the stairs' footprint
+  options.low_cost = 0.5;
+  VisibilityCost term(Eigen::Vector3d(0.45, 0, 0.2), options);
+  const maps::TimedMap flat = flatMap();
+  const maps::MapAtTime map = flat.at(0);
+  // Standing right before the stairs, the target is far below the head's pitch range.
+  const auto [before_left, before_right] = feet(-0.05, 0, 0);
+  CHECK(term.cost(before_left, before_right, map) == 10);
+  // The same stance with the left foot put on the first tread.
+  const Foothold on_tread{Foot::Left, {0.15, 0.1, 0}, 0.15};
+  CHECK(term.cost(before_right, on_tread, map) == 0.5);
+  options.low_cost = -1;
+  CHECK_THROWS_WITH(VisibilityCost(Eigen::Vector3d::Zero(), options), Catch::Contains("low_cost: must be finite and not negative"));
+}

@@ -14,6 +14,7 @@ VisibilityCost::VisibilityCost(const Eigen::Vector3d& target, const VisibilityCo
   if (!(options.weight >= 0) || !std::isfinite(options.weight)) throw InputError("visibility cost", "weight", "must be finite and not negative");
   if (!(options.cache_cell > 0)) throw InputError("visibility cost", "cache_cell", "must be positive");
   if (options.yaw_bins < 1) throw InputError("visibility cost", "yaw_bins", "must be at least 1");
+  if (!(options.low_cost >= 0) || !std::isfinite(options.low_cost)) throw InputError("visibility cost", "low_cost", "must be finite and not negative");
 }
 
 void VisibilityCost::setTarget(const Eigen::Vector3d& target) {
@@ -42,6 +43,8 @@ double VisibilityCost::torsoCost(const maps::Pose2& torso, double ground) const 
 }
 
 double VisibilityCost::cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime&) const {
+  for (const maps::Polygon& region : options_.low_cost_regions)
+    if (maps::contains(region, step.pose.position())) return options_.weight * options_.low_cost;
   // The torso between the feet, turned to their mean heading (the circular mean).
   const double yaw = std::atan2(std::sin(stance.pose.yaw) + std::sin(step.pose.yaw), std::cos(stance.pose.yaw) + std::cos(step.pose.yaw));
   const maps::Pose2 torso{(stance.pose.x + step.pose.x) / 2, (stance.pose.y + step.pose.y) / 2, yaw};

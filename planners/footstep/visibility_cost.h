@@ -5,6 +5,10 @@
 // the target. Inside the head's limits that costs nothing; beyond them it rises
 // exponentially to c = 10, and a target out of view costs c (view_measures.h).
 //
+// Steps that land on `low_cost_regions` (the treads of the stairs being climbed,
+// §8.4.2) cost `low_cost` instead: once the robot commits to climbing, the stairs leave
+// the view whatever it does, and the search should not shy away from them.
+//
 // Costs are cached per torso cell (`cache_cell` metres) and heading bin: a search
 // meets the same stance over and over. The cache is the object's own state, so one
 // term serves one search at a time; setTarget empties it.
@@ -12,6 +16,7 @@
 
 #include <cstdint>
 #include <unordered_map>
+#include <vector>
 
 #include "engine/visibility/view_measures.h"
 #include "planners/footstep/cost_term.h"
@@ -24,6 +29,8 @@ struct VisibilityCostOptions {
   double cache_cell = 0.02;    // metres
   int yaw_bins = 72;           // heading bins of the cache (5 degrees)
   visibility::VisibilityCostOptions cost;  // head limits, field of view, c
+  std::vector<maps::Polygon> low_cost_regions;  // world frame
+  double low_cost = 0;
 };
 
 class VisibilityCost : public CostTerm {
