@@ -673,3 +673,68 @@ TEST_CASE("a ground margin keeps footholds clear of a step's edge by that much",
   bad.ground_margin = 0.5;
   CHECK_THROWS_WITH(FootstepPlanner(bad), Catch::Contains("ground_margin"));
 }
+
+namespace {
+
+// A torso cost over a band of the floor, and its exact per-cell bounds (a cell costs
+// at least 8 only where the whole of it lies in the band).
+class TorsoBand : public CostTerm {
+ public:
+  std::string name() const override { return "band"; }
+  double cost(const Foothold& stance, const Foothold& step, const MapAtTime&) const override {
+    return inBand((stance.pose.position() + step.pose.position()) / 2) ? 8 : 0;
+  }
+  std::optional<Eigen::MatrixXf> torsoCostBounds(const GridGeometry& grid, const GridMap&) const override {
+    Eigen::MatrixXf b(grid.rows, grid.cols);
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.cols; ++c) {
+        const Eigen::Vector2d lo = grid.origin + grid.resolution * Eigen::Vector2d(c, r);
+        b(r, c) = inBand(lo) && inBand(lo + Eigen::Vector2d::Constant(grid.resolution * 0.999)) ? 8.0f : 0.0f;
+      }
+    return b;
+  }
+
+ private:
+  static bool inBand(const Eigen::Vector2d& p) { return p.x() >= 1 && p.x() < 2 && p.y() < 1.3; }
+};
+
+}  // namespace
+
+TEST_CASE("term bounds in the Dijkstra heuristic stay admissible and cut the search (thesis Fig. 8.16)", "[planner]") {
+  const robots::RobotModel robot = testRobot();
+  const TimedMap map(floorMap(3, 2), {});
+  PlanningProblem problem = problemOn(map, robot, {0.3, 0.6, 0}, {2.7, 0.6});
+  const auto band = std::make_shared<TorsoBand>();
+  problem.costs.push_back(band);
+  PlannerOptions options;
+  options.anytime = false;
+  options.weight = 1;
+  options.termination = Termination::expansionCount(5'000'000);
+  const Plan guided = FootstepPlanner(options).plan(problem);
+  REQUIRE(guided.status == PlanStatus::Reached);
+
+  // The same search without the bounds: the same (optimal) cost, more expansions.
+  struct Unbounded : TorsoBand {
+    std::optional<Eigen::MatrixXf> torsoCostBounds(const GridGeometry&, const GridMap&) const override { return std::nullopt; }
+  };
+  problem.costs = {std::make_shared<Unbounded>()};
+  const Plan blind = FootstepPlanner(options).plan(problem);
+  REQUIRE(blind.status == PlanStatus::Reached);
+  CHECK(guided.cost == Approx(blind.cost).epsilon(1e-9));
+  INFO("expansions: " << guided.expansions << " with the bounds, " << blind.expansions << " without");
+  CHECK(guided.expansions < blind.expansions);
+
+  // The bounds' part of the estimate at the start stays within what the plan pays.
+  const FootstepPlanner planner(options);
+  Heuristic h(map, problem.goal, planner.progress(robot), TerrainLimits{}, options.heuristic);
+  const double without = h(problem.start.stanceFoot());
+  const StepProgress p = planner.progress(robot);
+  h.addTermBounds({*band->torsoCostBounds(h.grid(), map.terrain()), p.stride_max + p.stride_slack});
+  const double with = h(problem.start.stanceFoot());
+  CHECK(with > without);
+  CHECK(with <= guided.cost);
+  double band_paid = 0;
+  Foothold stance = problem.start.stanceFoot();
+  for (const PlannedStep& s : guided.steps) band_paid += band->cost(stance, s.foothold, map.at(0)), stance = s.foothold;
+  CHECK(h.termCost(problem.start.stanceFoot().pose.position()) <= band_paid + 1e-9);
+}

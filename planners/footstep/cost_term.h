@@ -2,7 +2,10 @@
 // Pluggable step costs: the search adds every term's cost to each step's own. The
 // perception-aware terms (visibility, occlusion) implement this interface beside the
 // engine and are handed in; the search never changes for them.
+#include <Eigen/Core>
+
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +30,13 @@ class CostTerm {
   // The cost of landing `step` (from `stance`, the foot it pushes off) at its arrival
   // time on `map`. Must be finite and not negative.
   virtual double cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime& map) const = 0;
+  // For the heuristic (heuristic.h): per cell of `grid`, at least what this term
+  // charges a step that puts the torso (the feet's mean) in the cell, whatever the
+  // feet's headings; nullopt: the term adds nothing to the heuristic.
+  virtual std::optional<Eigen::MatrixXf> torsoCostBounds(const maps::GridGeometry& grid, const maps::GridMap& terrain) const {
+    (void)grid, (void)terrain;
+    return std::nullopt;
+  }
 };
 
 // A map layer averaged under the sole, times a weight (the thesis's costmaps).

@@ -196,10 +196,19 @@ class Search {
   }
 
   // Built on first use: a kept plan (plan reuse) needs no grid search.
+  // Cost terms with torso bounds (occlusion) join it there; visibility depends on the
+  // heading, which the grid has not, and gives none.
   const Heuristic& heuristic() {
-    if (!heuristic_)
+    if (!heuristic_) {
       heuristic_.emplace(*problem_.map, lastFootGoal(problem_), planner_.progress(robot_),
                          TerrainLimits{robot_.leg_clearance, robot_.max_step_up, robot_.max_step_down}, options_.heuristic);
+      if (options_.heuristic.kind == HeuristicKind::Dijkstra) {
+        const StepProgress& p = heuristic_->progress();
+        for (const auto& term : problem_.costs)
+          if (auto bounds = term->torsoCostBounds(heuristic_->grid(), problem_.map->terrain()))
+            heuristic_->addTermBounds({std::move(*bounds), p.stride_max + p.stride_slack});
+      }
+    }
     return *heuristic_;
   }
 

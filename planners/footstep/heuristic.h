@@ -73,10 +73,31 @@ struct TerrainLimits {
   double leg_clearance = 0.1, step_up = 0.15, step_down = 0.15;
 };
 
+// Cost terms in the Dijkstra estimate (thesis Fig. 8.16): per coarse cell, the least
+// a term charges a step whose torso lands there (CostTerm::torsoCostBounds). The torso
+// moves at most `torso_advance` a step, so with the bounds first lowered to their
+// minimum within that radius, every stretch of a walk `torso_advance` long holds a
+// step that pays at least the lowered bound anywhere along it: a second Dijkstra over
+// bound / torso_advance per metre gives a cost-to-go that stays admissible for the
+// terms (up to how finely the term sampled its bounds). It is added to the step
+// costs' estimate; a third Dijkstra charges both on one route, and the estimate is
+// the larger of the two. Heading-dependent terms
+// (visibility) have no useful bound here: they give none.
+struct TermBounds {
+  Eigen::MatrixXf per_cell;   // on the heuristic's grid (Heuristic::grid())
+  double torso_advance = 0.3; // metres, StepProgress::stride_max + stride_slack
+};
+
 class Heuristic {
  public:
   Heuristic(const maps::TimedMap& map, const Goal& goal, const StepProgress& progress, const TerrainLimits& limits,
             const HeuristicOptions& options);
+  // The coarse grid of the Dijkstra estimate (empty for the Euclidean one).
+  const maps::GridGeometry& grid() const { return grid_; }
+  // Adds the terms' part (see TermBounds); Dijkstra only.
+  void addTermBounds(const TermBounds& bounds);
+  // The terms' part of the estimate at a foot (0 without bounds).
+  double termCost(const Eigen::Vector2d& foot) const;
   double operator()(const Foothold& foot) const;
   const StepProgress& progress() const { return progress_; }
   // Metres to the goal region along the grid (+inf where it cannot be reached).
@@ -89,9 +110,21 @@ class Heuristic {
   maps::GridGeometry grid_;
   Eigen::MatrixXf distance_;   // metres to the goal region, per coarse cell
   Eigen::MatrixXf direction_;  // the path's heading from each cell, radians (NaN in the goal region)
+  Eigen::MatrixXf factor_;     // per cell: path length factor, +inf where blocked
+  Eigen::MatrixXf level_;      // per cell, its ground height
+  std::vector<int> goal_cells_;
+  TerrainLimits limits_;
+  Eigen::MatrixXf term_cost_;  // the terms' cost-to-go per cell (empty: none)
+  Eigen::MatrixXf term_rate_;  // the terms' lowered bounds per metre
+  Eigen::MatrixXf combined_;   // step costs at pair_rate per metre and the terms, on one route
+  // The estimate `steps_estimate` of the step costs, with the terms' part.
+  double withTerms(const Eigen::Vector2d& foot, double steps_estimate) const;
   // The cell a foot falls in, or its nearest neighbour the goal can be reached from;
   // its distance is `metres` (+inf if none).
   maps::Cell lookup(const Eigen::Vector2d& foot, double& metres) const;
+  // Cost-to-go from the goal cells at `rate` per metre over passable cells; with
+  // `next`, the cell each path moves on to.
+  Eigen::MatrixXf dijkstra(const Eigen::MatrixXf& rate, std::vector<int>* next) const;
 };
 
 }  // namespace sensable::planners

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "engine/maps/grid_map.h"
 #include "engine/visibility/visibility.h"
 #include "planners/footstep/cost_term.h"
 
@@ -25,6 +26,9 @@ struct OcclusionCostOptions {
   double weight = 1.0;
   double cache_cell = 0.05;  // metres
   double full_cost = 10;     // of a wholly hidden target
+  // The heuristic's samples (torsoCostBounds), metres apart: the costmap the thesis's
+  // backward search reads (Fig. 8.16), coarser than the search's own cells.
+  double heuristic_cell = 0.1;
 };
 
 class OcclusionCost : public CostTerm {
@@ -36,6 +40,10 @@ class OcclusionCost : public CostTerm {
   std::string name() const override { return "occlusion"; }
   void prepare(std::span<const StepPair> steps) const override;
   double cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime& map) const override;
+  // The least sampled cost within one sample spacing of each cell: the samples are
+  // taken `heuristic_cell` apart on the terrain's ground, in batches, and kept until
+  // the target moves.
+  std::optional<Eigen::MatrixXf> torsoCostBounds(const maps::GridGeometry& grid, const maps::GridMap& terrain) const override;
 
   // The target moved: forget every cached cost.
   void setTarget(const Eigen::Vector3d& target);
@@ -45,9 +53,15 @@ class OcclusionCost : public CostTerm {
   std::size_t evaluated() const { return cache_.size(); }  // torso cells answered
 
  private:
+  struct Samples {
+    maps::GridGeometry grid;  // sample points at its cells' corners
+    Eigen::MatrixXf cost;
+  };
   std::uint64_t key(const Eigen::Vector2d& torso, double ground) const;
   visibility::Viewpoint viewpoint(std::uint64_t key) const;
   void evaluate(const std::vector<std::uint64_t>& keys) const;
+  std::vector<double> costs(const std::vector<visibility::Viewpoint>& views) const;
+  const Samples& samples(const maps::GridGeometry& grid, const maps::GridMap& terrain) const;
 
   visibility::VisibilityEngine& engine_;
   visibility::VisibilityQuery query_;
@@ -55,6 +69,7 @@ class OcclusionCost : public CostTerm {
   OcclusionCostOptions options_;
   mutable std::unordered_map<std::uint64_t, double> cache_;
   mutable std::size_t batches_ = 0;
+  mutable std::optional<Samples> samples_;
 };
 
 }  // namespace sensable::planners
