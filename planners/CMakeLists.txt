@@ -13,6 +13,6 @@ target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots sen
 # Perception-aware cost terms: they ask the GPU visibility engine, so they live in a
 # library of their own and planners that do not need them stay free of Vulkan.
 add_library(sensable_perception_planning STATIC
-  perception/occlusion_cost.cpp
+  perception/torso_view_cost.cpp
 )
 target_link_libraries(sensable_perception_planning PUBLIC sensable_planners sensable_engine PRIVATE sensable_warnings)

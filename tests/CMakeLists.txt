@@ -57,7 +57,7 @@ add_executable(sensable_tests
   test_view_matching.cpp
   test_view_measures.cpp
   test_occluder_outline.cpp
-  test_occlusion_cost.cpp
+  test_torso_view_cost.cpp
   test_predicted_covariance.cpp
   test_screen_triangles.cpp
   test_visibility_cost.cpp

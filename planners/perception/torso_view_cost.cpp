@@ -1,4 +1,4 @@
-#include "planners/perception/occlusion_cost.h"
+#include "planners/perception/torso_view_cost.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +6,7 @@
 
 #include "engine/core/error.h"
 #include "engine/render/trajectory.h"
+#include "engine/visibility/predicted_covariance.h"
 #include "engine/visibility/visibility_engine.h"
 
 namespace sensable::planners {
@@ -25,56 +26,83 @@ Eigen::Vector2d torsoOf(const StepPair& pair) {
 
 }  // namespace
 
-OcclusionCost::OcclusionCost(visibility::VisibilityEngine& engine, const visibility::VisibilityQuery& query, const Eigen::Vector3d& target,
-                             const OcclusionCostOptions& options)
-    : engine_(engine), query_(query), target_(target), options_(options) {
-  if (!target.allFinite()) throw InputError("occlusion cost", "target", "is not finite");
-  if (!(options.camera_height > 0) || !std::isfinite(options.camera_height))
-    throw InputError("occlusion cost", "camera_height", "must be positive and finite");
-  if (!(options.weight >= 0) || !std::isfinite(options.weight)) throw InputError("occlusion cost", "weight", "must be finite and not negative");
-  if (!(options.cache_cell > 0)) throw InputError("occlusion cost", "cache_cell", "must be positive");
-  if (!(options.heuristic_cell > 0)) throw InputError("occlusion cost", "heuristic_cell", "must be positive");
+TorsoViewCost::TorsoViewCost(const std::string& what, const Eigen::Vector3d& target, const TorsoViewOptions& options)
+    : what_(what), target_(target), options_(options) {
+  if (!target.allFinite()) throw InputError(what, "target", "is not finite");
+  if (!(options.camera_height > 0) || !std::isfinite(options.camera_height)) throw InputError(what, "camera_height", "must be positive and finite");
+  if (!(options.weight >= 0) || !std::isfinite(options.weight)) throw InputError(what, "weight", "must be finite and not negative");
+  if (!(options.cache_cell > 0)) throw InputError(what, "cache_cell", "must be positive");
+  if (!(options.heuristic_cell > 0)) throw InputError(what, "heuristic_cell", "must be positive");
 }
 
-void OcclusionCost::setTarget(const Eigen::Vector3d& target) {
-  if (!target.allFinite()) throw InputError("occlusion cost", "target", "is not finite");
+OcclusionCost::OcclusionCost(visibility::VisibilityEngine& engine, const visibility::VisibilityQuery& query, const Eigen::Vector3d& target,
+                             const TorsoViewOptions& options)
+    : TorsoViewCost("occlusion cost", target, options), engine_(engine), query_(query) {}
+
+std::vector<double> OcclusionCost::measure(const std::vector<visibility::Viewpoint>& views) const {
+  std::vector<double> out;
+  for (const visibility::ViewVisibility& v : engine_.evaluate(query_, views)) {
+    const double hidden = v.target_pixels > 0 ? 1 - v.unoccluded : 1;
+    out.push_back(options().weight * options().full_cost * hidden);
+  }
+  return out;
+}
+
+CovarianceCost::CovarianceCost(const visibility::CovariancePredictor& predictor, const visibility::VisibilityQuery& query,
+                               const Eigen::Vector3d& target, double sd_limit, const TorsoViewOptions& options)
+    : TorsoViewCost("covariance cost", target, options), predictor_(predictor), query_(query), sd_limit_(sd_limit) {
+  if (!(sd_limit > 0) || !std::isfinite(sd_limit)) throw InputError("covariance cost", "sd_limit", "must be a positive number of metres");
+}
+
+std::vector<double> CovarianceCost::measure(const std::vector<visibility::Viewpoint>& views) const {
+  std::vector<double> out;
+  for (const visibility::PredictedCovariance& p : predictor_.evaluate(query_, views)) {
+    // An unconstrained translation (nothing seen) is infinite: the full cost.
+    const double share = std::isfinite(p.translation_sd) ? std::min(1.0, p.translation_sd / sd_limit_) : 1.0;
+    out.push_back(options().weight * options().full_cost * share);
+  }
+  return out;
+}
+
+void TorsoViewCost::setTarget(const Eigen::Vector3d& target) {
+  if (!target.allFinite()) throw InputError(what_, "target", "is not finite");
   target_ = target;
   cache_.clear();
   samples_.reset();
 }
 
-std::uint64_t OcclusionCost::key(const Eigen::Vector2d& torso, double ground) const {
+std::uint64_t TorsoViewCost::key(const Eigen::Vector2d& torso, double ground) const {
   const auto cell = [&](double v) { return std::uint64_t(std::llround(v / options_.cache_cell)) & kMask; };
   return cell(torso.x()) << 42 | cell(torso.y()) << 21 | cell(ground);
 }
 
 // The camera over the cell's centre, aimed at the target: the value of every torso in
 // the cell, whichever of them came first.
-visibility::Viewpoint OcclusionCost::viewpoint(std::uint64_t k) const {
-  const Eigen::Vector3d eye(double(field(k, 42)) * options_.cache_cell, double(field(k, 21)) * options_.cache_cell,
-                            double(field(k, 0)) * options_.cache_cell + options_.camera_height);
+visibility::Viewpoint TorsoViewCost::viewpoint(std::uint64_t k) const {
+  return viewFrom(Eigen::Vector3d(double(field(k, 42)) * options_.cache_cell, double(field(k, 21)) * options_.cache_cell,
+                                  double(field(k, 0)) * options_.cache_cell + options_.camera_height));
+}
+
+visibility::Viewpoint TorsoViewCost::viewFrom(const Eigen::Vector3d& eye) const {
   visibility::Viewpoint view;
   view.cam_T_world = render::lookAt(eye, target_).inverse();
   return view;
 }
 
-std::vector<double> OcclusionCost::costs(const std::vector<visibility::Viewpoint>& views) const {
+std::vector<double> TorsoViewCost::costs(const std::vector<visibility::Viewpoint>& views) const {
   std::vector<double> out;
   out.reserve(views.size());
   for (std::size_t first = 0; first < views.size(); first += visibility::VisibilityEngine::kMaxBatch) {
     const std::size_t count = std::min(visibility::VisibilityEngine::kMaxBatch, views.size() - first);
-    const std::vector<visibility::Viewpoint> batch(views.begin() + std::ptrdiff_t(first), views.begin() + std::ptrdiff_t(first + count));
-    const std::vector<visibility::ViewVisibility> seen = engine_.evaluate(query_, batch);
+    const std::vector<double> batch =
+        measure(std::vector<visibility::Viewpoint>(views.begin() + std::ptrdiff_t(first), views.begin() + std::ptrdiff_t(first + count)));
     ++batches_;
-    for (const visibility::ViewVisibility& v : seen) {
-      const double hidden = v.target_pixels > 0 ? 1 - v.unoccluded : 1;
-      out.push_back(options_.weight * options_.full_cost * hidden);
-    }
+    out.insert(out.end(), batch.begin(), batch.end());
   }
   return out;
 }
 
-void OcclusionCost::evaluate(const std::vector<std::uint64_t>& keys) const {
+void TorsoViewCost::evaluate(const std::vector<std::uint64_t>& keys) const {
   std::vector<visibility::Viewpoint> views;
   views.reserve(keys.size());
   for (std::uint64_t k : keys) views.push_back(viewpoint(k));
@@ -82,7 +110,7 @@ void OcclusionCost::evaluate(const std::vector<std::uint64_t>& keys) const {
   for (std::size_t i = 0; i < keys.size(); ++i) cache_[keys[i]] = answered[i];
 }
 
-const OcclusionCost::Samples& OcclusionCost::samples(const maps::GridGeometry& grid, const maps::GridMap& terrain) const {
+const TorsoViewCost::Samples& TorsoViewCost::samples(const maps::GridGeometry& grid, const maps::GridMap& terrain) const {
   const double spacing = std::max(options_.heuristic_cell, grid.resolution);
   const Eigen::Vector2d extent = grid.extentMax() - grid.origin;
   const maps::GridGeometry want{spacing, grid.origin, int(std::ceil(extent.y() / spacing)) + 1, int(std::ceil(extent.x() / spacing)) + 1};
@@ -95,9 +123,7 @@ const OcclusionCost::Samples& OcclusionCost::samples(const maps::GridGeometry& g
       // Sample points at the grid lines' crossings, so the samples bracket each cell.
       const Eigen::Vector2d at = want.origin + spacing * Eigen::Vector2d(c, r);
       const double ground = terrain.at(maps::kHeight, at).value_or(0.0f);
-      visibility::Viewpoint view;
-      view.cam_T_world = render::lookAt(Eigen::Vector3d(at.x(), at.y(), ground + options_.camera_height), target_).inverse();
-      views.push_back(view);
+      views.push_back(viewFrom(Eigen::Vector3d(at.x(), at.y(), ground + options_.camera_height)));
     }
   const std::vector<double> answered = costs(views);
   Samples s{want, Eigen::MatrixXf(want.rows, want.cols)};
@@ -107,7 +133,7 @@ const OcclusionCost::Samples& OcclusionCost::samples(const maps::GridGeometry& g
   return *samples_;
 }
 
-std::optional<Eigen::MatrixXf> OcclusionCost::torsoCostBounds(const maps::GridGeometry& grid, const maps::GridMap& terrain) const {
+std::optional<Eigen::MatrixXf> TorsoViewCost::torsoCostBounds(const maps::GridGeometry& grid, const maps::GridMap& terrain) const {
   const Samples& s = samples(grid, terrain);
   Eigen::MatrixXf bounds(grid.rows, grid.cols);
   for (int r = 0; r < grid.rows; ++r)
@@ -127,7 +153,7 @@ std::optional<Eigen::MatrixXf> OcclusionCost::torsoCostBounds(const maps::GridGe
   return bounds;
 }
 
-void OcclusionCost::prepare(std::span<const StepPair> steps) const {
+void TorsoViewCost::prepare(std::span<const StepPair> steps) const {
   std::vector<std::uint64_t> missing;
   for (const StepPair& pair : steps) {
     const std::uint64_t k = key(torsoOf(pair), (pair.stance.z + pair.step.z) / 2);
@@ -136,13 +162,13 @@ void OcclusionCost::prepare(std::span<const StepPair> steps) const {
   evaluate(missing);
 }
 
-double OcclusionCost::torsoCost(const Eigen::Vector2d& torso, double ground) const {
+double TorsoViewCost::torsoCost(const Eigen::Vector2d& torso, double ground) const {
   const std::uint64_t k = key(torso, ground);
   if (!cache_.count(k)) evaluate({k});
   return cache_.at(k);
 }
 
-double OcclusionCost::cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime&) const {
+double TorsoViewCost::cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime&) const {
   return torsoCost(torsoOf({stance, step}), (stance.z + step.z) / 2);
 }
 

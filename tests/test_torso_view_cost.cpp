@@ -1,12 +1,14 @@
-// The footstep planner's occlusion cost term (thesis §8.5) on the shaded square: the
-// GPU engine's hidden fraction, ten times over, asked once per expansion.
+// The footstep planner's torso view terms on the shaded square: occlusion (thesis §8.5), the
+// GPU engine's hidden fraction ten times over, asked once per expansion, and the predicted
+// translation deviation (beyond the thesis).
 #include <cmath>
 
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/footstep_planner.h"
 #include "robots/robot_model.h"
 #include "engine/visibility/visibility_engine.h"
-#include "planners/perception/occlusion_cost.h"
+#include "engine/visibility/predicted_covariance.h"
+#include "planners/perception/torso_view_cost.h"
 #include "support/gpu_test.h"
 #include "support/square_scene.h"
 
@@ -78,4 +80,41 @@ GPU_TEST_CASE("a footstep plan asks the occlusion term once per expansion, for a
   // Each expansion's new torso cells come in one batch: fewer batches than cells
   // (measured: 345 cells in 150 batches over 1486 expansions; most find theirs cached).
   CHECK(term->batches() < term->evaluated());
+}
+
+GPU_TEST_CASE("the occlusion term's heuristic costmap: sampled in batches, kept until the target moves", "[planner][visibility][gpu]") {
+  const render::Scene scene = test::squareScene();
+  visibility::VisibilityEngine engine(test::context(), scene);
+  OcclusionCost term(engine, test::downQuery(0), Eigen::Vector3d::Zero());
+  const maps::TimedMap flat = flatMap();
+  const maps::GridGeometry grid{0.5, {-5, -5}, 20, 20};
+  const auto bounds = term.torsoCostBounds(grid, flat.terrain());
+  REQUIRE(bounds);
+  const std::size_t batches = term.batches();
+  CHECK(batches >= 1);
+  // A bound never exceeds the cost of a torso in its cell.
+  for (const Eigen::Vector2d& torso : {Eigen::Vector2d(0.25, 0), Eigen::Vector2d(-3, 0), Eigen::Vector2d(2.2, -1.3)}) {
+    const maps::Cell c = grid.cellOf(torso);
+    CHECK((*bounds)(c.row, c.col) <= term.torsoCost(torso, 0) + 1e-6);
+  }
+  CHECK((*bounds)(grid.cellOf({-3, 0}).row, grid.cellOf({-3, 0}).col) < 0.2);
+  term.torsoCostBounds(grid, flat.terrain());
+  CHECK(term.batches() == batches + 3);  // the three torsoCost calls; the samples were kept
+  term.setTarget(Eigen::Vector3d(0, 0, 0.01));
+  term.torsoCostBounds(grid, flat.terrain());
+  CHECK(term.batches() > batches + 3);
+}
+
+TEST_CASE("the covariance term charges the predicted translation deviation, full cost where nothing is seen", "[planner][visibility]") {
+  const render::Scene scene = test::squareScene();
+  const visibility::CovariancePredictor predictor(scene);
+  CovarianceCost term(predictor, test::downQuery(0), Eigen::Vector3d::Zero(), 0.1);  // 10 at 10 cm
+  const double open = term.torsoCost({-1.5, 0}, 0);    // beside the shade: the square's four edges in view
+  const double shaded = term.torsoCost({0.3, 0}, 0);   // over the shade: half the square's outline hidden
+  INFO("open " << open << ", shaded " << shaded);
+  CHECK(open > 0.5);  // measured 3.0: a 3 cm deviation, pixels of 1.5 cm seen obliquely
+  CHECK(open < 6);
+  CHECK(shaded == 10);  // what is left in view leaves the translation unconstrained
+  CHECK(term.torsoCost({0.3, 0}, 5) <= 10);
+  CHECK_THROWS_WITH(CovarianceCost(predictor, test::downQuery(0), Eigen::Vector3d::Zero(), 0), Catch::Contains("sd_limit: must be a positive"));
 }
