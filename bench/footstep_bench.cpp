@@ -54,13 +54,9 @@ std::vector<Case> stairsCases(const std::string& device) {
   gpu::ContextOptions options;
   options.device = device;
   gpu::Context context(options);
-  maps::SceneHeightOptions h;
-  h.min = stairs.map_min, h.max = stairs.map_max, h.cell = stairs.resolution;
-  h.ignore = {stairs.terrain.ignore.begin(), stairs.terrain.ignore.end()};
   Case c;
   c.robot = stairs.robot;
-  c.map = std::make_shared<maps::TimedMap>(maps::renderHeightMap(context, render::loadScene(stairs.terrain.scene), h),
-                                           std::vector<maps::Obstacle>{});
+  c.map = std::make_shared<maps::TimedMap>(scenarioTerrain(stairs, &context), std::vector<maps::Obstacle>{});
   c.goal.position = stairs.goals.front();
   c.goal.tolerance = stairs.goal_tolerance;
   c.goal.both_feet = stairs.goal_both_feet;

@@ -152,6 +152,39 @@ PerceptionSettings perception(const YamlReader& r, const YAML::Node& n, const st
   return p;
 }
 
+std::vector<planners::ViewTerm> viewTerms(const YamlReader& r, const YAML::Node& n, const std::string& f) {
+  std::vector<planners::ViewTerm> out;
+  for (const std::string& name : r.get<std::vector<std::string>>(n, f)) {
+    const auto term = planners::viewTermNamed(name);
+    if (!term) r.fail(f, "'" + name + "' is not a view term (visibility, occlusion or covariance)");
+    out.push_back(*term);
+  }
+  return out;
+}
+
+ViewSettings view(const YamlReader& r, const YAML::Node& n, const std::string& f) {
+  ViewSettings v;
+  r.map(n, f,
+        {{"target", Handler([&](const YAML::Node& m, const std::string& k) { v.task.target = r.get<std::string>(m, k); })},
+         {"aim", Handler([&](const YAML::Node& m, const std::string& k) {
+            const auto p = numbers(r, m, k, 3);
+            v.task.aim = Eigen::Vector3d(p[0], p[1], p[2]);
+          })},
+         {"low_cost_on_target", Handler([&](const YAML::Node& m, const std::string& k) { v.task.low_cost_on_target = r.get<bool>(m, k); })},
+         {"aware", Handler([&](const YAML::Node& m, const std::string& k) { v.aware = viewTerms(r, m, k); })},
+         {"unaware", Handler([&](const YAML::Node& m, const std::string& k) { v.unaware = viewTerms(r, m, k); })},
+         {"query_size", Handler([&](const YAML::Node& m, const std::string& k) {
+            const auto p = numbers(r, m, k, 2);
+            if (p[0] != std::floor(p[0]) || p[1] != std::floor(p[1]) || p[0] < 16 || p[1] < 16 || p[0] > 1024 || p[1] > 1024)
+              r.fail(k, "must be [width, height], whole numbers of pixels from 16 to 1024");
+            v.task.query_width = int(p[0]), v.task.query_height = int(p[1]);
+          })},
+         {"covariance_limit", Handler([&](const YAML::Node& m, const std::string& k) { v.task.covariance_limit = r.get<double>(m, k); })}});
+  if (v.task.target.empty()) r.fail(f + ".target", "is missing");
+  if (!(v.task.covariance_limit > 0) || !std::isfinite(v.task.covariance_limit)) r.fail(f + ".covariance_limit", "must be positive metres");
+  return v;
+}
+
 }  // namespace
 
 void validatePerception(const PerceptionSettings& p, const std::string& source) {
@@ -276,7 +309,8 @@ WalkScenario loadWalkScenario(const std::string& path) {
             r.map(v, k, {{"top_tread", Handler([&](const YAML::Node& m, const std::string& f) { s.top_tread = r.get<double>(m, f); })}});
           })},
          {"planner", Handler([&](const YAML::Node& v, const std::string& k) { plannerOptions(r, v, k, s.planner, s.budget); })},
-         {"perception", Handler([&](const YAML::Node& v, const std::string& k) { s.perception = perception(r, v, k); })}});
+         {"perception", Handler([&](const YAML::Node& v, const std::string& k) { s.perception = perception(r, v, k); })},
+         {"view", Handler([&](const YAML::Node& v, const std::string& k) { s.view = view(r, v, k); })}});
 
   if (s.name.empty()) s.name = std::filesystem::path(path).stem().string();
   if (robot.empty()) r.fail("robot", "is missing");
@@ -293,6 +327,7 @@ WalkScenario loadWalkScenario(const std::string& path) {
   if (s.starts.size() > 1) s.runs = int(s.starts.size());
   if (s.experimenter.every < 0) r.fail("experimenter.every", "must not be negative");
   validatePerception(s.perception, path);
+  if (s.view && s.terrain.scene.empty()) r.fail("view", "needs terrain.scene: the scene whose object the robot keeps in view");
   for (std::size_t i = 0; i < s.goals.size(); ++i) {
     const Eigen::Vector2d& g = s.goals[i];
     if ((g.array() < s.map_min.array()).any() || (g.array() > s.map_max.array()).any())

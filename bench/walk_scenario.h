@@ -47,6 +47,11 @@
 //                                     # ground_margin: footholds need flat perceived ground this far
 //                                     # round the sole, metres (PlannerOptions::ground_margin)
 //                                     # sensors on the robot's head, at its camera_height (head_sensor_sim.h)
+//   view: {target: stairs, aim: [0.75, 0, 0.45], low_cost_on_target: true, aware: [visibility, occlusion],
+//          unaware: [visibility], query_size: [160, 120], covariance_limit: 0.02}
+//                                     # optional: keep an object of terrain.scene in view (planners/perception/
+//                                     # view_task.h); aim defaults to the object's centre, aware to
+//                                     # [visibility], unaware to []; terms: visibility, occlusion, covariance
 //
 // Paths are relative to the scenario file. Unknown keys, wrong types and impossible
 // values are refused with the file and the key.
@@ -56,6 +61,7 @@
 
 #include "engine/maps/obstacle.h"
 #include "planners/footstep/footstep_planner.h"
+#include "planners/perception/view_task.h"
 #include "robots/robot_model.h"
 
 namespace sensable::bench {
@@ -132,6 +138,13 @@ struct PlanningBudget {
   static const char* name(Clock clock);
 };
 
+// Perception-aware planning (thesis ch. 8): an object of the terrain scene to keep
+// in view, and the terms of the aware plan and of the unaware one it is compared with.
+struct ViewSettings {
+  planners::ViewTask task;
+  std::vector<planners::ViewTerm> aware{planners::ViewTerm::Visibility}, unaware;
+};
+
 struct WalkScenario {
   std::string name, path;
   robots::RobotModel robot;
@@ -154,6 +167,7 @@ struct WalkScenario {
   planners::PlannerOptions planner;  // its termination is set from `budget` for each plan
   PlanningBudget budget;
   PerceptionSettings perception;
+  std::optional<ViewSettings> view;
 };
 
 WalkScenario loadWalkScenario(const std::string& path);

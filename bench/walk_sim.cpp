@@ -7,6 +7,9 @@
 #include <random>
 
 #include "bench/step_judge.h"
+#include "engine/core/error.h"
+#include "engine/maps/scene_height_map.h"
+#include "engine/render/scene.h"
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/footstep_planner.h"
 #include "planners/footstep/step_checker.h"
@@ -510,6 +513,17 @@ maps::GridMap flatTerrain(const WalkScenario& s) {
   m.add(maps::kHeight, 0.0f);
   m.add(maps::kOccupancy, 0.0f);
   return m;
+}
+
+maps::GridMap scenarioTerrain(const WalkScenario& s, gpu::Context* context) {
+  if (s.terrain.scene.empty()) return flatTerrain(s);
+  if (!context) throw InputError(s.path, "terrain.scene", "needs a GPU context for its top-down render");
+  const render::Scene scene = render::loadScene(s.terrain.scene);
+  maps::SceneHeightOptions h;
+  h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
+  h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
+  h.keepout = {s.terrain.keepout.begin(), s.terrain.keepout.end()};
+  return maps::renderHeightMap(*context, scene, h);
 }
 
 WalkRun simulateWalk(const WalkScenario& scenario, const maps::GridMap& terrain, int index, const PerceptionFactory& perception,

@@ -16,6 +16,10 @@
 #include "engine/maps/grid_map.h"
 #include "planners/footstep/footstep_types.h"
 
+namespace sensable::gpu {
+class Context;
+}
+
 namespace sensable::bench {
 
 struct WalkStep {
@@ -63,6 +67,9 @@ using PerceptionFactory = std::function<std::unique_ptr<WalkPerception>(const st
 // Terrain for a scenario: a flat floor, or the height map of its terrain scene
 // (which needs a GPU context; see maps::renderHeightMap).
 maps::GridMap flatTerrain(const WalkScenario& scenario);
+// The scenario's terrain: flat, or its scene's height map rendered top-down on
+// `context` (InputError without one).
+maps::GridMap scenarioTerrain(const WalkScenario& scenario, gpu::Context* context);
 
 // One run: `index` picks the start (with several starts) and seeds the randomisation.
 // With `perception`, the planner plans in what it perceives and starts each plan

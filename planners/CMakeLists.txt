@@ -14,5 +14,6 @@ target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots sen
 # library of their own and planners that do not need them stay free of Vulkan.
 add_library(sensable_perception_planning STATIC
   perception/torso_view_cost.cpp
+  perception/view_task.cpp
 )
 target_link_libraries(sensable_perception_planning PUBLIC sensable_planners sensable_engine PRIVATE sensable_warnings)

@@ -15,6 +15,7 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/device_selection.h"
 #include "bench/access_bench.h"
+#include "bench/perception_footsteps_bench.h"
 #include "bench/visibility_bench.h"
 #include "bench/footstep_bench.h"
 #include "bench/overhead_bench.h"
@@ -151,6 +152,15 @@ int main(int argc, char** argv) {
   visibility_bench->add_option("--samples", visibility_options.samples, "cells per grid (0: the engine's default)")->capture_default_str()->check(inRange(0, 1048576));
   addDeviceOption(*visibility_bench, visibility_options.device);
   addJsonOption(*visibility_bench, visibility_options.json_path);
+  sensable::bench::PerceptionFootstepsOptions perception_footsteps_options;
+  CLI::App* perception_footsteps = bench->add_subcommand(
+      "perception-footsteps", "thesis ch. 8: footstep plans that keep the target in view and unoccluded, against unaware plans");
+  perception_footsteps->add_option("--scenarios", perception_footsteps_options.scenarios, "walking scenario files with a view: section (default: the thesis's)")
+      ->delimiter(',')
+      ->check(CLI::ExistingFile);
+  perception_footsteps->add_option("--runs", perception_footsteps_options.runs, "plans per side (median time reported)")->capture_default_str()->check(atLeast(1));
+  addDeviceOption(*perception_footsteps, perception_footsteps_options.device);
+  addJsonOption(*perception_footsteps, perception_footsteps_options.json_path);
   sensable::tools::RenderSequenceOptions sequence_options;
   CLI::App* sequence = app.add_subcommand("render-sequence", "render a scene along a camera trajectory, with ground truth");
   sensable::tools::addRenderSequenceOptions(*sequence, sequence_options);
@@ -236,6 +246,7 @@ int main(int argc, char** argv) {
       {render_bench, [&] { return sensable::bench::runRenderBench(render_options); }},
       {access_bench, [&] { return sensable::bench::runAccessBench(access_options); }},
       {visibility_bench, [&] { return sensable::bench::runVisibilityBench(visibility_options); }},
+      {perception_footsteps, [&] { return sensable::bench::runPerceptionFootstepsBench(perception_footsteps_options); }},
       {overhead_bench, [&] { return sensable::bench::runOverheadBench(overhead_options); }},
       {track_bench, [&] { return sensable::bench::runTrackBench(track_bench_options); }},
       {init_bench, [&] { return sensable::bench::runInitBench(init_bench_options); }},

@@ -13,8 +13,6 @@
 #include "bench/walk_picture.h"
 #include "bench/walk_sim.h"
 #include "engine/gpu/context.h"
-#include "engine/maps/scene_height_map.h"
-#include "engine/render/scene.h"
 
 namespace sensable::tools {
 namespace {
@@ -27,15 +25,6 @@ std::unique_ptr<gpu::Context> gpuContext(const std::string& device) {
   return std::make_unique<gpu::Context>(options);
 }
 
-maps::GridMap terrainOf(const bench::WalkScenario& s, gpu::Context* context) {
-  if (s.terrain.scene.empty()) return bench::flatTerrain(s);
-  const render::Scene scene = render::loadScene(s.terrain.scene);
-  maps::SceneHeightOptions h;
-  h.min = s.map_min, h.max = s.map_max, h.cell = s.resolution;
-  h.ignore = {s.terrain.ignore.begin(), s.terrain.ignore.end()};
-  h.keepout = {s.terrain.keepout.begin(), s.terrain.keepout.end()};
-  return maps::renderHeightMap(*context, scene, h);
-}
 
 // Planning time per cycle, and after a change (a push, a goal move) the time to the
 // first plan that reaches the goal: the replanning latency (the anytime search goes
@@ -219,7 +208,7 @@ int runSimWalk(const SimWalkOptions& o) {
   }
   std::unique_ptr<gpu::Context> context;
   if (!s.terrain.scene.empty() || s.perception.active()) context = gpuContext(o.device);
-  const maps::GridMap terrain = terrainOf(s, context.get());
+  const maps::GridMap terrain = bench::scenarioTerrain(s, context.get());
   bench::PerceptionFactory perception;
   if (s.perception.active())
     perception = [&](const std::vector<maps::Obstacle>& obstacles, const bench::WorldView& first) {

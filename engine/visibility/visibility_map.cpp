@@ -13,7 +13,6 @@
 namespace sensable::visibility {
 namespace {
 
-// An object's bounds in the world frame (the box around its model's moved corners).
 Eigen::AlignedBox3d worldBox(const render::Scene& scene, const render::SceneObject& object) {
   const render::Bounds b = scene.models[std::size_t(object.model)].bounds();
   Eigen::AlignedBox3d box;
@@ -25,8 +24,10 @@ Eigen::AlignedBox3d worldBox(const render::Scene& scene, const render::SceneObje
 
 }  // namespace
 
+Eigen::AlignedBox3d objectBox(const render::Scene& scene, int object) { return worldBox(scene, scene.objects.at(std::size_t(object))); }
+
 Eigen::Vector3d objectCentre(const render::Scene& scene, int object) {
-  return worldBox(scene, scene.objects.at(std::size_t(object))).center();
+  return objectBox(scene, object).center();
 }
 
 std::string visibilityCostLayer(double torso_yaw_deg) {

@@ -41,6 +41,8 @@ std::string visibilityCostLayer(double torso_yaw_deg);  // "visibility_cost_yaw_
 inline constexpr const char* kOcclusionCostLayer = "occlusion_cost";  // 1 - unoccluded fraction; 1 where the target is not seen
 inline constexpr const char* kTranslationSdLayer = "translation_sd";  // metres, worst direction; +inf where unconstrained
 
+// An object's bounds in the world frame (the box around its model's moved corners).
+Eigen::AlignedBox3d objectBox(const render::Scene& scene, int object);
 // The centre of an object's bounds in the world frame: where the head camera aims.
 Eigen::Vector3d objectCentre(const render::Scene& scene, int object);
 

@@ -1,0 +1,146 @@
+#include "bench/perception_footsteps_bench.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include "bench/bench_util.h"
+#include "bench/walk_scenario.h"
+#include "bench/walk_sim.h"
+#include "engine/core/error.h"
+#include "engine/gpu/context.h"
+#include "engine/render/scene.h"
+#include "planners/footstep/footstep_planner.h"
+#include "planners/perception/view_task.h"
+
+namespace sensable::bench {
+namespace {
+
+using nlohmann::json;
+using planners::ViewTerm;
+
+// Thesis §8.4.1, §8.4.2 and §8.6: steps, cost per step (visibility; occlusion for the
+// occlusion course) and seconds to plan, aware and unaware.
+struct ThesisFigures {
+  int aware_steps, unaware_steps;
+  double aware_per_step, unaware_per_step, aware_s, unaware_s;
+};
+const std::map<std::string, ThesisFigures> kThesis = {
+    {"keep-in-view", {50, 17, 0.17, 8.65, 7.0, -1}},
+    {"stair-climb", {28, 20, 0.03, 6.01, 5.09, 6.22}},
+    {"occlusion", {91, 47, 0.02, 4.10, 33.89, 18.90}},
+};
+
+struct Side {
+  std::string name;
+  std::vector<ViewTerm> terms;
+};
+
+json sideJson(const WalkScenario& s, const planners::ViewCosts& view, const maps::TimedMap& map, const Side& side, int runs) {
+  const planners::FootstepPlanner planner([&] {
+    planners::PlannerOptions o = s.planner;
+    o.termination = s.budget.termination(s.budget.first > 0 ? s.budget.first : s.budget.step);
+    return o;
+  }());
+  planners::PlanningProblem problem;
+  problem.map = &map;
+  problem.robot = &s.robot;
+  problem.start = planners::Stance::standing(s.starts.front(), s.robot.stance_width);
+  problem.goal.position = s.goals.front();
+  problem.goal.tolerance = s.goal_tolerance;
+  problem.goal.both_feet = s.goal_both_feet;
+  std::vector<double> first_ms, total_ms;
+  planners::Plan plan;
+  for (int run = 0; run < runs; ++run) {
+    problem.costs = view.terms(side.terms);  // empty caches: every run pays for its own views
+    plan = planner.plan(problem);
+    first_ms.push_back(plan.first_solution_ms);
+    total_ms.push_back(plan.planning_ms);
+  }
+  json out = {{"terms", json::array()}, {"status", planners::name(plan.status)}, {"steps", plan.steps.size()},
+              {"plan_ms", median(first_ms)}, {"budget_ms", median(total_ms)}, {"expansions", plan.expansions}};
+  for (ViewTerm t : side.terms) out["terms"].push_back(planners::name(t));
+  if (plan.status != planners::PlanStatus::Reached) out["reason"] = plan.reason;
+  double visibility = 0, occlusion = 0, covariance = 0;
+  json per_step = json::array();
+  for (const planners::StepView& v : view.along(problem.start, plan.steps, map)) {
+    visibility += v.visibility, occlusion += v.occlusion, covariance += v.covariance;
+    per_step.push_back({v.visibility, v.occlusion, v.covariance});
+  }
+  const double n = std::max<double>(1, double(plan.steps.size()));
+  out["visibility_cost"] = visibility;
+  out["occlusion_cost"] = occlusion;
+  out["covariance_cost"] = covariance;
+  out["cost_per_step"] = visibility / n;
+  out["occlusion_per_step"] = occlusion / n;
+  out["covariance_per_step"] = covariance / n;
+  out["per_step"] = per_step;  // [visibility, occlusion, covariance] per step
+  out["closed_loop"] = nullptr;
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> thesisViewScenarios() {
+  std::vector<std::string> out;
+  for (const char* name : {"keep_in_view", "stair_climb", "occlusion_course"})
+    out.push_back(std::string(SENSABLE_SCENES_DIR) + "/walk/" + name + ".yaml");
+  return out;
+}
+
+int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
+  gpu::ContextOptions context_options;
+  context_options.device = options.device;
+  gpu::Context context(context_options);
+  if (options.runs < 1) throw InputError("bench perception-footsteps", "--runs", "must be at least 1");
+  const auto& device = context.deviceInfo();
+  std::printf("%s\nfirst plan to the goal: median of %d runs, each with empty cost caches\n\n", machineLine(device.name, device.driver).c_str(),
+              options.runs);
+  json report = {{"machine", machineJson(device.name, device.driver)}, {"runs", options.runs}, {"scenarios", json::array()}};
+  std::printf("%-14s %-9s %6s %9s %8s %9s %8s %8s %9s   %s\n", "scenario", "side", "steps", "vis cost", "vis/step", "occl cost", "occl/st",
+              "cov/st", "plan ms", "thesis: steps, cost/step, s");
+  for (const std::string& path : options.scenarios.empty() ? thesisViewScenarios() : options.scenarios) {
+    const WalkScenario s = loadWalkScenario(path);
+    if (!s.view) throw InputError(path, "view", "is missing: the bench compares perception-aware plans");
+    const render::Scene scene = render::loadScene(s.terrain.scene);
+    const planners::ViewCosts view(context, scene, s.view->task, s.robot, path);
+    const maps::TimedMap map(scenarioTerrain(s, &context), s.obstacles);
+    planners::Goal goal;
+    goal.position = s.goals.front(), goal.tolerance = s.goal_tolerance;
+    const bool occlusion = std::find(s.view->aware.begin(), s.view->aware.end(), ViewTerm::Occlusion) != s.view->aware.end();
+    json entry = {{"name", s.name}, {"file", path}};
+    if (const auto why = view.unseenFromEverywhere(map, goal, occlusion)) {
+      entry["no_plan"] = *why;
+      std::printf("%-14s no plan: %s\n", s.name.c_str(), why->c_str());
+      report["scenarios"].push_back(entry);
+      continue;
+    }
+    const std::vector<Side> sides = {{"aware", s.view->aware}, {"unaware", s.view->unaware}, {"covariance", {ViewTerm::Visibility, ViewTerm::Covariance}}};
+    for (const Side& side : sides) {
+      const json r = sideJson(s, view, map, side, options.runs);
+      entry[side.name] = r;
+      std::string thesis;
+      if (const auto t = kThesis.find(s.name); t != kThesis.end() && side.name != "covariance") {
+        const bool aware = side.name == "aware";
+        char text[96];
+        std::snprintf(text, sizeof text, "%d, %.2f, %s", aware ? t->second.aware_steps : t->second.unaware_steps,
+                      aware ? t->second.aware_per_step : t->second.unaware_per_step,
+                      (aware ? t->second.aware_s : t->second.unaware_s) > 0
+                          ? std::to_string(aware ? t->second.aware_s : t->second.unaware_s).substr(0, 5).c_str()
+                          : "-");
+        thesis = text;
+      }
+      std::printf("%-14s %-9s %6d %9.2f %8.3f %9.2f %8.3f %8.3f %9.1f   %s%s\n", s.name.c_str(), side.name.c_str(), int(r["steps"]),
+                  double(r["visibility_cost"]), double(r["cost_per_step"]), double(r["occlusion_cost"]), double(r["occlusion_per_step"]),
+                  double(r["covariance_per_step"]), double(r["plan_ms"]), thesis.c_str(),
+                  r["status"] == "reached" ? "" : ("  [" + std::string(r["status"]) + "]").c_str());
+    }
+    report["scenarios"].push_back(entry);
+  }
+  writeJson(report, options.json_path);
+  return 0;
+}
+
+}  // namespace sensable::bench

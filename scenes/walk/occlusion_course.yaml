@@ -1,0 +1,14 @@
+# Thesis §8.6: HRP-2 keeps the white stairs in view and unoccluded while it walks past
+# them; brick stairs stood on end are in the way of the short route, and hide the
+# white stairs from behind them. Both plans keep the target in view (visibility);
+# only the aware one knows about occlusion.
+name: occlusion
+robot: hrp2
+map: {min: [-3.2, -2.4], max: [3.2, 4.0], resolution: 0.01}
+terrain: {scene: ../occlusion_course.json, ignore: [floor]}
+start: [-2.5, -1.0, 0]
+goals: [[2.5, -1.0]]
+goal_tolerance: 0.2
+duration: 90
+planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra}
+view: {target: stairs, aware: [visibility, occlusion], unaware: [visibility]}
