@@ -77,6 +77,10 @@ json sideJson(const WalkScenario& s, const planners::ViewCosts& view, const maps
   out["occlusion_per_step"] = occlusion / n;
   out["covariance_per_step"] = covariance / n;
   out["per_step"] = per_step;  // [visibility, occlusion, covariance] per step
+  json footsteps = json::array();
+  for (const planners::PlannedStep& step : plan.steps)
+    footsteps.push_back({step.foothold.pose.x, step.foothold.pose.y, step.foothold.pose.yaw * 180 / EIGEN_PI, step.foothold.z});
+  out["footsteps"] = footsteps;  // x, y, yaw (degrees), z of each landing
   out["closed_loop"] = nullptr;
   return out;
 }

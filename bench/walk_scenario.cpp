@@ -94,6 +94,14 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
             if (pair.size() != 2) r.fail(k, "must be [metres a second, most metres]");
             p.moving_spread_rate = pair[0], p.moving_spread_max = pair[1];
           })},
+         {"torso_guide", Handler([&](const YAML::Node& v, const std::string& k) {
+            p.torso_guide.enabled = true;
+            r.map(v, k,
+                  {{"cell", number(p.torso_guide.cell)},
+                   {"headings", Handler([&](const YAML::Node& m, const std::string& g) { p.torso_guide.heading_bins = r.get<int>(m, g); })}});
+            if (!(p.torso_guide.cell >= 0.02 && p.torso_guide.cell <= 1)) r.fail(k + ".cell", "must be in [0.02, 1] m");
+            if (p.torso_guide.heading_bins < 4 || p.torso_guide.heading_bins > 360) r.fail(k + ".headings", "must be 4 to 360 bins");
+          })},
          {"heuristic", Handler([&](const YAML::Node& v, const std::string& k) {
             const std::string h = r.get<std::string>(v, k);
             if (h != "dijkstra" && h != "euclidean") r.fail(k, "must be dijkstra or euclidean");

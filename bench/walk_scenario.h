@@ -24,7 +24,8 @@
 //   velocities_known: true            # false: the planner sees obstacles where they are, standing still
 //   stop_on_collision: true
 //   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra,
-//             moving_time_margin: 0, moving_spread: [0, 0], clock: wall, expansion_rate: 50000}
+//             moving_time_margin: 0, moving_spread: [0, 0], clock: wall, expansion_rate: 50000,
+//             torso_guide: {cell: 0.1, headings: 24}}
 //                                     # budgets are seconds; clock: wall plans against the clock;
 //                                     # simulated charges expansion_rate expansions a second instead,
 //                                     # so that a run is the same on any machine under any load
@@ -33,6 +34,8 @@
 //                                     # mover can reach it, when a step's budget found no way (0: never)
 //                                     # moving_time_margin: s either side a foot must be clear of movers
 //                                     # moving_spread: [m/s, most m] further, by how far ahead predicted
+//                                     # torso_guide: a cost-to-go over torso heading for view terms
+//                                     # (planners/footstep/torso_guide.h); absent: none
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
 //   perception: overhead-camera       # optional: the planner sees through a simulated camera, or
 //   perception: {type: overhead-camera, size: [640, 480], camera_height: 4, distortion: [-0.05, 0.01],

@@ -5,6 +5,7 @@ add_library(sensable_planners STATIC
   footstep/step_checker.cpp
   footstep/swing.cpp
   footstep/termination.cpp
+  footstep/torso_guide.cpp
   footstep/visibility_cost.cpp
 )
 target_include_directories(sensable_planners PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -37,6 +37,13 @@ class CostTerm {
     (void)grid, (void)terrain;
     return std::nullopt;
   }
+  // For the torso guide (torso_guide.h): what this term charges a step that leaves the
+  // torso at `torso` (x, y, heading) on ground of height `ground`, for terms that
+  // depend on the heading; nullopt: none.
+  virtual std::optional<double> torsoPoseCost(const maps::Pose2& torso, double ground) const {
+    (void)torso, (void)ground;
+    return std::nullopt;
+  }
 };
 
 // A map layer averaged under the sole, times a weight (the thesis's costmaps).

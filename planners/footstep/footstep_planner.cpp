@@ -170,7 +170,8 @@ class Search {
   double estimate(const Node& n) {
     if (n.goal) return 0;
     const StepProgress& progress = heuristic().progress();
-    const double far = std::max(heuristic()(n.foothold), midpointEstimate(n));
+    double far = std::max(heuristic()(n.foothold), midpointEstimate(n));
+    if (options_.torso_guide.enabled) far = std::max(far, guide()(torsoOf(n)));
     if (far >= 2 * progress.cheapest) return far;
     return std::max(far, finishesNext(n.foothold) ? progress.cheapest : 2 * progress.cheapest);
   }
@@ -210,6 +211,22 @@ class Search {
       }
     }
     return *heuristic_;
+  }
+
+  const TorsoGuide& guide() {
+    if (!guide_) {
+      guide_.emplace(heuristic(), lastFootGoal(problem_), heuristic().progress(), planner_.torsoMotion(robot_),
+                     TerrainLimits{robot_.leg_clearance, robot_.max_step_up, robot_.max_step_down}, problem_.costs, problem_.map->terrain(),
+                     options_.torso_guide);
+    }
+    return *guide_;
+  }
+
+  // The torso after the step to `n`: the mean of its feet, at their mean heading.
+  maps::Pose2 torsoOf(const Node& n) const {
+    const Foothold& partner = nodes_[std::size_t(n.parent)].foothold;
+    const double yaw = std::atan2(std::sin(n.foothold.pose.yaw) + std::sin(partner.pose.yaw), std::cos(n.foothold.pose.yaw) + std::cos(partner.pose.yaw));
+    return {(n.foothold.pose.x + partner.pose.x) / 2, (n.foothold.pose.y + partner.pose.y) / 2, yaw};
   }
 
   // Expands until the best goal's cost is below every open key, the budget ends or
@@ -434,6 +451,7 @@ class Search {
   Clock::time_point started_, deadline_;
   StepChecker checker_;
   std::optional<Heuristic> heuristic_;
+  std::optional<TorsoGuide> guide_;
   std::vector<Node>& nodes_;
   FlatHashMap<StateKey, Indexed, StateKeyHash>& index_;
   std::vector<Entry>& open_;  // a min-heap on the key
@@ -579,6 +597,29 @@ StepProgress FootstepPlanner::progress(const robots::RobotModel& robot) const {
   }
   for (double& rate : p.oblique) rate = std::max(rate, p.pair_rate);
   return p;
+}
+
+TorsoMotion FootstepPlanner::torsoMotion(const robots::RobotModel& robot) const {
+  // Over a pair of steps (left, then right) the torso moves as the right foot does.
+  TorsoMotion m;
+  m.turn_rate = options_.turn_weight;
+  m.max_turn = 0;
+  m.advance.fill(0);
+  const double bin = 2 * std::numbers::pi / TorsoMotion::kAngleBins;
+  for (const auto& first : robot.actions)
+    for (const auto& second : robot.actions) {
+      const maps::Pose2 two = first.forSwing(Foot::Left).compose(second.forSwing(Foot::Right));
+      m.max_turn = std::max(m.max_turn, std::abs(maps::wrapAngle(two.yaw)) / 2);
+      for (int i = 0; i < TorsoMotion::kAngleBins; ++i)
+        for (double side : {1.0, -1.0}) {  // the right foot may lead
+          const double angle = i * bin;
+          const double along = (two.x * std::cos(angle) + side * two.y * std::sin(angle)) / 2;
+          m.advance[std::size_t(i)] = std::max(m.advance[std::size_t(i)], along);
+        }
+    }
+  if (!(m.max_turn > 0)) m.max_turn = 1e-3;  // a robot that cannot turn: turning is never cheap
+  for (double& a : m.advance) a = std::max(a, options_.lattice);
+  return m;
 }
 
 double FootstepPlanner::stride(const robots::RobotModel& robot, const robots::StepAction& a) {

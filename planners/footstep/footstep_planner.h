@@ -16,6 +16,7 @@
 #include "planners/footstep/footstep_types.h"
 #include "planners/footstep/heuristic.h"
 #include "planners/footstep/termination.h"
+#include "planners/footstep/torso_guide.h"
 #include "robots/robot_model.h"
 
 namespace sensable::planners {
@@ -36,6 +37,9 @@ struct PlannerOptions {
   bool anytime = true;
   double anytime_weight = 2.5, anytime_step = 0.3;
   HeuristicOptions heuristic;
+  // A cost-to-go over torso heading too, for heading-dependent cost terms (visibility):
+  // an estimate, not a bound (torso_guide.h). Off by default.
+  TorsoGuideOptions torso_guide;
   // The feet stand where they stand: the start is refused only for non-finite poses,
   // not because the map puts an obstacle's edge under a sole. For maps from
   // perception, whose edges move by millimetres from frame to frame while a foot
@@ -102,6 +106,8 @@ class FootstepPlanner {
   maps::Pose2 snap(const maps::Pose2& pose) const;
   // How much covering a distance costs at least, for the heuristics.
   StepProgress progress(const robots::RobotModel& robot) const;
+  // What a step can do to the torso, for the torso guide.
+  TorsoMotion torsoMotion(const robots::RobotModel& robot) const;
   // The action's own cost, without cost terms.
   double actionCost(const robots::RobotModel& robot, const robots::StepAction& action) const;
   // How far the action lands from feet-together, metres.

@@ -42,6 +42,12 @@ double VisibilityCost::torsoCost(const maps::Pose2& torso, double ground) const 
   return value;
 }
 
+std::optional<double> VisibilityCost::torsoPoseCost(const maps::Pose2& torso, double ground) const {
+  for (const maps::Polygon& region : options_.low_cost_regions)
+    if (maps::contains(region, torso.position())) return options_.weight * options_.low_cost;
+  return torsoCost(torso, ground);
+}
+
 double VisibilityCost::cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime&) const {
   for (const maps::Polygon& region : options_.low_cost_regions)
     if (maps::contains(region, step.pose.position())) return options_.weight * options_.low_cost;

@@ -39,6 +39,9 @@ class VisibilityCost : public CostTerm {
   std::string name() const override { return "visibility"; }
   double cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime& map) const override;
 
+  // The torso's cost for the torso guide; on the low-cost regions, the low cost.
+  std::optional<double> torsoPoseCost(const maps::Pose2& torso, double ground) const override;
+
   // The target moved (a tracked object): forget every cached cost.
   void setTarget(const Eigen::Vector3d& target);
   // The cost with the torso at `torso` (x, y, heading) on ground of height `ground`.

@@ -10,5 +10,5 @@ start: [-2.5, -1.0, 0]
 goals: [[2.5, -1.0]]
 goal_tolerance: 0.2
 duration: 90
-planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra}
+planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, torso_guide: {cell: 0.1, headings: 24}}
 view: {target: stairs, aware: [visibility, occlusion], unaware: [visibility]}

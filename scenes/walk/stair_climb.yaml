@@ -12,5 +12,5 @@ goal_tolerance: 0.06
 goal_both_feet: true
 success: {top_tread: 0.45}
 duration: 60
-planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra}
+planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, torso_guide: {cell: 0.1, headings: 24}}
 view: {target: stairs, aim: [0.75, 0.0, 0.45], low_cost_on_target: true, aware: [visibility], unaware: []}
