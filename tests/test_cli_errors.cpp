@@ -65,6 +65,7 @@ TEST_CASE("every subcommand refuses a bad option value with exit status 2 and on
       {"bench visibility --scenes cupboard.json", "sensable: error: --scenes: cupboard.json: expected SCENE.json:TARGET, e.g. cupboard.json:can"},
       {"bench visibility --batches 5000", "sensable: error: --batches: 5000: expected a number from 1 to 4096"},
       {"bench visibility --sizes 10", "sensable: error: --sizes: 10: expected WIDTHxHEIGHT, e.g. 1024x768"},
+      {"bench perception-footsteps --runs 0", "sensable: error: --runs: 0: expected a number of at least 1"},
       {"bench track --frames 2", "sensable: error: --frames: 2: expected a number of at least 5"},
       {"bench track --sizes 64", "sensable: error: --sizes: 64: expected WIDTHxHEIGHT, e.g. 1024x768"},
       {"bench track --sweep 100,x", "sensable: error: --sweep: x: expected a number of at least 1"},

@@ -204,6 +204,20 @@ TEST_CASE("scenario files are refused with the file and key", "[walk]") {
       {"tof.yaml", "{type: range-sensor, depth_noise: -1}", "perception.depth_noise"}};
   for (const auto& [file, block, message] : perception)
     CHECK_THROWS_WITH(load(file, base + "goals: [[1, 1]]\nperception: " + block + "\n"), Catch::Contains(file + ": " + message));
+  // View blocks (perception-aware planning): each needs a terrain scene, a target and known terms.
+  const std::string stairs = "terrain: {scene: " + std::string(SENSABLE_SCENES_DIR) + "/stairs_white.json}\n";
+  const std::vector<std::array<std::string, 3>> views{
+      {"view_key.yaml", stairs + "view: {target: stairs, colour: red}", "view.colour: is not a scenario setting"},
+      {"view_term.yaml", stairs + "view: {target: stairs, aware: [visibility, smell]}", "view.aware: 'smell' is not a view term"},
+      {"view_target.yaml", stairs + "view: {aware: [visibility]}", "view.target: is missing"},
+      {"view_size.yaml", stairs + "view: {target: stairs, query_size: [8, 8]}", "view.query_size: must be [width, height]"},
+      {"view_flat.yaml", "view: {target: stairs}", "view: needs terrain.scene"}};
+  for (const auto& [file, block, message] : views)
+    CHECK_THROWS_WITH(load(file, base + "goals: [[1, 1]]\n" + block + "\n"), Catch::Contains(file + ": " + message));
+  const bench::WalkScenario viewed = load("view.yaml", base + "goals: [[1, 1]]\n" + stairs + "view: {target: stairs, aim: [0.75, 0, 0.45], unaware: [visibility]}\n");
+  REQUIRE(viewed.view);
+  CHECK(viewed.view->aware == std::vector<planners::ViewTerm>{planners::ViewTerm::Visibility});
+  CHECK(viewed.view->task.aim->z() == Approx(0.45));
   // A head sensor sits at the robot's camera height: no overhead camera height applies.
   CHECK_NOTHROW(load("head.yaml", base + "goals: [[1, 1]]\nperception: {type: range-sensor, camera_height: 1.0}\n"));
 }

@@ -14,6 +14,8 @@ namespace {
 
 // 21 bits per coordinate, two's complement: +-10 km at 5 cm.
 constexpr std::uint64_t kMask = (1u << 21) - 1;
+// Metres of ground height between a cell and the samples that bound it: about a stair's rise.
+constexpr float kGroundReach = 0.2f;
 
 std::int64_t field(std::uint64_t key, int shift) {
   const std::int64_t v = std::int64_t((key >> shift) & kMask);
@@ -126,9 +128,12 @@ const TorsoViewCost::Samples& TorsoViewCost::samples(const maps::GridGeometry& g
       views.push_back(viewFrom(Eigen::Vector3d(at.x(), at.y(), ground + options_.camera_height)));
     }
   const std::vector<double> answered = costs(views);
-  Samples s{want, Eigen::MatrixXf(want.rows, want.cols)};
+  Samples s{want, Eigen::MatrixXf(want.rows, want.cols), Eigen::MatrixXf(want.rows, want.cols)};
   for (int r = 0; r < want.rows; ++r)
-    for (int c = 0; c < want.cols; ++c) s.cost(r, c) = float(answered[std::size_t(r * want.cols + c)]);
+    for (int c = 0; c < want.cols; ++c) {
+      s.cost(r, c) = float(answered[std::size_t(r * want.cols + c)]);
+      s.ground(r, c) = terrain.at(maps::kHeight, want.origin + spacing * Eigen::Vector2d(c, r)).value_or(0.0f);
+    }
   samples_ = std::move(s);
   return *samples_;
 }
@@ -138,26 +143,43 @@ std::optional<Eigen::MatrixXf> TorsoViewCost::torsoCostBounds(const maps::GridGe
   Eigen::MatrixXf bounds(grid.rows, grid.cols);
   for (int r = 0; r < grid.rows; ++r)
     for (int c = 0; c < grid.cols; ++c) {
-      // The samples within one spacing of the cell's square.
+      // The samples that bracket the cell's square, on ground a torso could stand on
+      // from there (a sample on top of an obstacle sees over it, and says nothing of
+      // the floor beside it).
       const Eigen::Vector2d lo = grid.origin + grid.resolution * Eigen::Vector2d(c, r);
       const Eigen::Vector2d hi = lo + Eigen::Vector2d::Constant(grid.resolution);
-      const int c0 = std::max(0, int(std::floor((lo.x() - s.grid.origin.x()) / s.grid.resolution)) - 1);
-      const int r0 = std::max(0, int(std::floor((lo.y() - s.grid.origin.y()) / s.grid.resolution)) - 1);
-      const int c1 = std::min(s.grid.cols - 1, int(std::ceil((hi.x() - s.grid.origin.x()) / s.grid.resolution)) + 1);
-      const int r1 = std::min(s.grid.rows - 1, int(std::ceil((hi.y() - s.grid.origin.y()) / s.grid.resolution)) + 1);
+      const int c0 = std::max(0, int(std::floor((lo.x() - s.grid.origin.x()) / s.grid.resolution)));
+      const int r0 = std::max(0, int(std::floor((lo.y() - s.grid.origin.y()) / s.grid.resolution)));
+      const int c1 = std::min(s.grid.cols - 1, int(std::ceil((hi.x() - s.grid.origin.x()) / s.grid.resolution)));
+      const int r1 = std::min(s.grid.rows - 1, int(std::ceil((hi.y() - s.grid.origin.y()) / s.grid.resolution)));
+      const float ground = terrain.at(maps::kHeight, (lo + hi) / 2).value_or(0.0f);
       float least = std::numeric_limits<float>::infinity();
       for (int sr = r0; sr <= r1; ++sr)
-        for (int sc = c0; sc <= c1; ++sc) least = std::min(least, s.cost(sr, sc));
-      bounds(r, c) = std::isfinite(least) ? least : 0.0f;
+        for (int sc = c0; sc <= c1; ++sc)
+          if (std::abs(s.ground(sr, sc) - ground) <= kGroundReach) least = std::min(least, s.cost(sr, sc));
+      bounds(r, c) = std::isfinite(least) ? least : 0.0f;  // no sample on its ground: no bound
     }
   return bounds;
 }
 
 void TorsoViewCost::prepare(std::span<const StepPair> steps) const {
   std::vector<std::uint64_t> missing;
-  for (const StepPair& pair : steps) {
-    const std::uint64_t k = key(torsoOf(pair), (pair.stance.z + pair.step.z) / 2);
+  auto want = [&](const Eigen::Vector2d& torso, double ground) {
+    const std::uint64_t k = key(torso, ground);
     if (!cache_.count(k) && std::find(missing.begin(), missing.end(), k) == missing.end()) missing.push_back(k);
+  };
+  for (const StepPair& pair : steps) want(torsoOf(pair), (pair.stance.z + pair.step.z) / 2);
+  if (missing.empty()) return;
+  // A submission costs far more than a few more views in it: once one is needed,
+  // the cells round the new ones come too, where the next expansions will look.
+  const int ring = int(std::lround(options_.prefetch_radius / options_.cache_cell));
+  const std::size_t asked = missing.size();
+  for (std::size_t i = 0; i < asked; ++i) {
+    const std::uint64_t k = missing[i];
+    const Eigen::Vector2d centre(double(field(k, 42)) * options_.cache_cell, double(field(k, 21)) * options_.cache_cell);
+    const double ground = double(field(k, 0)) * options_.cache_cell;
+    for (int dy = -ring; dy <= ring; ++dy)
+      for (int dx = -ring; dx <= ring; ++dx) want(centre + options_.cache_cell * Eigen::Vector2d(dx, dy), ground);
   }
   evaluate(missing);
 }

@@ -30,18 +30,22 @@ namespace sensable::planners {
 struct TorsoViewOptions {
   double camera_height = 1.4;  // metres above the torso's ground
   double weight = 1.0;
-  double cache_cell = 0.05;  // metres
+  double cache_cell = 0.1;  // metres
   double full_cost = 10;     // of the worst view
   // The heuristic's samples (torsoCostBounds), metres apart: the costmap the thesis's
   // backward search reads (Fig. 8.16), coarser than the search's own cells.
-  double heuristic_cell = 0.1;
+  double heuristic_cell = 0.2;
+  // When an expansion needs new cells, the cells this far round them come in the
+  // same batch (0: only those asked for).
+  double prefetch_radius = 0.3;
 };
 
 class TorsoViewCost : public CostTerm {
  public:
   void prepare(std::span<const StepPair> steps) const override;
   double cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime& map) const override;
-  // The least sampled cost within one sample spacing of each cell: the samples are
+  // The least cost of the samples around each cell on ground within a stair's rise
+  // of its own (a bound up to how finely it is sampled): the samples are
   // taken `heuristic_cell` apart on the terrain's ground, in batches, and kept until
   // the target moves.
   std::optional<Eigen::MatrixXf> torsoCostBounds(const maps::GridGeometry& grid, const maps::GridMap& terrain) const override;
@@ -63,7 +67,7 @@ class TorsoViewCost : public CostTerm {
  private:
   struct Samples {
     maps::GridGeometry grid;  // sample points at its cells' corners
-    Eigen::MatrixXf cost;
+    Eigen::MatrixXf cost, ground;
   };
   std::uint64_t key(const Eigen::Vector2d& torso, double ground) const;
   visibility::Viewpoint viewpoint(std::uint64_t key) const;

@@ -9,5 +9,5 @@ start: [-2.0, 0.0, 0]
 goals: [[3.0, 0.0]]
 goal_tolerance: 0.2
 duration: 60
-planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, torso_guide: {cell: 0.1, headings: 24}}
+planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 6, heuristic: dijkstra, torso_guide: {cell: 0.1, headings: 24}}
 view: {target: stairs, aware: [visibility], unaware: []}

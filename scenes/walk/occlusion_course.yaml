@@ -4,11 +4,11 @@
 # only the aware one knows about occlusion.
 name: occlusion
 robot: hrp2
-map: {min: [-3.2, -2.4], max: [3.2, 4.0], resolution: 0.01}
+map: {min: [-3.2, -1.4], max: [3.2, 3.4], resolution: 0.01}
 terrain: {scene: ../occlusion_course.json, ignore: [floor]}
-start: [-2.5, -1.0, 0]
-goals: [[2.5, -1.0]]
+start: [-2.5, -0.2, 0]
+goals: [[2.5, -0.2]]
 goal_tolerance: 0.2
 duration: 90
-planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 2.5, heuristic: dijkstra, torso_guide: {cell: 0.1, headings: 24}}
+planner: {budget: 0.5, first_budget: 0.5, anytime: true, weight: 6, heuristic: dijkstra, torso_guide: {cell: 0.1, headings: 24}}
 view: {target: stairs, aware: [visibility, occlusion], unaware: [visibility]}
