@@ -33,9 +33,20 @@ GPU_TEST_CASE("occlusion cost: 0 in the open, most of 10 under the shade, one ba
   const render::Scene scene = test::squareScene();  // a 1 m square on the floor, a shade 1 m over its x > 0 half
   visibility::VisibilityEngine engine(test::context(), scene);
   const visibility::VisibilityQuery query = test::downQuery(0);
-  OcclusionCost term(engine, query, Eigen::Vector3d::Zero());
+  TorsoViewOptions exact;  // 5 cm cells, no cells fetched beyond those asked for
+  exact.cache_cell = 0.05;
+  exact.prefetch_radius = 0;
+  OcclusionCost term(engine, query, Eigen::Vector3d::Zero(), exact);
   const maps::TimedMap flat = flatMap();
   const maps::MapAtTime map = flat.at(0);
+
+  // With the default prefetch, the cells round a new one come in the same batch.
+  OcclusionCost ahead(engine, query, Eigen::Vector3d::Zero());
+  ahead.prepare(std::vector<StepPair>{stepsAt(-3, 0)});
+  CHECK(ahead.batches() == 1);
+  CHECK(ahead.evaluated() == 49);  // 7 x 7 cells of 10 cm: 30 cm round it
+  ahead.prepare(std::vector<StepPair>{stepsAt(-2.8, 0.2)});
+  CHECK(ahead.batches() == 1);  // already there
 
   // An expansion's steps, prepared together: one submission for all their cells.
   const std::vector<StepPair> steps{stepsAt(-3, 0), stepsAt(-2.5, 0.5), stepsAt(0.25, 0), stepsAt(0.25, 0.02)};
