@@ -1,5 +1,5 @@
 # Benchmark programs: each prints a table and writes JSON. Never run as timed tests.
-add_library(sensable_bench STATIC access_bench.cpp perception_footsteps_bench.cpp bench_util.cpp footstep_bench.cpp frontend_bench.cpp overhead_bench.cpp overhead_scene.cpp init_bench.cpp init_trials.cpp overhead_camera_sim.cpp head_sensor_sim.cpp sim_world.cpp sift_quality.cpp render_bench.cpp soak_bench.cpp step_judge.cpp
+add_library(sensable_bench STATIC access_bench.cpp head_camera_walk.cpp perception_footsteps_bench.cpp bench_util.cpp footstep_bench.cpp frontend_bench.cpp overhead_bench.cpp overhead_scene.cpp init_bench.cpp init_trials.cpp overhead_camera_sim.cpp head_sensor_sim.cpp sim_world.cpp sift_quality.cpp render_bench.cpp soak_bench.cpp step_judge.cpp
             stairs_cao.cpp suite.cpp track_bench.cpp visibility_bench.cpp visibility_cases.cpp walk_perception.cpp walk_picture.cpp walk_scenario.cpp walk_sim.cpp)
 target_link_libraries(sensable_bench PUBLIC sensable_engine sensable_planners sensable_perception_planning PRIVATE sensable_warnings nlohmann_json::nlohmann_json yaml-cpp
                       ${OpenCV_LIBS})

@@ -3,10 +3,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
 
 #include "bench/bench_util.h"
+#include "bench/head_camera_walk.h"
 #include "bench/walk_scenario.h"
 #include "bench/walk_sim.h"
 #include "engine/core/error.h"
@@ -38,7 +40,9 @@ struct Side {
   std::vector<ViewTerm> terms;
 };
 
-json sideJson(const WalkScenario& s, const planners::ViewCosts& view, const maps::TimedMap& map, const Side& side, int runs) {
+json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScenario& s, const planners::ViewCosts& view,
+             const maps::TimedMap& map, const Side& side, const PerceptionFootstepsOptions& options) {
+  const int runs = options.runs;
   const planners::FootstepPlanner planner([&] {
     planners::PlannerOptions o = s.planner;
     o.termination = s.budget.termination(s.budget.first > 0 ? s.budget.first : s.budget.step);
@@ -82,6 +86,20 @@ json sideJson(const WalkScenario& s, const planners::ViewCosts& view, const maps
     footsteps.push_back({step.foothold.pose.x, step.foothold.pose.y, step.foothold.pose.yaw * 180 / EIGEN_PI, step.foothold.z});
   out["footsteps"] = footsteps;  // x, y, yaw (degrees), z of each landing
   out["closed_loop"] = nullptr;
+  if (options.closed_loop && !plan.steps.empty()) {
+    const auto started = std::chrono::steady_clock::now();
+    const HeadCameraWalk walk = walkWithHeadCamera(context, scene, view, problem.start, plan.steps, options.walk);
+    json frames = json::array();
+    for (const HeadCameraFrame& f : walk.frames)
+      frames.push_back({{"t", f.time}, {"confidence", f.confidence}, {"nodes", f.nodes}, {"lost", f.lost}, {"aim_error_m", f.aim_error},
+                        {"occlusion", f.occlusion}, {"head", {f.head_yaw, f.head_pitch}},
+                        {"true_foot", {f.true_foot.x, f.true_foot.y, f.true_foot.yaw}},
+                        {"estimated_foot", {f.estimated_foot.x, f.estimated_foot.y, f.estimated_foot.yaw}}});
+    out["closed_loop"] = {{"frames", walk.frames.size()}, {"tracker_lost_frames", walk.lost_frames},
+                          {"final_foot_error_m", walk.final_foot_error}, {"mean_confidence", walk.mean_confidence},
+                          {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()},
+                          {"log", frames}};
+  }
   return out;
 }
 
@@ -103,8 +121,8 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
   std::printf("%s\nfirst plan to the goal: median of %d runs, each with empty cost caches\n\n", machineLine(device.name, device.driver).c_str(),
               options.runs);
   json report = {{"machine", machineJson(device.name, device.driver)}, {"runs", options.runs}, {"scenarios", json::array()}};
-  std::printf("%-14s %-9s %6s %9s %8s %9s %8s %8s %9s   %s\n", "scenario", "side", "steps", "vis cost", "vis/step", "occl cost", "occl/st",
-              "cov/st", "plan ms", "thesis: steps, cost/step, s");
+  std::printf("%-14s %-9s %6s %9s %8s %9s %8s %8s %9s %7s %6s %6s   %s\n", "scenario", "side", "steps", "vis cost", "vis/step", "occl cost",
+              "occl/st", "cov/st", "plan ms", "lost", "conf", "foot m", "thesis: steps, cost/step, s");
   for (const std::string& path : options.scenarios.empty() ? thesisViewScenarios() : options.scenarios) {
     const WalkScenario s = loadWalkScenario(path);
     if (!s.view) throw InputError(path, "view", "is missing: the bench compares perception-aware plans");
@@ -123,7 +141,7 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
     }
     const std::vector<Side> sides = {{"aware", s.view->aware}, {"unaware", s.view->unaware}, {"covariance", {ViewTerm::Visibility, ViewTerm::Covariance}}};
     for (const Side& side : sides) {
-      const json r = sideJson(s, view, map, side, options.runs);
+      const json r = sideJson(context, scene, s, view, map, side, options);
       entry[side.name] = r;
       std::string thesis;
       if (const auto t = kThesis.find(s.name); t != kThesis.end() && side.name != "covariance") {
@@ -136,9 +154,16 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
                           : "-");
         thesis = text;
       }
-      std::printf("%-14s %-9s %6d %9.2f %8.3f %9.2f %8.3f %8.3f %9.1f   %s%s\n", s.name.c_str(), side.name.c_str(), int(r["steps"]),
+      const json& loop = r["closed_loop"];
+      char lost[32] = "-", conf[16] = "-", foot[16] = "-";
+      if (!loop.is_null()) {
+        std::snprintf(lost, sizeof lost, "%d/%d", int(loop["tracker_lost_frames"]), int(loop["frames"]));
+        std::snprintf(conf, sizeof conf, "%.2f", double(loop["mean_confidence"]));
+        std::snprintf(foot, sizeof foot, "%.3f", double(loop["final_foot_error_m"]));
+      }
+      std::printf("%-14s %-9s %6d %9.2f %8.3f %9.2f %8.3f %8.3f %9.1f %7s %6s %6s   %s%s\n", s.name.c_str(), side.name.c_str(), int(r["steps"]),
                   double(r["visibility_cost"]), double(r["cost_per_step"]), double(r["occlusion_cost"]), double(r["occlusion_per_step"]),
-                  double(r["covariance_per_step"]), double(r["plan_ms"]), thesis.c_str(),
+                  double(r["covariance_per_step"]), double(r["plan_ms"]), lost, conf, foot, thesis.c_str(),
                   r["status"] == "reached" ? "" : ("  [" + std::string(r["status"]) + "]").c_str());
     }
     report["scenarios"].push_back(entry);

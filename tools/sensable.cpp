@@ -159,6 +159,15 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::ExistingFile);
   perception_footsteps->add_option("--runs", perception_footsteps_options.runs, "plans per side (median time reported)")->capture_default_str()->check(atLeast(1));
+  perception_footsteps
+      ->add_option_function<std::string>(
+          "--camera-size",
+          [&perception_footsteps_options](const std::string& text) {
+            const auto [w, h] = sensable::tools::parseSize(text, "--camera-size");
+            perception_footsteps_options.walk.width = w, perception_footsteps_options.walk.height = h;
+          },
+          "the head camera's frames in the closed loop, WIDTHxHEIGHT (default 640x480)");
+  perception_footsteps->add_flag("!--no-closed-loop", perception_footsteps_options.closed_loop, "plan only: do not walk the plans with the head camera and tracker");
   addDeviceOption(*perception_footsteps, perception_footsteps_options.device);
   addJsonOption(*perception_footsteps, perception_footsteps_options.json_path);
   sensable::tools::RenderSequenceOptions sequence_options;

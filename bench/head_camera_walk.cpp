@@ -1,0 +1,213 @@
+#include "bench/head_camera_walk.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "engine/core/error.h"
+#include "engine/render/renderer.h"
+#include "engine/render/scene.h"
+#include "engine/track/tracker.h"
+#include "planners/perception/torso_view_cost.h"
+#include "planners/perception/view_task.h"
+#include "robots/head_servo.h"
+
+namespace sensable::bench {
+namespace {
+
+constexpr double kDegrees = EIGEN_PI / 180;
+constexpr double kStandAfter = 0.5;  // seconds the robot stands, watching, after the last step
+
+// The head frame (x forward, y left, z up) to the camera's optical frame (x right,
+// y down, z forward).
+Eigen::Matrix3d headToOptical() {
+  Eigen::Matrix3d r;
+  r.col(0) = Eigen::Vector3d(0, -1, 0);
+  r.col(1) = Eigen::Vector3d(0, 0, -1);
+  r.col(2) = Eigen::Vector3d(1, 0, 0);
+  return r;
+}
+
+// The torso over the feet at a moment of a step: it moves from between the old feet
+// to between the new ones (smoothly, as the weight shifts) and leans over the
+// stance foot mid-step.
+struct TorsoAt {
+  maps::Pose2 pose;
+  double ground = 0;
+};
+
+TorsoAt torsoBetween(const planners::Foothold& stance, const planners::Foothold& from, const planners::Foothold& to, double phase,
+                     double sway) {
+  const double s = phase * phase * (3 - 2 * phase);
+  auto mean = [](const planners::Foothold& a, const planners::Foothold& b) {
+    const double yaw = std::atan2(std::sin(a.pose.yaw) + std::sin(b.pose.yaw), std::cos(a.pose.yaw) + std::cos(b.pose.yaw));
+    return maps::Pose2{(a.pose.x + b.pose.x) / 2, (a.pose.y + b.pose.y) / 2, yaw};
+  };
+  const maps::Pose2 before = mean(stance, from), after = mean(stance, to);
+  const double yaw = before.yaw + s * maps::wrapAngle(after.yaw - before.yaw);
+  Eigen::Vector2d at = (1 - s) * before.position() + s * after.position();
+  const Eigen::Vector2d lean = stance.pose.position() - at;
+  if (lean.norm() > 1e-6) at += sway * std::sin(EIGEN_PI * phase) * lean.normalized();
+  return {{at.x(), at.y(), yaw}, (stance.z + (1 - s) * from.z + s * to.z) / 2};
+}
+
+Eigen::Isometry3d worldTCamera(const TorsoAt& torso, double camera_height, const visibility::HeadAngles& head) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(torso.pose.x, torso.pose.y, torso.ground + camera_height);
+  t.linear() = (Eigen::AngleAxisd(torso.pose.yaw + head.yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(-head.pitch, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix() *
+               headToOptical();
+  return t;
+}
+
+// The yaw and pitch that would centre `point` (camera frame), relative to the gaze.
+visibility::HeadAngles offsetTo(const Eigen::Vector3d& point) {
+  return {std::atan2(-point.x(), point.z()), std::atan2(-point.y(), std::hypot(point.x(), point.z()))};
+}
+
+cv::Mat grey(const render::RenderResult& image, int width, int height, double noise, cv::RNG& rng) {
+  cv::Mat g;
+  cv::cvtColor(cv::Mat(height, width, CV_8UC4, const_cast<std::uint8_t*>(image.rgba.data())), g, cv::COLOR_RGBA2GRAY);
+  if (noise > 0) {
+    cv::Mat n(g.size(), CV_32F), f;
+    rng.fill(n, cv::RNG::NORMAL, 0, noise);
+    g.convertTo(f, CV_32F);
+    f += n;
+    f.convertTo(g, CV_8U);
+  }
+  return g;
+}
+
+}  // namespace
+
+HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& scene, const planners::ViewCosts& view,
+                                  const planners::Stance& start, const std::vector<planners::PlannedStep>& steps,
+                                  const HeadCameraWalkOptions& o) {
+  if (steps.empty()) throw InputError("head camera walk", "plan", "has no steps");
+  if (o.width < 32 || o.height < 24 || !(o.fps > 0)) throw InputError("head camera walk", "options", "need a frame of 32 x 24 or more and fps > 0");
+  const robots::RobotModel& robot = view.robot();
+  const double camera_height = robot.cameraHeight("the head camera walk");
+  robots::HeadServo servo(robots::servoOptions(robot.headModel("the head camera walk")));
+  geometry::CameraModel camera = view.camera();
+  const double scale = double(o.width) / camera.width;
+  camera.width = o.width, camera.height = o.height;
+  camera.fx *= scale, camera.fy *= scale, camera.cx = (camera.cx + 0.5) * scale - 0.5, camera.cy = (camera.cy + 0.5) * scale - 0.5;
+
+  // Where the feet truly land: each planned step, taken from where the stance foot
+  // truly is, lands off by a little.
+  std::mt19937 rng(o.seed);
+  std::normal_distribution<double> off(0, o.landing_sd), turn(0, o.landing_yaw_sd * kDegrees);
+  std::vector<planners::Foothold> planned{start.stanceFoot()}, truth{start.stanceFoot()};
+  planners::Foothold first_swing = start.swingFoot();
+  for (const planners::PlannedStep& s : steps) {
+    const maps::Pose2 relative = planned.back().pose.relative(s.foothold.pose);
+    planners::Foothold landed = s.foothold;
+    landed.pose = truth.back().pose.compose(relative).compose({off(rng), off(rng), turn(rng)});
+    planned.push_back(s.foothold);
+    truth.push_back(landed);
+  }
+
+  // The renderer sees the whole scene; the tracker follows the target and knows the
+  // rest as occluders (the robot's map).
+  render::Renderer renderer(context, {o.width, o.height, render::kRenderColour});
+  std::vector<render::Instance> instances;
+  for (const auto& object : scene.objects)
+    instances.push_back({renderer.addModel(scene.models[std::size_t(object.model)]), object.world_T_object, object.id});
+  const render::SceneObject& target = scene.objects[std::size_t(view.target())];
+  std::vector<render::Model> occluders;
+  std::vector<Eigen::Isometry3d> world_T_occluder;
+  for (const auto& object : scene.objects)
+    if (&object != &target) occluders.push_back(scene.models[std::size_t(object.model)]), world_T_occluder.push_back(object.world_T_object);
+  const Eigen::Vector3d aim_in_object = target.world_T_object.inverse() * view.aim();
+
+  const TorsoAt first = torsoBetween(start.stanceFoot(), first_swing, first_swing, 0, 0);
+  {
+    Eigen::Isometry3d world_T_torso = Eigen::Isometry3d::Identity();
+    world_T_torso.translation() = Eigen::Vector3d(first.pose.x, first.pose.y, first.ground + camera_height);
+    world_T_torso.linear() = Eigen::AngleAxisd(first.pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    servo = robots::HeadServo(robots::servoOptions(*robot.head), visibility::headAnglesTo(world_T_torso, view.aim()));
+  }
+  track::TrackerConfig config;
+  config.camera = camera;
+  const Eigen::Isometry3d first_cam_T_world = worldTCamera(first, camera_height, servo.angles()).inverse();
+  track::Tracker tracker(context, config, {{target.name, scene.models[std::size_t(target.model)], first_cam_T_world * target.world_T_object}},
+                         occluders);
+  const auto occlusion = view.terms({planners::ViewTerm::Occlusion}).front();
+  const auto& occlusion_term = static_cast<const planners::TorsoViewCost&>(*occlusion);
+
+  // T(map<-foot) = T(map<-object) T(camera<-object)^-1 T(camera<-foot): the last is
+  // the robot's kinematics, here the true camera-to-foot transform.
+  auto localised = [&](const planners::Foothold& foot, const Eigen::Isometry3d& cam_T_world, const Eigen::Isometry3d& cam_T_obj) {
+    Eigen::Isometry3d world_T_foot = Eigen::Isometry3d::Identity();
+    world_T_foot.translation() = Eigen::Vector3d(foot.pose.x, foot.pose.y, foot.z);
+    world_T_foot.linear() = Eigen::AngleAxisd(foot.pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Isometry3d estimated = target.world_T_object * cam_T_obj.inverse() * (cam_T_world * world_T_foot);
+    const Eigen::Vector3d x_axis = estimated.linear().col(0);
+    return maps::Pose2{estimated.translation().x(), estimated.translation().y(), std::atan2(x_axis.y(), x_axis.x())};
+  };
+
+  HeadCameraWalk walk;
+  cv::RNG noise(int(o.seed));
+  maps::Pose2 estimate = start.stanceFoot().pose;  // the stance foot, as the robot believes it is
+  maps::Pose2 landed_estimate = estimate;          // the last landed foot, likewise
+  const double period = 0.01, frame_period = 1 / o.fps;
+  double next_frame = 0, confidence_sum = 0;
+  bool tracked = true, landed_seen = false;
+  std::size_t step = 0;
+  planners::Foothold from = first_swing;  // the swing foot's true place before the step
+  const double end = steps.back().start_time + steps.back().duration;
+  for (long tick = 0;; ++tick) {
+    const double t = double(tick) * period;
+    if (t > end + kStandAfter + 1e-9) break;
+    // Landings up to t: the next step starts from the landed foot; without a track
+    // the robot carries its estimate along the planned step.
+    while (step + 1 < steps.size() && t >= steps[step].start_time + steps[step].duration) {
+      if (!tracked) estimate = estimate.compose(planned[step].pose.relative(planned[step + 1].pose));
+      from = truth[step];
+      ++step;
+    }
+    const double phase = std::clamp((t - steps[step].start_time) / steps[step].duration, 0.0, 1.0);
+    const TorsoAt torso = torsoBetween(truth[step], from, truth[step + 1], phase, o.sway);
+    if (t + 1e-9 >= next_frame) {
+      next_frame += frame_period;
+      const Eigen::Isometry3d cam_T_world = worldTCamera(torso, camera_height, servo.angles()).inverse();
+      for (std::size_t k = 0; k < occluders.size(); ++k) tracker.setOccluderPose(k, cam_T_world * world_T_occluder[k]);
+      const render::RenderResult image = renderer.render(render::PerspectiveView{camera, cam_T_world, 0.02, 50}, instances);
+      const cv::Mat frame = grey(image, o.width, o.height, o.noise, noise);
+      const track::ObjectResult result = tracker.track({frame.data, frame.total()}, t).front();
+      HeadCameraFrame f;
+      f.time = t;
+      f.confidence = result.confidence, f.nodes = result.nodes;
+      const Eigen::Vector3d tracked_aim = result.cam_T_obj * aim_in_object;
+      f.aim_error = (tracked_aim - cam_T_world * view.aim()).norm();
+      f.lost = result.state == track::TrackState::Lost || f.aim_error > o.lost_error;
+      f.occlusion = occlusion_term.torsoCost(torso.pose.position(), torso.ground);
+      f.head_yaw = servo.angles().yaw, f.head_pitch = servo.angles().pitch;
+      tracked = !f.lost;
+      // Eqs. 8.5-8.6 from the tracked pose; a lost target leaves the aim where it was.
+      if (result.state != track::TrackState::Lost) servo.aimBy(offsetTo(tracked_aim));
+      if (tracked) {
+        estimate = localised(truth[step], cam_T_world, result.cam_T_obj);
+        if (step + 1 == steps.size() && phase >= 1) {
+          landed_estimate = localised(truth[step + 1], cam_T_world, result.cam_T_obj);
+          landed_seen = true;
+        }
+      }
+      f.true_foot = truth[step].pose, f.estimated_foot = estimate;
+      confidence_sum += f.confidence;
+      walk.lost_frames += f.lost;
+      walk.frames.push_back(f);
+    }
+    servo.step();
+  }
+  walk.mean_confidence = walk.frames.empty() ? 0 : confidence_sum / double(walk.frames.size());
+  // The last landed foot: seen after it landed, or reckoned from the stance foot.
+  if (!landed_seen) landed_estimate = estimate.compose(planned[steps.size() - 1].pose.relative(planned.back().pose));
+  walk.final_foot_error = (landed_estimate.position() - truth.back().pose.position()).norm();
+  return walk;
+}
+
+}  // namespace sensable::bench

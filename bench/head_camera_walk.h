@@ -1,0 +1,65 @@
+#pragma once
+// The closed loop of thesis §8.3-8.8 along a footstep plan: the robot walks the plan
+// (each foot lands a little off where it was planned, as a real one does, and the
+// torso sways over the stance foot), its head camera renders the scene at 30 Hz from
+// the torso 1.4 m up, turned by the head servo at 100 Hz, and the real edge tracker
+// follows the target in those frames. The servo's aims come from the tracked pose
+// (eqs. 8.5-8.6). At each landing the new stance foot is localised from the tracked
+// target (thesis §6.10): T(map<-foot) = T(map<-object) T(camera<-object)^-1
+// T(camera<-foot), the last from the robot's kinematics; without a good track, by
+// dead reckoning from the last estimate along the planned step.
+#include <Eigen/Geometry>
+
+#include <vector>
+
+#include "planners/footstep/footstep_types.h"
+
+namespace sensable::gpu {
+class Context;
+}
+namespace sensable::render {
+struct Scene;
+}
+namespace sensable::planners {
+class ViewCosts;
+}
+
+namespace sensable::bench {
+
+struct HeadCameraWalkOptions {
+  int width = 640, height = 480;  // the head camera's frames (the view task's field of view)
+  double fps = 30;                 // the tracker's rate; the servo runs at its own period (100 Hz)
+  double noise = 2;                // Gaussian, grey levels
+  double sway = 0.03;              // metres the torso leans over the stance foot, mid-step
+  double landing_sd = 0.01;        // metres off the planned landing, per axis, each step
+  double landing_yaw_sd = 1.0;     // degrees
+  // A frame is lost when the tracker reports the target lost, or its estimate of the
+  // aim point is this far from the truth: confidently wrong is lost too.
+  double lost_error = 0.05;
+  unsigned seed = 1;
+};
+
+struct HeadCameraFrame {
+  double time = 0;
+  double confidence = 0;
+  int nodes = 0;                   // control nodes the fit used
+  bool lost = false;
+  double aim_error = 0;            // metres: the tracked aim point against the truth
+  double occlusion = 0;            // the occlusion term's cost at the true torso (10: hidden)
+  double head_yaw = 0, head_pitch = 0;  // radians, the servo's
+  maps::Pose2 true_foot, estimated_foot;  // the stance foot, world frame
+};
+
+struct HeadCameraWalk {
+  std::vector<HeadCameraFrame> frames;
+  int lost_frames = 0;
+  double mean_confidence = 0;
+  double final_foot_error = 0;     // metres: the last landed foot, estimated against true
+};
+
+// `view` names the target and the camera; `steps` is the plan from `start`.
+HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& scene, const planners::ViewCosts& view,
+                                  const planners::Stance& start, const std::vector<planners::PlannedStep>& steps,
+                                  const HeadCameraWalkOptions& options = {});
+
+}  // namespace sensable::bench
