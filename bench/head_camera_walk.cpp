@@ -18,6 +18,7 @@ namespace sensable::bench {
 namespace {
 
 constexpr double kDegrees = EIGEN_PI / 180;
+constexpr double kClimbed = 0.02;    // metres above the start's ground: on a step
 constexpr double kStandAfter = 0.5;  // seconds the robot stands, watching, after the last step
 
 // The head frame (x forward, y left, z up) to the camera's optical frame (x right,
@@ -184,6 +185,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
       const Eigen::Vector3d tracked_aim = result.cam_T_obj * aim_in_object;
       f.aim_error = (tracked_aim - cam_T_world * view.aim()).norm();
       f.lost = result.state == track::TrackState::Lost || f.aim_error > o.lost_error;
+      f.climbing = truth[step].z > start.stanceFoot().z + kClimbed || (phase > 0 && truth[step + 1].z > start.stanceFoot().z + kClimbed);
       f.occlusion = occlusion_term.torsoCost(torso.pose.position(), torso.ground);
       f.head_yaw = servo.angles().yaw, f.head_pitch = servo.angles().pitch;
       tracked = !f.lost;
@@ -199,6 +201,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
       f.true_foot = truth[step].pose, f.estimated_foot = estimate;
       confidence_sum += f.confidence;
       walk.lost_frames += f.lost;
+      walk.lost_before_climb += f.lost && !f.climbing;
       walk.frames.push_back(f);
     }
     servo.step();

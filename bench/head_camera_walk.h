@@ -44,6 +44,7 @@ struct HeadCameraFrame {
   double confidence = 0;
   int nodes = 0;                   // control nodes the fit used
   bool lost = false;
+  bool climbing = false;           // a foot has landed above the start's ground (on the stairs)
   double aim_error = 0;            // metres: the tracked aim point against the truth
   double occlusion = 0;            // the occlusion term's cost at the true torso (10: hidden)
   double head_yaw = 0, head_pitch = 0;  // radians, the servo's
@@ -53,6 +54,9 @@ struct HeadCameraFrame {
 struct HeadCameraWalk {
   std::vector<HeadCameraFrame> frames;
   int lost_frames = 0;
+  // Those before the first foot lands higher than the start: once the robot climbs,
+  // HRP-2 cannot look down far enough to keep the stairs (thesis §8.4.2).
+  int lost_before_climb = 0;
   double mean_confidence = 0;
   double final_foot_error = 0;     // metres: the last landed foot, estimated against true
 };

@@ -92,10 +92,11 @@ json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScena
     json frames = json::array();
     for (const HeadCameraFrame& f : walk.frames)
       frames.push_back({{"t", f.time}, {"confidence", f.confidence}, {"nodes", f.nodes}, {"lost", f.lost}, {"aim_error_m", f.aim_error},
-                        {"occlusion", f.occlusion}, {"head", {f.head_yaw, f.head_pitch}},
+                        {"occlusion", f.occlusion}, {"head", {f.head_yaw, f.head_pitch}}, {"climbing", f.climbing},
                         {"true_foot", {f.true_foot.x, f.true_foot.y, f.true_foot.yaw}},
                         {"estimated_foot", {f.estimated_foot.x, f.estimated_foot.y, f.estimated_foot.yaw}}});
     out["closed_loop"] = {{"frames", walk.frames.size()}, {"tracker_lost_frames", walk.lost_frames},
+                          {"tracker_lost_before_climb", walk.lost_before_climb},
                           {"final_foot_error_m", walk.final_foot_error}, {"mean_confidence", walk.mean_confidence},
                           {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()},
                           {"log", frames}};
@@ -118,10 +119,11 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
   gpu::Context context(context_options);
   if (options.runs < 1) throw InputError("bench perception-footsteps", "--runs", "must be at least 1");
   const auto& device = context.deviceInfo();
-  std::printf("%s\nfirst plan to the goal: median of %d runs, each with empty cost caches\n\n", machineLine(device.name, device.driver).c_str(),
-              options.runs);
+  std::printf("%s\nfirst plan to the goal: median of %d runs, each with empty cost caches; closed loop: frames lost by the tracker "
+              "(before+while climbing / all), its mean confidence, the last foot's localisation error\n\n",
+              machineLine(device.name, device.driver).c_str(), options.runs);
   json report = {{"machine", machineJson(device.name, device.driver)}, {"runs", options.runs}, {"scenarios", json::array()}};
-  std::printf("%-14s %-9s %6s %9s %8s %9s %8s %8s %9s %7s %6s %6s   %s\n", "scenario", "side", "steps", "vis cost", "vis/step", "occl cost",
+  std::printf("%-14s %-9s %6s %9s %8s %9s %8s %8s %9s %11s %6s %6s   %s\n", "scenario", "side", "steps", "vis cost", "vis/step", "occl cost",
               "occl/st", "cov/st", "plan ms", "lost", "conf", "foot m", "thesis: steps, cost/step, s");
   for (const std::string& path : options.scenarios.empty() ? thesisViewScenarios() : options.scenarios) {
     const WalkScenario s = loadWalkScenario(path);
@@ -158,10 +160,13 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
       char lost[32] = "-", conf[16] = "-", foot[16] = "-";
       if (!loop.is_null()) {
         std::snprintf(lost, sizeof lost, "%d/%d", int(loop["tracker_lost_frames"]), int(loop["frames"]));
+        if (int(loop["tracker_lost_before_climb"]) != int(loop["tracker_lost_frames"]))
+          std::snprintf(lost, sizeof lost, "%d+%d/%d", int(loop["tracker_lost_before_climb"]),
+                        int(loop["tracker_lost_frames"]) - int(loop["tracker_lost_before_climb"]), int(loop["frames"]));
         std::snprintf(conf, sizeof conf, "%.2f", double(loop["mean_confidence"]));
         std::snprintf(foot, sizeof foot, "%.3f", double(loop["final_foot_error_m"]));
       }
-      std::printf("%-14s %-9s %6d %9.2f %8.3f %9.2f %8.3f %8.3f %9.1f %7s %6s %6s   %s%s\n", s.name.c_str(), side.name.c_str(), int(r["steps"]),
+      std::printf("%-14s %-9s %6d %9.2f %8.3f %9.2f %8.3f %8.3f %9.1f %11s %6s %6s   %s%s\n", s.name.c_str(), side.name.c_str(), int(r["steps"]),
                   double(r["visibility_cost"]), double(r["cost_per_step"]), double(r["occlusion_cost"]), double(r["occlusion_per_step"]),
                   double(r["covariance_per_step"]), double(r["plan_ms"]), lost, conf, foot, thesis.c_str(),
                   r["status"] == "reached" ? "" : ("  [" + std::string(r["status"]) + "]").c_str());
