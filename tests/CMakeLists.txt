@@ -61,6 +61,7 @@ add_executable(sensable_tests
   test_torso_guide.cpp
   test_view_task.cpp
   test_head_camera_walk.cpp
+  test_foot_localiser.cpp
   test_predicted_covariance.cpp
   test_screen_triangles.cpp
   test_visibility_cost.cpp
