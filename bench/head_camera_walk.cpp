@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <deque>
+#include <optional>
 #include <random>
 
 #include "engine/core/error.h"
@@ -12,6 +14,7 @@
 #include "engine/track/tracker.h"
 #include "planners/perception/torso_view_cost.h"
 #include "planners/perception/view_task.h"
+#include "robots/foot_localiser.h"
 #include "robots/head_servo.h"
 
 namespace sensable::bench {
@@ -63,6 +66,15 @@ Eigen::Isometry3d worldTCamera(const TorsoAt& torso, double camera_height, const
                headToOptical();
   return t;
 }
+
+Eigen::Isometry3d poseOf(const maps::Pose2& foot, double z) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(foot.x, foot.y, z);
+  t.linear() = Eigen::AngleAxisd(foot.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+Eigen::Isometry3d footFrame(const planners::Foothold& foot) { return poseOf(foot.pose, foot.z); }
 
 // The yaw and pitch that would centre `point` (camera frame), relative to the gaze.
 visibility::HeadAngles offsetTo(const Eigen::Vector3d& point) {
@@ -139,66 +151,97 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
   const auto occlusion = view.terms({planners::ViewTerm::Occlusion}).front();
   const auto& occlusion_term = static_cast<const planners::TorsoViewCost&>(*occlusion);
 
-  // T(map<-foot) = T(map<-object) T(camera<-object)^-1 T(camera<-foot): the last is
-  // the robot's kinematics, here the true camera-to-foot transform.
-  auto localised = [&](const planners::Foothold& foot, const Eigen::Isometry3d& cam_T_world, const Eigen::Isometry3d& cam_T_obj) {
-    Eigen::Isometry3d world_T_foot = Eigen::Isometry3d::Identity();
-    world_T_foot.translation() = Eigen::Vector3d(foot.pose.x, foot.pose.y, foot.z);
-    world_T_foot.linear() = Eigen::AngleAxisd(foot.pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Isometry3d estimated = target.world_T_object * cam_T_obj.inverse() * (cam_T_world * world_T_foot);
-    const Eigen::Vector3d x_axis = estimated.linear().col(0);
-    return maps::Pose2{estimated.translation().x(), estimated.translation().y(), std::atan2(x_axis.y(), x_axis.x())};
+  // What the robot believes: the foot it stands on, as localised or reckoned. Its
+  // kinematics give the camera-to-foot transform exactly (the true one here); from
+  // step to step it reckons along the planned step, since the slip that puts a
+  // landing off is what it cannot sense.
+  robots::FootLocaliser localiser({2.0, o.min_confidence, 0.0});
+  const std::size_t n = steps.size();
+  maps::Pose2 estimate = start.stanceFoot().pose;
+  std::size_t estimate_foot = 0;  // which of truth[] the estimate is of
+  auto reckon = [&](std::size_t to) {
+    while (estimate_foot < to) estimate = estimate.compose(planned[estimate_foot].pose.relative(planned[estimate_foot + 1].pose)), ++estimate_foot;
   };
+  struct Pending {
+    double arrival;
+    track::ObjectResult result;
+    visibility::HeadAngles head;  // at capture
+  };
+  std::deque<Pending> pending;
+  std::vector<std::size_t> foot_at_tick;  // the kinematics' foot per control tick
+  std::vector<robots::SwaySample> kinematic_sway, vision_sway;
+  std::optional<double> delay;  // estimated; until then no vision estimate is used
+  // A point's bearing across the image (radians): the sway moves it, and the tracker
+  // measures it far better than the depth.
+  auto bearing = [](const Eigen::Vector3d& p) { return std::atan2(p.x(), p.z()); };
 
   HeadCameraWalk walk;
   cv::RNG noise(int(o.seed));
-  maps::Pose2 estimate = start.stanceFoot().pose;  // the stance foot, as the robot believes it is
-  maps::Pose2 landed_estimate = estimate;          // the last landed foot, likewise
   const double period = 0.01, frame_period = 1 / o.fps;
   double next_frame = 0, confidence_sum = 0;
-  bool tracked = true, landed_seen = false;
   std::size_t step = 0;
   planners::Foothold from = first_swing;  // the swing foot's true place before the step
   const double end = steps.back().start_time + steps.back().duration;
   for (long tick = 0;; ++tick) {
     const double t = double(tick) * period;
-    if (t > end + kStandAfter + 1e-9) break;
-    // Landings up to t: the next step starts from the landed foot; without a track
-    // the robot carries its estimate along the planned step.
-    while (step + 1 < steps.size() && t >= steps[step].start_time + steps[step].duration) {
-      if (!tracked) estimate = estimate.compose(planned[step].pose.relative(planned[step + 1].pose));
-      from = truth[step];
-      ++step;
-    }
+    if (t > end + kStandAfter + o.vision_delay + 1e-9) break;
+    while (step + 1 < n && t >= steps[step].start_time + steps[step].duration) from = truth[step], ++step;
     const double phase = std::clamp((t - steps[step].start_time) / steps[step].duration, 0.0, 1.0);
+    // Standing on the last landing once it is down; else on the step's stance foot.
+    const std::size_t foot = step + 1 == n && phase >= 1 ? n : step;
     const TorsoAt torso = torsoBetween(truth[step], from, truth[step + 1], phase, o.sway);
-    if (t + 1e-9 >= next_frame) {
+    const Eigen::Isometry3d cam_T_world = worldTCamera(torso, camera_height, servo.angles()).inverse();
+    const Eigen::Isometry3d cam_T_foot = cam_T_world * footFrame(truth[foot]);
+    localiser.addKinematics(t, cam_T_foot);
+    foot_at_tick.push_back(foot);
+    reckon(foot);
+    // The sway as the kinematics predict it: the aim point's bearing in the image, from
+    // the believed foot and the map's landmark.
+    kinematic_sway.push_back({t, bearing(cam_T_foot * poseOf(estimate, truth[foot].z).inverse() * view.aim())});
+
+    // Results arriving now: the servo's aim (eqs. 8.5-8.6, from the head angles of the
+    // capture) and, once the delay is known, the foot of the capture time.
+    while (!pending.empty() && pending.front().arrival <= t + 1e-9) {
+      const Pending p = pending.front();
+      pending.pop_front();
+      if (p.result.state == track::TrackState::Lost) continue;
+      const Eigen::Vector3d seen_aim = p.result.cam_T_obj * aim_in_object;
+      const visibility::HeadAngles offset = offsetTo(seen_aim);
+      servo.aimAt({p.head.yaw + offset.yaw, p.head.pitch + offset.pitch});
+      vision_sway.push_back({t, bearing(seen_aim)});
+      if (!delay && t >= o.delay_window) {
+        // A sway period is two steps.
+        const double sway_period = 2 * robot.step_duration;
+        delay = robots::swayDelay(robots::detrended(kinematic_sway, sway_period), robots::detrended(vision_sway, sway_period), o.max_delay);
+        if (delay) localiser.setDelay(*delay), walk.estimated_delay = *delay;
+      }
+      if (!delay) continue;
+      const auto map_T_foot = localiser.localise(t, target.world_T_object, p.result.cam_T_obj, p.result.confidence);
+      if (!map_T_foot) continue;
+      const long capture_tick = std::lround((t - *delay) / period);
+      if (capture_tick < 0 || std::size_t(capture_tick) >= foot_at_tick.size()) continue;
+      const Eigen::Vector3d x_axis = map_T_foot->linear().col(0);
+      estimate = {map_T_foot->translation().x(), map_T_foot->translation().y(), std::atan2(x_axis.y(), x_axis.x())};
+      estimate_foot = foot_at_tick[std::size_t(capture_tick)];
+      reckon(foot);
+    }
+
+    if (t + 1e-9 >= next_frame && t <= end + kStandAfter + 1e-9) {
       next_frame += frame_period;
-      const Eigen::Isometry3d cam_T_world = worldTCamera(torso, camera_height, servo.angles()).inverse();
       for (std::size_t k = 0; k < occluders.size(); ++k) tracker.setOccluderPose(k, cam_T_world * world_T_occluder[k]);
       const render::RenderResult image = renderer.render(render::PerspectiveView{camera, cam_T_world, 0.02, 50}, instances);
       const cv::Mat frame = grey(image, o.width, o.height, o.noise, noise);
       const track::ObjectResult result = tracker.track({frame.data, frame.total()}, t).front();
+      pending.push_back({t + o.vision_delay, result, servo.angles()});
       HeadCameraFrame f;
       f.time = t;
       f.confidence = result.confidence, f.nodes = result.nodes;
-      const Eigen::Vector3d tracked_aim = result.cam_T_obj * aim_in_object;
-      f.aim_error = (tracked_aim - cam_T_world * view.aim()).norm();
+      f.aim_error = (result.cam_T_obj * aim_in_object - cam_T_world * view.aim()).norm();
       f.lost = result.state == track::TrackState::Lost || f.aim_error > o.lost_error;
       f.climbing = truth[step].z > start.stanceFoot().z + kClimbed || (phase > 0 && truth[step + 1].z > start.stanceFoot().z + kClimbed);
       f.occlusion = occlusion_term.torsoCost(torso.pose.position(), torso.ground);
       f.head_yaw = servo.angles().yaw, f.head_pitch = servo.angles().pitch;
-      tracked = !f.lost;
-      // Eqs. 8.5-8.6 from the tracked pose; a lost target leaves the aim where it was.
-      if (result.state != track::TrackState::Lost) servo.aimBy(offsetTo(tracked_aim));
-      if (tracked) {
-        estimate = localised(truth[step], cam_T_world, result.cam_T_obj);
-        if (step + 1 == steps.size() && phase >= 1) {
-          landed_estimate = localised(truth[step + 1], cam_T_world, result.cam_T_obj);
-          landed_seen = true;
-        }
-      }
-      f.true_foot = truth[step].pose, f.estimated_foot = estimate;
+      f.true_foot = truth[foot].pose, f.estimated_foot = estimate;
       confidence_sum += f.confidence;
       walk.lost_frames += f.lost;
       walk.lost_before_climb += f.lost && !f.climbing;
@@ -207,9 +250,8 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
     servo.step();
   }
   walk.mean_confidence = walk.frames.empty() ? 0 : confidence_sum / double(walk.frames.size());
-  // The last landed foot: seen after it landed, or reckoned from the stance foot.
-  if (!landed_seen) landed_estimate = estimate.compose(planned[steps.size() - 1].pose.relative(planned.back().pose));
-  walk.final_foot_error = (landed_estimate.position() - truth.back().pose.position()).norm();
+  reckon(n);
+  walk.final_foot_error = (estimate.position() - truth.back().pose.position()).norm();
   return walk;
 }
 

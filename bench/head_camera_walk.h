@@ -4,10 +4,10 @@
 // torso sways over the stance foot), its head camera renders the scene at 30 Hz from
 // the torso 1.4 m up, turned by the head servo at 100 Hz, and the real edge tracker
 // follows the target in those frames. The servo's aims come from the tracked pose
-// (eqs. 8.5-8.6). At each landing the new stance foot is localised from the tracked
-// target (thesis §6.10): T(map<-foot) = T(map<-object) T(camera<-object)^-1
-// T(camera<-foot), the last from the robot's kinematics; without a good track, by
-// dead reckoning from the last estimate along the planned step.
+// (eqs. 8.5-8.6), which arrives late. The foot the robot stands on is localised from
+// the tracked target (thesis §6.10, robots/foot_localiser.h) with the kinematics of
+// the frame's capture time, the delay found from the sway; without a confident track
+// it is reckoned from the last estimate along the planned steps.
 #include <Eigen/Geometry>
 
 #include <vector>
@@ -36,6 +36,11 @@ struct HeadCameraWalkOptions {
   // A frame is lost when the tracker reports the target lost, or its estimate of the
   // aim point is this far from the truth: confidently wrong is lost too.
   double lost_error = 0.05;
+  // A frame's pose arrives this long after its capture (HRP-2: about 200 ms). The
+  // walker does not know it: it finds it from the sway once `delay_window` seconds
+  // have passed (at most `max_delay`), and localises by dead reckoning until then.
+  double vision_delay = 0.2, delay_window = 6.0, max_delay = 0.5;
+  double min_confidence = 0.45;  // eq. 6.10: below it a pose is not used to localise
   unsigned seed = 1;
 };
 
@@ -59,6 +64,7 @@ struct HeadCameraWalk {
   int lost_before_climb = 0;
   double mean_confidence = 0;
   double final_foot_error = 0;     // metres: the last landed foot, estimated against true
+  double estimated_delay = -1;     // seconds, from the sway (-1: never found)
 };
 
 // `view` names the target and the camera; `steps` is the plan from `start`.

@@ -96,7 +96,7 @@ json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScena
                         {"true_foot", {f.true_foot.x, f.true_foot.y, f.true_foot.yaw}},
                         {"estimated_foot", {f.estimated_foot.x, f.estimated_foot.y, f.estimated_foot.yaw}}});
     out["closed_loop"] = {{"frames", walk.frames.size()}, {"tracker_lost_frames", walk.lost_frames},
-                          {"tracker_lost_before_climb", walk.lost_before_climb},
+                          {"tracker_lost_before_climb", walk.lost_before_climb}, {"estimated_delay_s", walk.estimated_delay},
                           {"final_foot_error_m", walk.final_foot_error}, {"mean_confidence", walk.mean_confidence},
                           {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()},
                           {"log", frames}};

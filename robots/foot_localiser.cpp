@@ -35,6 +35,19 @@ std::vector<Extremum> extrema(const std::vector<SwaySample>& s, double min_separ
   return kept;
 }
 
+std::vector<SwaySample> detrended(const std::vector<SwaySample>& s, double window) {
+  std::vector<SwaySample> out;
+  out.reserve(s.size());
+  std::size_t lo = 0, hi = 0;
+  double sum = 0;
+  for (const SwaySample& c : s) {
+    while (hi < s.size() && s[hi].time <= c.time + window / 2) sum += s[hi++].value;
+    while (lo < hi && s[lo].time < c.time - window / 2) sum -= s[lo++].value;
+    out.push_back({c.time, c.value - sum / double(hi - lo)});
+  }
+  return out;
+}
+
 std::optional<double> swayDelay(const std::vector<SwaySample>& early, const std::vector<SwaySample>& late, double max_delay,
                                 double min_separation) {
   const std::vector<Extremum> a = extrema(early, min_separation), b = extrema(late, min_separation);

@@ -36,6 +36,10 @@ struct Extremum {
 };
 std::vector<Extremum> extrema(const std::vector<SwaySample>& signal, double min_separation);
 
+// The signal less its mean over `window` seconds round each sample: the sway without
+// the walk's slow drift, whose slope would move the extrema.
+std::vector<SwaySample> detrended(const std::vector<SwaySample>& signal, double window);
+
 // How much later `late` shows the sway `early` shows: each extremum of `late` is
 // paired with the last extremum of the same kind of `early` before it within
 // `max_delay`; the median of the differences is then refined to the millisecond by
