@@ -26,12 +26,12 @@ render::Scene stairsScene(bool wall) {
   return render::parseScene(json + "]}", "stairs.json", ".");
 }
 
-// Four plain steps forward from 2.2 m before the stairs, as the planner would time them.
+// Eight plain steps forward, as the planner would time them.
 std::vector<planners::PlannedStep> walkForward(const planners::Stance& start, const robots::RobotModel& robot) {
   std::vector<planners::PlannedStep> steps;
   planners::Foothold stance = start.stanceFoot();
   double t = 0;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 8; ++i) {
     const robots::Foot swing = robots::other(stance.foot);
     planners::PlannedStep s;
     s.foothold = {swing, stance.pose.compose(robots::StepAction{0.2, robot.stance_width, 0}.forSwing(swing)), 0};
@@ -47,19 +47,21 @@ std::vector<planners::PlannedStep> walkForward(const planners::Stance& start, co
 
 GPU_TEST_CASE("head camera walk: the tracker keeps the stairs and localises the feet; behind a wall it loses them", "[walk][visibility][gpu]") {
   const robots::RobotModel hrp2 = robots::loadRobot(robots::robotFile("hrp2"));
-  const planners::Stance start = planners::Stance::standing({-2.2, 0, 0}, hrp2.stance_width);
+  const planners::Stance start = planners::Stance::standing({-2.8, 0, 0}, hrp2.stance_width);
   const std::vector<planners::PlannedStep> steps = walkForward(start, hrp2);
   planners::ViewTask task;
   task.target = "stairs";
   bench::HeadCameraWalkOptions options;
   options.width = 320, options.height = 240;
   options.landing_sd = 0.03;  // feet land 3 cm off: what dead reckoning accumulates
+  options.delay_window = 3;   // two sway periods before the delay is estimated
 
   const render::Scene open = stairsScene(false);
   const planners::ViewCosts view(test::context(), open, task, hrp2, "stairs.json");
   const bench::HeadCameraWalk seen = bench::walkWithHeadCamera(test::context(), open, view, start, steps, options);
   INFO("open: " << seen.lost_frames << " lost of " << seen.frames.size() << ", foot error " << seen.final_foot_error);
-  CHECK(seen.frames.size() == std::size_t(std::lround((4 * hrp2.step_duration + 0.5) * 30)) + 1);
+  CHECK(seen.frames.size() == std::size_t(std::lround((8 * hrp2.step_duration + 0.5) * 30)) + 1);
+  CHECK(std::abs(seen.estimated_delay - options.vision_delay) < 0.05);
   CHECK(seen.lost_frames == 0);
   CHECK(seen.mean_confidence > 0.5);
   CHECK(seen.final_foot_error < 0.01);  // vision: millimetres, whatever the landings did
