@@ -168,7 +168,6 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
     visibility::HeadAngles head;  // at capture
   };
   std::deque<Pending> pending;
-  std::vector<std::size_t> foot_at_tick;  // the kinematics' foot per control tick
   std::vector<robots::SwaySample> kinematic_sway, vision_sway;
   std::optional<double> delay;  // estimated; until then no vision estimate is used
   // A point's bearing across the image (radians): the sway moves it, and the tracker
@@ -192,8 +191,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
     const TorsoAt torso = torsoBetween(truth[step], from, truth[step + 1], phase, o.sway);
     const Eigen::Isometry3d cam_T_world = worldTCamera(torso, camera_height, servo.angles()).inverse();
     const Eigen::Isometry3d cam_T_foot = cam_T_world * footFrame(truth[foot]);
-    localiser.addKinematics(t, cam_T_foot);
-    foot_at_tick.push_back(foot);
+    localiser.addKinematics(t, cam_T_foot, long(foot));
     reckon(foot);
     // The sway as the kinematics predict it: the aim point's bearing in the image, from
     // the believed foot and the map's landmark.
@@ -216,13 +214,11 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
         if (delay) localiser.setDelay(*delay), walk.estimated_delay = *delay;
       }
       if (!delay) continue;
-      const auto map_T_foot = localiser.localise(t, target.world_T_object, p.result.cam_T_obj, p.result.confidence);
-      if (!map_T_foot) continue;
-      const long capture_tick = std::lround((t - *delay) / period);
-      if (capture_tick < 0 || std::size_t(capture_tick) >= foot_at_tick.size()) continue;
-      const Eigen::Vector3d x_axis = map_T_foot->linear().col(0);
-      estimate = {map_T_foot->translation().x(), map_T_foot->translation().y(), std::atan2(x_axis.y(), x_axis.x())};
-      estimate_foot = foot_at_tick[std::size_t(capture_tick)];
+      const auto located = localiser.localise(t, target.world_T_object, p.result.cam_T_obj, p.result.confidence);
+      if (!located) continue;
+      const Eigen::Vector3d x_axis = located->map_T_foot.linear().col(0);
+      estimate = {located->map_T_foot.translation().x(), located->map_T_foot.translation().y(), std::atan2(x_axis.y(), x_axis.x())};
+      estimate_foot = std::size_t(located->foot);
       reckon(foot);
     }
 

@@ -95,30 +95,31 @@ FootLocaliser::FootLocaliser(const FootLocaliserOptions& options) : options_(opt
   if (!(options.delay >= 0) || options.delay >= options.history) throw InputError("foot localiser", "delay", "must be in [0, history) seconds");
 }
 
-void FootLocaliser::addKinematics(double t, const Eigen::Isometry3d& cam_T_foot) {
-  if (!history_.empty() && t <= history_.back().first) throw InputError("foot localiser", "kinematics", "times must increase");
-  history_.emplace_back(t, cam_T_foot);
-  while (history_.size() > 2 && history_.front().first < t - options_.history) history_.pop_front();
+void FootLocaliser::addKinematics(double t, const Eigen::Isometry3d& cam_T_foot, long foot) {
+  if (!history_.empty() && t <= history_.back().time) throw InputError("foot localiser", "kinematics", "times must increase");
+  history_.push_back({t, cam_T_foot, foot});
+  while (history_.size() > 2 && history_.front().time < t - options_.history) history_.pop_front();
 }
 
-std::optional<Eigen::Isometry3d> FootLocaliser::kinematicsAt(double t) const {
-  if (history_.empty() || t < history_.front().first || t > history_.back().first) return std::nullopt;
-  const auto after = std::lower_bound(history_.begin(), history_.end(), t, [](const auto& h, double v) { return h.first < v; });
-  if (after == history_.begin()) return after->second;
+std::optional<std::pair<Eigen::Isometry3d, long>> FootLocaliser::kinematicsAt(double t) const {
+  if (history_.empty() || t < history_.front().time || t > history_.back().time) return std::nullopt;
+  const auto after = std::lower_bound(history_.begin(), history_.end(), t, [](const Sample& h, double v) { return h.time < v; });
+  if (after == history_.begin()) return std::pair{after->cam_T_foot, after->foot};
   const auto before = after - 1;
-  const double u = (t - before->first) / (after->first - before->first);
+  if (before->foot != after->foot) return std::nullopt;  // a landing between them
+  const double u = (t - before->time) / (after->time - before->time);
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = (1 - u) * before->second.translation() + u * after->second.translation();
-  out.linear() = Eigen::Quaterniond(before->second.linear()).slerp(u, Eigen::Quaterniond(after->second.linear())).toRotationMatrix();
-  return out;
+  out.translation() = (1 - u) * before->cam_T_foot.translation() + u * after->cam_T_foot.translation();
+  out.linear() = Eigen::Quaterniond(before->cam_T_foot.linear()).slerp(u, Eigen::Quaterniond(after->cam_T_foot.linear())).toRotationMatrix();
+  return std::pair{out, before->foot};
 }
 
-std::optional<Eigen::Isometry3d> FootLocaliser::localise(double arrival, const Eigen::Isometry3d& map_T_object,
-                                                        const Eigen::Isometry3d& cam_T_obj, double confidence) const {
+std::optional<FootLocaliser::Located> FootLocaliser::localise(double arrival, const Eigen::Isometry3d& map_T_object,
+                                                             const Eigen::Isometry3d& cam_T_obj, double confidence) const {
   if (!(confidence >= options_.min_confidence)) return std::nullopt;
-  const auto cam_T_foot = kinematicsAt(arrival - options_.delay);
-  if (!cam_T_foot) return std::nullopt;
-  return map_T_object * cam_T_obj.inverse() * *cam_T_foot;
+  const auto kinematics = kinematicsAt(arrival - options_.delay);
+  if (!kinematics) return std::nullopt;
+  return Located{map_T_object * cam_T_obj.inverse() * kinematics->first, kinematics->second};
 }
 
 }  // namespace sensable::robots

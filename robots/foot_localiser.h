@@ -53,23 +53,33 @@ class FootLocaliser {
   explicit FootLocaliser(const FootLocaliserOptions& options = {});
 
   // The kinematics at robot time t (the control rate): camera-to-foot, for the stance
-  // foot of that moment.
-  void addKinematics(double t, const Eigen::Isometry3d& cam_T_foot);
+  // foot of that moment, which `foot` names (a step count, say).
+  void addKinematics(double t, const Eigen::Isometry3d& cam_T_foot, long foot = 0);
+  struct Located {
+    Eigen::Isometry3d map_T_foot;
+    long foot = 0;  // which foot: the one stood on when the frame was taken
+  };
   // A tracked pose of the landmark (camera-to-object), arriving at robot time
-  // `arrival`, with the tracker's confidence. Returns the foot in the map frame, or
-  // nullopt when the confidence is too low or the kinematics of the capture time
-  // have left the history.
-  std::optional<Eigen::Isometry3d> localise(double arrival, const Eigen::Isometry3d& map_T_object, const Eigen::Isometry3d& cam_T_obj,
-                                            double confidence) const;
-  // The kinematic camera-to-foot at time t, interpolated (nullopt outside the history).
-  std::optional<Eigen::Isometry3d> kinematicsAt(double t) const;
+  // `arrival`, with the tracker's confidence. Returns the foot stood on at the
+  // capture in the map frame, or nullopt when the confidence is too low, the
+  // kinematics of the capture time have left the history, or a landing falls
+  // between the two samples round it.
+  std::optional<Located> localise(double arrival, const Eigen::Isometry3d& map_T_object, const Eigen::Isometry3d& cam_T_obj,
+                                  double confidence) const;
+  // The kinematic camera-to-foot at time t, interpolated between samples of one foot.
+  std::optional<std::pair<Eigen::Isometry3d, long>> kinematicsAt(double t) const;
 
   void setDelay(double seconds) { options_.delay = seconds; }
   double delay() const { return options_.delay; }
 
  private:
   FootLocaliserOptions options_;
-  std::deque<std::pair<double, Eigen::Isometry3d>> history_;
+  struct Sample {
+    double time;
+    Eigen::Isometry3d cam_T_foot;
+    long foot;
+  };
+  std::deque<Sample> history_;
 };
 
 }  // namespace sensable::robots

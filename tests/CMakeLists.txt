@@ -101,9 +101,10 @@ sensable_cli_test(sequence_bad_distortion nonzero "expected 0, 4, 5 or 8 coeffic
                   ${SENSABLE_SCENES_DIR}/stairs_white.json tripod -o ${CMAKE_CURRENT_BINARY_DIR}/never --distortion 0.1,0.2)
 sensable_cli_test(visibility_bench_smoke zero "max |error|" bench visibility --scenes cupboard.json:can --batches 1,4 --sizes 80x60
                   --runs 1 --checked 4 --json ${CMAKE_CURRENT_BINARY_DIR}/visibility_bench_smoke.json)
-sensable_cli_test(perception_footsteps_smoke zero "keep-in-view   aware" bench perception-footsteps
-                  --scenarios ${PROJECT_SOURCE_DIR}/scenes/walk/keep_in_view.yaml --runs 1
-                  --json ${CMAKE_CURRENT_BINARY_DIR}/perception_footsteps_smoke.json)
+sensable_cli_test(perception_footsteps_smoke zero "perception_footsteps_plots/keep-in-view_costs.png" bench perception-footsteps
+                  --scenarios ${PROJECT_SOURCE_DIR}/scenes/walk/keep_in_view.yaml --runs 1 --no-closed-loop
+                  --json ${CMAKE_CURRENT_BINARY_DIR}/perception_footsteps_smoke.json
+                  --plots ${CMAKE_CURRENT_BINARY_DIR}/perception_footsteps_plots)
 sensable_cli_test(perception_footsteps_no_view nonzero "hrp2_stairs.yaml: view: is missing" bench perception-footsteps
                   --scenarios ${PROJECT_SOURCE_DIR}/scenes/walk/hrp2_stairs.yaml --runs 1)
 sensable_cli_test(visibility_bench_no_target nonzero "cupboard.json: target: no object named 'sphere'" bench visibility

@@ -55,14 +55,22 @@ TEST_CASE("foot localiser: the foot from the landmark and the kinematics of the 
   const Eigen::Isometry3d cam_T_obj = cam_T_foot(2.5) * map_T_foot.inverse() * map_T_object;
   const auto found = localiser.localise(2.7, map_T_object, cam_T_obj, 0.8);
   REQUIRE(found);
-  CHECK(found->translation().norm() < 1e-9);
+  CHECK(found->map_T_foot.translation().norm() < 1e-9);
   // The same pose taken as current is off by the sway between 2.5 and 2.7 s.
   localiser.setDelay(0);
-  CHECK(localiser.localise(2.7, map_T_object, cam_T_obj, 0.8)->translation().norm() > 0.01);
+  CHECK(localiser.localise(2.7, map_T_object, cam_T_obj, 0.8)->map_T_foot.translation().norm() > 0.01);
   // Too little confidence, or a capture time out of the history: no estimate.
   localiser.setDelay(0.2);
   CHECK_FALSE(localiser.localise(2.7, map_T_object, cam_T_obj, 0.3));
   CHECK_FALSE(localiser.localise(5.0, map_T_object, cam_T_obj, 0.8));
   CHECK_THROWS_WITH(localiser.addKinematics(1.0, cam_T_foot(1.0)), Catch::Contains("times must increase"));
+  // A landing between the samples round the capture time: which foot is unknown there.
+  localiser.addKinematics(3.01, cam_T_foot(3.01), 1);
+  localiser.addKinematics(3.02, cam_T_foot(3.02), 1);
+  localiser.setDelay(0.005);
+  CHECK_FALSE(localiser.localise(3.01, map_T_object, cam_T_obj, 0.8));  // captured at 3.005
+  const auto after_landing = localiser.localise(3.02, map_T_object, cam_T_obj, 0.8);  // captured at 3.015
+  REQUIRE(after_landing);
+  CHECK(after_landing->foot == 1);
   CHECK_THROWS_WITH(FootLocaliser({1.0, 0.45, 1.5}), Catch::Contains("delay: must be in [0, history)"));
 }

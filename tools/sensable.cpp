@@ -27,6 +27,7 @@
 #include "tools/soak_command.h"
 #include "tools/init_command.h"
 #include "tools/sim_command.h"
+#include "tools/perception_plots.h"
 #include "tools/visibility_map_command.h"
 #include "tools/cli_errors.h"
 #include "tools/cli_options.h"
@@ -167,6 +168,8 @@ int main(int argc, char** argv) {
             perception_footsteps_options.walk.width = w, perception_footsteps_options.walk.height = h;
           },
           "the head camera's frames in the closed loop, WIDTHxHEIGHT (default 640x480)");
+  std::string perception_plots_dir;
+  perception_footsteps->add_option("--plots", perception_plots_dir, "write the cost and closed-loop charts (PNG) into this directory");
   perception_footsteps->add_flag("!--no-closed-loop", perception_footsteps_options.closed_loop, "plan only: do not walk the plans with the head camera and tracker");
   addDeviceOption(*perception_footsteps, perception_footsteps_options.device);
   addJsonOption(*perception_footsteps, perception_footsteps_options.json_path);
@@ -255,7 +258,13 @@ int main(int argc, char** argv) {
       {render_bench, [&] { return sensable::bench::runRenderBench(render_options); }},
       {access_bench, [&] { return sensable::bench::runAccessBench(access_options); }},
       {visibility_bench, [&] { return sensable::bench::runVisibilityBench(visibility_options); }},
-      {perception_footsteps, [&] { return sensable::bench::runPerceptionFootstepsBench(perception_footsteps_options); }},
+      {perception_footsteps,
+       [&] {
+         const int status = sensable::bench::runPerceptionFootstepsBench(perception_footsteps_options);
+         if (status == 0 && !perception_plots_dir.empty())
+           std::printf("%s", sensable::tools::writePerceptionPlots(perception_footsteps_options.json_path, perception_plots_dir).c_str());
+         return status;
+       }},
       {overhead_bench, [&] { return sensable::bench::runOverheadBench(overhead_options); }},
       {track_bench, [&] { return sensable::bench::runTrackBench(track_bench_options); }},
       {init_bench, [&] { return sensable::bench::runInitBench(init_bench_options); }},
