@@ -98,8 +98,24 @@ cv::Mat grey(const render::RenderResult& image, int width, int height, double no
 
 HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& scene, const planners::ViewCosts& view,
                                   const planners::Stance& start, const std::vector<planners::PlannedStep>& steps,
-                                  const HeadCameraWalkOptions& o) {
+                                  const HeadCameraWalkOptions& options) {
   if (steps.empty()) throw InputError("head camera walk", "plan", "has no steps");
+  // The plan's steps as commands relative to the stance foot: taken as planned,
+  // wherever the robot believes it stands.
+  return walkWithHeadCamera(
+      context, scene, view, start,
+      [&steps, &start](std::size_t k, const planners::Stance& believed) -> std::optional<planners::PlannedStep> {
+        if (k >= steps.size()) return std::nullopt;
+        const planners::Foothold& planned_stance = k == 0 ? start.stanceFoot() : steps[k - 1].foothold;
+        planners::PlannedStep next = steps[k];
+        next.foothold.pose = believed.stanceFoot().pose.compose(planned_stance.pose.relative(steps[k].foothold.pose));
+        return next;
+      },
+      options);
+}
+
+HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& scene, const planners::ViewCosts& view,
+                                  const planners::Stance& start, const StepSource& next_step, const HeadCameraWalkOptions& o) {
   if (o.width < 32 || o.height < 24 || !(o.fps > 0)) throw InputError("head camera walk", "options", "need a frame of 32 x 24 or more and fps > 0");
   const robots::RobotModel& robot = view.robot();
   const double camera_height = robot.cameraHeight("the head camera walk");
@@ -108,20 +124,6 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
   const double scale = double(o.width) / camera.width;
   camera.width = o.width, camera.height = o.height;
   camera.fx *= scale, camera.fy *= scale, camera.cx = (camera.cx + 0.5) * scale - 0.5, camera.cy = (camera.cy + 0.5) * scale - 0.5;
-
-  // Where the feet truly land: each planned step, taken from where the stance foot
-  // truly is, lands off by a little.
-  std::mt19937 rng(o.seed);
-  std::normal_distribution<double> off(0, o.landing_sd), turn(0, o.landing_yaw_sd * kDegrees);
-  std::vector<planners::Foothold> planned{start.stanceFoot()}, truth{start.stanceFoot()};
-  planners::Foothold first_swing = start.swingFoot();
-  for (const planners::PlannedStep& s : steps) {
-    const maps::Pose2 relative = planned.back().pose.relative(s.foothold.pose);
-    planners::Foothold landed = s.foothold;
-    landed.pose = truth.back().pose.compose(relative).compose({off(rng), off(rng), turn(rng)});
-    planned.push_back(s.foothold);
-    truth.push_back(landed);
-  }
 
   // The renderer sees the whole scene; the tracker follows the target and knows the
   // rest as occluders (the robot's map).
@@ -136,6 +138,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
     if (&object != &target) occluders.push_back(scene.models[std::size_t(object.model)]), world_T_occluder.push_back(object.world_T_object);
   const Eigen::Vector3d aim_in_object = target.world_T_object.inverse() * view.aim();
 
+  const planners::Foothold first_swing = start.swingFoot();
   const TorsoAt first = torsoBetween(start.stanceFoot(), first_swing, first_swing, 0, 0);
   {
     Eigen::Isometry3d world_T_torso = Eigen::Isometry3d::Identity();
@@ -151,16 +154,49 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
   const auto occlusion = view.terms({planners::ViewTerm::Occlusion}).front();
   const auto& occlusion_term = static_cast<const planners::TorsoViewCost&>(*occlusion);
 
+  // The walk as it happens: truth[k] is the foot step k pushes off (truth[0] the
+  // start's stance foot), truth[k + 1] where step k truly lands; commanded[k] the
+  // step as the robot took it, relative to its stance foot. Each lands off by a
+  // little: the slip the robot cannot sense.
+  std::mt19937 rng(o.seed);
+  std::normal_distribution<double> off(0, o.landing_sd), turn(0, o.landing_yaw_sd * kDegrees);
+  std::vector<planners::Foothold> truth{start.stanceFoot()};
+  std::vector<maps::Pose2> commanded;
+  std::vector<double> step_start, step_duration;
+
   // What the robot believes: the foot it stands on, as localised or reckoned. Its
   // kinematics give the camera-to-foot transform exactly (the true one here); from
-  // step to step it reckons along the planned step, since the slip that puts a
-  // landing off is what it cannot sense.
+  // step to step it reckons along the commanded step.
   robots::FootLocaliser localiser({2.0, o.min_confidence, 0.0});
-  const std::size_t n = steps.size();
   maps::Pose2 estimate = start.stanceFoot().pose;
   std::size_t estimate_foot = 0;  // which of truth[] the estimate is of
   auto reckon = [&](std::size_t to) {
-    while (estimate_foot < to) estimate = estimate.compose(planned[estimate_foot].pose.relative(planned[estimate_foot + 1].pose)), ++estimate_foot;
+    while (estimate_foot < to) estimate = estimate.compose(commanded[estimate_foot]), ++estimate_foot;
+  };
+  auto believedStance = [&](std::size_t k) {
+    planners::Stance b;
+    planners::Foothold stance = truth[k], swing = k == 0 ? first_swing : truth[k - 1];
+    stance.pose = estimate;
+    swing.pose = k == 0 ? estimate.compose(start.stanceFoot().pose.relative(first_swing.pose)) : estimate.compose(commanded[k - 1].relative(maps::Pose2{}));
+    (stance.foot == robots::Foot::Left ? b.left : b.right) = stance;
+    (swing.foot == robots::Foot::Left ? b.left : b.right) = swing;
+    b.next_swing = swing.foot;
+    b.time = k == 0 ? 0 : step_start[k - 1] + step_duration[k - 1];
+    return b;
+  };
+  // Decides step k at the moment it starts; false when the walk is over.
+  auto decide = [&](std::size_t k, double now) {
+    reckon(k);
+    const std::optional<planners::PlannedStep> next = next_step(k, believedStance(k));
+    if (!next) return false;
+    const maps::Pose2 relative = estimate.relative(next->foothold.pose);
+    planners::Foothold landed = next->foothold;
+    landed.pose = truth[k].pose.compose(relative).compose({off(rng), off(rng), turn(rng)});
+    commanded.push_back(relative);
+    truth.push_back(landed);
+    step_start.push_back(now);
+    step_duration.push_back(next->duration > 0 ? next->duration : robot.step_duration);
+    return true;
   };
   struct Pending {
     double arrival;
@@ -178,16 +214,27 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
   cv::RNG noise(int(o.seed));
   const double period = 0.01, frame_period = 1 / o.fps;
   double next_frame = 0, confidence_sum = 0;
+  bool walking = decide(0, 0);
+  if (!walking) throw InputError("head camera walk", "plan", "has no steps");
   std::size_t step = 0;
   planners::Foothold from = first_swing;  // the swing foot's true place before the step
-  const double end = steps.back().start_time + steps.back().duration;
+  double end = step_start[0] + step_duration[0] + kStandAfter;
   for (long tick = 0;; ++tick) {
     const double t = double(tick) * period;
-    if (t > end + kStandAfter + o.vision_delay + 1e-9) break;
-    while (step + 1 < n && t >= steps[step].start_time + steps[step].duration) from = truth[step], ++step;
-    const double phase = std::clamp((t - steps[step].start_time) / steps[step].duration, 0.0, 1.0);
+    if (t > end + o.vision_delay + 1e-9) break;
+    // A landing: the next step is decided there, from what the robot believes.
+    if (walking && t >= step_start[step] + step_duration[step] - 1e-9) {
+      if (decide(step + 1, t)) {
+        from = truth[step];
+        ++step;
+        end = step_start[step] + step_duration[step] + kStandAfter;
+      } else {
+        walking = false;
+      }
+    }
+    const double phase = std::clamp((t - step_start[step]) / step_duration[step], 0.0, 1.0);
     // Standing on the last landing once it is down; else on the step's stance foot.
-    const std::size_t foot = step + 1 == n && phase >= 1 ? n : step;
+    const std::size_t foot = !walking && phase >= 1 ? step + 1 : step;
     const TorsoAt torso = torsoBetween(truth[step], from, truth[step + 1], phase, o.sway);
     const Eigen::Isometry3d cam_T_world = worldTCamera(torso, camera_height, servo.angles()).inverse();
     const Eigen::Isometry3d cam_T_foot = cam_T_world * footFrame(truth[foot]);
@@ -222,7 +269,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
       reckon(foot);
     }
 
-    if (t + 1e-9 >= next_frame && t <= end + kStandAfter + 1e-9) {
+    if (t + 1e-9 >= next_frame && t <= end + 1e-9) {
       next_frame += frame_period;
       for (std::size_t k = 0; k < occluders.size(); ++k) tracker.setOccluderPose(k, cam_T_world * world_T_occluder[k]);
       const render::RenderResult image = renderer.render(render::PerspectiveView{camera, cam_T_world, 0.02, 50}, instances);
@@ -246,8 +293,10 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
     servo.step();
   }
   walk.mean_confidence = walk.frames.empty() ? 0 : confidence_sum / double(walk.frames.size());
-  reckon(n);
+  reckon(truth.size() - 1);
   walk.final_foot_error = (estimate.position() - truth.back().pose.position()).norm();
+  walk.steps = int(commanded.size());
+  walk.final_feet = {truth[truth.size() - 2], truth.back()};
   return walk;
 }
 

@@ -10,6 +10,9 @@
 // it is reckoned from the last estimate along the planned steps.
 #include <Eigen/Geometry>
 
+#include <functional>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "planners/footstep/footstep_types.h"
@@ -65,11 +68,22 @@ struct HeadCameraWalk {
   double mean_confidence = 0;
   double final_foot_error = 0;     // metres: the last landed foot, estimated against true
   double estimated_delay = -1;     // seconds, from the sway (-1: never found)
+  int steps = 0;
+  std::pair<planners::Foothold, planners::Foothold> final_feet;  // where the last two steps truly landed
 };
 
-// `view` names the target and the camera; `steps` is the plan from `start`.
+// The next step for the robot to take, step k, given where it believes it stands (the
+// stance from its localisation); nullopt ends the walk. Its foothold is where the robot
+// means to put the foot in that belief: the walker takes it relative to the stance foot.
+using StepSource = std::function<std::optional<planners::PlannedStep>(std::size_t k, const planners::Stance& believed)>;
+
+// `view` names the target and the camera. A plan from `start`, each step taken as
+// planned relative to the foot it pushes off (no replanning):
 HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& scene, const planners::ViewCosts& view,
                                   const planners::Stance& start, const std::vector<planners::PlannedStep>& steps,
                                   const HeadCameraWalkOptions& options = {});
+// Or the steps as `next_step` decides them at each landing (replanning, thesis §8.7).
+HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& scene, const planners::ViewCosts& view,
+                                  const planners::Stance& start, const StepSource& next_step, const HeadCameraWalkOptions& options = {});
 
 }  // namespace sensable::bench

@@ -34,11 +34,63 @@ const std::map<std::string, ThesisFigures> kThesis = {
     {"stair-climb", {28, 20, 0.03, 6.01, 5.09, 6.22}},
     {"occlusion", {91, 47, 0.02, 4.10, 33.89, 18.90}},
 };
+// §8.8.1: the foot's localisation error at the top of the stairs, replanning and not.
+constexpr double kThesisReplannedFootError = 0.03, kThesisOpenLoopFootError[2] = {0.05, 0.10};
 
 struct Side {
   std::string name;
   std::vector<ViewTerm> terms;
+  bool replan = false;  // the closed loop replans every step from the localised feet
 };
+
+// Thesis §8.7: at each landing the planner plans again from where the robot believes
+// it stands, within the step's budget, keeping what is left of its last plan where
+// it still holds, and the robot takes the first step of the best plan.
+StepSource replanning(const WalkScenario& s, const planners::ViewCosts& view, const maps::TimedMap& map, const Side& side,
+                      const planners::PlanningProblem& first, std::size_t max_steps, std::shared_ptr<std::string> stopped,
+                      std::shared_ptr<int> kept) {
+  auto planner = std::make_shared<planners::FootstepPlanner>([&] {
+    planners::PlannerOptions o = s.planner;
+    o.termination = s.budget.termination(s.budget.step);
+    // The believed feet stand where the robot stands, even where the belief puts a
+    // sole over a tread's edge.
+    o.trust_start = true;
+    return o;
+  }());
+  auto last = std::make_shared<planners::Plan>();
+  return [=, &view, &map](std::size_t k, const planners::Stance& believed) -> std::optional<planners::PlannedStep> {
+    if (k >= max_steps) {
+      *stopped = "the step limit (" + std::to_string(max_steps) + ")";
+      return std::nullopt;
+    }
+    planners::PlanningProblem problem = first;
+    problem.map = &map;
+    problem.start = believed;
+    problem.costs = view.terms(side.terms);
+    if (problem.goal.reachedBy(believed.stanceFoot(), believed.swingFoot()) && k > 0) return std::nullopt;
+    // The last plan's steps after the one taken, as seeds; dropped if the belief moved.
+    planners::Plan previous;
+    if (last->steps.size() > 1) {
+      previous = *last;
+      previous.steps.erase(previous.steps.begin());
+    }
+    planners::Plan fresh = previous.steps.empty() ? planner->plan(problem) : planner->replan(problem, previous);
+    if (!fresh.ok() || fresh.steps.empty()) {
+      // No plan from the belief (a foot believed a centimetre over a riser finds every
+      // step refused): the rest of the last plan goes on, as the robot would walk it.
+      if (previous.steps.empty()) {
+        *stopped = "step " + std::to_string(k) + ": " + planners::name(fresh.status) + (fresh.reason.empty() ? "" : ": " + fresh.reason);
+        return std::nullopt;
+      }
+      ++*kept;
+      const planners::Foothold planned_stance = last->steps.front().foothold;
+      fresh = previous;
+      fresh.steps.front().foothold.pose = believed.stanceFoot().pose.compose(planned_stance.pose.relative(previous.steps.front().foothold.pose));
+    }
+    *last = fresh;
+    return last->steps.front();
+  };
+}
 
 json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScenario& s, const planners::ViewCosts& view,
              const maps::TimedMap& map, const Side& side, const PerceptionFootstepsOptions& options) {
@@ -88,7 +140,14 @@ json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScena
   out["closed_loop"] = nullptr;
   if (options.closed_loop && !plan.steps.empty()) {
     const auto started = std::chrono::steady_clock::now();
-    const HeadCameraWalk walk = walkWithHeadCamera(context, scene, view, problem.start, plan.steps, options.walk);
+    auto stopped = std::make_shared<std::string>("the goal");
+    auto kept = std::make_shared<int>(0);  // steps taken from the last plan when no new one came
+    const HeadCameraWalk walk =
+        side.replan
+            ? walkWithHeadCamera(context, scene, view, problem.start, replanning(s, view, map, side, problem, 3 * plan.steps.size(), stopped, kept),
+                                 options.walk)
+                    : walkWithHeadCamera(context, scene, view, problem.start, plan.steps, options.walk);
+    const Eigen::Vector2d midpoint = (walk.final_feet.first.pose.position() + walk.final_feet.second.pose.position()) / 2;
     json frames = json::array();
     for (const HeadCameraFrame& f : walk.frames)
       frames.push_back({{"t", f.time}, {"confidence", f.confidence}, {"nodes", f.nodes}, {"lost", f.lost}, {"aim_error_m", f.aim_error},
@@ -98,6 +157,10 @@ json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScena
     out["closed_loop"] = {{"frames", walk.frames.size()}, {"tracker_lost_frames", walk.lost_frames},
                           {"tracker_lost_before_climb", walk.lost_before_climb}, {"estimated_delay_s", walk.estimated_delay},
                           {"final_foot_error_m", walk.final_foot_error}, {"mean_confidence", walk.mean_confidence},
+                          {"replanned", side.replan}, {"steps_walked", walk.steps}, {"stopped_by", side.replan ? *stopped : "the plan's end"},
+                          {"steps_kept_from_last_plan", *kept},
+                          {"final_goal_distance_m", (midpoint - problem.goal.position).norm()},
+                          {"final_feet_z", {walk.final_feet.first.z, walk.final_feet.second.z}},
                           {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()},
                           {"log", frames}};
   }
@@ -108,7 +171,7 @@ json sideJson(gpu::Context& context, const render::Scene& scene, const WalkScena
 
 std::vector<std::string> thesisViewScenarios() {
   std::vector<std::string> out;
-  for (const char* name : {"keep_in_view", "stair_climb", "occlusion_course"})
+  for (const char* name : {"keep_in_view", "stair_climb", "occlusion_course", "stair_climb_replanning"})
     out.push_back(std::string(SENSABLE_SCENES_DIR) + "/walk/" + name + ".yaml");
   return out;
 }
@@ -141,7 +204,11 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
       report["scenarios"].push_back(entry);
       continue;
     }
-    const std::vector<Side> sides = {{"aware", s.view->aware}, {"unaware", s.view->unaware}, {"covariance", {ViewTerm::Visibility, ViewTerm::Covariance}}};
+    // A replanning course compares the aware plan walked with replanning against the
+    // same plan walked as first made.
+    const std::vector<Side> sides =
+        s.view->replan ? std::vector<Side>{{"aware", s.view->aware, true}, {"unaware", s.view->aware, false}}
+                       : std::vector<Side>{{"aware", s.view->aware}, {"unaware", s.view->unaware}, {"covariance", {ViewTerm::Visibility, ViewTerm::Covariance}}};
     for (const Side& side : sides) {
       const json r = sideJson(context, scene, s, view, map, side, options);
       entry[side.name] = r;
@@ -154,6 +221,13 @@ int runPerceptionFootstepsBench(const PerceptionFootstepsOptions& options) {
                       (aware ? t->second.aware_s : t->second.unaware_s) > 0
                           ? std::to_string(aware ? t->second.aware_s : t->second.unaware_s).substr(0, 5).c_str()
                           : "-");
+        thesis = text;
+      } else if (s.view->replan) {
+        char text[96];
+        if (side.replan)
+          std::snprintf(text, sizeof text, "foot error about %.2f m", kThesisReplannedFootError);
+        else
+          std::snprintf(text, sizeof text, "foot error %.2f-%.2f m", kThesisOpenLoopFootError[0], kThesisOpenLoopFootError[1]);
         thesis = text;
       }
       const json& loop = r["closed_loop"];

@@ -87,6 +87,7 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
             p.weight = p.anytime_weight = r.get<double>(v, k);
           })},
          {"lattice", number(p.lattice)},
+         {"ground_margin", number(p.ground_margin)},
          {"time_resolution", number(p.time_resolution)},
          {"moving_time_margin", number(p.moving_time_margin)},
          {"moving_spread", Handler([&](const YAML::Node& v, const std::string& k) {
@@ -108,6 +109,7 @@ void plannerOptions(const YamlReader& r, const YAML::Node& n, const std::string&
             p.heuristic.kind = h == "dijkstra" ? planners::HeuristicKind::Dijkstra : planners::HeuristicKind::Euclidean;
           })}});
   if (!(budget.step > 0) || !std::isfinite(budget.step)) r.fail(f + ".budget", "must be positive seconds");
+  if (!(p.ground_margin >= 0 && p.ground_margin <= 0.1)) r.fail(f + ".ground_margin", "must be in [0, 0.1] m");
   if (!(budget.first >= 0) || !std::isfinite(budget.first)) r.fail(f + ".first_budget", "must be finite and not negative");
   if (!(budget.think >= 0) || !std::isfinite(budget.think)) r.fail(f + ".think_budget", "must be finite and not negative");
   if (!(budget.expansion_rate >= 1) || !std::isfinite(budget.expansion_rate))
@@ -187,7 +189,8 @@ ViewSettings view(const YamlReader& r, const YAML::Node& n, const std::string& f
               r.fail(k, "must be [width, height], whole numbers of pixels from 16 to 1024");
             v.task.query_width = int(p[0]), v.task.query_height = int(p[1]);
           })},
-         {"covariance_limit", Handler([&](const YAML::Node& m, const std::string& k) { v.task.covariance_limit = r.get<double>(m, k); })}});
+         {"covariance_limit", Handler([&](const YAML::Node& m, const std::string& k) { v.task.covariance_limit = r.get<double>(m, k); })},
+         {"replan", Handler([&](const YAML::Node& m, const std::string& k) { v.replan = r.get<bool>(m, k); })}});
   if (v.task.target.empty()) r.fail(f + ".target", "is missing");
   if (!(v.task.covariance_limit > 0) || !std::isfinite(v.task.covariance_limit)) r.fail(f + ".covariance_limit", "must be positive metres");
   return v;

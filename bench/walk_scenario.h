@@ -25,7 +25,7 @@
 //   stop_on_collision: true
 //   planner: {budget: 0.5, first_budget: 2, anytime: true, weight: 2.5, lattice: 0.01, heuristic: dijkstra,
 //             moving_time_margin: 0, moving_spread: [0, 0], clock: wall, expansion_rate: 50000,
-//             torso_guide: {cell: 0.1, headings: 24}}
+//             torso_guide: {cell: 0.1, headings: 24}, ground_margin: 0}
 //                                     # budgets are seconds; clock: wall plans against the clock;
 //                                     # simulated charges expansion_rate expansions a second instead,
 //                                     # so that a run is the same on any machine under any load
@@ -34,6 +34,7 @@
 //                                     # mover can reach it, when a step's budget found no way (0: never)
 //                                     # moving_time_margin: s either side a foot must be clear of movers
 //                                     # moving_spread: [m/s, most m] further, by how far ahead predicted
+//                                     # ground_margin: flat ground round each sole, metres
 //                                     # torso_guide: a cost-to-go over torso heading for view terms
 //                                     # (planners/footstep/torso_guide.h); absent: none
 //   success: {top_tread: 0.45}        # optional: reaching the goal also needs both feet at this height
@@ -51,7 +52,7 @@
 //                                     # round the sole, metres (PlannerOptions::ground_margin)
 //                                     # sensors on the robot's head, at its camera_height (head_sensor_sim.h)
 //   view: {target: stairs, aim: [0.75, 0, 0.45], low_cost_on_target: true, aware: [visibility, occlusion],
-//          unaware: [visibility], query_size: [160, 120], covariance_limit: 0.02}
+//          unaware: [visibility], query_size: [160, 120], covariance_limit: 0.02, replan: false}
 //                                     # optional: keep an object of terrain.scene in view (planners/perception/
 //                                     # view_task.h); aim defaults to the object's centre, aware to
 //                                     # [visibility], unaware to []; terms: visibility, occlusion, covariance
@@ -146,6 +147,9 @@ struct PlanningBudget {
 struct ViewSettings {
   planners::ViewTask task;
   std::vector<planners::ViewTerm> aware{planners::ViewTerm::Visibility}, unaware;
+  // The closed loop replans at every step from the localised feet (thesis §8.7): the
+  // bench then compares that with the same plan walked as first made.
+  bool replan = false;
 };
 
 struct WalkScenario {
