@@ -65,7 +65,7 @@
 
 #include "engine/maps/obstacle.h"
 #include "planners/footstep/footstep_planner.h"
-#include "planners/perception/view_task.h"
+#include "planners/perception/view_terms.h"
 #include "robots/robot_model.h"
 
 namespace sensable::bench {

@@ -7,6 +7,7 @@ add_library(sensable_planners STATIC
   footstep/termination.cpp
   footstep/torso_guide.cpp
   footstep/visibility_cost.cpp
+  perception/view_terms.cpp
 )
 target_include_directories(sensable_planners PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sensable_planners PUBLIC sensable_maps sensable_robots sensable_view_measures PRIVATE sensable_warnings)

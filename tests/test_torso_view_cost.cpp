@@ -10,6 +10,7 @@
 #include "engine/visibility/predicted_covariance.h"
 #include "planners/perception/torso_view_cost.h"
 #include "support/gpu_test.h"
+#include "engine/render/scene.h"
 #include "support/square_scene.h"
 
 using namespace sensable;
@@ -128,4 +129,29 @@ TEST_CASE("the covariance term charges the predicted translation deviation, full
   CHECK(shaded == 10);  // what is left in view leaves the translation unconstrained
   CHECK(term.torsoCost({0.3, 0}, 5) <= 10);
   CHECK_THROWS_WITH(CovarianceCost(predictor, test::downQuery(0), Eigen::Vector3d::Zero(), 0), Catch::Contains("sd_limit: must be a positive"));
+}
+
+GPU_TEST_CASE("the occlusion costmap behind an occluder ignores samples on top of it", "[planner][visibility][gpu]") {
+  // The occlusion course: brick stairs stood on end, 1.2 m tall, in front of the white ones.
+  const render::Scene scene = render::loadScene(std::string(SENSABLE_SCENES_DIR) + "/occlusion_course.json");
+  visibility::VisibilityEngine engine(test::context(), scene);
+  visibility::VisibilityQuery query = test::downQuery(scene.findObject("stairs"));
+  query.camera.fx = query.camera.fy = 160, query.camera.cx = 79.5, query.camera.cy = 59.5;  // 53 degrees wide
+  OcclusionCost term(engine, query, Eigen::Vector3d(0, 2.45, 0.225));
+  // The terrain the robot would map: the occluder's footprint 1.2 m up.
+  maps::GridMap terrain = maps::GridMap::covering({-3.2, -1.4}, {3.2, 3.4}, 0.05);
+  maps::GridMap::Layer& height = terrain.add(maps::kHeight, 0.0f);
+  for (int r = 0; r < terrain.geometry().rows; ++r)
+    for (int c = 0; c < terrain.geometry().cols; ++c) {
+      const Eigen::Vector2d at = terrain.geometry().centre({r, c});
+      if (std::abs(at.x()) < 0.45 && at.y() > 0.35 && at.y() < 0.8) height(r, c) = 1.2f;
+    }
+  const auto bounds = term.torsoCostBounds(terrain.geometry(), terrain);
+  REQUIRE(bounds);
+  // Right behind the occluder the target is hidden; a sample on its top sees over it
+  // and must not lower the floor's bound there.
+  const maps::Cell shadow = terrain.geometry().cellOf({0, 0.32});  // bracketed by samples at y = 0.2 and, on top, 0.4
+  CHECK((*bounds)(shadow.row, shadow.col) > 5);
+  const maps::Cell open = terrain.geometry().cellOf({-2.5, -0.2});
+  CHECK((*bounds)(open.row, open.col) < 1);
 }

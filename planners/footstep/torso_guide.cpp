@@ -81,7 +81,9 @@ TorsoGuide::TorsoGuide(const Heuristic& base, const Goal& goal, const StepProgre
   const float turn_steps = float(bin_angle / std::max(1e-3, motion.max_turn));
   const float turn_cost = float(motion.turn_rate * bin_angle);
   while (!queue.empty()) {
-    const auto [g, id] = queue.top();
+    // Not a structured binding: clang 14 will not capture one in the lambda below.
+    const float g = queue.top().first;
+    const int id = queue.top().second;
     queue.pop();
     if (g > cost_[std::size_t(id)]) continue;
     const int b = id % bins_, cell = id / bins_, r = cell / grid_.cols, c = cell % grid_.cols;

@@ -25,22 +25,6 @@ geometry::CameraModel headCamera() {
 
 }  // namespace
 
-std::optional<ViewTerm> viewTermNamed(const std::string& name) {
-  if (name == "visibility") return ViewTerm::Visibility;
-  if (name == "occlusion") return ViewTerm::Occlusion;
-  if (name == "covariance") return ViewTerm::Covariance;
-  return std::nullopt;
-}
-
-const char* name(ViewTerm term) {
-  switch (term) {
-    case ViewTerm::Visibility: return "visibility";
-    case ViewTerm::Occlusion: return "occlusion";
-    case ViewTerm::Covariance: return "covariance";
-  }
-  return "?";
-}
-
 ViewCosts::ViewCosts(gpu::Context& context, const render::Scene& scene, const ViewTask& task, const robots::RobotModel& robot,
                      const std::string& source)
     : scene_(scene), task_(task), robot_(robot), camera_(headCamera()) {

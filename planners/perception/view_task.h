@@ -21,6 +21,7 @@
 #include "engine/maps/timed_map.h"
 #include "planners/footstep/cost_term.h"
 #include "planners/footstep/footstep_types.h"
+#include "planners/perception/view_terms.h"
 #include "robots/robot_model.h"
 
 namespace sensable::gpu {
@@ -35,18 +36,6 @@ class CovariancePredictor;
 }
 
 namespace sensable::planners {
-
-enum class ViewTerm { Visibility, Occlusion, Covariance };
-std::optional<ViewTerm> viewTermNamed(const std::string& name);  // "visibility", "occlusion", "covariance"
-const char* name(ViewTerm term);
-
-struct ViewTask {
-  std::string target;                 // an object of the scene
-  std::optional<Eigen::Vector3d> aim; // the point the head centres; default: the target's bounds' centre
-  bool low_cost_on_target = false;
-  int query_width = 160, query_height = 120;  // the occlusion camera's pixels
-  double covariance_limit = 0.02;     // metres of predicted deviation that cost the most
-};
 
 // One step's view, as the terms would charge it.
 struct StepView {
