@@ -105,6 +105,27 @@ sensable_cli_test(perception_footsteps_smoke zero "perception_footsteps_plots/ke
                   --scenarios ${PROJECT_SOURCE_DIR}/scenes/walk/keep_in_view.yaml --runs 1 --no-closed-loop
                   --json ${CMAKE_CURRENT_BINARY_DIR}/perception_footsteps_smoke.json
                   --plots ${CMAKE_CURRENT_BINARY_DIR}/perception_footsteps_plots)
+# A target 10 m up: beyond the head's pitch from anywhere on the floor.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/high_target.json
+     "{\"objects\": [{\"name\": \"box\", \"shape\": {\"type\": \"box\", \"size\": [0.4, 0.4, 0.4]},
+       \"pose\": {\"translation\": [0, 0, 10]}}]}\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unseen_target.yaml
+     "robot: hrp2\nmap: {min: [-2, -2], max: [2, 2]}\nterrain: {scene: high_target.json}\nstart: [-1.5, 0, 0]\n"
+     "goals: [[1.5, 0]]\nview: {target: box}\n")
+sensable_cli_test(perception_footsteps_unseen zero "no plan: the target 'box' is out of view from all" bench perception-footsteps
+                  --scenarios ${CMAKE_CURRENT_BINARY_DIR}/unseen_target.yaml --runs 1 --no-closed-loop
+                  --json ${CMAKE_CURRENT_BINARY_DIR}/perception_footsteps_unseen.json)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/absent_target.yaml
+     "robot: hrp2\nmap: {min: [-2, -2], max: [2, 2]}\nterrain: {scene: high_target.json}\nstart: [-1.5, 0, 0]\n"
+     "goals: [[1.5, 0]]\nview: {target: cup}\n")
+sensable_cli_test(perception_footsteps_absent nonzero "absent_target.yaml: view.target: 'cup' is not an object of" bench perception-footsteps
+                  --scenarios ${CMAKE_CURRENT_BINARY_DIR}/absent_target.yaml --runs 1 --no-closed-loop)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/headless_robot.yaml "name: headless\nfoot: {length: 0.2, width: 0.1}\nactions: [[0.1, 0.2, 0]]\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/headless_view.yaml
+     "robot: headless_robot.yaml\nmap: {min: [-2, -2], max: [2, 2]}\nterrain: {scene: high_target.json}\nstart: [-1.5, 0, 0]\n"
+     "goals: [[1.5, 0]]\nview: {target: box}\n")
+sensable_cli_test(perception_footsteps_headless nonzero "headless_robot.yaml: camera_height: is missing; perception-aware planning needs it"
+                  bench perception-footsteps --scenarios ${CMAKE_CURRENT_BINARY_DIR}/headless_view.yaml --runs 1 --no-closed-loop)
 sensable_cli_test(perception_footsteps_no_view nonzero "hrp2_stairs.yaml: view: is missing" bench perception-footsteps
                   --scenarios ${PROJECT_SOURCE_DIR}/scenes/walk/hrp2_stairs.yaml --runs 1)
 sensable_cli_test(visibility_bench_no_target nonzero "cupboard.json: target: no object named 'sphere'" bench visibility
