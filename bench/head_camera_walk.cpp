@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 
+#include "bench/sim_world.h"
 #include "engine/core/error.h"
 #include "engine/render/renderer.h"
 #include "engine/render/scene.h"
@@ -42,14 +43,10 @@ struct TorsoAt {
   double ground = 0;
 };
 
-TorsoAt torsoBetween(const planners::Foothold& stance, const planners::Foothold& from, const planners::Foothold& to, double phase,
-                     double sway) {
+TorsoAt torsoDuringStep(const planners::Foothold& stance, const planners::Foothold& from, const planners::Foothold& to, double phase,
+                        double sway) {
   const double s = phase * phase * (3 - 2 * phase);
-  auto mean = [](const planners::Foothold& a, const planners::Foothold& b) {
-    const double yaw = std::atan2(std::sin(a.pose.yaw) + std::sin(b.pose.yaw), std::cos(a.pose.yaw) + std::cos(b.pose.yaw));
-    return maps::Pose2{(a.pose.x + b.pose.x) / 2, (a.pose.y + b.pose.y) / 2, yaw};
-  };
-  const maps::Pose2 before = mean(stance, from), after = mean(stance, to);
+  const maps::Pose2 before = planners::torsoBetween(stance, from), after = planners::torsoBetween(stance, to);
   const double yaw = before.yaw + s * maps::wrapAngle(after.yaw - before.yaw);
   Eigen::Vector2d at = (1 - s) * before.position() + s * after.position();
   const Eigen::Vector2d lean = stance.pose.position() - at;
@@ -67,30 +64,15 @@ Eigen::Isometry3d worldTCamera(const TorsoAt& torso, double camera_height, const
   return t;
 }
 
-Eigen::Isometry3d poseOf(const maps::Pose2& foot, double z) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(foot.x, foot.y, z);
-  t.linear() = Eigen::AngleAxisd(foot.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return t;
-}
-
-Eigen::Isometry3d footFrame(const planners::Foothold& foot) { return poseOf(foot.pose, foot.z); }
-
 // The yaw and pitch that would centre `point` (camera frame), relative to the gaze.
 visibility::HeadAngles offsetTo(const Eigen::Vector3d& point) {
   return {std::atan2(-point.x(), point.z()), std::atan2(-point.y(), std::hypot(point.x(), point.z()))};
 }
 
-cv::Mat grey(const render::RenderResult& image, int width, int height, double noise, cv::RNG& rng) {
+cv::Mat grey(const render::RenderResult& image, double noise, cv::RNG& rng) {
   cv::Mat g;
-  cv::cvtColor(cv::Mat(height, width, CV_8UC4, const_cast<std::uint8_t*>(image.rgba.data())), g, cv::COLOR_RGBA2GRAY);
-  if (noise > 0) {
-    cv::Mat n(g.size(), CV_32F), f;
-    rng.fill(n, cv::RNG::NORMAL, 0, noise);
-    g.convertTo(f, CV_32F);
-    f += n;
-    f.convertTo(g, CV_8U);
-  }
+  cv::cvtColor(cv::Mat(image.height, image.width, CV_8UC4, const_cast<std::uint8_t*>(image.rgba.data())), g, cv::COLOR_RGBA2GRAY);
+  addSensorNoise(g, noise, rng);
   return g;
 }
 
@@ -139,7 +121,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
   const Eigen::Vector3d aim_in_object = target.world_T_object.inverse() * view.aim();
 
   const planners::Foothold first_swing = start.swingFoot();
-  const TorsoAt first = torsoBetween(start.stanceFoot(), first_swing, first_swing, 0, 0);
+  const TorsoAt first = torsoDuringStep(start.stanceFoot(), first_swing, first_swing, 0, 0);
   {
     Eigen::Isometry3d world_T_torso = Eigen::Isometry3d::Identity();
     world_T_torso.translation() = Eigen::Vector3d(first.pose.x, first.pose.y, first.ground + camera_height);
@@ -205,7 +187,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
   };
   std::deque<Pending> pending;
   std::vector<robots::SwaySample> kinematic_sway, vision_sway;
-  std::optional<double> delay;  // estimated; until then no vision estimate is used
+  std::optional<double> delay;  // estimated once; until then no vision estimate is used
   // A point's bearing across the image (radians): the sway moves it, and the tracker
   // measures it far better than the depth.
   auto bearing = [](const Eigen::Vector3d& p) { return std::atan2(p.x(), p.z()); };
@@ -235,14 +217,14 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
     const double phase = std::clamp((t - step_start[step]) / step_duration[step], 0.0, 1.0);
     // Standing on the last landing once it is down; else on the step's stance foot.
     const std::size_t foot = !walking && phase >= 1 ? step + 1 : step;
-    const TorsoAt torso = torsoBetween(truth[step], from, truth[step + 1], phase, o.sway);
+    const TorsoAt torso = torsoDuringStep(truth[step], from, truth[step + 1], phase, o.sway);
     const Eigen::Isometry3d cam_T_world = worldTCamera(torso, camera_height, servo.angles()).inverse();
-    const Eigen::Isometry3d cam_T_foot = cam_T_world * footFrame(truth[foot]);
+    const Eigen::Isometry3d cam_T_foot = cam_T_world * placed(truth[foot].pose, truth[foot].z);
     localiser.addKinematics(t, cam_T_foot, long(foot));
     reckon(foot);
     // The sway as the kinematics predict it: the aim point's bearing in the image, from
     // the believed foot and the map's landmark.
-    kinematic_sway.push_back({t, bearing(cam_T_foot * poseOf(estimate, truth[foot].z).inverse() * view.aim())});
+    if (!delay) kinematic_sway.push_back({t, bearing(cam_T_foot * placed(estimate, truth[foot].z).inverse() * view.aim())});
 
     // Results arriving now: the servo's aim (eqs. 8.5-8.6, from the head angles of the
     // capture) and, once the delay is known, the foot of the capture time.
@@ -253,7 +235,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
       const Eigen::Vector3d seen_aim = p.result.cam_T_obj * aim_in_object;
       const visibility::HeadAngles offset = offsetTo(seen_aim);
       servo.aimAt({p.head.yaw + offset.yaw, p.head.pitch + offset.pitch});
-      vision_sway.push_back({t, bearing(seen_aim)});
+      if (!delay) vision_sway.push_back({t, bearing(seen_aim)});
       if (!delay && t >= o.delay_window) {
         // A sway period is two steps.
         const double sway_period = 2 * robot.step_duration;
@@ -273,7 +255,7 @@ HeadCameraWalk walkWithHeadCamera(gpu::Context& context, const render::Scene& sc
       next_frame += frame_period;
       for (std::size_t k = 0; k < occluders.size(); ++k) tracker.setOccluderPose(k, cam_T_world * world_T_occluder[k]);
       const render::RenderResult image = renderer.render(render::PerspectiveView{camera, cam_T_world, 0.02, 50}, instances);
-      const cv::Mat frame = grey(image, o.width, o.height, o.noise, noise);
+      const cv::Mat frame = grey(image, o.noise, noise);
       const track::ObjectResult result = tracker.track({frame.data, frame.total()}, t).front();
       pending.push_back({t + o.vision_delay, result, servo.angles()});
       HeadCameraFrame f;

@@ -222,12 +222,8 @@ class Search {
     return *guide_;
   }
 
-  // The torso after the step to `n`: the mean of its feet, at their mean heading.
-  maps::Pose2 torsoOf(const Node& n) const {
-    const Foothold& partner = nodes_[std::size_t(n.parent)].foothold;
-    const double yaw = std::atan2(std::sin(n.foothold.pose.yaw) + std::sin(partner.pose.yaw), std::cos(n.foothold.pose.yaw) + std::cos(partner.pose.yaw));
-    return {(n.foothold.pose.x + partner.pose.x) / 2, (n.foothold.pose.y + partner.pose.y) / 2, yaw};
-  }
+  // The torso after the step to `n`.
+  maps::Pose2 torsoOf(const Node& n) const { return torsoBetween(n.foothold, nodes_[std::size_t(n.parent)].foothold); }
 
   // Expands until the best goal's cost is below every open key, the budget ends or
   // the open list empties. Returns false when the budget ended.

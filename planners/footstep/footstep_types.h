@@ -3,6 +3,7 @@
 // region and the plan, step by step with timing and swing-leg knots (thesis §6.10).
 #include <Eigen/Core>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,13 @@ struct Foothold {
   maps::Pose2 pose;  // the sole's centre and heading on the map
   double z = 0;      // height of the ground under it
 };
+
+// The torso over two feet (thesis §8.2): at their midpoint, turned to their mean
+// heading (the circular mean: 170 and -170 degrees make 180, not 0).
+inline maps::Pose2 torsoBetween(const Foothold& a, const Foothold& b) {
+  const double yaw = std::atan2(std::sin(a.pose.yaw) + std::sin(b.pose.yaw), std::cos(a.pose.yaw) + std::cos(b.pose.yaw));
+  return {(a.pose.x + b.pose.x) / 2, (a.pose.y + b.pose.y) / 2, yaw};
+}
 
 // The robot standing on both feet, about to swing `next_swing` at `time`.
 struct Stance {

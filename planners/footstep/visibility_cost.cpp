@@ -1,5 +1,6 @@
 #include "planners/footstep/visibility_cost.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/error.h"
@@ -42,19 +43,18 @@ double VisibilityCost::torsoCost(const maps::Pose2& torso, double ground) const 
   return value;
 }
 
+bool VisibilityCost::onLowCost(const Eigen::Vector2d& point) const {
+  return std::any_of(options_.low_cost_regions.begin(), options_.low_cost_regions.end(),
+                     [&](const maps::Polygon& region) { return maps::contains(region, point); });
+}
+
 std::optional<double> VisibilityCost::torsoPoseCost(const maps::Pose2& torso, double ground) const {
-  for (const maps::Polygon& region : options_.low_cost_regions)
-    if (maps::contains(region, torso.position())) return options_.weight * options_.low_cost;
-  return torsoCost(torso, ground);
+  return onLowCost(torso.position()) ? options_.weight * options_.low_cost : torsoCost(torso, ground);
 }
 
 double VisibilityCost::cost(const Foothold& stance, const Foothold& step, const maps::MapAtTime&) const {
-  for (const maps::Polygon& region : options_.low_cost_regions)
-    if (maps::contains(region, step.pose.position())) return options_.weight * options_.low_cost;
-  // The torso between the feet, turned to their mean heading (the circular mean).
-  const double yaw = std::atan2(std::sin(stance.pose.yaw) + std::sin(step.pose.yaw), std::cos(stance.pose.yaw) + std::cos(step.pose.yaw));
-  const maps::Pose2 torso{(stance.pose.x + step.pose.x) / 2, (stance.pose.y + step.pose.y) / 2, yaw};
-  return torsoCost(torso, (stance.z + step.z) / 2);
+  if (onLowCost(step.pose.position())) return options_.weight * options_.low_cost;
+  return torsoCost(torsoBetween(stance, step), (stance.z + step.z) / 2);
 }
 
 }  // namespace sensable::planners

@@ -49,6 +49,7 @@ class VisibilityCost : public CostTerm {
   std::size_t cachedCosts() const { return cache_.size(); }
 
  private:
+  bool onLowCost(const Eigen::Vector2d& point) const;  // in one of low_cost_regions
   Eigen::Vector3d target_;
   VisibilityCostOptions options_;
   mutable std::unordered_map<std::uint64_t, double> cache_;

@@ -22,9 +22,7 @@ std::int64_t field(std::uint64_t key, int shift) {
   return v >= std::int64_t(1) << 20 ? v - (std::int64_t(1) << 21) : v;
 }
 
-Eigen::Vector2d torsoOf(const StepPair& pair) {
-  return (pair.stance.pose.position() + pair.step.pose.position()) / 2;
-}
+Eigen::Vector2d torsoOf(const StepPair& pair) { return torsoBetween(pair.stance, pair.step).position(); }
 
 }  // namespace
 
